@@ -1,0 +1,85 @@
+cmake_minimum_required(VERSION 3.25)
+
+# The version lives in one place, the header, so code and package agree.
+file(STRINGS "${CMAKE_CURRENT_SOURCE_DIR}/include/romrl/core/version.hpp" _romrl_ver
+     REGEX "#define ROMRL_VERSION_(MAJOR|MINOR|PATCH) ")
+foreach(_line IN LISTS _romrl_ver)
+  string(REGEX MATCH "ROMRL_VERSION_(MAJOR|MINOR|PATCH) ([0-9]+)" _m "${_line}")
+  set(_romrl_${CMAKE_MATCH_1} "${CMAKE_MATCH_2}")
+endforeach()
+
+project(romrl
+  VERSION ${_romrl_MAJOR}.${_romrl_MINOR}.${_romrl_PATCH}
+  DESCRIPTION "Reinforcement learning of reduced-order models for legged robots"
+  LANGUAGES CXX)
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+option(ROMRL_BUILD_TESTS "Build the test suite" ${PROJECT_IS_TOP_LEVEL})
+option(ROMRL_BUILD_EXAMPLES "Build the example programs" ${PROJECT_IS_TOP_LEVEL})
+option(ROMRL_BUILD_BENCHMARKS "Build the Google Benchmark microbenchmarks" ${PROJECT_IS_TOP_LEVEL})
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+include(romrlDependencies)   # find_package of Eigen, NLopt, Threads, Simbody, urdfdom
+
+# --- the header-only targets -------------------------------------------------
+# romrl::romrl : optimizer, ROM, planner, control (Eigen, NLopt, Threads)
+# romrl::sim   : adds the Simbody robot model and simulator (Simbody, urdfdom)
+add_library(romrl INTERFACE)
+add_library(romrl::romrl ALIAS romrl)
+target_compile_features(romrl INTERFACE cxx_std_20)
+target_include_directories(romrl INTERFACE
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(romrl INTERFACE Eigen3::Eigen NLopt::nlopt Threads::Threads)
+# The Cassie description ships with the headers; code finds it through this define
+# (build tree) or relative to the installed package (see romrlConfig.cmake).
+target_compile_definitions(romrl INTERFACE
+  $<BUILD_INTERFACE:ROMRL_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data">
+  $<INSTALL_INTERFACE:ROMRL_DATA_DIR="${CMAKE_INSTALL_FULL_DATADIR}/romrl">)
+
+add_library(romrl_sim INTERFACE)
+add_library(romrl::sim ALIAS romrl_sim)
+set_target_properties(romrl_sim PROPERTIES EXPORT_NAME sim)
+target_link_libraries(romrl_sim INTERFACE romrl ${Simbody_LIBRARIES} ${urdfdom_LIBRARIES})
+target_include_directories(romrl_sim SYSTEM INTERFACE ${urdfdom_INCLUDE_DIRS})
+
+# Warnings apply to what this project builds, never to consumers of the targets.
+add_library(romrl_warnings INTERFACE)
+target_compile_options(romrl_warnings INTERFACE -Wall -Wextra -Wpedantic)
+
+# --- install and package -----------------------------------------------------
+install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/data")
+  install(DIRECTORY data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/romrl)
+endif()
+install(TARGETS romrl romrl_sim EXPORT romrlTargets)
+set(ROMRL_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/romrl)
+install(EXPORT romrlTargets NAMESPACE romrl:: DESTINATION ${ROMRL_CMAKE_DIR})
+configure_package_config_file(cmake/romrlConfig.cmake.in
+  "${CMAKE_CURRENT_BINARY_DIR}/romrlConfig.cmake" INSTALL_DESTINATION ${ROMRL_CMAKE_DIR})
+# Header-only: any architecture may consume it.
+write_basic_package_version_file("${CMAKE_CURRENT_BINARY_DIR}/romrlConfigVersion.cmake"
+  COMPATIBILITY SameMinorVersion ARCH_INDEPENDENT)
+install(FILES "${CMAKE_CURRENT_BINARY_DIR}/romrlConfig.cmake"
+              "${CMAKE_CURRENT_BINARY_DIR}/romrlConfigVersion.cmake"
+              cmake/romrlDependencies.cmake
+        DESTINATION ${ROMRL_CMAKE_DIR})
+
+# --- tests, examples, benchmarks ---------------------------------------------
+include(romrlHelpers)
+if(ROMRL_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(ROMRL_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
+if(ROMRL_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()

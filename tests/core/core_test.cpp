@@ -1,0 +1,42 @@
+#include <catch2/catch.hpp>
+
+#include <memory>
+#include <thread>
+#include <vector>
+
+#include "romrl.hpp"
+#include "support/alloc_counter.hpp"
+
+TEST_CASE("version macros and constants agree", "[core]") {
+  REQUIRE(romrl::kVersionMajor == ROMRL_VERSION_MAJOR);
+  REQUIRE(romrl::kVersionMinor == ROMRL_VERSION_MINOR);
+  REQUIRE(romrl::kVersionPatch == ROMRL_VERSION_PATCH);
+}
+
+TEST_CASE("the allocation counter sees heap allocations of this thread only", "[core]") {
+  romrl::test::AllocationScope scope;
+  {
+    std::vector<double> v(100);
+    auto p = std::make_unique<int>(3);
+    REQUIRE(*p == 3);
+  }
+  REQUIRE(scope.count() == 2);
+
+  romrl::test::AllocationScope quiet;
+  std::thread t([] { std::vector<int> other(10); (void)other; });
+  t.join();
+  // std::thread allocates its state on this thread; the worker's vector is not counted.
+  const auto afterThread = quiet.count();
+  double x = 0;
+  for (int i = 0; i < 10; ++i) x += i;
+  REQUIRE(x == 45.0);
+  REQUIRE(quiet.count() == afterThread);
+}
+
+TEST_CASE("stopwatch is monotonic", "[core]") {
+  romrl::Stopwatch sw;
+  const double a = sw.seconds();
+  const double b = sw.seconds();
+  REQUIRE(a >= 0.0);
+  REQUIRE(b >= a);
+}

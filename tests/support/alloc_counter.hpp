@@ -1,0 +1,23 @@
+#pragma once
+// Counts calls to the global operator new in this process (test support only).
+// Usage: { romrl::test::AllocationScope scope; hot_call(); REQUIRE(scope.count() == 0); }
+// Requires linking the romrl_alloc_counter object library, which replaces operator new.
+#include <atomic>
+#include <cstddef>
+
+namespace romrl::test {
+
+// Total allocations made by the current thread since start (thread-local counter, so
+// other threads of the test runner do not disturb a measurement).
+std::size_t allocationCount() noexcept;
+
+class AllocationScope {
+ public:
+  AllocationScope() noexcept : start_(allocationCount()) {}
+  std::size_t count() const noexcept { return allocationCount() - start_; }
+
+ private:
+  std::size_t start_;
+};
+
+}  // namespace romrl::test
