@@ -4,4 +4,5 @@
 // simulator have their own umbrella, <romrl/sim.hpp> (target romrl::sim).
 #include "romrl/core/timer.hpp"
 #include "romrl/core/version.hpp"
+#include "romrl/optim.hpp"
 #include "romrl/robot/robot_model.hpp"

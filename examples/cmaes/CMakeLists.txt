@@ -1,0 +1,1 @@
+romrl_add_example(cmaes_example SOURCES main.cpp)
