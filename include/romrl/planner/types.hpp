@@ -1,0 +1,196 @@
+#pragma once
+// Inputs, options and outputs of the ROM planner, and the Planner concept.
+#include <Eigen/Core>
+
+#include <concepts>
+#include <vector>
+
+#include "romrl/rom/embedding.hpp"
+
+namespace romrl {
+
+using Vector6d = Eigen::Matrix<double, 6, 1>;
+using Matrix6d = Eigen::Matrix<double, 6, 6>;
+
+// The high-level command (the task γ).
+struct PlannerTask {
+  double stride_length = 0.0;   // m per step, along the heading
+  double turning_rate = 0.0;    // rad/s, positive = turning left (counter-clockwise)
+  double ground_incline = 0.0;  // rad, positive = walking downhill (the reference's sign)
+  double step_duration = 0.30;  // s, single-support duration of one step
+  double com_height = 0.80;     // m, desired CoM height above the stance contact point
+  double yaw_offset = 0.0;      // rad, extra heading change at the first touchdown (0 = none)
+};
+
+// What the planner is given each time it runs.
+struct PlannerState {
+  double time = 0.0;   // s, absolute (aligns warm starts and the output trajectory)
+  double phase = 0.0;  // ∈ [0, 1): elapsed fraction of the current stance mode
+  Stance stance = Stance::Left;
+  // The ROM state as the embedding gives it: CoM − stance contact point in the pelvis-yaw
+  // frame, mirrored for right stance (always "as left stance").
+  Eigen::Vector3d y = Eigen::Vector3d(0.0, -0.1, 0.8);
+  Eigen::Vector3d ydot = Eigen::Vector3d::Zero();
+  Eigen::Vector3d stance_foot_world = Eigen::Vector3d::Zero();  // contact point, world
+  double pelvis_yaw = 0.0;                                      // rad, world
+};
+
+struct PlannerWeights {
+  // The reference's springed configuration (April 2023); the fixed-spring values are in
+  // parentheses: w_reg_xy_vel 0.4, w_predict_lipm_v 0.4, y_vel_offset 0.2.
+  double regularization = 1e-6;  // ‖z_k − z_reg,k‖² at every knot
+  double slack = 1.0;            // ε² of the initial ż relaxation
+  double position = 0.1;         // ‖(x, y) − p_des‖² at the start of each mode after the first
+  double velocity = 0.1;         // ‖(ẋ, ẏ) − v_des‖² at the same knots
+  double predicted_velocity = 0.1;  // ‖v_LIP(one step past the horizon) − v_des‖²
+  double lateral_velocity_offset = 0.15;  // m/s, ẏ of v_des at the start of a mode
+};
+
+struct PlannerBounds {
+  double xy = 2.0;                       // |x|, |y| of the ROM state
+  double z_min = 0.5, z_max = 1.1;       // ROM height
+  double velocity = 10.0;                // |ẋ|, |ẏ|, |ż|
+  double region_x = 0.6;                 // step region |x| (CoM vs stance foot)
+  double region_y_min = -0.5, region_y_max = -0.02;  // step region y (left-stance frame)
+  double footstep_x = 0.8;               // |p_x|
+  double footstep_y_min = -0.8, footstep_y_max = -0.02;  // p_y (left-stance frame)
+  double max_desired_step_length = 0.5;  // clamp of the desired stride in the targets
+};
+
+struct SolverSettings {
+  double time_limit = 0.04;       // s (NLopt maxtime); the policy runs at 20 Hz
+  int max_evaluations = 400;      // NLopt maxeval (SLSQP: one evaluation per line-search step)
+  double ftol_rel = 1e-8;
+  double xtol_rel = 1e-6;
+  double constraint_tolerance = 1e-7;   // handed to NLopt per constraint
+  double acceptable_violation = 1e-4;   // a stopped solve below this is kept (reference feas_tol)
+  bool warm_start = true;
+};
+
+struct PlannerOptions {
+  int n_step = 2;          // modes (steps) in the horizon
+  int knots_per_mode = 4;  // knots per full mode; the first mode keeps K − ⌊(K−1)·phase⌋
+  double double_support = 0.10;  // s; a mode lasts step_duration + double_support
+  bool constant_rom_vel_during_double_support = true;
+  double double_support_accel_factor = 0.1;  // multiplies ẍ, ÿ at double-support knots
+  double prediction_gravity = 9.81;  // ω = √(g/z_des) of the LIP velocity prediction (reference value)
+  PlannerWeights weights{};
+  PlannerBounds bounds{};
+  SolverSettings solver{};
+
+  // The reference's fixed-spring configuration: 0.35 s single support, no double support,
+  // and its weights.
+  static PlannerOptions fixedSpring() {
+    PlannerOptions o;
+    o.double_support = 0.0;
+    o.constant_rom_vel_during_double_support = false;
+    o.weights.velocity = 0.4;
+    o.weights.predicted_velocity = 0.4;
+    o.weights.lateral_velocity_offset = 0.2;
+    return o;
+  }
+};
+
+enum class PlanStatus {
+  Solved,           // NLopt converged and the constraints hold
+  RoundoffLimited,  // NLopt stopped on round-off at an acceptable point (plan kept)
+  TimeLimit,        // the time limit stopped it (plan kept if acceptable, else fallback)
+  IterationLimit,   // the evaluation cap stopped it (same rule)
+  Infeasible,       // stopped with constraint violation above acceptable_violation → fallback
+  InvalidTheta,     // θ has the wrong size, NaN/inf or absurdly large entries → fallback
+  InvalidInput,     // non-finite or out-of-range state/task/options → fallback
+  SolverFailure,    // NLopt failed or threw, or produced non-finite values → fallback
+};
+
+constexpr const char* toString(PlanStatus s) noexcept {
+  switch (s) {
+    case PlanStatus::Solved: return "solved";
+    case PlanStatus::RoundoffLimited: return "roundoff-limited";
+    case PlanStatus::TimeLimit: return "time-limit";
+    case PlanStatus::IterationLimit: return "iteration-limit";
+    case PlanStatus::Infeasible: return "infeasible";
+    case PlanStatus::InvalidTheta: return "invalid-theta";
+    case PlanStatus::InvalidInput: return "invalid-input";
+    case PlanStatus::SolverFailure: return "solver-failure";
+  }
+  return "?";
+}
+
+struct SolveStats {
+  int evaluations = 0;          // objective evaluations by SLSQP (≈ iterations + line-search steps)
+  int variables = 0, equalities = 0, inequalities = 0;
+  double solve_seconds = 0.0;     // whole plan() call
+  double nlopt_seconds = 0.0;     // inside nlopt::opt::optimize (callbacks included)
+  double callback_seconds = 0.0;  // inside romrl's objective and constraint callbacks
+  double max_violation = 0.0;     // of the returned plan's NLP (bounds included)
+  double cost = 0.0;
+  bool warm_started = false;
+};
+
+// One evaluation of the planned ROM trajectory.
+struct RomSample {
+  int mode = 0;
+  Stance stance = Stance::Left;
+  Eigen::Vector3d y = Eigen::Vector3d::Zero(), ydot = Eigen::Vector3d::Zero(), yddot = Eigen::Vector3d::Zero();
+};
+
+struct WorldSample {
+  Eigen::Vector3d position = Eigen::Vector3d::Zero(), velocity = Eigen::Vector3d::Zero(),
+                  acceleration = Eigen::Vector3d::Zero();
+};
+
+// One mode (stance phase) of a plan. ROM states are CoM − stance contact point in this
+// mode's frame: origin at the stance contact point, axes yawed by `yaw`, y mirrored for
+// right stance.
+struct PlanMode {
+  double t0 = 0.0;        // absolute time of the first knot
+  double dt = 0.0;        // knot spacing
+  double tau0 = 0.0;      // time since the mode's touchdown at the first knot (phase·T for mode 0)
+  int knots = 0;
+  Stance stance = Stance::Left;
+  Eigen::Vector3d foot_world = Eigen::Vector3d::Zero();
+  double yaw = 0.0;
+  std::vector<Vector6d> z;  // knots × [y; ẏ] (capacity preallocated)
+  std::vector<Eigen::Vector3d> ydd;  // ROM accelerations at the knots (as planned)
+  double tEnd() const noexcept { return t0 + dt * (knots - 1); }
+};
+
+// The planner's output: the ROM/CoM trajectory (cubic Hermite through the knots) and
+// the footsteps, plus status and statistics.
+class Plan {
+ public:
+  PlanStatus status = PlanStatus::InvalidInput;
+  bool fallback = true;  // true: a heuristic LIP plan, not an NLP solution
+  SolveStats stats{};
+  int n_modes = 0;
+  std::vector<PlanMode> modes;
+  std::vector<Eigen::Vector3d> footsteps_world;  // touchdown contact points, one per mode
+  std::vector<Eigen::Vector2d> footsteps_local;  // the same, relative to each mode's stance foot, in its frame
+  Vector6d final_state = Vector6d::Zero();       // post-impact state after the last touchdown
+  double ground_slope = 0.0;                     // dz/dx along the heading (−tan(incline))
+
+  bool usable() const noexcept { return n_modes > 0; }
+  double startTime() const noexcept { return n_modes ? modes[0].t0 : 0.0; }
+  double endTime() const noexcept { return n_modes ? modes[n_modes - 1].tEnd() : 0.0; }
+  // Index of the mode that contains t (clamped to the horizon).
+  int modeAt(double t) const noexcept;
+  // ROM trajectory in the frame of the mode containing t (the OSC's target), with the
+  // incline shift z += slope·x applied. Times outside the horizon are clamped.
+  RomSample rom(double t) const noexcept;
+  // The same, as world-frame CoM position, velocity, acceleration.
+  WorldSample comWorld(double t) const noexcept;
+  const Eigen::Vector3d& footstepWorld(int i) const { return footsteps_world[i]; }
+};
+
+// The policy interface the closed loop is templated on.
+template <class P>
+concept Planner = requires(P& planner, const PlannerState& state, const PlannerTask& task,
+                           const Eigen::VectorXd& theta) {
+  { planner.plan(state, task, theta) } -> std::same_as<const Plan&>;
+  { planner.thetaSize() } -> std::convertible_to<int>;
+  planner.reset();  // forget the warm start
+};
+
+}  // namespace romrl
+
+#include "romrl/planner/plan_impl.hpp"
