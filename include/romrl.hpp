@@ -6,3 +6,4 @@
 #include "romrl/core/version.hpp"
 #include "romrl/robot/robot_model.hpp"
 #include "romrl/rom.hpp"
+#include "romrl/planner.hpp"

@@ -14,13 +14,10 @@ inline int Plan::modeAt(double t) const noexcept {
   return n_modes - 1;
 }
 
-inline RomSample Plan::rom(double t) const noexcept {
-  RomSample out;
-  if (n_modes == 0) return out;
-  const int i = modeAt(t);
-  const PlanMode& m = modes[i];
-  out.mode = i;
-  out.stance = m.stance;
+// Cubic Hermite through one mode's knots (positions with the knot velocities as
+// tangents); t is clamped to the mode.
+inline void sampleMode(const PlanMode& m, double t, Eigen::Vector3d& y, Eigen::Vector3d& ydot,
+                       Eigen::Vector3d& yddot) noexcept {
   const double tc = std::clamp(t, m.t0, m.tEnd());
   int j = m.dt > 0 ? static_cast<int>(std::floor((tc - m.t0) / m.dt)) : 0;
   j = std::clamp(j, 0, m.knots - 2);
@@ -33,9 +30,18 @@ inline RomSample Plan::rom(double t) const noexcept {
   const double d00 = 6 * s2 - 6 * s, d10 = 3 * s2 - 4 * s + 1, d01 = -6 * s2 + 6 * s, d11 = 3 * s2 - 2 * s;
   const double e00 = 12 * s - 6, e10 = 6 * s - 4, e01 = -12 * s + 6, e11 = 6 * s - 2;
   const auto p0 = a.head<3>(), m0 = a.tail<3>(), p1 = b.head<3>(), m1 = b.tail<3>();
-  out.y = h00 * p0 + h10 * h * m0 + h01 * p1 + h11 * h * m1;
-  out.ydot = (d00 * p0 + d10 * h * m0 + d01 * p1 + d11 * h * m1) / h;
-  out.yddot = (e00 * p0 + e10 * h * m0 + e01 * p1 + e11 * h * m1) / (h * h);
+  y = h00 * p0 + h10 * h * m0 + h01 * p1 + h11 * h * m1;
+  ydot = (d00 * p0 + d10 * h * m0 + d01 * p1 + d11 * h * m1) / h;
+  yddot = (e00 * p0 + e10 * h * m0 + e01 * p1 + e11 * h * m1) / (h * h);
+}
+
+inline RomSample Plan::rom(double t) const noexcept {
+  RomSample out;
+  if (n_modes == 0) return out;
+  const int i = modeAt(t);
+  out.mode = i;
+  out.stance = modes[i].stance;
+  sampleMode(modes[i], t, out.y, out.ydot, out.yddot);
   // Incline: the plan is made over flat ground; the ground height under the CoM changes
   // by slope·x, so the ROM height target follows it (as the reference does).
   out.y.z() += ground_slope * out.y.x();

@@ -1,0 +1,6 @@
+#pragma once
+// The ROM planner (the policy): the hybrid ROM trajectory optimisation solved with
+// NLopt's SLSQP, its inputs/outputs and the Planner concept.
+#include "romrl/planner/hybrid_rom_nlp.hpp"
+#include "romrl/planner/rom_planner.hpp"
+#include "romrl/planner/types.hpp"

@@ -1,0 +1,80 @@
+#pragma once
+// RomPlanner<A>: the policy. Solves the hybrid ROM NLP with NLopt's SLSQP using exact
+// gradients, warm-started from its previous plan moved into the current frame, under a
+// time limit. plan() never throws: every failure gives a defined fallback plan (a LIP
+// rollout with heuristic footsteps) and a status saying why.
+#include <nlopt.hpp>
+
+#include <Eigen/Core>
+
+#include <memory>
+#include <vector>
+
+#include "romrl/planner/hybrid_rom_nlp.hpp"
+#include "romrl/planner/types.hpp"
+#include "romrl/rom/reduced_order_model.hpp"
+
+namespace romrl {
+
+template <class A>
+class RomPlanner {
+ public:
+  using Rom = ReducedOrderModel<A>;
+  using Theta = typename Rom::Theta;
+  static constexpr int kThetaSize = Rom::kParameters;
+
+  explicit RomPlanner(Rom rom = Rom{}, PlannerOptions options = {});
+  RomPlanner(const RomPlanner&) = delete;
+  RomPlanner& operator=(const RomPlanner&) = delete;
+
+  // Plans from the current ROM state for the task with parameters θ (size kThetaSize).
+  // The returned reference stays valid until the next call.
+  const Plan& plan(const PlannerState& state, const PlannerTask& task,
+                   const Eigen::Ref<const Eigen::VectorXd>& theta) noexcept;
+
+  void reset() noexcept { have_previous_ = false; }
+  int thetaSize() const noexcept { return kThetaSize; }
+  const Rom& rom() const noexcept { return rom_; }
+  const PlannerOptions& options() const noexcept { return opt_; }
+  // The NLP as last configured (for inspection and tests).
+  HybridRomNlp<A>& nlp() noexcept { return nlp_; }
+  const Plan& lastPlan() const noexcept { return plan_; }
+  // The variable vector of the last solve (size nlp().numVariables()).
+  const std::vector<double>& lastSolution() const noexcept { return *x_current_; }
+
+ private:
+  struct Solver {
+    std::unique_ptr<nlopt::opt> opt;
+    std::vector<double> x;
+  };
+  Solver* solverFor(int first_mode_knots);
+  bool warmGuess(const PlannerState& state, double* x) const noexcept;
+  void fillPlan(const double* x, const PlannerState& state, const PlannerTask& task, bool lip_accelerations) noexcept;
+  void fallback(PlanStatus status, const PlannerState& state, const PlannerTask& task) noexcept;
+  static PlannerState sanitized(PlannerState s, const PlannerTask& t, const PlannerBounds& b) noexcept;
+  static PlannerTask sanitized(PlannerTask t, const PlannerBounds& b) noexcept;
+
+  static double objectiveCallback(unsigned, const double* x, double* grad, void* data) {
+    return static_cast<HybridRomNlp<A>*>(data)->objective(x, grad);
+  }
+  static void equalityCallback(unsigned, double* c, unsigned, const double* x, double* grad, void* data) {
+    static_cast<HybridRomNlp<A>*>(data)->equalities(c, x, grad);
+  }
+  static void inequalityCallback(unsigned, double* c, unsigned, const double* x, double* grad, void* data) {
+    static_cast<HybridRomNlp<A>*>(data)->inequalities(c, x, grad);
+  }
+
+  Rom rom_;
+  PlannerOptions opt_;
+  HybridRomNlp<A> nlp_;
+  std::vector<Solver> solvers_;  // indexed by the first mode's knot count
+  std::vector<double> fallback_x_;
+  std::vector<double>* x_current_ = &fallback_x_;
+  Theta theta_ = Theta::Zero();
+  Plan plan_, previous_;
+  bool have_previous_ = false;
+};
+
+}  // namespace romrl
+
+#include "romrl/planner/rom_planner_impl.hpp"
