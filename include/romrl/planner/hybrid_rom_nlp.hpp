@@ -98,6 +98,8 @@ class HybridRomNlp {
 
   // Counters (reset by configure).
   int evaluations() const noexcept { return evaluations_; }
+  // Bytes of the preallocated layout and caches (what one planner holds besides NLopt).
+  std::size_t workspaceBytes() const noexcept;
   double callbackSeconds() const noexcept { return callback_seconds_; }
 
  private:

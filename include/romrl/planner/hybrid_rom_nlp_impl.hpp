@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <type_traits>
 
 #include "romrl/core/timer.hpp"
 
@@ -416,6 +417,15 @@ void HybridRomNlp<A>::heuristicGuess(double* x) const noexcept {
     x[fv + 1] = clampVar(fv + 1, p.y());
     knotState(x, i + 1 < n_modes_ ? mode_first_[i + 1] : n_knots_, start);
   }
+}
+
+template <class A>
+std::size_t HybridRomNlp<A>::workspaceBytes() const noexcept {
+  auto bytes = [](const auto& v) { return v.capacity() * sizeof(typename std::decay_t<decltype(v)>::value_type); };
+  return sizeof(*this) + bytes(mode_knots_) + bytes(mode_first_) + bytes(mode_T_) + bytes(mode_dt_) +
+         bytes(mode_yaw_) + bytes(mode_stance_) + bytes(M_) + bytes(knots_) + bytes(intervals_) +
+         bytes(reset_knots_) + bytes(lb_) + bytes(ub_) + bytes(z_reg_) + bytes(x_cached_) + bytes(z_) + bytes(f_) +
+         bytes(Adyn_) + bytes(zc_) + bytes(fc_) + bytes(Ac_) + bytes(scratch_);
 }
 
 }  // namespace romrl

@@ -68,3 +68,26 @@ inline WorldSample Plan::comWorld(double t) const noexcept {
 }
 
 }  // namespace romrl
+
+namespace romrl {
+
+// The planner input a ROM that tracks `plan` exactly would give at time t: the ROM state
+// in the frame of the mode containing t (its stance foot and yaw), and the phase within
+// that mode. mode_duration = single + double support. Used to replay the policy along its
+// own plans (warm-start studies, benchmarks, examples).
+inline PlannerState stateAlongPlan(const Plan& plan, double t, double mode_duration) noexcept {
+  PlannerState s;
+  if (!plan.usable()) return s;
+  const int i = plan.modeAt(t);
+  const PlanMode& m = plan.modes[i];
+  Eigen::Vector3d ydd;
+  sampleMode(m, t, s.y, s.ydot, ydd);
+  s.time = t;
+  s.stance = m.stance;
+  s.stance_foot_world = m.foot_world;
+  s.pelvis_yaw = m.yaw;
+  s.phase = std::clamp((m.tau0 + (t - m.t0)) / mode_duration, 0.0, 1.0 - 1e-9);
+  return s;
+}
+
+}  // namespace romrl

@@ -54,14 +54,19 @@ class RomPlanner {
   static PlannerState sanitized(PlannerState s, const PlannerTask& t, const PlannerBounds& b) noexcept;
   static PlannerTask sanitized(PlannerTask t, const PlannerBounds& b) noexcept;
 
-  static double objectiveCallback(unsigned, const double* x, double* grad, void* data) {
-    return static_cast<HybridRomNlp<A>*>(data)->objective(x, grad);
+  static double objectiveCallback(unsigned n, const double* x, double* grad, void* data) {
+    auto* self = static_cast<RomPlanner*>(data);
+    const double scale = self->opt_.solver.objective_scale;
+    const double f = self->nlp_.objective(x, grad);
+    if (grad)
+      for (unsigned i = 0; i < n; ++i) grad[i] *= scale;
+    return scale * f;
   }
   static void equalityCallback(unsigned, double* c, unsigned, const double* x, double* grad, void* data) {
-    static_cast<HybridRomNlp<A>*>(data)->equalities(c, x, grad);
+    static_cast<RomPlanner*>(data)->nlp_.equalities(c, x, grad);
   }
   static void inequalityCallback(unsigned, double* c, unsigned, const double* x, double* grad, void* data) {
-    static_cast<HybridRomNlp<A>*>(data)->inequalities(c, x, grad);
+    static_cast<RomPlanner*>(data)->nlp_.inequalities(c, x, grad);
   }
 
   Rom rom_;

@@ -34,11 +34,11 @@ typename RomPlanner<A>::Solver* RomPlanner<A>::solverFor(int first_mode_knots) {
     // Built once per first-mode knot count (the only thing that changes the NLP's size).
     const unsigned n = static_cast<unsigned>(nlp_.numVariables());
     s.opt = std::make_unique<nlopt::opt>(nlopt::LD_SLSQP, n);
-    s.opt->set_min_objective(&RomPlanner::objectiveCallback, &nlp_);
+    s.opt->set_min_objective(&RomPlanner::objectiveCallback, this);
     const double tol = opt_.solver.constraint_tolerance;
-    s.opt->add_equality_mconstraint(&RomPlanner::equalityCallback, &nlp_,
+    s.opt->add_equality_mconstraint(&RomPlanner::equalityCallback, this,
                                     std::vector<double>(nlp_.numEqualities(), tol));
-    s.opt->add_inequality_mconstraint(&RomPlanner::inequalityCallback, &nlp_,
+    s.opt->add_inequality_mconstraint(&RomPlanner::inequalityCallback, this,
                                       std::vector<double>(nlp_.numInequalities(), tol));
     s.x.assign(n, 0.0);
   }

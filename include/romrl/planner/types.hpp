@@ -60,11 +60,14 @@ struct PlannerBounds {
 struct SolverSettings {
   double time_limit = 0.04;       // s (NLopt maxtime); the policy runs at 20 Hz
   int max_evaluations = 400;      // NLopt maxeval (SLSQP: one evaluation per line-search step)
-  double ftol_rel = 1e-8;
-  double xtol_rel = 1e-6;
+  double ftol_rel = 1e-7;
+  double xtol_rel = 1e-5;
   double constraint_tolerance = 1e-7;   // handed to NLopt per constraint
   double acceptable_violation = 1e-4;   // a stopped solve below this is kept (reference feas_tol)
   bool warm_start = true;
+  // SLSQP starts its quasi-Newton Hessian at the identity, so the objective's scale
+  // matters: the costs are small (weights 1e-6 … 0.1) next to the collocation residuals.
+  double objective_scale = 1.0;
 };
 
 struct PlannerOptions {

@@ -1,0 +1,1 @@
+romrl_add_benchmark(bench_planner SOURCES planner_bench.cpp)
