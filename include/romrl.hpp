@@ -6,3 +6,5 @@
 #include "romrl/core/version.hpp"
 #include "romrl/optim.hpp"
 #include "romrl/robot/robot_model.hpp"
+#include "romrl/rom.hpp"
+#include "romrl/planner.hpp"
