@@ -4,3 +4,4 @@
 #include "romrl/rom/approximator.hpp"
 #include "romrl/rom/embedding.hpp"
 #include "romrl/rom/reduced_order_model.hpp"
+#include "romrl/rom/theta_io.hpp"

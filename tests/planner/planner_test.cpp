@@ -298,3 +298,32 @@ TEST_CASE("three steps and eight knots plan, and steady-state planning does not 
   REQUIRE(q.status == PlanStatus::Solved);
   REQUIRE(scope.count() == 0);
 }
+
+TEST_CASE("replayed at 20 Hz along its own plans, the 2 x 4 policy walks forward", "[planner]") {
+  // Perfect tracking of each plan for 50 ms, then re-plan: the LIP policy must settle into
+  // forward walking near the commanded speed (stride 0.2 m per 0.4 s = 0.5 m/s).
+  RomPlanner<LipMonomial2> planner;
+  const auto theta = ReducedOrderModel<LipMonomial2>::lipTheta();
+  const PlannerTask task = walkTask();
+  PlannerState s = midStance(0.0);
+  s.time = 0.0;
+  REQUIRE(planner.plan(s, task, theta).status == PlanStatus::Solved);
+  double vx = 0.0;
+  int n = 0, switches = 0;
+  for (int step = 0; step < 80; ++step) {
+    const PlannerState next = stateAlongPlan(planner.lastPlan(), s.time + 0.05, 0.4);
+    switches += next.stance != s.stance;
+    s = next;
+    const Plan& p = planner.plan(s, task, theta);
+    REQUIRE_FALSE(p.fallback);
+    if (step >= 40) {
+      vx += p.comWorld(s.time).velocity.x();
+      ++n;
+    }
+  }
+  vx /= n;
+  INFO("mean forward velocity " << vx);
+  REQUIRE(switches >= 8);
+  REQUIRE(vx > 0.25);
+  REQUIRE(vx < 0.75);
+}

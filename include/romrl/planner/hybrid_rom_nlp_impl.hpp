@@ -309,6 +309,16 @@ double HybridRomNlp<A>::objective(const double* x, double* grad) {
       J += w.position * rp.squaredNorm() + w.velocity * rv.squaredNorm();
       g.template head<2>() += 2.0 * w.position * rp.transpose();
       g.template segment<2>(3) += 2.0 * w.velocity * rv.transpose();
+      if (w.intermediate_predicted_velocity > 0.0) {
+        Eigen::Vector2d v = pred_a_ * z_[k].template head<2>() + pred_b_ * z_[k].template segment<2>(3);
+        v.y() = -v.y();
+        const Eigen::Vector2d r = v - v_des_;
+        J += w.intermediate_predicted_velocity * r.squaredNorm();
+        Eigen::Vector2d gr = 2.0 * w.intermediate_predicted_velocity * r;
+        gr.y() = -gr.y();
+        g.template head<2>() += pred_a_ * gr.transpose();
+        g.template segment<2>(3) += pred_b_ * gr.transpose();
+      }
     }
     if (grad) scatter(k, g.data(), 1, grad);
   }

@@ -43,6 +43,11 @@ struct PlannerWeights {
   double position = 0.1;         // ‖(x, y) − p_des‖² at the start of each mode after the first
   double velocity = 0.1;         // ‖(ẋ, ẏ) − v_des‖² at the same knots
   double predicted_velocity = 0.1;  // ‖v_LIP(one step past the horizon) − v_des‖²
+  // The same LIP prediction from the start of every mode after the first (romrl's
+  // addition, on by default; 0 = the reference's cost set). Without it a 2-step horizon leaves the
+  // second mode's motion to no cost: its start velocity is fixed by the first mode, and
+  // the last footstep alone meets the end-of-horizon prediction.
+  double intermediate_predicted_velocity = 0.1;
   double lateral_velocity_offset = 0.15;  // m/s, ẏ of v_des at the start of a mode
 };
 
@@ -89,6 +94,7 @@ struct PlannerOptions {
     o.constant_rom_vel_during_double_support = false;
     o.weights.velocity = 0.4;
     o.weights.predicted_velocity = 0.4;
+    o.weights.intermediate_predicted_velocity = 0.4;
     o.weights.lateral_velocity_offset = 0.2;
     return o;
   }

@@ -1,0 +1,1 @@
+romrl_add_example(plan_once SOURCES plan_once.cpp)
