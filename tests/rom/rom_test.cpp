@@ -1,5 +1,7 @@
 #include <catch2/catch.hpp>
 
+#include <cstdio>
+#include <fstream>
 #include <limits>
 #include <random>
 #include <string>
@@ -239,4 +241,44 @@ TEST_CASE("feature and dynamics evaluation do not allocate", "[rom]") {
   }
   REQUIRE(scope.count() == 0);
   REQUIRE(std::isfinite(a.sum() + phi.sum()));
+}
+
+TEST_CASE("theta CSV files: round trip, shipped theta0, and clear errors", "[rom]") {
+  const std::string dir = std::string(ROMRL_DATA_DIR) + "/theta/";
+  const ThetaFile t90 = readThetaCsv(dir + "theta0_lip_monomial2.csv", {90, 27});
+  REQUIRE(t90.ok());
+  REQUIRE((t90.values - ReducedOrderModel<LipMonomial2>::lipTheta()).norm() == 0.0);
+  const ThetaFile t27 = readThetaCsv(dir + "theta0_fixed_lip_monomial1.csv", {90, 27});
+  REQUIRE(t27.ok());
+  REQUIRE((t27.values - ReducedOrderModel<FixedLipMonomial1>::lipTheta()).norm() == 0.0);
+
+  const std::string tmp = "romrl_theta_test.csv";
+  Eigen::VectorXd v = Eigen::VectorXd::LinSpaced(90, -1.0, 1.0) / 3.0;
+  REQUIRE(writeThetaCsv(tmp, v));
+  const ThetaFile back = readThetaCsv(tmp, {90});
+  REQUIRE(back.ok());
+  REQUIRE((back.values - v).norm() == 0.0);  // 17 significant digits round-trip exactly
+
+  REQUIRE(readThetaCsv("no/such/file.csv").status == ThetaFileStatus::CannotOpen);
+  {
+    std::ofstream f(tmp);
+    f << "1, 2, 3\n4 five 6\n";
+  }
+  const ThetaFile bad = readThetaCsv(tmp);
+  REQUIRE(bad.status == ThetaFileStatus::Malformed);
+  REQUIRE(bad.message.find(":2:") != std::string::npos);
+  REQUIRE(bad.message.find("five") != std::string::npos);
+  {
+    std::ofstream f(tmp);
+    f << "1, 2, 3\n";
+  }
+  const ThetaFile wrong = readThetaCsv(tmp, {90, 27});
+  REQUIRE(wrong.status == ThetaFileStatus::WrongCount);
+  REQUIRE(wrong.message.find("3 numbers") != std::string::npos);
+  {
+    std::ofstream f(tmp);
+    f << "# only a comment\n\n";
+  }
+  REQUIRE(readThetaCsv(tmp).status == ThetaFileStatus::Empty);
+  std::remove(tmp.c_str());
 }
