@@ -9,6 +9,7 @@
 //         the previous plan, stance switches included), each solve warm-started.
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
+#include <time.h>
 
 #include <algorithm>
 #include <cstdlib>
@@ -21,6 +22,14 @@
 using namespace romrl;
 
 namespace {
+
+// CPU time of this thread: what a solve costs on one core, without the time the
+// scheduler gives to other processes (the benchmark machine is shared).
+double threadCpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
 
 template <class A>
 void featureBench(benchmark::State& state, const A& approx) {
@@ -73,9 +82,14 @@ Eigen::VectorXd benchTheta(bool perturbed) {
   return theta;
 }
 
-void report(benchmark::State& state, std::vector<double>& us, std::vector<double>& ev, double cb, double nl,
-            int solved, int kept, std::size_t workspace) {
+void report(benchmark::State& state, std::vector<double>& us, std::vector<double>& cpu, std::vector<double>& ev,
+            double cb, double nl, int solved, int kept, std::size_t workspace) {
   std::sort(us.begin(), us.end());
+  std::sort(cpu.begin(), cpu.end());
+  std::sort(ev.begin(), ev.end());
+  state.counters["cpu_median_us"] = cpu[cpu.size() / 2];
+  state.counters["cpu_p99_us"] = cpu[std::min(cpu.size() - 1, static_cast<std::size_t>(0.99 * cpu.size()))];
+  state.counters["cpu_us_per_eval"] = cpu[cpu.size() / 2] / std::max(1.0, ev[ev.size() / 2]);
   std::sort(ev.begin(), ev.end());
   const std::size_t n = us.size();
   double evals = 0;
@@ -111,8 +125,9 @@ void BM_Plan(benchmark::State& state) {
   const double T = task.step_duration + opt.double_support;
   std::vector<double> us;
   us.reserve(state.max_iterations);
-  std::vector<double> ev;
+  std::vector<double> ev, cpu;
   ev.reserve(state.max_iterations);
+  cpu.reserve(state.max_iterations);
   double cb = 0, nl = 0;
   int solved = 0, kept = 0;
   PlannerState s = startState();
@@ -131,7 +146,9 @@ void BM_Plan(benchmark::State& state) {
   for (auto _ : state) {
     const PlannerState& in = warm ? s : states[k++ % states.size()];
     if (!warm) planner.reset();
+    const double c0 = threadCpuSeconds();
     const Plan& p = planner.plan(in, task, theta);
+    cpu.push_back((threadCpuSeconds() - c0) * 1e6);
     us.push_back(p.stats.solve_seconds * 1e6);
     ev.push_back(p.stats.evaluations);
     kept += !p.fallback;
@@ -147,18 +164,27 @@ void BM_Plan(benchmark::State& state) {
     }
   }
   state.counters["variables"] = planner.nlp().numVariables();
-  report(state, us, ev, cb, nl, solved, kept, planner.nlp().workspaceBytes());
+  report(state, us, cpu, ev, cb, nl, solved, kept, planner.nlp().workspaceBytes());
 }
 
 void planArgs(benchmark::internal::Benchmark* b) {
   b->ArgNames({"n_step", "knots", "perturbed", "warm"});
   for (int warm : {0, 1})
+    for (int pert : {0, 1}) b->Args({2, 4, pert, warm});
+  b->Iterations(1000)->Unit(benchmark::kMicrosecond);
+}
+void largerArgs(benchmark::internal::Benchmark* b) {
+  b->ArgNames({"n_step", "knots", "perturbed", "warm"});
+  for (int warm : {0, 1})
     for (int n : {2, 3})
       for (int K : {4, 8})
-        for (int pert : {0, 1}) b->Args({n, K, pert, warm});
-  b->Iterations(400)->Unit(benchmark::kMicrosecond);
+        if (n != 2 || K != 4)
+          for (int pert : {0, 1}) b->Args({n, K, pert, warm});
+  b->Iterations(160)->Unit(benchmark::kMicrosecond);
 }
+// 2 × 4 (the paper's horizon) with more samples; the larger horizons with fewer.
 BENCHMARK(BM_Plan)->Apply(planArgs);
+BENCHMARK(BM_Plan)->Apply(largerArgs);
 
 }  // namespace
 
