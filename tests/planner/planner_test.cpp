@@ -327,3 +327,27 @@ TEST_CASE("replayed at 20 Hz along its own plans, the 2 x 4 policy walks forward
   REQUIRE(vx > 0.25);
   REQUIRE(vx < 0.75);
 }
+
+TEST_CASE("on an incline the height target follows the slope and footsteps land on it", "[planner]") {
+  RomPlanner<LipMonomial2> planner;
+  PlannerTask task = walkTask();
+  task.ground_incline = 0.2;  // downhill
+  PlannerState s = midStance(0.0);
+  s.pelvis_yaw = 0.0;
+  const Plan& p = planner.plan(s, task, ReducedOrderModel<LipMonomial2>::lipTheta());
+  REQUIRE(p.status == PlanStatus::Solved);
+  const double slope = -std::tan(0.2);
+  REQUIRE(p.ground_slope == Approx(slope));
+  for (double t = p.startTime(); t < p.endTime(); t += 0.03) {
+    const RomSample r = p.rom(t);
+    Eigen::Vector3d y, yd, ydd;
+    sampleMode(p.modes[r.mode], t, y, yd, ydd);
+    REQUIRE(r.y.z() == Approx(y.z() + slope * y.x()));
+    REQUIRE(r.ydot.z() == Approx(yd.z() + slope * yd.x()));
+  }
+  // Downhill: a step forward lands lower.
+  const Eigen::Vector3d step = p.footsteps_world[0] - p.modes[0].foot_world;
+  REQUIRE(step.x() > 0.0);
+  REQUIRE(step.z() == Approx(slope * p.footsteps_local[0].x()));
+  REQUIRE(step.z() < 0.0);
+}
