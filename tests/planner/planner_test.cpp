@@ -298,3 +298,56 @@ TEST_CASE("three steps and eight knots plan, and steady-state planning does not 
   REQUIRE(q.status == PlanStatus::Solved);
   REQUIRE(scope.count() == 0);
 }
+
+TEST_CASE("replayed at 20 Hz along its own plans, the 2 x 4 policy walks forward", "[planner]") {
+  // Perfect tracking of each plan for 50 ms, then re-plan: the LIP policy must settle into
+  // forward walking near the commanded speed (stride 0.2 m per 0.4 s = 0.5 m/s).
+  RomPlanner<LipMonomial2> planner;
+  const auto theta = ReducedOrderModel<LipMonomial2>::lipTheta();
+  const PlannerTask task = walkTask();
+  PlannerState s = midStance(0.0);
+  s.time = 0.0;
+  REQUIRE(planner.plan(s, task, theta).status == PlanStatus::Solved);
+  double vx = 0.0;
+  int n = 0, switches = 0;
+  for (int step = 0; step < 80; ++step) {
+    const PlannerState next = stateAlongPlan(planner.lastPlan(), s.time + 0.05, 0.4);
+    switches += next.stance != s.stance;
+    s = next;
+    const Plan& p = planner.plan(s, task, theta);
+    REQUIRE_FALSE(p.fallback);
+    if (step >= 40) {
+      vx += p.comWorld(s.time).velocity.x();
+      ++n;
+    }
+  }
+  vx /= n;
+  INFO("mean forward velocity " << vx);
+  REQUIRE(switches >= 8);
+  REQUIRE(vx > 0.25);
+  REQUIRE(vx < 0.75);
+}
+
+TEST_CASE("on an incline the height target follows the slope and footsteps land on it", "[planner]") {
+  RomPlanner<LipMonomial2> planner;
+  PlannerTask task = walkTask();
+  task.ground_incline = 0.2;  // downhill
+  PlannerState s = midStance(0.0);
+  s.pelvis_yaw = 0.0;
+  const Plan& p = planner.plan(s, task, ReducedOrderModel<LipMonomial2>::lipTheta());
+  REQUIRE(p.status == PlanStatus::Solved);
+  const double slope = -std::tan(0.2);
+  REQUIRE(p.ground_slope == Approx(slope));
+  for (double t = p.startTime(); t < p.endTime(); t += 0.03) {
+    const RomSample r = p.rom(t);
+    Eigen::Vector3d y, yd, ydd;
+    sampleMode(p.modes[r.mode], t, y, yd, ydd);
+    REQUIRE(r.y.z() == Approx(y.z() + slope * y.x()));
+    REQUIRE(r.ydot.z() == Approx(yd.z() + slope * yd.x()));
+  }
+  // Downhill: a step forward lands lower.
+  const Eigen::Vector3d step = p.footsteps_world[0] - p.modes[0].foot_world;
+  REQUIRE(step.x() > 0.0);
+  REQUIRE(step.z() == Approx(slope * p.footsteps_local[0].x()));
+  REQUIRE(step.z() < 0.0);
+}
