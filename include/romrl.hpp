@@ -5,3 +5,4 @@
 #include "romrl/core/timer.hpp"
 #include "romrl/core/version.hpp"
 #include "romrl/robot/robot_model.hpp"
+#include "romrl/control.hpp"
