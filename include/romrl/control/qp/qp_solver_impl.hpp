@@ -385,7 +385,7 @@ inline void QpSolver::equalityConstrainedPoint() noexcept {
   for (int a = 0; a < q; ++a) xi[a] = rhs(active_[a]);
   auto R = R_.topLeftCorner(q, q).triangularView<Eigen::Upper>();
   R.transpose().solveInPlace(xi.head(q));
-  xi.tail(nr - q).noalias() = -(J.rightCols(nr - q).transpose() * g);
+  xi.tail(nr - q).noalias() = -J.rightCols(nr - q).transpose() * g;
   w_.head(nr).noalias() = J * xi;
   u_.head(q) = xi.head(q);
   u_.head(q).noalias() += J.leftCols(q).transpose() * g;
