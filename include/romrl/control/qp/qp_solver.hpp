@@ -178,6 +178,7 @@ class QpSolver {
   Eigen::VectorXi perm_;   // neq: column k of the factor is equality row perm_[k]
   Vec colnorm_;            // neq
   Vec eqres_;              // neq: equality residual
+  Mat V_, T_, W_;          // compact WY form of Q: V (n × r), T (r × r), W = T V₂ᵀ (r × nr)
   Mat Z_;                  // n × nr
   Mat Zt_;                 // nr × n: Zᵀ, so that a row of Z (a bound's normal) is contiguous
   Vec znorm_;              // n: row norms of Z

@@ -17,8 +17,15 @@ struct Givens {
   double c, s, h;
 };
 inline Givens givens(double a, double b) noexcept {
-  const double h = std::hypot(a, b);
+  // Plain sqrt: the entries here are O(1)–O(1e6), far from over- or underflow, and
+  // std::hypot costs a library call per rotation.
+  const double h = std::sqrt(a * a + b * b);
   return {a / h, b / h, h};
+}
+// All entries finite, in one vectorizable pass: x·0 is NaN exactly for NaN and ±inf.
+template <typename Derived>
+inline bool allFinite(const Eigen::DenseBase<Derived>& m) noexcept {
+  return m.size() == 0 || (m.derived().array() * 0.0).sum() == 0.0;
 }
 // (x, y) ← (c x + s y, −s x + c y) over n entries.
 inline void rotate(double* __restrict x, double* __restrict y, int n, double c, double s) noexcept {
@@ -42,6 +49,9 @@ inline QpSolver::QpSolver(int n_max, int n_eq_max, int n_ineq_max, QpSettings se
   colnorm_.resize(m);
   eqres_.resize(m);
   Z_.resize(n, n);
+  V_.resize(n, m);
+  T_.resize(m, m);
+  W_.resize(m, n);
   Zt_.resize(n, n);
   znorm_.resize(n);
   HZ_.resize(n, n);
@@ -87,9 +97,10 @@ inline bool QpSolver::validate(const QpProblem& p) noexcept {
     return false;
   if ((nb != 0 && nb != n) || p.x_upper.size() != nb) return false;
   if (!(settings_.regularization >= 0.0) || !std::isfinite(settings_.regularization)) return false;
-  if (!p.H.allFinite() || !p.g.allFinite()) return false;
-  if (neq > 0 && (!p.A_eq.allFinite() || !p.b_eq.allFinite())) return false;
-  if (nin > 0 && !p.C.allFinite()) return false;
+  using qp_detail::allFinite;
+  if (!allFinite(p.H) || !allFinite(p.g)) return false;
+  if (neq > 0 && (!allFinite(p.A_eq) || !allFinite(p.b_eq))) return false;
+  if (nin > 0 && !allFinite(p.C)) return false;
   // Symmetry, relative to the largest entry (the OSC's JᵀWJ sums are symmetric up to rounding).
   const double hmax = p.H.cwiseAbs().maxCoeff();
   for (Eigen::Index j = 0; j < n; ++j)
@@ -120,23 +131,28 @@ inline QpStatus QpSolver::factorize(const QpProblem& p) noexcept {
     // rows are detected instead of spoiling the basis.
     auto At = At_.topLeftCorner(n, m);
     At = p.A_eq.transpose();
+    // Remaining column norms² are downdated after each step and recomputed where the
+    // downdate has cancelled most of the value (the LAPACK xGEQP3 safeguard).
     double largest = 0.0;
+    auto norm2 = colnorm_.head(m);
+    auto exact2 = eqres_.head(m);  // the norms² when last computed exactly
     for (int j = 0; j < m; ++j) {
       perm_[j] = j;
-      largest = std::max(largest, At.col(j).norm());
+      norm2[j] = exact2[j] = At.col(j).squaredNorm();
+      largest = std::max(largest, norm2[j]);
     }
+    largest = std::sqrt(largest);
     const int kmax = std::min(n, m);
     for (int k = 0; k < kmax; ++k) {
       int best = k;
-      double bestnorm = -1.0;
-      for (int j = k; j < m; ++j) {
-        const double s = At.col(j).segment(k, n - k).squaredNorm();
-        if (s > bestnorm) bestnorm = s, best = j;
-      }
-      if (!(std::sqrt(bestnorm) > settings_.rank_tolerance * largest) || largest == 0.0) break;
+      for (int j = k + 1; j < m; ++j)
+        if (norm2[j] > norm2[best]) best = j;
+      if (!(std::sqrt(std::max(norm2[best], 0.0)) > settings_.rank_tolerance * largest) || largest == 0.0) break;
       if (best != k) {
         At.col(k).swap(At.col(best));
         std::swap(perm_[k], perm_[best]);
+        std::swap(norm2[k], norm2[best]);
+        std::swap(exact2[k], exact2[best]);
       }
       double beta = 0.0;
       At.col(k).segment(k, n - k).makeHouseholderInPlace(tau_[k], beta);
@@ -145,6 +161,10 @@ inline QpStatus QpSolver::factorize(const QpProblem& p) noexcept {
         At.block(k, k + 1, n - k, m - k - 1)
             .applyHouseholderOnTheLeft(At.col(k).segment(k + 1, n - k - 1), tau_[k], work_.data());
       rank_ = k + 1;
+      for (int j = k + 1; j < m; ++j) {
+        norm2[j] -= At(k, j) * At(k, j);
+        if (norm2[j] < 1e-4 * exact2[j]) norm2[j] = exact2[j] = At.col(j).tail(n - k - 1).squaredNorm();
+      }
     }
   }
   nr_ = n - rank_;
@@ -156,11 +176,31 @@ inline QpStatus QpSolver::factorize(const QpProblem& p) noexcept {
     znorm_.head(n).setOnes();
   } else {
     // Z = Q [0; I]: the trailing columns of Q span the null space of A_eq.
+    // Formed in compact WY form, Q = I − V T Vᵀ (T upper triangular), so that the work
+    // is in matrix products rather than one reflector at a time: Z = E − V (T V₂ᵀ) with
+    // E = [0; I] and V₂ the last nr rows of V.
+    const int r = rank_;
+    auto V = V_.topLeftCorner(n, r);
+    V = At_.topLeftCorner(n, r).triangularView<Eigen::StrictlyLower>();
+    V.diagonal().setOnes();
+    auto T = T_.topLeftCorner(r, r);
+    T.setZero();
+    T.selfadjointView<Eigen::Upper>().rankUpdate(V.transpose());  // upper part of VᵀV
+    for (int k = 0; k < r; ++k) {
+      // T(0:k, k) = −τ_k T(0:k, 0:k) (Vᵀ v_k)(0:k), in place (row i only reads rows ≥ i).
+      for (int i = 0; i < k; ++i) {
+        double acc = 0.0;
+        for (int j = i; j < k; ++j) acc += T(i, j) * T(j, k);
+        T(i, k) = -tau_[k] * acc;
+      }
+      T(k, k) = tau_[k];
+    }
+    auto W = W_.topLeftCorner(r, nr);
+    W.noalias() = T.triangularView<Eigen::Upper>() * V.bottomRows(nr).transpose();
     auto Z = Z_.topLeftCorner(n, nr);
     Z.setZero();
-    for (int i = 0; i < nr; ++i) Z(rank_ + i, i) = 1.0;
-    for (int k = rank_ - 1; k >= 0; --k)
-      Z.bottomRows(n - k).applyHouseholderOnTheLeft(At_.col(k).segment(k + 1, n - k - 1), tau_[k], work_.data());
+    Z.bottomRows(nr).setIdentity();
+    Z.noalias() -= V * W;
     Zt_.topLeftCorner(nr, n) = Z.transpose();
     for (int j = 0; j < n; ++j) znorm_[j] = Zt_.col(j).head(nr).norm();
     HZ_.topLeftCorner(n, nr).noalias() = p.H * Z;
