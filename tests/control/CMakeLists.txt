@@ -1,5 +1,5 @@
 # QP solver: KKT, warm start, SLSQP agreement, status and degenerate cases (budget ≤ 60 s).
-romrl_add_test(test_control_qp SOURCES qp_test.cpp qp_status_test.cpp LABELS control qp TIMEOUT 120)
+romrl_add_test(test_control_qp SOURCES qp_test.cpp qp_status_test.cpp qp_example.cpp LABELS control qp TIMEOUT 120)
 # Allocation check in its own executable: it compiles the solver with Eigen's runtime
 # malloc guard, which must not meet a differently compiled copy of the same inline code.
 romrl_add_test(test_control_qp_alloc SOURCES qp_alloc_test.cpp LIBS romrl_alloc_counter LABELS control qp TIMEOUT 60)
