@@ -8,3 +8,4 @@
 #include "romrl/robot/robot_model.hpp"
 #include "romrl/rom.hpp"
 #include "romrl/planner.hpp"
+#include "romrl/control.hpp"
