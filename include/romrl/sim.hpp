@@ -3,3 +3,7 @@
 // romrl::sim). Kept out of <romrl.hpp> because Simbody's headers are heavy.
 #include "romrl/robot/cassie_model.hpp"
 #include "romrl/robot/cassie_model_impl.hpp"
+#include "romrl/sim/rollout_log.hpp"
+#include "romrl/sim/simulator.hpp"
+#include "romrl/sim/stand_controller.hpp"
+#include "romrl/sim/standing_pose.hpp"

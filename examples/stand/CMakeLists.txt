@@ -1,0 +1,1 @@
+romrl_add_example(stand SOURCES stand.cpp LIBS romrl::sim)
