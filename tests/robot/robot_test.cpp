@@ -342,3 +342,86 @@ TEST_CASE("queries do not allocate after makeData", "[robot]") {
   }
   CHECK(scope.count() == 0);
 }
+
+namespace {
+std::string writeVariant(const std::string& name, const std::string& from, const std::string& to) {
+  std::ifstream f(Cassie::defaultUrdfPath());
+  std::stringstream ss;
+  ss << f.rdbuf();
+  std::string t = ss.str();
+  const auto pos = t.find(from);
+  REQUIRE(pos != std::string::npos);
+  t.replace(pos, from.size(), to);
+  const std::string path = "malformed_" + name + ".urdf";
+  std::ofstream(path) << t;
+  return path;
+}
+std::string errorOf(const std::string& path) {
+  try {
+    Cassie m(path);
+  } catch (const UrdfError& e) {
+    return e.what();
+  }
+  return "";
+}
+}  // namespace
+
+TEST_CASE("malformed URDF files give errors naming the element and the file", "[robot]") {
+  SECTION("missing link") {
+    const auto path = writeVariant("missing", "<child link=\"toe_left\"/>", "<child link=\"toe_lft\"/>");
+    const std::string msg = errorOf(path);
+    INFO(msg);
+    CHECK(msg.find(path) != std::string::npos);
+    CHECK(msg.find("toe_lft") != std::string::npos);
+    CHECK(msg.find("joint [toe_left]") != std::string::npos);
+    std::remove(path.c_str());
+  }
+  SECTION("bad number in a mass") {
+    const auto path = writeVariant("badmass", "<mass value=\"5.52\"/>", "<mass value=\"5.5x2\"/>");
+    const std::string msg = errorOf(path);
+    INFO(msg);
+    CHECK(msg.find(path) != std::string::npos);
+    CHECK(msg.find("link [thigh_left]") != std::string::npos);
+    CHECK(msg.find("5.5x2") != std::string::npos);
+    std::remove(path.c_str());
+  }
+  SECTION("bad number in an origin (urdfdom alone accepts it)") {
+    const auto path = writeVariant("badxyz", "xyz=\".12 0 0.0045\"", "xyz=\".12 0 0.0.045\"");
+    const std::string msg = errorOf(path);
+    INFO(msg);
+    CHECK(msg.find(path) != std::string::npos);
+    CHECK(msg.find("joint [knee_left]") != std::string::npos);
+    CHECK(msg.find("line") != std::string::npos);
+    std::remove(path.c_str());
+  }
+  SECTION("kinematic loop through a second parent (urdfdom alone accepts it)") {
+    const auto path = writeVariant("loop", "</robot>",
+                                   "  <joint name=\"closing_joint\" type=\"fixed\">\n    <parent link=\"toe_left\"/>\n"
+                                   "    <child link=\"thigh_right\"/>\n  </joint>\n</robot>");
+    const std::string msg = errorOf(path);
+    INFO(msg);
+    CHECK(msg.find(path) != std::string::npos);
+    CHECK(msg.find("joint [closing_joint]") != std::string::npos);
+    CHECK(msg.find("loop") != std::string::npos);
+    std::remove(path.c_str());
+  }
+  SECTION("kinematic loop through the root") {
+    const auto path = writeVariant("rootloop", "</robot>",
+                                   "  <joint name=\"closing_joint\" type=\"fixed\">\n    <parent link=\"toe_left\"/>\n"
+                                   "    <child link=\"pelvis\"/>\n  </joint>\n</robot>");
+    const std::string msg = errorOf(path);
+    INFO(msg);
+    CHECK(msg.find(path) != std::string::npos);
+    CHECK(msg.find("root") != std::string::npos);
+    std::remove(path.c_str());
+  }
+  SECTION("missing file and a URDF that is not a Cassie") {
+    CHECK(errorOf("no_such_file.urdf").find("no_such_file.urdf: cannot open") != std::string::npos);
+    const auto path = writeVariant("notcassie", "<joint name=\"toe_right\" type=\"revolute\">", "<joint name=\"toe_right\" type=\"fixed\">");
+    const std::string msg = errorOf(path);
+    INFO(msg);
+    CHECK(msg.find(path) != std::string::npos);
+    CHECK(msg.find("not a Cassie") != std::string::npos);
+    std::remove(path.c_str());
+  }
+}
