@@ -1,0 +1,1 @@
+romrl_add_benchmark(bench_sim SOURCES sim_bench.cpp LIBS romrl::sim)
