@@ -6,6 +6,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <chrono>
+#include <algorithm>
 #include <optional>
 
 #include "common.hpp"
@@ -32,17 +33,29 @@ void BM_CmaEsGeneration(benchmark::State& state) {
     }
   };
   fresh();
-  const auto eigenStart = es->eigendecompositions();
-  const auto genStart = es->generation();
+  // A fresh run every `span` generations keeps the timed generations inside a normal run
+  // (the ellipsoid converges after ~40 n generations at n = 10; sigma must not underflow).
+  const std::uint64_t span = static_cast<std::uint64_t>(std::max(200, 30 * n));
+  std::uint64_t eigenSum = 0, genSum = 0, eigenStart = es->eigendecompositions(), genStart = es->generation();
   for (auto _ : state) {
     const auto& b = es->ask();
     for (int k = 0; k < b.x.cols(); ++k) fit[k] = elli(b.x.col(k));
     es->tell(b, fit);
     benchmark::DoNotOptimize(es->sigma());
+    if (es->generation() - genStart >= span) {
+      state.PauseTiming();
+      eigenSum += es->eigendecompositions() - eigenStart;
+      genSum += es->generation() - genStart;
+      fresh();
+      eigenStart = es->eigendecompositions();
+      genStart = es->generation();
+      state.ResumeTiming();
+    }
   }
+  eigenSum += es->eigendecompositions() - eigenStart;
+  genSum += es->generation() - genStart;
   state.counters["lambda"] = es->populationSize();
-  state.counters["eigen_per_gen"] =
-      double(es->eigendecompositions() - eigenStart) / double(std::max<std::uint64_t>(1, es->generation() - genStart));
+  state.counters["eigen_per_gen"] = double(eigenSum) / double(std::max<std::uint64_t>(1, genSum));
 }
 BENCHMARK(BM_CmaEsGeneration)->Arg(10)->Arg(90)->Arg(400)->Unit(benchmark::kMicrosecond);
 
@@ -53,9 +66,13 @@ void BM_CmaEsGenerationWithoutEigen(benchmark::State& state) {
   const romrl::test::TestFunction elli(romrl::test::Fn::Ellipsoid, n);
   romrl::optim::CmaEsOptions o;
   o.termination = romrl::optim::TerminationOptions::none();
-  CmaEs<> es(Eigen::VectorXd::Ones(n), 1.0, o);
-  Eigen::VectorXd fit(es.populationSize());
+  std::optional<CmaEs<>> holder;
+  holder.emplace(Eigen::VectorXd::Ones(n), 1.0, o);
+  Eigen::VectorXd fit(holder->populationSize());
+  const std::uint64_t span = static_cast<std::uint64_t>(std::max(200, 30 * n));
   for (auto _ : state) {
+    if (holder->generation() >= span) holder.emplace(Eigen::VectorXd::Ones(n), 1.0, o);  // untimed (manual time)
+    CmaEs<>& es = *holder;
     for (;;) {
       const auto before = es.eigendecompositions();
       const auto t0 = std::chrono::steady_clock::now();

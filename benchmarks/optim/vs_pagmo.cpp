@@ -125,7 +125,17 @@ void overheadRomrl(benchmark::State& state) {
     es.tell(b, fit);
   };
   for (int g = 0; g < 50; ++g) gen();
-  for (auto _ : state) gen();
+  // A fresh run every `span` generations keeps the timing inside a normal run (both libraries).
+  const std::uint64_t span = static_cast<std::uint64_t>(std::max(200, 30 * n));
+  for (auto _ : state) {
+    gen();
+    if (es.generation() >= span) {
+      state.PauseTiming();
+      es = romrl::optim::CmaEs<>(Eigen::VectorXd::Ones(n), 1.0, o);
+      for (int g = 0; g < 50; ++g) gen();
+      state.ResumeTiming();
+    }
+  }
 }
 
 void overheadPagmo(benchmark::State& state) {
@@ -135,7 +145,19 @@ void overheadPagmo(benchmark::State& state) {
   PagmoRun r = pagmoStart(elli, 1, 20);
   r.pop = r.algo.evolve(r.pop);  // warm-up (40 generations incl. the timed loop's first)
   r.pop = r.algo.evolve(r.pop);
-  for (auto _ : state) r.pop = r.algo.evolve(r.pop);
+  const int span = std::max(200, 30 * n) / 20;
+  int calls = 0;
+  for (auto _ : state) {
+    r.pop = r.algo.evolve(r.pop);
+    if (++calls >= span) {
+      state.PauseTiming();
+      r = pagmoStart(elli, 1, 20);
+      r.pop = r.algo.evolve(r.pop);
+      r.pop = r.algo.evolve(r.pop);
+      calls = 0;
+      state.ResumeTiming();
+    }
+  }
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) * 20);
   state.counters["us_per_generation"] =
       benchmark::Counter(static_cast<double>(state.iterations()) * 20, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
