@@ -112,8 +112,19 @@ double evaluate(const std::string& name, const Eigen::VectorXd& x) {
 
 }  // namespace
 
+int run(const Args& args);
+
 int main(int argc, char** argv) {
   const Args args = parse(argc, argv);
+  try {
+    return run(args);
+  } catch (const std::exception& e) {  // e.g. CheckpointError for a bad --resume file
+    std::fprintf(stderr, "cmaes_example: %s\n", e.what());
+    return 2;
+  }
+}
+
+int run(const Args& args) {
   evaluate(args.function, Eigen::VectorXd::Zero(1));  // rejects an unknown name before any work
 
   using romrl::optim::CmaEs;
