@@ -71,3 +71,12 @@ TEST_CASE("many short jobs in a row complete (no lost wake-ups)", "[core][thread
   }
   REQUIRE(total == 5000L * 6 + 4L * (4999L * 5000 / 2));
 }
+
+TEST_CASE("a nested parallelFor on the same pool is refused with an error", "[core][threads]") {
+  ThreadPool pool(2);
+  REQUIRE_THROWS_AS(pool.parallelFor(4, [&](std::size_t, std::size_t) { pool.parallelFor(2, [](std::size_t, std::size_t) {}); }),
+                    std::logic_error);
+  std::atomic<int> after{0};
+  pool.parallelFor(3, [&](std::size_t, std::size_t) { after.fetch_add(1); });
+  REQUIRE(after.load() == 3);
+}

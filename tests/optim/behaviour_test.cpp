@@ -100,6 +100,32 @@ TEST_CASE("a monotone transformation of f gives the identical trajectory", "[opt
   REQUIRE(a.covariance() == b.covariance());
 }
 
+TEST_CASE("translating or scaling x0, sigma0 and the optimum together gives the same run", "[optim][invariance]") {
+  const TestFunction elli(Fn::Ellipsoid, 8);
+  auto trajectory = [&](double scale, double shift) {
+    CmaEsOptions o;
+    o.seed = 17;
+    CmaEs<> es(Eigen::VectorXd::Constant(8, scale * 1.0 + shift), scale * 1.0, o);
+    Eigen::VectorXd fit(es.populationSize());
+    std::vector<double> best;
+    for (int g = 0; g < 60; ++g) {
+      const auto& b = es.ask();
+      for (int k = 0; k < b.x.cols(); ++k)
+        fit[k] = elli(Eigen::VectorXd((b.x.col(k).array() - shift) / scale));
+      es.tell(b, fit);
+      best.push_back(es.lastBestFitness());
+    }
+    return best;
+  };
+  const auto reference = trajectory(1.0, 0.0);
+  // Powers of two scale every number exactly, so the runs are bit-identical.
+  REQUIRE(trajectory(8.0, 0.0) == reference);
+  REQUIRE(trajectory(0.25, 0.0) == reference);
+  // A shift changes the rounding of x only: equal to ~1e-12 over 60 generations.
+  const auto shifted = trajectory(1.0, 0.5);
+  for (std::size_t g = 0; g < reference.size(); ++g) REQUIRE(shifted[g] == Approx(reference[g]).epsilon(1e-9));
+}
+
 TEST_CASE("the driver gives bit-identical runs on 1, 2 and 3 threads", "[optim][determinism]") {
   const TestFunction elli(Fn::Ellipsoid, 12);
   // Failures depend only on x, so resampling is exercised and must stay deterministic.

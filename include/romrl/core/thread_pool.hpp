@@ -41,6 +41,7 @@ class ThreadPool {
   std::size_t size() const noexcept { return size_; }
 
   // Calls body(index, worker) for every index in [0, count) and returns when all are done.
+  // Not reentrant: a body must not call parallelFor on the same pool (std::logic_error).
   // worker < size() identifies the executing thread (0 = the caller) so bodies can use
   // per-worker scratch space. If bodies throw, the exception of the lowest index is
   // rethrown here (deterministic) after all indices have finished.
@@ -56,6 +57,9 @@ class ThreadPool {
     job.run = [&body](std::size_t i, std::size_t w) { body(i, w); };
     {
       std::lock_guard<std::mutex> lock(mutex_);
+      // One job at a time: a nested call from a body, or a second caller, would need worker
+      // ids the pool cannot give out consistently.
+      if (job_ != nullptr) throw std::logic_error("romrl::ThreadPool::parallelFor: nested or concurrent call");
       job_ = &job;
       ++epoch_;
     }
