@@ -222,6 +222,27 @@ TEST_CASE("sigma0 is in box units when normalised (the paper's 1e-3 on [-2, 2])"
   REQUIRE(a.x.cwiseAbs().maxCoeff() < 6 * 4e-3);
 }
 
+TEST_CASE("the paper's setting: n = 90, lambda = 17, sigma0 = 1e-3 of the box [-2, 2]", "[optim][bounds]") {
+  // [paper-setting-begin]
+  constexpr int n = 90;  // theta in R^90
+  romrl::optim::CmaEsOptions options;
+  options.seed = 2024;
+  options.normalizeToBox = true;                                  // Optuna >= 3.2: search in [0, 1]^90
+  options.termination = romrl::optim::TerminationOptions::none();  // fixed budget, no early stop
+  options.termination.maxFevals = 17 * 20;                         // 20 generations here
+  const auto box = romrl::optim::Box<double, n>::uniform(n, -2.0, 2.0);
+  romrl::optim::CmaEs<n> es(Eigen::Matrix<double, n, 1>::Zero(), 1e-3, options, box);  // lambda = 17 by default
+  romrl::ThreadPool pool(2);
+  const auto result = romrl::optim::minimize(
+      es, [](const Eigen::Matrix<double, n, 1>& theta) { return (theta.array() - 0.01).square().sum(); }, pool);
+  // [paper-setting-end]
+  REQUIRE(es.populationSize() == 17);
+  REQUIRE(result.stop.only(StopReason::MaxFevals));
+  REQUIRE(result.evaluations == 340);
+  REQUIRE(result.f < 0.009);  // started at 0.009: the mean moves towards 0.01 in every coordinate
+  REQUIRE((result.x.array().abs() <= 2.0).all());
+}
+
 TEST_CASE("NaN evaluations (~10%) are resampled or ranked worst and the run still converges", "[optim][nan]") {
   const TestFunction elli(Fn::Ellipsoid, 10);
   auto f = [&](const Eigen::VectorXd& x) {

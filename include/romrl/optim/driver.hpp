@@ -143,7 +143,7 @@ auto drive(Opt& opt, F&& f, typename Opt::Scalar sense, ThreadPool& pool, Callba
                 "onCheckpoint(opt, report) or onEnd(opt, result)");
 
   const int n = opt.dimension(), lambda = opt.populationSize();
-  std::vector<Vector> scratch(pool.size(), Vector(n));
+  std::vector<Vector> scratch(pool.size(), Vector::Zero(n));
   typename Opt::FitnessVector fitness(lambda);
   std::vector<int> retry;
   retry.reserve(static_cast<std::size_t>(lambda));
