@@ -10,7 +10,10 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <cstdio>
+#include <ctime>
 #include <cstdlib>
+#include <map>
 #include <pagmo/algorithms/cmaes.hpp>
 #include <pagmo/population.hpp>
 #include <pagmo/problem.hpp>
@@ -23,6 +26,16 @@ namespace {
 
 using romrl::test::Fn;
 using romrl::test::TestFunction;
+
+// Filled by the benchmarks, printed as a side-by-side summary on stderr at the end
+// (stdout stays pure JSON with --benchmark_format=json).
+std::map<std::pair<std::string, int>, std::pair<double, double>> gEvals;  // (fn, n) -> (romrl, pagmo)
+std::map<int, std::pair<double, double>> gOverheadUs;                    // n -> (romrl, pagmo) CPU us/gen
+
+struct CpuTimer {
+  std::clock_t start = std::clock();
+  double seconds() const { return double(std::clock() - start) / CLOCKS_PER_SEC; }
+};
 
 struct PagmoProblem {
   TestFunction f{Fn::Sphere, 2};
@@ -102,6 +115,8 @@ void evalsCase(benchmark::State& state, bool usePagmo, Fn fn, int n, int seeds) 
     }
   }
   const double med = median(evals);
+  auto& slot = gEvals[{romrl::test::fnName(fn), n}];
+  (usePagmo ? slot.second : slot.first) = med;
   state.counters["evals_median"] = med;
   state.counters["evals_min"] = evals.empty() ? 0 : *std::min_element(evals.begin(), evals.end());
   state.counters["evals_max"] = evals.empty() ? 0 : *std::max_element(evals.begin(), evals.end());
@@ -127,15 +142,22 @@ void overheadRomrl(benchmark::State& state) {
   for (int g = 0; g < 50; ++g) gen();
   // A fresh run every `span` generations keeps the timing inside a normal run (both libraries).
   const std::uint64_t span = static_cast<std::uint64_t>(std::max(200, 30 * n));
+  CpuTimer cpu;
+  double excluded = 0;
+  std::uint64_t timed = 0;
   for (auto _ : state) {
     gen();
+    ++timed;
     if (es.generation() >= span) {
+      CpuTimer pause;
       state.PauseTiming();
       es = romrl::optim::CmaEs<>(Eigen::VectorXd::Ones(n), 1.0, o);
       for (int g = 0; g < 50; ++g) gen();
+      excluded += pause.seconds();
       state.ResumeTiming();
     }
   }
+  gOverheadUs[n].first = 1e6 * (cpu.seconds() - excluded) / double(std::max<std::uint64_t>(1, timed));
 }
 
 void overheadPagmo(benchmark::State& state) {
@@ -147,17 +169,24 @@ void overheadPagmo(benchmark::State& state) {
   r.pop = r.algo.evolve(r.pop);
   const int span = std::max(200, 30 * n) / 20;
   int calls = 0;
+  CpuTimer cpu;
+  double excluded = 0;
+  std::uint64_t timed = 0;
   for (auto _ : state) {
     r.pop = r.algo.evolve(r.pop);
+    timed += 20;
     if (++calls >= span) {
+      CpuTimer pause;
       state.PauseTiming();
       r = pagmoStart(elli, 1, 20);
       r.pop = r.algo.evolve(r.pop);
       r.pop = r.algo.evolve(r.pop);
       calls = 0;
+      excluded += pause.seconds();
       state.ResumeTiming();
     }
   }
+  gOverheadUs[n].second = 1e6 * (cpu.seconds() - excluded) / double(std::max<std::uint64_t>(1, timed));
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) * 20);
   state.counters["us_per_generation"] =
       benchmark::Counter(static_cast<double>(state.iterations()) * 20, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
@@ -187,5 +216,20 @@ int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
+  if (!gEvals.empty()) {
+    std::fprintf(stderr, "\nevaluations to f < 1e-8 (median)      romrl      pagmo2      pycma   romrl/pycma  pagmo/pycma\n");
+    for (const auto& [key, v] : gEvals) {
+      const double ref = pycma(key.first == "sphere" ? Fn::Sphere : key.first == "elli" ? Fn::Ellipsoid
+                               : key.first == "rosen" ? Fn::Rosenbrock : key.first == "cigar" ? Fn::Cigar
+                               : key.first == "tablet" ? Fn::Tablet : Fn::DiffPow, key.second);
+      std::fprintf(stderr, "  %-8s n=%-3d %22.0f %11.0f %10.0f %12.3f %12.3f\n", key.first.c_str(), key.second, v.first,
+                   v.second, ref, v.first / ref, v.second > 0 ? v.second / ref : 0.0);
+    }
+  }
+  if (!gOverheadUs.empty()) {
+    std::fprintf(stderr, "\noverhead per generation (CPU us)  romrl     pagmo2   pagmo/romrl\n");
+    for (const auto& [n, v] : gOverheadUs)
+      std::fprintf(stderr, "  n=%-3d %27.1f %10.1f %12.2f\n", n, v.first, v.second, v.first > 0 ? v.second / v.first : 0.0);
+  }
   return 0;
 }
