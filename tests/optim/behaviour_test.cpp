@@ -100,6 +100,32 @@ TEST_CASE("a monotone transformation of f gives the identical trajectory", "[opt
   REQUIRE(a.covariance() == b.covariance());
 }
 
+TEST_CASE("translating or scaling x0, sigma0 and the optimum together gives the same run", "[optim][invariance]") {
+  const TestFunction elli(Fn::Ellipsoid, 8);
+  auto trajectory = [&](double scale, double shift) {
+    CmaEsOptions o;
+    o.seed = 17;
+    CmaEs<> es(Eigen::VectorXd::Constant(8, scale * 1.0 + shift), scale * 1.0, o);
+    Eigen::VectorXd fit(es.populationSize());
+    std::vector<double> best;
+    for (int g = 0; g < 60; ++g) {
+      const auto& b = es.ask();
+      for (int k = 0; k < b.x.cols(); ++k)
+        fit[k] = elli(Eigen::VectorXd((b.x.col(k).array() - shift) / scale));
+      es.tell(b, fit);
+      best.push_back(es.lastBestFitness());
+    }
+    return best;
+  };
+  const auto reference = trajectory(1.0, 0.0);
+  // Powers of two scale every number exactly, so the runs are bit-identical.
+  REQUIRE(trajectory(8.0, 0.0) == reference);
+  REQUIRE(trajectory(0.25, 0.0) == reference);
+  // A shift changes the rounding of x only: equal to ~1e-12 over 60 generations.
+  const auto shifted = trajectory(1.0, 0.5);
+  for (std::size_t g = 0; g < reference.size(); ++g) REQUIRE(shifted[g] == Approx(reference[g]).epsilon(1e-9));
+}
+
 TEST_CASE("the driver gives bit-identical runs on 1, 2 and 3 threads", "[optim][determinism]") {
   const TestFunction elli(Fn::Ellipsoid, 12);
   // Failures depend only on x, so resampling is exercised and must stay deterministic.
@@ -194,6 +220,27 @@ TEST_CASE("sigma0 is in box units when normalised (the paper's 1e-3 on [-2, 2])"
   // Same seed, same z: normalised steps are 4x the raw ones (box width 4).
   REQUIRE(a.x.isApprox(4.0 * b.x, 1e-9));
   REQUIRE(a.x.cwiseAbs().maxCoeff() < 6 * 4e-3);
+}
+
+TEST_CASE("the paper's setting: n = 90, lambda = 17, sigma0 = 1e-3 of the box [-2, 2]", "[optim][bounds]") {
+  // [paper-setting-begin]
+  constexpr int n = 90;  // theta in R^90
+  romrl::optim::CmaEsOptions options;
+  options.seed = 2024;
+  options.normalizeToBox = true;                                  // Optuna >= 3.2: search in [0, 1]^90
+  options.termination = romrl::optim::TerminationOptions::none();  // fixed budget, no early stop
+  options.termination.maxFevals = 17 * 20;                         // 20 generations here
+  const auto box = romrl::optim::Box<double, n>::uniform(n, -2.0, 2.0);
+  romrl::optim::CmaEs<n> es(Eigen::Matrix<double, n, 1>::Zero(), 1e-3, options, box);  // lambda = 17 by default
+  romrl::ThreadPool pool(2);
+  const auto result = romrl::optim::minimize(
+      es, [](const Eigen::Matrix<double, n, 1>& theta) { return (theta.array() - 0.01).square().sum(); }, pool);
+  // [paper-setting-end]
+  REQUIRE(es.populationSize() == 17);
+  REQUIRE(result.stop.only(StopReason::MaxFevals));
+  REQUIRE(result.evaluations == 340);
+  REQUIRE(result.f < 0.009);  // started at 0.009: the mean moves towards 0.01 in every coordinate
+  REQUIRE((result.x.array().abs() <= 2.0).all());
 }
 
 TEST_CASE("NaN evaluations (~10%) are resampled or ranked worst and the run still converges", "[optim][nan]") {
