@@ -143,7 +143,7 @@ class Simulator {
   Eigen::Matrix3d Kc_[kNc], Cc_[kNc];
   Eigen::VectorXd kJoint_, cJoint_;
   // RK4 stages.
-  Eigen::VectorXd k1q_, k2q_, k3q_, k4q_, k1v_, k2v_, k3v_, k4v_, qs_, vs_;
+  Eigen::VectorXd k1q_, k2q_, k3q_, k4q_, k1v_, k2v_, k3v_, k4v_, qs_, vs_, vSave_, gdv_;
 };
 
 }  // namespace romrl

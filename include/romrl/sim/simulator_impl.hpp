@@ -38,7 +38,8 @@ Simulator<V>::Simulator(const Model& model, const SimulatorOptions& options)
   fc_.setZero();
   fc0_.setZero();
   kJoint_ = cJoint_ = Eigen::VectorXd::Zero(kNv);
-  k1q_ = k2q_ = k3q_ = k4q_ = k1v_ = k2v_ = k3v_ = k4v_ = vs_ = Eigen::VectorXd::Zero(kNv);
+  k1q_ = k2q_ = k3q_ = k4q_ = k1v_ = k2v_ = k3v_ = k4v_ = vs_ = vSave_ = Eigen::VectorXd::Zero(kNv);
+  gdv_ = Eigen::VectorXd::Zero(2);
   qs_ = q_;
   model_.setState(data_, q_, v_);
 }
@@ -276,20 +277,19 @@ void Simulator<V>::accelerationRK(const Eigen::VectorXd& q, const Eigen::VectorX
     model_.gravityForces(data_, tmpV_);
     f_ += tmpV_;
   }
-  const Eigen::VectorXd vSave = v_;
+  vSave_ = v_;
   v_ = v;
   contactTerms(false);
-  v_ = vSave;
+  v_ = vSave_;
   for (int i = 0; i < kNc; ++i)
     if (!fc0_.col(i).isZero(0.0)) f_.noalias() += Jc_[i].transpose() * fc0_.col(i);
   llt_.compute(M);
   model_.loopConstraintJacobian(data_, G_);
-  Eigen::VectorXd gdv(2);
-  model_.loopConstraintJdotV(data_, gdv);
+  model_.loopConstraintJdotV(data_, gdv_);
   AinvGt_ = llt_.solve(G_.transpose());
   a = llt_.solve(f_);
   S_.noalias() = G_ * AinvGt_;
-  lam_ = S_.ldlt().solve(G_ * a + gdv);
+  lam_ = S_.ldlt().solve(G_ * a + gdv_);
   a.noalias() -= AinvGt_ * lam_;
 }
 
