@@ -3,3 +3,5 @@ romrl_add_test(test_control_qp SOURCES qp_test.cpp qp_status_test.cpp qp_example
 # Allocation check in its own executable: it compiles the solver with Eigen's runtime
 # malloc guard, which must not meet a differently compiled copy of the same inline code.
 romrl_add_test(test_control_qp_alloc SOURCES qp_alloc_test.cpp LIBS romrl_alloc_counter LABELS control qp TIMEOUT 60)
+# Walking state machine and swing-foot spline.
+romrl_add_test(test_control_gait SOURCES gait_test.cpp LIBS romrl_alloc_counter LABELS control TIMEOUT 60)

@@ -1,0 +1,132 @@
+#pragma once
+// Time-based walking state machine: left support → double support → right support →
+// double support → left support … with fixed durations. A pure function of time, so the
+// same time always gives the same state (deterministic rollouts, no hidden history).
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <stdexcept>
+
+namespace romrl::control {
+
+enum class GaitState : std::uint8_t {
+  kLeftSupport,              ///< left foot in stance, right foot swinging
+  kDoubleSupportLeftToRight,  ///< both feet down, weight moving to the right foot
+  kRightSupport,
+  kDoubleSupportRightToLeft,
+};
+
+enum class StanceFoot : std::uint8_t { kLeft, kRight, kBoth };
+
+constexpr const char* toString(GaitState s) noexcept {
+  switch (s) {
+    case GaitState::kLeftSupport: return "left_support";
+    case GaitState::kDoubleSupportLeftToRight: return "double_support_left_to_right";
+    case GaitState::kRightSupport: return "right_support";
+    case GaitState::kDoubleSupportRightToLeft: return "double_support_right_to_left";
+  }
+  return "unknown";
+}
+
+struct GaitTiming {
+  double single_support = 0.30;  ///< s
+  double double_support = 0.10;  ///< s; 0 skips the double-support states
+  /// The springed Cassie's timing (reference configuration).
+  static constexpr GaitTiming springed() noexcept { return {0.30, 0.10}; }
+  /// The fixed-spring Cassie's timing: no double support.
+  static constexpr GaitTiming fixedSpring() noexcept { return {0.35, 0.0}; }
+};
+
+struct GaitPhase {
+  GaitState state = GaitState::kLeftSupport;
+  double phase = 0.0;             ///< progress through the state, in [0, 1)
+  double time_in_state = 0.0;     ///< s since the last switch
+  double last_switch_time = 0.0;  ///< s, absolute: when this state began
+  double state_duration = 0.0;    ///< s
+  StanceFoot stance = StanceFoot::kLeft;
+  /// The foot in stance in the next single-support state (for double support: the foot
+  /// taking the weight; for single support: the swing foot).
+  StanceFoot next_stance = StanceFoot::kRight;
+  long long step = 0;             ///< number of switches since the start
+};
+
+class GaitFsm {
+ public:
+  /// The state machine enters `initial` at time t0. Throws std::invalid_argument for a
+  /// non-positive single-support or a negative double-support duration, or a non-finite t0
+  /// (construction happens once, outside the control loop).
+  explicit GaitFsm(GaitTiming timing = GaitTiming::springed(), double t0 = 0.0,
+                   GaitState initial = GaitState::kLeftSupport)
+      : timing_(timing), t0_(t0), initial_(initial) {
+    if (!(timing.single_support > 0.0) || !std::isfinite(timing.single_support) ||
+        !(timing.double_support >= 0.0) || !std::isfinite(timing.double_support) || !std::isfinite(t0))
+      throw std::invalid_argument("GaitFsm: durations must be finite, single support > 0, double support >= 0");
+    if (timing.double_support == 0.0 && isDoubleSupport(initial))
+      initial_ = initial == GaitState::kDoubleSupportLeftToRight ? GaitState::kRightSupport : GaitState::kLeftSupport;
+  }
+
+  /// The state at time t. Before t0 (or for a non-finite t) the initial state at phase 0.
+  GaitPhase at(double t) const noexcept {
+    const bool ds = timing_.double_support > 0.0;
+    const int states = ds ? 4 : 2;
+    const double tau = t - t0_;
+    // Position of the initial state in the cycle L, DS(L→R), R, DS(R→L).
+    int index = ds ? static_cast<int>(initial_) : (initial_ == GaitState::kLeftSupport ? 0 : 1);
+    long long step = 0;
+    double start = 0.0;  // relative to t0
+    if (std::isfinite(tau) && tau > 0.0) {
+      const double period = ds ? 2.0 * (timing_.single_support + timing_.double_support) : 2.0 * timing_.single_support;
+      // Times within kSwitchSlack before a switch count as after it: t = k·dt sampled by
+      // a fixed-step loop is off by rounding (1.4 − 1.0 = 0.39999999999999991).
+      const double cycles = std::floor((tau + kSwitchSlack) / period);
+      start = cycles * period;
+      step = static_cast<long long>(cycles) * states;
+      // Walk the (at most 4) states of the current cycle; the comparison is against each
+      // state's end so that a time exactly at a switch belongs to the new state.
+      for (int k = 0; k < states; ++k) {
+        const double d = duration(stateAt(index, ds));
+        if (tau + kSwitchSlack < start + d) break;
+        start += d;
+        index = (index + 1) % states;
+        ++step;
+      }
+    }
+    GaitPhase out;
+    out.state = stateAt(index, ds);
+    out.state_duration = duration(out.state);
+    out.last_switch_time = t0_ + start;
+    out.time_in_state = std::isfinite(tau) && tau > 0.0 ? std::max(tau - start, 0.0) : 0.0;
+    out.phase = std::clamp(out.time_in_state / out.state_duration, 0.0, std::nextafter(1.0, 0.0));
+    out.step = step;
+    switch (out.state) {
+      case GaitState::kLeftSupport: out.stance = StanceFoot::kLeft, out.next_stance = StanceFoot::kRight; break;
+      case GaitState::kDoubleSupportLeftToRight: out.stance = StanceFoot::kBoth, out.next_stance = StanceFoot::kRight; break;
+      case GaitState::kRightSupport: out.stance = StanceFoot::kRight, out.next_stance = StanceFoot::kLeft; break;
+      case GaitState::kDoubleSupportRightToLeft: out.stance = StanceFoot::kBoth, out.next_stance = StanceFoot::kLeft; break;
+    }
+    return out;
+  }
+
+  static constexpr double kSwitchSlack = 1e-9;  ///< s
+
+  const GaitTiming& timing() const noexcept { return timing_; }
+  double startTime() const noexcept { return t0_; }
+
+ private:
+  static bool isDoubleSupport(GaitState s) noexcept {
+    return s == GaitState::kDoubleSupportLeftToRight || s == GaitState::kDoubleSupportRightToLeft;
+  }
+  static GaitState stateAt(int index, bool ds) noexcept {
+    if (ds) return static_cast<GaitState>(index);
+    return index == 0 ? GaitState::kLeftSupport : GaitState::kRightSupport;
+  }
+  double duration(GaitState s) const noexcept {
+    return isDoubleSupport(s) ? timing_.double_support : timing_.single_support;
+  }
+
+  GaitTiming timing_;
+  double t0_;
+  GaitState initial_;
+};
+
+}  // namespace romrl::control
