@@ -101,7 +101,7 @@ inline KktReport kktResiduals(const control::QpProblem& p, const control::QpSolv
     for (Eigen::Index i = 0; i < res.size(); ++i)
       k.primal = std::max(k.primal, std::abs(res[i]) / (1.0 + std::abs(p.b_eq[i])));
   }
-  const Eigen::VectorXd cx = p.C * x;
+  const Eigen::VectorXd cx = nin > 0 ? Eigen::VectorXd(p.C * x) : Eigen::VectorXd(0);
   for (Eigen::Index i = 0; i < nin; ++i) side(cx[i], p.c_lower[i], p.c_upper[i], s.inequalityMultipliers()[i]);
   if (p.x_lower.size() > 0)
     for (Eigen::Index j = 0; j < n; ++j) side(x[j], p.x_lower[j], p.x_upper[j], s.boundMultipliers()[j]);
