@@ -2,8 +2,8 @@
 //   build/bench/bench_sim_simbody --benchmark_format=json
 // Stand/<simulator>/<setting>: the stand controller at 1 kHz zero-order hold from the
 // standing pose, one run each, with CPU- and wall-time real-time factors and accuracy
-// counters (rod error, penetration, foot creep, pelvis height, stayed up). Sim time is
-// 5 s unless the name says otherwise.
+// counters (rod error, penetration, foot creep along the ground from 0.5 s to the end,
+// pelvis height, stayed up). Sim time is 5 s unless the name says otherwise.
 #include <benchmark/benchmark.h>
 
 #include <ctime>
@@ -45,12 +45,17 @@ const NativeSetting kSettings[] = {
     {"RKMfixed_1ms_vt0.2", SimbodyIntegrator::RungeKuttaMersonFixed, 1e-3, 1e-3, 0.2, 0.0, 5.0},
     {"RKM_acc1e-3_vt0.05_incline0.1", SimbodyIntegrator::RungeKuttaMerson, 1e-3, 0, 0.05, 0.1, 5.0},
     {"RKM_acc1e-3_vt0.2_incline0.1", SimbodyIntegrator::RungeKuttaMerson, 1e-3, 0, 0.2, 0.1, 5.0},
-    {"RKM_acc1e-3_vt1e-3_0.5s", SimbodyIntegrator::RungeKuttaMerson, 1e-3, 0, 1e-3, 0.0, 0.5},
+    {"RKM_acc1e-3_vt1e-3_1s", SimbodyIntegrator::RungeKuttaMerson, 1e-3, 0, 1e-3, 0.0, 1.0},
 };
 
-Eigen::Vector3d leftToeMid(const Cassie& m, Cassie::Data& d, const Eigen::VectorXd& q) {
+constexpr double kSettle = 0.5;  // s: creep is measured after the feet have settled into the contact
+
+// Left toe-mid point projected onto the ground plane (creep is sliding, not sinking).
+Eigen::Vector3d leftToeMid(const Cassie& m, Cassie::Data& d, const Eigen::VectorXd& q, double incline) {
   m.setState(d, q, Eigen::VectorXd::Zero(m.nv()));
-  return m.pointPosition(d, m.toeBody(Side::Left), Cassie::toeMid());
+  const Eigen::Vector3d p = m.pointPosition(d, m.toeBody(Side::Left), Cassie::toeMid());
+  const Eigen::Vector3d n(std::sin(incline), 0.0, std::cos(incline));
+  return p - n * n.dot(p);
 }
 
 template <class Sim>
@@ -61,7 +66,7 @@ void report(benchmark::State& st, Sim& sim, Outcome o, double T, double cpu, dou
   st.counters["T_s"] = T;
   st.counters["max_rod_err_m"] = sim.maxRodError();
   st.counters["max_penetration_mm"] = 1e3 * sim.maxPenetration();
-  st.counters["creep_mm_per_5s"] = 1e3 * creep * 5.0 / std::max(sim.time(), 1e-9);
+  st.counters["creep_mm"] = 1e3 * creep;  // from kSettle to the end, along the ground
   st.counters["pelvis_z_end"] = sim.q()[6];
   st.counters["stayed_up"] = o == Outcome::Running ? 1 : 0;
   st.counters["steps"] = static_cast<double>(sim.steps());
@@ -86,12 +91,13 @@ void native(benchmark::State& st, const NativeSetting& c) {
       st.SkipWithError(sim.message().c_str());
       return;
     }
-    const Eigen::Vector3d p0 = leftToeMid(m, d, sim.q());
     const double cpu0 = threadCpuSeconds();
     Stopwatch sw;
+    sim.stepTo(kSettle, ctrl);
+    const Eigen::Vector3d p0 = leftToeMid(m, d, sim.q(), c.incline);
     const Outcome o = sim.stepTo(c.T, ctrl);
     const double wall = sw.seconds(), cpu = threadCpuSeconds() - cpu0;
-    const double creep = (leftToeMid(m, d, sim.q()) - p0).norm();
+    const double creep = (leftToeMid(m, d, sim.q(), c.incline) - p0).norm();
     report(st, sim, o, c.T, cpu, wall, creep);
     st.counters["realizations"] = static_cast<double>(sim.realizations());
     st.counters["us_cpu_per_realization"] = 1e6 * cpu / std::max(1.0, static_cast<double>(sim.realizations()));
@@ -110,12 +116,13 @@ void baseline(benchmark::State& st, double incline) {
   auto d = m.makeData();
   for (auto _ : st) {
     sim.setState(pose.q, pose.v);
-    const Eigen::Vector3d p0 = leftToeMid(m, d, sim.q());
     const double cpu0 = threadCpuSeconds();
     Stopwatch sw;
+    sim.stepTo(kSettle, ctrl);
+    const Eigen::Vector3d p0 = leftToeMid(m, d, sim.q(), incline);
     const Outcome o = sim.stepTo(5.0, ctrl);
     const double wall = sw.seconds(), cpu = threadCpuSeconds() - cpu0;
-    const double creep = (leftToeMid(m, d, sim.q()) - p0).norm();
+    const double creep = (leftToeMid(m, d, sim.q(), incline) - p0).norm();
     report(st, sim, o, 5.0, cpu, wall, creep);
   }
 }
