@@ -7,3 +7,4 @@
 #include "romrl/sim/simulator.hpp"
 #include "romrl/sim/stand_controller.hpp"
 #include "romrl/sim/standing_pose.hpp"
+#include "romrl/control/osc/osc.hpp"

@@ -1,0 +1,230 @@
+// Operational space controller: QP residuals, friction and torque limits, no allocation
+// per tick, and an OSC stand of the springed Cassie in the simulator.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+
+#include "romrl/sim.hpp"
+#include "support/alloc_counter.hpp"
+
+using namespace romrl;
+using namespace romrl::control;
+
+namespace {
+
+using Model = Cassie;
+using Osc = OperationalSpaceController<Model>;
+
+const Model& cassieModel() {
+  static const Model m;
+  return m;
+}
+
+std::vector<ContactPoint> toeContacts(const Model& m) {
+  return {{m.toeBody(Side::Left), Model::toeFront()},
+          {m.toeBody(Side::Left), Model::toeRear()},
+          {m.toeBody(Side::Right), Model::toeFront()},
+          {m.toeBody(Side::Right), Model::toeRear()}};
+}
+
+// Stand gains; ROMRL_OSC_TUNE="comW comKp comKd pelW pelKp pelKd yawW yawKp yawKd wSoft wAccel wInput"
+// overrides them (for tuning without a rebuild; the tests use the defaults).
+struct StandTune {
+  double comW = 10, comKp = 60, comKd = 12, pelW = 2, pelKp = 200, pelKd = 10, yawW = 0.5, yawKp = 80, yawKd = 4;
+  double wSoft = 80, wAccel = 1e-2, wInput = 1e-6;
+  static StandTune fromEnv() {
+    StandTune t;
+    if (const char* e = std::getenv("ROMRL_OSC_TUNE"))
+      std::sscanf(e, "%lf %lf %lf %lf %lf %lf %lf %lf %lf %lf %lf %lf", &t.comW, &t.comKp, &t.comKd, &t.pelW, &t.pelKp,
+                  &t.pelKd, &t.yawW, &t.yawKp, &t.yawKd, &t.wSoft, &t.wAccel, &t.wInput);
+    return t;
+  }
+  OscSettings settings() const {
+    OscSettings s;
+    s.wSoftContact = wSoft;
+    s.wAccel = wAccel;
+    s.wInput = wInput;
+    return s;
+  }
+};
+
+struct StandOsc {
+  Osc osc;
+  ComTracking<Model>* com;
+  OrientationTracking<Model>* pelvis;
+  StandOsc(const Model& m, const Eigen::Vector3d& comTarget, const StandTune& t = {})
+      : osc(m, toeContacts(m), t.settings()) {
+    com = &osc.add<ComTracking<Model>>(m, TrackingGains{Eigen::Vector3d::Constant(t.comW), Eigen::Vector3d::Constant(t.comKp),
+                                                        Eigen::Vector3d::Constant(t.comKd)});
+    com->setDesired(comTarget);
+    pelvis = &osc.add<OrientationTracking<Model>>(
+        m, "pelvis", m.pelvisBody(),
+        TrackingGains{{t.pelW, 2 * t.pelW, 0.5 * t.pelW}, Eigen::Vector3d::Constant(t.pelKp), Eigen::Vector3d::Constant(t.pelKd)});
+    for (const char* s : {"left", "right"}) {
+      const std::string j = std::string("hip_yaw_") + s;
+      osc.add<JointTracking<Model>>(m, j, m.positionIndex(j), m.velocityIndex(j),
+                                    TrackingGains{{t.yawW, 0, 0}, {t.yawKp, 0, 0}, {t.yawKd, 0, 0}});
+    }
+  }
+};
+
+// ‖M v̇ + h − B u − Σ Jcᵀ λ − Jhᵀ λh‖∞ and the loop-closure acceleration residual.
+std::pair<double, double> residuals(const Model& m, Model::Data& d, const Osc& osc) {
+  const int nv = m.nv();
+  Eigen::MatrixXd M(nv, nv), B(nv, m.nu()), Jh(2, nv), Jc(3, nv);
+  Eigen::VectorXd h(nv), jh(2);
+  m.massMatrix(d, M);
+  m.biasForces(d, h);
+  m.actuationMatrix(B);
+  m.loopConstraintJacobian(d, Jh);
+  m.loopConstraintJdotV(d, jh);
+  Eigen::VectorXd r = M * osc.vdot() + h - B * osc.u() - Jh.transpose() * osc.loopForces();
+  const auto contacts = toeContacts(m);
+  for (int i = 0; i < 4; ++i) {
+    m.pointJacobian(d, contacts[static_cast<std::size_t>(i)].body, contacts[static_cast<std::size_t>(i)].offset, Jc);
+    r -= Jc.transpose() * osc.contactForce(i);
+  }
+  const Eigen::VectorXd rl = Jh * osc.vdot() + jh;
+  return {r.cwiseAbs().maxCoeff(), rl.cwiseAbs().maxCoeff()};
+}
+
+}  // namespace
+
+TEST_CASE("OSC QP: the solution satisfies the dynamics, loop closures, friction and torque limits", "[osc]") {
+  const Model& m = cassieModel();
+  const StandingPose pose = standingPose(m, 0.0);
+  REQUIRE(pose.converged);
+  auto d = m.makeData();
+  Eigen::VectorXd v = Eigen::VectorXd::Zero(m.nv());
+  v[3] = 0.1;  // some pelvis motion, so J̇v terms are non-zero
+  v[1] = 0.2;
+  m.setState(d, pose.q, v);
+  StandOsc s(m, m.comPosition(d) + Eigen::Vector3d(0.01, 0.0, -0.02));
+  for (int support = 0; support < 2; ++support) {
+    // support 0: both feet; 1: left foot only.
+    s.osc.setContactActive(2, support == 0);
+    s.osc.setContactActive(3, support == 0);
+    REQUIRE(s.osc.solve(d) == QpStatus::kOptimal);
+    const auto [rd, rl] = residuals(m, d, s.osc);
+    CHECK(rd < 1e-6);
+    CHECK(rl < 1e-8);
+    for (int i = 0; i < 4; ++i) {
+      const Eigen::Vector3d f = s.osc.contactForce(i);
+      CHECK(f.z() >= -1e-8);
+      CHECK(std::abs(f.x()) <= 0.8 * f.z() + 1e-8);
+      CHECK(std::abs(f.y()) <= 0.8 * f.z() + 1e-8);
+      if (support == 1 && i >= 2) CHECK(f.norm() == 0.0);
+    }
+    CHECK((s.osc.u().cwiseAbs() - m.torqueLimits()).maxCoeff() <= 1e-9);
+    // In double support the feet carry the weight: Σ f_z ≈ m g (the CoM is asked to
+    // accelerate only slightly). On one foot from this pose the robot starts to fall.
+    double fz = 0;
+    for (int i = 0; i < 4; ++i) fz += s.osc.contactForce(i).z();
+    if (support == 0) CHECK(fz == Approx(m.totalMass() * 9.81).epsilon(0.2));
+    CHECK(fz > 0.0);
+    // Contact slack is small: the soft constraint is nearly met.
+    CHECK(s.osc.contactSlack().cwiseAbs().maxCoeff() < 0.5);
+  }
+}
+
+TEST_CASE("OSC QP: torque limits bind when the task asks for too much", "[osc]") {
+  const Model& m = cassieModel();
+  const StandingPose pose = standingPose(m, 0.0);
+  auto d = m.makeData();
+  m.setState(d, pose.q, Eigen::VectorXd::Zero(m.nv()));
+  // 5 N·m motors cannot hold the robot's weight.
+  OscSettings set;
+  set.torqueLimits = Eigen::VectorXd::Constant(m.nu(), 5.0);
+  Osc osc(m, toeContacts(m), set);
+  osc.add<ComTracking<Model>>(m, TrackingGains{{10, 10, 10}, {60, 60, 100}, {12, 12, 15}}).setDesired(m.comPosition(d));
+  REQUIRE(osc.solve(d) == QpStatus::kOptimal);
+  CHECK((osc.u().cwiseAbs().array() - 5.0).maxCoeff() <= 1e-9);
+  CHECK((osc.u().cwiseAbs().array() - 5.0).maxCoeff() > -1e-9);  // at least one at its limit
+  const auto [rd, rl] = residuals(m, d, osc);
+  CHECK(rd < 1e-6);
+  CHECK(rl < 1e-8);
+}
+
+TEST_CASE("OSC: no heap allocation per tick; NaN state gives a status, not a crash", "[osc]") {
+  const Model& m = cassieModel();
+  const StandingPose pose = standingPose(m, 0.0);
+  auto d = m.makeData();
+  m.setState(d, pose.q, pose.v);
+  StandOsc s(m, m.comPosition(d));
+  REQUIRE(s.osc.solve(d) == QpStatus::kOptimal);
+  Eigen::VectorXd v = Eigen::VectorXd::Zero(m.nv());
+  {
+    test::AllocationScope scope;
+    for (int k = 0; k < 20; ++k) {
+      v[3] = 0.01 * k;
+      s.osc.setContactActive(2, k % 10 < 5);  // switch support: a cold solve
+      s.osc.setContactActive(3, k % 10 < 5);
+      m.setState(d, pose.q, v);
+      s.osc.solve(d);
+    }
+    CHECK(scope.count() == 0);
+  }
+  const Eigen::VectorXd uGood = s.osc.u();
+  v[0] = std::numeric_limits<double>::quiet_NaN();
+  m.setState(d, pose.q, v);
+  CHECK(s.osc.solve(d) != QpStatus::kOptimal);
+  CHECK(s.osc.u() == uGood);  // the last good torque is kept
+}
+
+TEST_CASE("OSC stand: the springed Cassie stays up 3 s in double support", "[osc][sim]") {
+  const Model& m = cassieModel();
+  const StandingPose pose = standingPose(m, 0.0);
+  Simulator<Springed> sim(m, {});
+  REQUIRE(sim.setState(pose.q, pose.v) == Outcome::Running);
+  auto d = m.makeData();
+  m.setState(d, sim.q(), sim.v());
+  const Eigen::Vector3d com0 = m.comPosition(d);
+  StandOsc s(m, com0);
+  int failures = 0;
+  auto ctrl = [&](double, const Eigen::VectorXd& q, const Eigen::VectorXd& v, Eigen::Ref<Eigen::VectorXd> u) {
+    m.setState(d, q, v);
+    if (s.osc.solve(d) != QpStatus::kOptimal) ++failures;
+    u = s.osc.u();
+  };
+  const Outcome o = sim.stepTo(3.0, ctrl);
+  CHECK(toString(o) == std::string("running"));
+  CHECK(failures == 0);
+  m.setState(d, sim.q(), sim.v());
+  const Eigen::Vector3d com = m.comPosition(d);
+  CHECK(std::abs(com.z() - com0.z()) < 0.02);
+  CHECK((com - com0).head<2>().norm() < 0.02);
+  const Eigen::Matrix3d R = m.bodyRotation(d, m.pelvisBody());
+  CHECK(std::abs(std::atan2(R(2, 1), R(2, 2))) < 0.02);  // roll
+  CHECK(std::abs(std::asin(-R(2, 0))) < 0.02);            // pitch
+  for (int c = 0; c < 4; ++c) CHECK(sim.contactForces().col(c).z() > 1.0);  // all four points loaded
+}
+
+// Hidden: prints a stand trace every 0.05 s with the gains of ROMRL_OSC_TUNE.
+TEST_CASE("OSC stand trace", "[.trace]") {
+  const Model& m = cassieModel();
+  const StandingPose pose = standingPose(m, 0.0);
+  Simulator<Springed> sim(m, {});
+  sim.setState(pose.q, pose.v);
+  auto d = m.makeData();
+  m.setState(d, sim.q(), sim.v());
+  const Eigen::Vector3d com0 = m.comPosition(d);
+  StandOsc s(m, com0, StandTune::fromEnv());
+  auto ctrl = [&](double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v, Eigen::Ref<Eigen::VectorXd> u) {
+    m.setState(d, q, v);
+    const QpStatus st = s.osc.solve(d);
+    u = s.osc.u();
+    if (std::fmod(t + 1e-9, 0.05) < 1e-3) {
+      const Eigen::Matrix3d R = m.bodyRotation(d, m.pelvisBody());
+      const Eigen::Vector3d e = m.comPosition(d) - com0;
+      std::printf("t %.3f %s it %d com %+.4f %+.4f %+.4f roll %+.4f pitch %+.4f |u| %.1f fz %.0f %.0f %.0f %.0f slack %.3f\n", t,
+                  toString(st), s.osc.qpInfo().iterations, e.x(), e.y(), e.z(), std::atan2(R(2, 1), R(2, 2)),
+                  std::asin(-R(2, 0)), u.cwiseAbs().maxCoeff(), sim.contactForces()(2, 0), sim.contactForces()(2, 1),
+                  sim.contactForces()(2, 2), sim.contactForces()(2, 3), s.osc.contactSlack().cwiseAbs().maxCoeff());
+    }
+  };
+  const double T = std::getenv("ROMRL_OSC_T") ? std::atof(std::getenv("ROMRL_OSC_T")) : 1.0;
+  const Outcome o = sim.stepTo(T, ctrl);
+  std::printf("outcome %s at %.3f\n", toString(o), sim.time());
+}
