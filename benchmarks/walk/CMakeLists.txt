@@ -1,0 +1,1 @@
+romrl_add_benchmark(bench_walk SOURCES walk_bench.cpp LIBS romrl::sim)
