@@ -2,6 +2,7 @@
 // per tick, and an OSC stand of the springed Cassie in the simulator.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -227,4 +228,67 @@ TEST_CASE("OSC stand trace", "[.trace]") {
   const double T = std::getenv("ROMRL_OSC_T") ? std::atof(std::getenv("ROMRL_OSC_T")) : 1.0;
   const Outcome o = sim.stepTo(T, ctrl);
   std::printf("outcome %s at %.3f\n", toString(o), sim.time());
+}
+
+TEST_CASE("tracking objectives: J and J̇v against finite differences; the walking set solves", "[osc]") {
+  const Model& m = cassieModel();
+  const StandingPose pose = standingPose(m, 0.0);
+  Eigen::VectorXd q = pose.q;
+  for (const char* j : {"hip_roll_left", "hip_pitch_right", "knee_left", "toe_right"}) q[m.positionIndex(j)] += 0.05;
+  Eigen::VectorXd v = Eigen::VectorXd::LinSpaced(m.nv(), -0.4, 0.5);
+  v[2] = 0.0;  // no pelvis yaw rate: the pelvis-yaw frame is then exactly frozen to first order
+  auto d = m.makeData();
+  const int rt = m.toeBody(Side::Right);
+  Osc osc(m, toeContacts(m));
+  auto& com = osc.add<ComTracking<Model>>(m, TrackingGains{{1, 1, 1}, {1, 1, 1}, {1, 1, 1}}, TrackingFrame::PelvisYaw);
+  auto& swing = osc.add<PointTracking<Model>>(m, "swing", rt, Model::toeMid(), TrackingGains{{4, 4, 4}, {150, 150, 200}, {1, 1, 1}},
+                                              TrackingFrame::PelvisYaw, true);
+  auto& pelvis = osc.add<OrientationTracking<Model>>(m, "pelvis", m.pelvisBody(), TrackingGains{{2, 4, 0.02}, {200, 200, 0}, {10, 10, 10}});
+  auto& rom = osc.add<RomTracking<Model>>(m, TrackingGains{{0.01, 0, 1}, {1, 0, 50}, {0.02, 0, 1}});
+  auto& hip = osc.add<JointTracking<Model>>(m, "hip_yaw_right", m.positionIndex("hip_yaw_right"), m.velocityIndex("hip_yaw_right"),
+                                            TrackingGains{{0.5, 0, 0}, {80, 0, 0}, {0.5, 0, 0}});
+  m.setState(d, q, v);
+  pelvis.setDesiredRotation(m.bodyRotation(d, m.pelvisBody()));  // e ≈ 0 at q, so ė = −ω exactly
+  TrackingObjective<Model>* objs[] = {&com, &swing, &pelvis, &rom, &hip};
+  const double eps = 1e-6;
+  Eigen::VectorXd qp(m.nq()), qm(m.nq());
+  m.integrate(q, v, eps, qp);
+  m.integrate(q, v, -eps, qm);
+  for (auto* o : objs) {
+    INFO(o->name());
+    m.setState(d, qp, v);
+    o->evaluate(m, d);
+    const Eigen::Vector3d ep = o->error();
+    const Eigen::VectorXd Jvp = o->J() * v;
+    m.setState(d, qm, v);
+    o->evaluate(m, d);
+    const Eigen::Vector3d em = o->error();
+    const Eigen::VectorXd Jvm = o->J() * v;
+    m.setState(d, q, v);
+    o->evaluate(m, d);
+    const int k = o->dim();
+    const Eigen::VectorXd Jv = o->J() * v;
+    const Eigen::Vector3d de = (ep - em) / (2 * eps);
+    const Eigen::VectorXd dJv = (Jvp - Jvm) / (2 * eps);
+    double errRate = 0, errRateModel = 0, errJdot = 0;
+    for (int i = 0; i < k; ++i) {
+      // e = y_d ⊖ y with y_d fixed: ė = −J v; the error rate (ẏ_d = 0) is −J v too.
+      errRate = std::max(errRate, std::abs(de[i] + Jv[i]));
+      errRateModel = std::max(errRateModel, std::abs(o->errorRate()[i] + Jv[i]));
+      // J̇v = d/dt (J v) at fixed v.
+      errJdot = std::max(errJdot, std::abs(dJv[i] - o->JdotV()[i]));
+    }
+    CHECK(errRate < 1e-5);
+    CHECK(errRateModel < 1e-9);
+    CHECK(errJdot < 1e-4);
+  }
+  // Left single support with the walking objectives: an optimal, consistent QP.
+  osc.setContactActive(2, false);
+  osc.setContactActive(3, false);
+  rom.setStance(Stance::Left);
+  rom.setDesired(rom.embedding().position(d, Stance::Left));
+  REQUIRE(osc.solve(d) == QpStatus::kOptimal);
+  const auto [rd, rl] = residuals(m, d, osc);
+  CHECK(rd < 1e-6);
+  CHECK(rl < 1e-8);
 }
