@@ -51,12 +51,17 @@ struct StandTune {
   }
 };
 
+OscSettings withIncline(OscSettings s, double incline) {
+  s.groundNormal = Eigen::Vector3d(std::sin(incline), 0.0, std::cos(incline));
+  return s;
+}
+
 struct StandOsc {
   Osc osc;
   ComTracking<Model>* com;
   OrientationTracking<Model>* pelvis;
-  StandOsc(const Model& m, const Eigen::Vector3d& comTarget, const StandTune& t = {})
-      : osc(m, toeContacts(m), t.settings()) {
+  StandOsc(const Model& m, const Eigen::Vector3d& comTarget, const StandTune& t = {}, double incline = 0.0)
+      : osc(m, toeContacts(m), withIncline(t.settings(), incline)) {
     com = &osc.add<ComTracking<Model>>(m, TrackingGains{Eigen::Vector3d::Constant(t.comW), Eigen::Vector3d::Constant(t.comKp),
                                                         Eigen::Vector3d::Constant(t.comKd)});
     com->setDesired(comTarget);
@@ -174,32 +179,37 @@ TEST_CASE("OSC: no heap allocation per tick; NaN state gives a status, not a cra
   CHECK(s.osc.u() == uGood);  // the last good torque is kept
 }
 
-TEST_CASE("OSC stand: the springed Cassie stays up 3 s in double support", "[osc][sim]") {
+TEST_CASE("OSC stand: the springed Cassie stays up 3 s in double support, flat and on a 0.1 rad incline", "[osc][sim]") {
   const Model& m = cassieModel();
-  const StandingPose pose = standingPose(m, 0.0);
-  Simulator<Springed> sim(m, {});
-  REQUIRE(sim.setState(pose.q, pose.v) == Outcome::Running);
-  auto d = m.makeData();
-  m.setState(d, sim.q(), sim.v());
-  const Eigen::Vector3d com0 = m.comPosition(d);
-  StandOsc s(m, com0);
-  int failures = 0;
-  auto ctrl = [&](double, const Eigen::VectorXd& q, const Eigen::VectorXd& v, Eigen::Ref<Eigen::VectorXd> u) {
-    m.setState(d, q, v);
-    if (s.osc.solve(d) != QpStatus::kOptimal) ++failures;
-    u = s.osc.u();
-  };
-  const Outcome o = sim.stepTo(3.0, ctrl);
-  CHECK(toString(o) == std::string("running"));
-  CHECK(failures == 0);
-  m.setState(d, sim.q(), sim.v());
-  const Eigen::Vector3d com = m.comPosition(d);
-  CHECK(std::abs(com.z() - com0.z()) < 0.02);
-  CHECK((com - com0).head<2>().norm() < 0.02);
-  const Eigen::Matrix3d R = m.bodyRotation(d, m.pelvisBody());
-  CHECK(std::abs(std::atan2(R(2, 1), R(2, 2))) < 0.02);  // roll
-  CHECK(std::abs(std::asin(-R(2, 0))) < 0.02);            // pitch
-  for (int c = 0; c < 4; ++c) CHECK(sim.contactForces().col(c).z() > 1.0);  // all four points loaded
+  for (double incline : {0.0, 0.1}) {
+    INFO("incline " << incline);
+    const StandingPose pose = standingPose(m, incline);
+    SimulatorOptions opt;
+    opt.incline = incline;
+    Simulator<Springed> sim(m, opt);
+    REQUIRE(sim.setState(pose.q, pose.v) == Outcome::Running);
+    auto d = m.makeData();
+    m.setState(d, sim.q(), sim.v());
+    const Eigen::Vector3d com0 = m.comPosition(d);
+    StandOsc s(m, com0, {}, incline);
+    int failures = 0;
+    auto ctrl = [&](double, const Eigen::VectorXd& q, const Eigen::VectorXd& v, Eigen::Ref<Eigen::VectorXd> u) {
+      m.setState(d, q, v);
+      if (s.osc.solve(d) != QpStatus::kOptimal) ++failures;
+      u = s.osc.u();
+    };
+    const Outcome o = sim.stepTo(3.0, ctrl);
+    CHECK(toString(o) == std::string("running"));
+    CHECK(failures == 0);
+    m.setState(d, sim.q(), sim.v());
+    const Eigen::Vector3d com = m.comPosition(d);
+    CHECK(std::abs(com.z() - com0.z()) < 0.02);
+    CHECK((com - com0).head<2>().norm() < 0.02);
+    const Eigen::Matrix3d R = m.bodyRotation(d, m.pelvisBody());
+    CHECK(std::abs(std::atan2(R(2, 1), R(2, 2))) < 0.02);  // roll
+    CHECK(std::abs(std::asin(-R(2, 0))) < 0.02);            // pitch
+    for (int c = 0; c < 4; ++c) CHECK(sim.contactForces().col(c).z() > 1.0);  // all four points loaded
+  }
 }
 
 // Hidden: prints a stand trace every 0.05 s with the gains of ROMRL_OSC_TUNE.
