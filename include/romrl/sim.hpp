@@ -7,4 +7,4 @@
 #include "romrl/sim/simulator.hpp"
 #include "romrl/sim/stand_controller.hpp"
 #include "romrl/sim/standing_pose.hpp"
-#include "romrl/control/osc/osc.hpp"
+#include "romrl/control.hpp"  // the OSC runs on the Cassie model
