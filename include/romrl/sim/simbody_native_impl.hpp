@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "romrl/robot/detail/urdf_simbody.hpp"
+#include "romrl/sim/detail/control_tick.hpp"
 #include "romrl/sim/simbody_native.hpp"
 
 namespace romrl {
@@ -290,14 +291,7 @@ Outcome SimbodyNativeSimulator<V>::stepTo(double tEnd, Controller&& controller) 
   Eigen::VectorXd u = uCmd_;
   for (long k = 0; k < ticks; ++k) {
     u = uCmd_;
-    try {
-      controller(t_, static_cast<const Eigen::VectorXd&>(q_), static_cast<const Eigen::VectorXd&>(v_),
-                 Eigen::Ref<Eigen::VectorXd>(u));
-    } catch (const std::exception& e) {
-      return fail(Outcome::Diverged, std::string("controller threw: ") + e.what());
-    } catch (...) {
-      return fail(Outcome::Diverged, "controller threw");
-    }
+    if (std::string why; !detail::runControlTick(controller, t_, q_, v_, u, why)) return fail(Outcome::Diverged, why);
     uCmd_ = u;
     u_ = u;
     if (opt_.saturate) u_ = u_.cwiseMax(-model_.torqueLimits()).cwiseMin(model_.torqueLimits());

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <exception>
 
+#include "romrl/sim/detail/control_tick.hpp"
 #include "romrl/sim/simulator.hpp"
 
 namespace romrl {
@@ -330,14 +331,7 @@ Outcome Simulator<V>::stepTo(double tEnd, Controller&& controller, RolloutLog* l
   Eigen::VectorXd u = u_;
   for (long k = 0; k < ticks; ++k) {
     u = uCmd_;
-    try {
-      controller(t_, static_cast<const Eigen::VectorXd&>(q_), static_cast<const Eigen::VectorXd&>(v_),
-                 Eigen::Ref<Eigen::VectorXd>(u));
-    } catch (const std::exception& e) {
-      return fail(Outcome::Diverged, std::string("controller threw: ") + e.what());
-    } catch (...) {
-      return fail(Outcome::Diverged, "controller threw");
-    }
+    if (std::string why; !detail::runControlTick(controller, t_, q_, v_, u, why)) return fail(Outcome::Diverged, why);
     setControl(u);
     if (log && log->due(t_)) log->record(t_, q_, v_, u_, fc_);
     for (int s = 0; s < stepsPerTick; ++s)
