@@ -9,3 +9,4 @@
 #include "romrl/control/spline.hpp"
 #include "romrl/control/trajectories/regularization.hpp"
 #include "romrl/control/trajectories/swing_foot.hpp"
+#include "romrl/control/walking/walking_controller.hpp"

@@ -1,0 +1,1 @@
+romrl_add_example(walk SOURCES walk.cpp LIBS romrl::sim)

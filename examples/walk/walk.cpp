@@ -1,0 +1,230 @@
+// walk: Cassie walks with a ROM planner in the closed loop (simulator ↔ OSC at 1 kHz,
+// planner at 20 Hz) on one task, and reports every step.
+//
+//   walk [--theta FILE] [--stride M] [--turn RAD_S] [--incline RAD] [--yaw-offset RAD]
+//        [--height M] [--duration S] [--delay S] [--log FILE.csv] [--steps FILE.csv] [--quiet]
+//
+// --theta: a CSV of the 90 parameters of LIP ⊕ monomials ≤ 2 (default θ0 = the LIP).
+// Prints per step the achieved vs desired stride, the side step, pelvis height, pelvis
+// yaw vs desired, and the torque cost; then a summary and the time per stage.
+// Exit status: 0 walked the whole duration, 1 fell or diverged, 2 bad arguments.
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <string>
+
+#include "romrl/env.hpp"
+#include "romrl/rom.hpp"
+
+using namespace romrl;
+
+namespace {
+
+using Approx = LipMonomial2;
+
+struct Args {
+  std::string theta_file, log_file, steps_file;
+  PlannerTask task;
+  WalkOptions walk;
+  bool quiet = false;
+  double trace = 0.0;  // s between trace lines (0 = none)
+};
+
+[[noreturn]] void usage(const std::string& msg) {
+  std::fprintf(stderr, "walk: %s\n", msg.c_str());
+  std::fprintf(stderr,
+               "usage: walk [--theta FILE] [--stride M] [--turn RAD_S] [--incline RAD] [--yaw-offset RAD]\n"
+               "            [--height M] [--duration S] [--delay S] [--log FILE.csv] [--steps FILE.csv] [--quiet]\n");
+  std::exit(2);
+}
+
+double number(const char* s, const std::string& what) {
+  char* end = nullptr;
+  const double v = std::strtod(s, &end);
+  if (end == s || *end != '\0' || !std::isfinite(v)) usage("not a number for " + what + ": '" + s + "'");
+  return v;
+}
+
+// --gain NAME=W0,W1,W2,KP0,KP1,KP2,KD0,KD1,KD2 (NAME: rom, swing, balance, heading,
+// hipyaw, toe): overrides one objective's gains, for tuning without a rebuild.
+void setGain(control::WalkingSettings& s, const std::string& spec) {
+  const auto eq = spec.find('=');
+  if (eq == std::string::npos) usage("--gain needs NAME=9 comma-separated numbers");
+  const std::string name = spec.substr(0, eq);
+  control::WalkingGains& g = s.gains;
+  control::TrackingGains* t = name == "rom" ? &g.rom : name == "swing" ? &g.swingFoot : name == "balance" ? &g.balance
+                            : name == "heading" ? &g.heading : name == "hipyaw" ? &g.swingHipYaw : name == "toe" ? &g.swingToe
+                                                                                                   : nullptr;
+  if (!t) usage("--gain: unknown objective " + name);
+  double v[9];
+  int n = 0;
+  std::string rest = spec.substr(eq + 1);
+  for (char& c : rest)
+    if (c == ',') c = ' ';
+  char* p = rest.data();
+  while (n < 9) {
+    char* end = nullptr;
+    v[n] = std::strtod(p, &end);
+    if (end == p) break;
+    p = end;
+    ++n;
+  }
+  if (n != 9) usage("--gain " + name + " needs 9 numbers (W, Kp, Kd per axis)");
+  t->W = Eigen::Vector3d(v[0], v[1], v[2]);
+  t->Kp = Eigen::Vector3d(v[3], v[4], v[5]);
+  t->Kd = Eigen::Vector3d(v[6], v[7], v[8]);
+}
+
+// --set KEY=VALUE: wsoft, waccel, winput, depth (touchdown depth), apex, romramp, balanceramp.
+void setOption(control::WalkingSettings& s, const std::string& spec) {
+  const auto eq = spec.find('=');
+  if (eq == std::string::npos) usage("--set needs KEY=VALUE");
+  const std::string key = spec.substr(0, eq);
+  const double v = number(spec.c_str() + eq + 1, key);
+  if (key == "wsoft") s.osc.wSoftContact = v;
+  else if (key == "waccel") s.osc.wAccel = v;
+  else if (key == "winput") s.osc.wInput = v;
+  else if (key == "depth") s.touchdownDepth = v;
+  else if (key == "apex") s.swing.apexHeight = v;
+  else if (key == "romramp") s.gains.romRampFrom = v;
+  else if (key == "balanceramp") s.gains.balanceRampFrom = v;
+  else usage("--set: unknown key " + key);
+}
+
+Args parse(int argc, char** argv) {
+  Args a;
+  a.task.stride_length = 0.1;
+  a.walk.duration = 10.0;
+  for (int i = 1; i < argc; ++i) {
+    const std::string k = argv[i];
+    auto value = [&]() -> const char* {
+      if (i + 1 >= argc) usage("missing value after " + k);
+      return argv[++i];
+    };
+    if (k == "--theta") a.theta_file = value();
+    else if (k == "--stride") a.task.stride_length = number(value(), k);
+    else if (k == "--turn") a.task.turning_rate = number(value(), k);
+    else if (k == "--incline") a.task.ground_incline = number(value(), k);
+    else if (k == "--yaw-offset") a.task.yaw_offset = number(value(), k);
+    else if (k == "--height") a.task.com_height = number(value(), k);
+    else if (k == "--duration") a.walk.duration = number(value(), k);
+    else if (k == "--delay") a.walk.plannerDelay = number(value(), k);
+    else if (k == "--log") a.log_file = value();
+    else if (k == "--steps") a.steps_file = value();
+    else if (k == "--quiet") a.quiet = true;
+    else if (k == "--trace") a.trace = number(value(), k);
+    else if (k == "--gain") setGain(a.walk.controller, value());
+    else if (k == "--set") setOption(a.walk.controller, value());
+    else if (k == "--help" || k == "-h") usage("help");
+    else usage("unknown argument " + k);
+  }
+  if (std::abs(a.task.ground_incline) > 0.5) usage("--incline must be within ±0.5 rad");
+  if (a.walk.duration < 0 || a.walk.duration > 3600) usage("--duration must be within [0, 3600] s");
+  if (a.walk.plannerDelay < 0 || a.walk.plannerDelay >= a.walk.plannerPeriod) usage("--delay must be in [0, 0.05) s");
+  return a;
+}
+
+bool writeSteps(const std::string& path, const WalkResult& r) {
+  std::ofstream out(path);
+  if (!out) return false;
+  out << "index,time,stance,stride,stride_desired,stride_planned,side_step,pelvis_height,yaw,yaw_desired,torque_cost,mean_torque_sq\n";
+  for (const StepRecord& s : r.steps)
+    out << s.index << ',' << s.time << ',' << (s.stance == Stance::Left ? "left" : "right") << ',' << s.stride << ','
+        << s.stride_desired << ',' << s.stride_planned << ',' << s.side_step << ',' << s.pelvis_height << ',' << s.yaw
+        << ',' << s.yaw_desired << ',' << s.torque_cost << ',' << s.mean_torque_sq << '\n';
+  return static_cast<bool>(out);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const Args a = parse(argc, argv);
+  Eigen::VectorXd theta = ReducedOrderModel<Approx>::lipTheta();
+  if (!a.theta_file.empty()) {
+    try {
+      theta = readThetaCsv(a.theta_file, {ReducedOrderModel<Approx>::kParameters}).values;
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "walk: %s\n", e.what());
+      return 2;
+    }
+  }
+  std::printf("task: stride %.3f m, turning %.3f rad/s, incline %.3f rad, yaw offset %.3f rad, %.1f s; theta %s\n",
+              a.task.stride_length, a.task.turning_rate, a.task.ground_incline, a.task.yaw_offset, a.walk.duration,
+              a.theta_file.empty() ? "LIP (theta0)" : a.theta_file.c_str());
+  const Cassie model;                   // simulated: the springed Cassie
+  const CassieFixedSpring qpModel;      // the controller's QP model (springs welded)
+  RomPlanner<Approx> planner(ReducedOrderModel<Approx>{}, walkingPlannerOptions(a.walk.controller));
+  WalkingLoop<RomPlanner<Approx>> loop(model, qpModel, planner, a.walk);
+  RolloutLog log(100.0);
+  double nextTrace = 0.0;
+  auto trace = [&](double t, Cassie::Data& d, const control::WalkingController<CassieFixedSpring>& c) {
+    if (a.trace <= 0.0 || t + 1e-9 < nextTrace) return;
+    nextTrace += a.trace;
+    const control::WalkingTick& k = c.lastTick();
+    const Eigen::Vector3d com = model.comPosition(d);
+    const Eigen::Matrix3d R = model.bodyRotation(d, model.pelvisBody());
+    const auto& rom = c.romTracking();
+    const auto& sw = c.swingFootTracking();
+    const Eigen::Vector3d sv = model.pointVelocity(d, model.toeBody(k.modeStance == Stance::Left ? Side::Left : Side::Right),
+                                                   Cassie::toeMid());
+    const Eigen::VectorXd& u = c.u();
+    if (std::getenv("ROMRL_WALK_TRACE_QP")) {
+      // Weighted residual of each objective and the contact slack of the QP solution.
+      const auto& osc = c.osc();
+      const Eigen::VectorXd vd = osc.vdot();
+      auto cost = [&](const auto& o) {
+        if (!o.active()) return 0.0;
+        const Eigen::Vector3d r = (o.J() * vd).head(3) + o.JdotV() - o.commandedAcceleration();
+        return (o.weight().array() * r.array().square()).sum();
+      };
+      std::printf("   qp: rom %.2f swing %.2f balance %.2f slack %.3f | f_qp", cost(rom), cost(sw), cost(c.balanceTracking()),
+                  osc.contactSlack().norm());
+      for (int i = 0; i < 4; ++i) std::printf(" %+.0f,%+.0f,%+.0f", osc.contactForce(i).x(), osc.contactForce(i).y(), osc.contactForce(i).z());
+      const Eigen::Vector3d ca = sw.commandedAcceleration(), da = sw.desiredAcceleration(), dv = sw.desiredVelocity();
+      std::printf("\n   swing: cmd %+.1f %+.1f %+.1f ff %+.1f %+.1f %+.1f vd %+.2f %+.2f %+.2f ed %+.2f %+.2f %+.2f\n", ca.x(), ca.y(), ca.z(),
+                  da.x(), da.y(), da.z(), dv.x(), dv.y(), dv.z(), sw.errorRate().x(), sw.errorRate().y(), sw.errorRate().z());
+    }
+    std::printf("t %.3f %-28s ph %.2f qp %s plan %s | com %+.3f %+.3f %.3f | rom e %+.3f %+.3f %+.3f yd %+.3f %+.3f %.3f | "
+                "swing e %+.3f %+.3f %+.3f | rpy %+.3f %+.3f %+.3f | stance v %+.3f %+.3f %+.3f | u %+.0f %+.0f %+.0f %+.0f %+.0f / %+.0f %+.0f %+.0f %+.0f %+.0f\n",
+                t, control::toString(k.gait.state), k.modePhase, control::toString(k.qp),
+                c.hasPlan() ? toString(c.plan().status) : "-", com.x(), com.y(), com.z(), rom.error().x(), rom.error().y(),
+                rom.error().z(), rom.desiredValue().x(), rom.desiredValue().y(), rom.desiredValue().z(), sw.error().x(),
+                sw.error().y(), sw.error().z(), std::atan2(R(2, 1), R(2, 2)), std::asin(-R(2, 0)), control::yawOf(R), sv.x(), sv.y(),
+                sv.z(), u[0], u[2], u[4], u[6], u[8], u[1], u[3], u[5], u[7], u[9]);
+  };
+  const WalkResult r = loop.run(a.task, theta, a.log_file.empty() ? nullptr : &log, trace);
+
+  if (!a.quiet) {
+    std::printf("%5s %7s %5s %8s %8s %8s %7s %7s %8s %8s %10s\n", "step", "t", "foot", "stride", "desired", "planned",
+                "side", "pelvis", "yaw", "yaw_des", "torque²");
+    for (const StepRecord& s : r.steps)
+      std::printf("%5d %7.3f %5s %+8.3f %+8.3f %+8.3f %7.3f %7.3f %+8.3f %+8.3f %10.0f\n", s.index, s.time,
+                  s.stance == Stance::Left ? "L" : "R", s.stride, s.stride_desired, s.stride_planned, s.side_step,
+                  s.pelvis_height, s.yaw, s.yaw_desired, s.mean_torque_sq);
+  }
+  const WalkSummary& m = r.summary;
+  std::printf("outcome: %s at t = %.3f s%s%s\n", r.walked() ? "walked" : toString(r.outcome), r.time,
+              r.message.empty() ? "" : ": ", r.message.c_str());
+  std::printf("after %.1f s: %d steps, stride %.3f m (max error %.3f), side step %.3f m, pelvis %.3f m, yaw rate %+.3f rad/s, "
+              "torque cost %.0f N²m² per s\n",
+              a.walk.settleTime, m.steps, m.stride_mean, m.stride_max_error, m.side_step_mean, m.pelvis_height_mean,
+              m.yaw_rate, m.torque_cost_per_second);
+  int fallbacks = 0;
+  for (std::size_t i = 0; i < r.planner_status.size(); ++i)
+    if (i != static_cast<std::size_t>(PlanStatus::Solved) && i != static_cast<std::size_t>(PlanStatus::RoundoffLimited))
+      fallbacks += r.planner_status[i];
+  const StageTimes& st = r.times;
+  std::printf("planner: %d calls, %d not solved; QP failures: %ld of %ld ticks\n", r.planner_calls, fallbacks,
+              r.qp_failures, r.ticks);
+  std::printf("time: %.3f s for %.3f s simulated (real-time factor %.2f): simulation %.1f%%, model+OSC setup %.1f%%, "
+              "QP %.1f%%, planner %.1f%%\n",
+              st.total, r.time, st.realTimeFactor(r.time), 100 * st.simulation / st.total, 100 * st.model / st.total,
+              100 * st.qp / st.total, 100 * st.planner / st.total);
+  if (!a.log_file.empty()) {
+    if (!log.writeCsv(a.log_file)) std::fprintf(stderr, "walk: cannot write %s\n", a.log_file.c_str());
+    else std::printf("log: %zu rows in %s\n", log.rows(), a.log_file.c_str());
+  }
+  if (!a.steps_file.empty() && !writeSteps(a.steps_file, r))
+    std::fprintf(stderr, "walk: cannot write %s\n", a.steps_file.c_str());
+  return r.walked() ? 0 : 1;
+}

@@ -1,0 +1,161 @@
+#pragma once
+// The walking controller of the paper's Fig. 1: a time-based state machine, the
+// trajectory generators (the ROM plan, the swing foot, the regularization
+// trajectories) and the operational space controller, run every control tick.
+//
+//   state machine ─► stance, contacts, phase ─► gain ramps
+//   plan (20 Hz)  ─► ROM target ÿ_d, y_d, ẏ_d   (RomTracking, mirrored stance)
+//                 ─► footstep ─► swing spline, relative to the planned CoM
+//   task          ─► pelvis level, pelvis yaw rate, swing hip yaw, swing toe flat
+//   OSC QP        ─► joint torques u
+//
+// The planner (the policy) is not called from here: the closed loop (romrl/env/) asks
+// plannerState() for the planner's input, runs the planner at its own rate and hands the
+// plan back with setPlan(). One planner mode is a single support followed by the double
+// support after it; the state machine's double support keeps the mode's stance foot.
+//
+// Templated on romrl::DynamicModel; the legs are described by names (Cassie's by
+// default) resolved once in the constructor. update() does not allocate after the first
+// call and never throws.
+#include <Eigen/Core>
+
+#include <string>
+#include <vector>
+
+#include "romrl/control/fsm.hpp"
+#include "romrl/control/osc/osc.hpp"
+#include "romrl/control/osc/tracking.hpp"
+#include "romrl/control/trajectories/regularization.hpp"
+#include "romrl/control/trajectories/swing_foot.hpp"
+#include "romrl/planner/types.hpp"
+
+namespace romrl::control {
+
+// Where the legs are: body and joint names plus the two contact points of each foot
+// (in the foot body's frame). The defaults are Cassie's.
+struct BipedDescription {
+  std::string pelvis = "pelvis";
+  std::string foot[2] = {"toe_left", "toe_right"};
+  std::string hipYawJoint[2] = {"hip_yaw_left", "hip_yaw_right"};
+  std::string toeJoint[2] = {"toe_left", "toe_right"};
+  Eigen::Vector3d contactFront{-0.0457, 0.112, 0.0};
+  Eigen::Vector3d contactRear{0.088, 0.0, 0.0};
+  // The tracked swing point and the ROM's stance point: the midpoint of the two.
+  Eigen::Vector3d contactMid() const { return 0.5 * (contactFront + contactRear); }
+};
+
+// Gains of PIPELINE §4 (the reference's simulation gains).
+struct WalkingGains {
+  TrackingGains rom{{0.01, 0.0, 1.0}, {1.0, 0.0, 50.0}, {0.02, 0.0, 1.0}};
+  TrackingGains swingFoot{{4.0, 4.0, 4.0}, {150.0, 150.0, 200.0}, {1.0, 1.0, 1.0}};
+  TrackingGains balance{{2.0, 4.0, 0.0}, {200.0, 200.0, 0.0}, {10.0, 10.0, 0.0}};  // pelvis roll, pitch
+  TrackingGains heading{{0.0, 0.0, 0.02}, {0.0, 0.0, 0.0}, {0.0, 0.0, 10.0}};      // pelvis yaw
+  TrackingGains swingHipYaw{{0.5, 0.0, 0.0}, {80.0, 0.0, 0.0}, {0.5, 0.0, 0.0}};
+  TrackingGains swingToe{{1.0, 0.0, 0.0}, {1500.0, 0.0, 0.0}, {10.0, 0.0, 0.0}};
+  // Feedback ratios ramp over the first `rampFraction` of single support (reference).
+  double romRampFrom = 0.0, balanceRampFrom = 0.5, hipYawRampFrom = 0.0, rampFraction = 0.5;
+};
+
+struct WalkingSettings {
+  GaitTiming timing = GaitTiming::springed();
+  // The gait starts in the double support that moves the weight onto the left foot, so
+  // that a standing robot begins with a left single support.
+  GaitState initialState = GaitState::kDoubleSupportRightToLeft;
+  WalkingGains gains{};
+  OscSettings osc{};  // its groundNormal is set from the incline
+  SwingFootSettings swing{};
+  double touchdownDepth = 0.0;  // m below the ground the swing spline ends
+  BipedDescription legs{};
+  EmbeddingConfig embedding{};  // the ROM's coordinates (must match the planner's)
+};
+
+// What the controller reports of the last tick.
+struct WalkingTick {
+  GaitPhase gait{};
+  Stance modeStance = Stance::Left;
+  double modePhase = 0.0;  // elapsed fraction of the planner mode (single + double support)
+  QpStatus qp = QpStatus::kInvalidInput;
+  bool planUsed = false;   // the plan covered this tick with the right stance
+};
+
+template <DynamicModel Model>
+class WalkingController {
+ public:
+  // `incline` as the simulator's (ground normal (sin γ, 0, cos γ), plane through the
+  // origin). Throws std::invalid_argument when a configured body or joint is missing.
+  WalkingController(const Model& model, WalkingSettings settings = {}, double incline = 0.0);
+
+  // Restarts the state machine at time t0 (a new rollout).
+  void reset(double t0 = 0.0);
+  void setTask(const PlannerTask& task) noexcept { task_ = task; }
+  const PlannerTask& task() const noexcept { return task_; }
+
+  // The planner's input at time t for the state set in `data` (model.setState).
+  PlannerState plannerState(double t, typename Model::Data& data);
+  // Hands over a new plan (copied; the copy reuses its storage after the first plans).
+  void setPlan(const Plan& plan);
+  const Plan& plan() const noexcept { return plan_; }
+  bool hasPlan() const noexcept { return plan_.usable(); }
+
+  // One control tick: state machine, trajectories, OSC. The state must be set in `data`.
+  // Returns the QP status; u() keeps the last good torque when it fails.
+  QpStatus update(double t, typename Model::Data& data) noexcept;
+  const Eigen::VectorXd& u() const noexcept { return osc_.u(); }
+  const WalkingTick& lastTick() const noexcept { return tick_; }
+
+  const GaitFsm& fsm() const noexcept { return fsm_; }
+  OperationalSpaceController<Model>& osc() noexcept { return osc_; }
+  const OperationalSpaceController<Model>& osc() const noexcept { return osc_; }
+  // The tracking objectives, for traces and tuning.
+  const RomTracking<Model>& romTracking() const noexcept { return *rom_; }
+  const PointTracking<Model>& swingFootTracking() const noexcept { return *swing_; }
+  const OrientationTracking<Model>& balanceTracking() const noexcept { return *balance_; }
+  const WalkingSettings& settings() const noexcept { return settings_; }
+  double incline() const noexcept { return incline_; }
+  // Mode (planner) stance and phase at time t, from the state machine alone.
+  void modeAt(double t, Stance& stance, double& phase, GaitPhase& gait) const noexcept;
+  double modeDuration() const noexcept { return settings_.timing.single_support + settings_.timing.double_support; }
+  // World position of a foot's mid contact point for the state in `data`.
+  Eigen::Vector3d footPosition(typename Model::Data& data, Stance side) const {
+    return model_.pointPosition(data, foot_[side == Stance::Left ? 0 : 1], settings_.legs.contactMid());
+  }
+  double groundHeight(double x, double y) const noexcept { return -(normal_.x() * x + normal_.y() * y) / normal_.z(); }
+
+ private:
+  void configureContacts(const GaitPhase& g) noexcept;
+  bool planModeFor(double t, Stance stance, int& mode) const noexcept;
+  void fitSwing(double t, typename Model::Data& data) noexcept;
+  double flatToeAngle(typename Model::Data& data, int side) noexcept;
+
+  const Model& model_;
+  WalkingSettings settings_;
+  Eigen::Vector3d normal_;
+  double incline_;
+  int pelvis_, foot_[2];
+  GaitFsm fsm_;
+  OperationalSpaceController<Model> osc_;
+  RomTracking<Model>* rom_ = nullptr;
+  PointTracking<Model>* swing_ = nullptr;
+  OrientationTracking<Model>* balance_ = nullptr;
+  OrientationTracking<Model>* heading_ = nullptr;
+  JointTracking<Model>* hipYaw_ = nullptr;
+  JointTracking<Model>* toe_ = nullptr;
+  int hipYawQ_[2], hipYawV_[2], toeQ_[2], toeV_[2];
+  PlannerTask task_{};
+  Plan plan_;
+  bool planChanged_ = false;
+  // The current swing: which step it belongs to, its lift-off and spline (world frame).
+  long long swingStep_ = -1;
+  double swingT0_ = 0.0;
+  Eigen::Vector3d liftOff_ = Eigen::Vector3d::Zero(), touchdown_ = Eigen::Vector3d::Zero();
+  SwingFootTrajectory swingTraj_;
+  double headingYaw0_ = 0.0, t0_ = 0.0;
+  bool headingSet_ = false;
+  WalkingTick tick_{};
+  EmbeddingData ed_;
+  Eigen::MatrixXd Jf_, Jr_;
+};
+
+}  // namespace romrl::control
+
+#include "romrl/control/walking/walking_controller_impl.hpp"

@@ -1,0 +1,257 @@
+#pragma once
+// Definitions of WalkingController (included by walking_controller.hpp).
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string_view>
+
+namespace romrl::control {
+
+namespace detail {
+
+template <class Model>
+int requireBody(const Model& m, const std::string& name) {
+  const int b = m.bodyIndex(name);
+  if (b < 0) throw std::invalid_argument("WalkingController: the model has no body '" + name + "'");
+  return b;
+}
+
+template <class Model>
+void requireJoint(const Model& m, const std::string& name, int& qi, int& vi) {
+  static_assert(requires { m.positionIndex(std::string_view{}); m.velocityIndex(std::string_view{}); },
+                "WalkingController needs a model with positionIndex(name) and velocityIndex(name)");
+  qi = m.positionIndex(name);
+  vi = m.velocityIndex(name);
+  if (qi < 0 || vi < 0) throw std::invalid_argument("WalkingController: the model has no joint '" + name + "'");
+}
+
+// Left front, left rear, right front, right rear.
+inline std::vector<ContactPoint> footContacts(const BipedDescription& legs, const int foot[2]) {
+  return {{foot[0], legs.contactFront}, {foot[0], legs.contactRear}, {foot[1], legs.contactFront}, {foot[1], legs.contactRear}};
+}
+
+inline OscSettings withNormal(OscSettings s, const Eigen::Vector3d& n) {
+  s.groundNormal = n;
+  return s;
+}
+
+inline Eigen::Vector3d inclineNormal(double incline) { return {std::sin(incline), 0.0, std::cos(incline)}; }
+
+}  // namespace detail
+
+template <DynamicModel Model>
+WalkingController<Model>::WalkingController(const Model& model, WalkingSettings settings, double incline)
+    : model_(model),
+      settings_(std::move(settings)),
+      normal_(detail::inclineNormal(incline)),
+      incline_(incline),
+      pelvis_(detail::requireBody(model, settings_.legs.pelvis)),
+      foot_{detail::requireBody(model, settings_.legs.foot[0]), detail::requireBody(model, settings_.legs.foot[1])},
+      fsm_(settings_.timing, 0.0, settings_.initialState),
+      osc_(model, detail::footContacts(settings_.legs, foot_), detail::withNormal(settings_.osc, normal_)),
+      swingTraj_(settings_.swing),
+      Jf_(Eigen::MatrixXd::Zero(3, model.nv())),
+      Jr_(Eigen::MatrixXd::Zero(3, model.nv())) {
+  if (!std::isfinite(incline) || std::abs(incline) > 0.5)
+    throw std::invalid_argument("WalkingController: incline must be finite and within ±0.5 rad");
+  for (int s = 0; s < 2; ++s) {
+    detail::requireJoint(model, settings_.legs.hipYawJoint[s], hipYawQ_[s], hipYawV_[s]);
+    detail::requireJoint(model, settings_.legs.toeJoint[s], toeQ_[s], toeV_[s]);
+  }
+  const WalkingGains& g = settings_.gains;
+  rom_ = &osc_.template add<RomTracking<Model>>(model, g.rom, settings_.embedding);
+  if (rom_->embedding().status() != EmbeddingStatus::Ok)
+    throw std::invalid_argument("WalkingController: the ROM embedding names a body the model does not have");
+  ed_ = rom_->embedding().makeData();
+  swing_ = &osc_.template add<PointTracking<Model>>(model, "swing_foot", foot_[1], settings_.legs.contactMid(), g.swingFoot,
+                                                    TrackingFrame::PelvisYaw, /*relativeToCom=*/true);
+  balance_ = &osc_.template add<OrientationTracking<Model>>(model, "pelvis_balance", pelvis_, g.balance, TrackingFrame::PelvisYaw);
+  heading_ = &osc_.template add<OrientationTracking<Model>>(model, "pelvis_heading", pelvis_, g.heading, TrackingFrame::PelvisYaw);
+  hipYaw_ = &osc_.template add<JointTracking<Model>>(model, "swing_hip_yaw", hipYawQ_[1], hipYawV_[1], g.swingHipYaw);
+  toe_ = &osc_.template add<JointTracking<Model>>(model, "swing_toe", toeQ_[1], toeV_[1], g.swingToe);
+  plan_.modes.reserve(8);
+  reset(0.0);
+}
+
+template <DynamicModel Model>
+void WalkingController<Model>::reset(double t0) {
+  fsm_ = GaitFsm(settings_.timing, t0, settings_.initialState);
+  t0_ = t0;
+  headingSet_ = false;
+  swingStep_ = -1;
+  planChanged_ = false;
+  plan_.n_modes = 0;
+  plan_.status = PlanStatus::InvalidInput;
+  tick_ = WalkingTick{};
+}
+
+template <DynamicModel Model>
+void WalkingController<Model>::modeAt(double t, Stance& stance, double& phase, GaitPhase& g) const noexcept {
+  g = fsm_.at(t);
+  const double Tss = settings_.timing.single_support;
+  double elapsed = g.time_in_state;
+  switch (g.state) {
+    case GaitState::kLeftSupport: stance = Stance::Left; break;
+    case GaitState::kDoubleSupportLeftToRight: stance = Stance::Left, elapsed += Tss; break;
+    case GaitState::kRightSupport: stance = Stance::Right; break;
+    case GaitState::kDoubleSupportRightToLeft: stance = Stance::Right, elapsed += Tss; break;
+  }
+  phase = std::clamp(elapsed / modeDuration(), 0.0, 0.999);
+}
+
+template <DynamicModel Model>
+PlannerState WalkingController<Model>::plannerState(double t, typename Model::Data& data) {
+  PlannerState s;
+  GaitPhase g;
+  modeAt(t, s.stance, s.phase, g);
+  rom_->embedding().compute(data, s.stance, ed_);
+  s.time = t;
+  s.y = ed_.y;
+  s.ydot = ed_.ydot;
+  s.stance_foot_world = ed_.foot_position;
+  s.pelvis_yaw = ed_.yaw;
+  return s;
+}
+
+template <DynamicModel Model>
+void WalkingController<Model>::setPlan(const Plan& plan) {
+  plan_ = plan;
+  planChanged_ = true;
+}
+
+template <DynamicModel Model>
+bool WalkingController<Model>::planModeFor(double t, Stance stance, int& mode) const noexcept {
+  if (!plan_.usable()) return false;
+  // The mode that contains t with the stance of the state machine (a delayed plan may
+  // still start in the previous mode).
+  for (int i = 0; i < plan_.n_modes; ++i) {
+    const PlanMode& m = plan_.modes[static_cast<std::size_t>(i)];
+    if (m.stance == stance && t >= m.t0 - 1e-9 && (t <= m.tEnd() + 1e-9 || i == plan_.n_modes - 1)) {
+      mode = i;
+      return true;
+    }
+  }
+  return false;
+}
+
+template <DynamicModel Model>
+void WalkingController<Model>::configureContacts(const GaitPhase& g) noexcept {
+  const bool left = g.stance != StanceFoot::kRight;
+  const bool right = g.stance != StanceFoot::kLeft;
+  osc_.setContactActive(0, left);
+  osc_.setContactActive(1, left);
+  osc_.setContactActive(2, right);
+  osc_.setContactActive(3, right);
+}
+
+template <DynamicModel Model>
+void WalkingController<Model>::fitSwing(double t, typename Model::Data& /*data*/) noexcept {
+  const double Tss = settings_.timing.single_support;
+  int mode = 0;
+  const Stance stance = tick_.modeStance;
+  if (planModeFor(t, stance, mode)) {
+    const Eigen::Vector3d& p = plan_.footsteps_world[static_cast<std::size_t>(mode)];
+    touchdown_ = Eigen::Vector3d(p.x(), p.y(), groundHeight(p.x(), p.y()) - settings_.touchdownDepth);
+  } else if (swingStep_ < 0 || !std::isfinite(touchdown_.x())) {
+    touchdown_ = liftOff_;
+  }
+  const double speed = task_.stride_length / std::max(modeDuration(), 1e-3);
+  swingTraj_.fit(swingT0_, Tss, liftOff_, touchdown_, task_.ground_incline, speed);
+  planChanged_ = false;
+}
+
+template <DynamicModel Model>
+double WalkingController<Model>::flatToeAngle(typename Model::Data& data, int side) noexcept {
+  // One Newton step on n·(front − rear) = 0 in the toe angle: the foot parallel to the
+  // ground (on an incline too).
+  const int b = foot_[side];
+  const Eigen::Vector3d d = model_.pointPosition(data, b, settings_.legs.contactFront) -
+                            model_.pointPosition(data, b, settings_.legs.contactRear);
+  model_.pointJacobian(data, b, settings_.legs.contactFront, Jf_);
+  model_.pointJacobian(data, b, settings_.legs.contactRear, Jr_);
+  const double e = normal_.dot(d);
+  const double de = normal_.dot(Jf_.col(toeV_[side]) - Jr_.col(toeV_[side]));
+  const double q = model_.q(data)[toeQ_[side]];
+  if (!(std::abs(de) > 1e-6)) return q;
+  return q - std::clamp(e / de, -0.5, 0.5);
+}
+
+template <DynamicModel Model>
+QpStatus WalkingController<Model>::update(double t, typename Model::Data& data) noexcept {
+  GaitPhase g;
+  Stance stance;
+  double modePhase;
+  modeAt(t, stance, modePhase, g);
+  tick_.gait = g;
+  tick_.modeStance = stance;
+  tick_.modePhase = modePhase;
+  configureContacts(g);
+  const bool single = g.stance != StanceFoot::kBoth;
+  const WalkingGains& gains = settings_.gains;
+
+  // ROM: the plan's CoM trajectory in the mode's coordinates.
+  rom_->setStance(stance);
+  int mode = 0;
+  tick_.planUsed = planModeFor(t, stance, mode);
+  if (tick_.planUsed) {
+    const RomSample r = plan_.rom(t);
+    if (r.stance == stance) rom_->setDesired(r.y, r.ydot, r.yddot);
+  } else if (!plan_.usable()) {
+    rom_->setDesired(rom_->embedding().position(data, stance));
+  }
+  rom_->setRatio(single ? phaseRamp(g.phase, gains.romRampFrom, 1.0, gains.rampFraction) : 1.0);
+
+  // Pelvis: level, yaw following the turning rate (plus the task's yaw offset).
+  const Eigen::Matrix3d Rp = model_.bodyRotation(data, pelvis_);
+  const double yaw = yawOf(Rp);
+  if (!headingSet_) {
+    headingYaw0_ = yaw;
+    headingSet_ = true;
+  }
+  const double yawDes = headingYaw0_ + task_.turning_rate * (t - t0_) + task_.yaw_offset;
+  const Eigen::Matrix3d Rd = yawRotation(yawDes);
+  balance_->setDesiredRotation(Rd);
+  heading_->setDesiredRotation(Rd);
+  heading_->setDesired(Eigen::Vector3d::Zero(), Eigen::Vector3d(0.0, 0.0, task_.turning_rate));
+  balance_->setRatio(single ? phaseRamp(g.phase, gains.balanceRampFrom, 1.0, gains.rampFraction) : 1.0);
+
+  // Swing leg: foot on the spline relative to the planned CoM, hip yaw 0, toe flat.
+  swing_->setActive(single);
+  hipYaw_->setActive(single);
+  toe_->setActive(single);
+  if (single) {
+    const int side = stance == Stance::Left ? 1 : 0;
+    const Stance swingSide = stance == Stance::Left ? Stance::Right : Stance::Left;
+    if (g.step != swingStep_) {
+      swingStep_ = g.step;
+      swingT0_ = g.last_switch_time;
+      liftOff_ = footPosition(data, swingSide);
+      planChanged_ = true;
+    }
+    if (planChanged_) fitSwing(t, data);
+    const SplineSample s = swingTraj_.sample(t);
+    Eigen::Vector3d c, cd, cdd;
+    if (tick_.planUsed) {
+      const WorldSample w = plan_.comWorld(t);
+      c = w.position, cd = w.velocity, cdd = w.acceleration;
+    } else {
+      c = model_.comPosition(data), cd = model_.comVelocity(data), cdd.setZero();
+    }
+    const Eigen::Matrix3d Ry = yawRotation(yaw);
+    swing_->setBody(foot_[side], settings_.legs.contactMid());
+    swing_->setDesired(Ry.transpose() * (s.position - c), Ry.transpose() * (s.velocity - cd),
+                       Ry.transpose() * (s.acceleration - cdd));
+    TrackingGains sg = gains.swingFoot;
+    sg.Kp.z() *= swingTraj_.zGainScale(t);
+    swing_->setGains(sg);
+    hipYaw_->setJoint(hipYawQ_[side], hipYawV_[side]);
+    hipYaw_->setDesired(Eigen::Vector3d::Zero());
+    hipYaw_->setRatio(phaseRamp(g.phase, gains.hipYawRampFrom, 1.0, gains.rampFraction));
+    toe_->setJoint(toeQ_[side], toeV_[side]);
+    toe_->setDesired(Eigen::Vector3d(flatToeAngle(data, side), 0.0, 0.0));
+  }
+  tick_.qp = osc_.solve(data);
+  return tick_.qp;
+}
+
+}  // namespace romrl::control
