@@ -351,3 +351,27 @@ TEST_CASE("on an incline the height target follows the slope and footsteps land 
   REQUIRE(step.z() == Approx(slope * p.footsteps_local[0].x()));
   REQUIRE(step.z() < 0.0);
 }
+
+TEST_CASE("in double support the first footstep can be fixed to the foot already down", "[planner]") {
+  for (Stance stance : {Stance::Left, Stance::Right}) {
+    INFO((stance == Stance::Left ? "left" : "right"));
+    RomPlanner<LipMonomial2> planner;
+    PlannerState s = midStance(0.8, stance);
+    const Eigen::Matrix3d R = Eigen::AngleAxisd(s.pelvis_yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    // The other foot 0.12 m ahead and 0.25 m to the side (to the right of a left stance foot).
+    const double side = stance == Stance::Left ? -0.25 : 0.25;
+    s.first_footstep_fixed = true;
+    s.first_footstep_world = s.stance_foot_world + R * Eigen::Vector3d(0.12, side, 0.0);
+    const Plan& p = planner.plan(s, walkTask(), ReducedOrderModel<LipMonomial2>::lipTheta());
+    REQUIRE_FALSE(p.fallback);
+    CHECK((p.footsteps_world[0] - s.first_footstep_world).head<2>().norm() < 1e-9);
+    CHECK(p.footsteps_local[0].x() == Approx(0.12));
+    CHECK(p.footsteps_local[0].y() == Approx(-0.25));
+    // Without the flag the planner moves that footstep.
+    PlannerState free = s;
+    free.first_footstep_fixed = false;
+    planner.reset();
+    const Plan& q = planner.plan(free, walkTask(), ReducedOrderModel<LipMonomial2>::lipTheta());
+    CHECK((q.footsteps_world[0] - s.first_footstep_world).head<2>().norm() > 1e-3);
+  }
+}

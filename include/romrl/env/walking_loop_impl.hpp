@@ -124,6 +124,11 @@ WalkResult WalkingLoop<P, SimVariant, ControlVariant>::run(const PlannerTask& ta
       ps_in.ydot = embeddingData_.ydot;
       ps_in.stance_foot_world = embeddingData_.foot_position;
       ps_in.pelvis_yaw = embeddingData_.yaw;
+      if (gp.stance == control::StanceFoot::kBoth) {
+        // Double support: the next stance foot is down; the plan keeps it there.
+        ps_in.first_footstep_fixed = true;
+        ps_in.first_footstep_world = embedding_.footPosition(simData_, otherStance(ps_in.stance));
+      }
       const Plan& plan = planner_.plan(ps_in, task, theta);
       ++res.planner_calls;
       ++res.planner_status[static_cast<std::size_t>(plan.status)];

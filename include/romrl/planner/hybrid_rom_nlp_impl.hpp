@@ -176,6 +176,20 @@ bool HybridRomNlp<A>::configure(const PlannerState& s, const PlannerTask& task, 
     lb_[foot_var_ + 2 * i + 1] = b.footstep_y_min;
     ub_[foot_var_ + 2 * i + 1] = b.footstep_y_max;
   }
+  if (s.first_footstep_fixed) {
+    // The first touchdown already happened (double support): its footstep is the
+    // measured foot, in mode 0's frame, held within the footstep bounds.
+    const double c = std::cos(mode_yaw_[0]), sn = std::sin(mode_yaw_[0]);
+    const Eigen::Vector3d d = s.first_footstep_world - s.stance_foot_world;
+    const double lx = c * d.x() + sn * d.y();
+    const double ly = stanceSign(s.stance) * (-sn * d.x() + c * d.y());
+    for (int k = 0; k < 2; ++k) {
+      double& l = lb_[foot_var_ + k];
+      double& u = ub_[foot_var_ + k];
+      const double v = std::clamp(k == 0 ? lx : ly, l, u);
+      l = u = v;
+    }
+  }
 
   // Targets.
   z_des_ = task.com_height;

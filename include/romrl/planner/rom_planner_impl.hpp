@@ -70,6 +70,7 @@ PlannerState RomPlanner<A>::sanitized(PlannerState s, const PlannerTask& t, cons
                               : Eigen::Vector3d::Zero();
   if (!s.stance_foot_world.allFinite()) s.stance_foot_world.setZero();
   s.pelvis_yaw = fix(s.pelvis_yaw, 0.0);
+  if (!s.first_footstep_world.allFinite()) s.first_footstep_fixed = false;
   return s;
 }
 

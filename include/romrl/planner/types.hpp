@@ -33,6 +33,10 @@ struct PlannerState {
   Eigen::Vector3d ydot = Eigen::Vector3d::Zero();
   Eigen::Vector3d stance_foot_world = Eigen::Vector3d::Zero();  // contact point, world
   double pelvis_yaw = 0.0;                                      // rad, world
+  // In the double support that ends a mode the next stance foot is already down: the
+  // first footstep is then fixed to it instead of being planned.
+  bool first_footstep_fixed = false;
+  Eigen::Vector3d first_footstep_world = Eigen::Vector3d::Zero();  // its contact point, world
 };
 
 struct PlannerWeights {

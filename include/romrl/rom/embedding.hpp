@@ -95,6 +95,9 @@ class RomEmbedding {
     return d;
   }
 
+  // World position of a foot's contact point (the ROM's stance point of that side).
+  Eigen::Vector3d footPosition(typename Robot::Data& robot_data, Stance side) const { return footPoint(robot_data, side); }
+
   // Position only (cheap): y = r(q) for the robot state already set in robot_data.
   Eigen::Vector3d position(typename Robot::Data& robot_data, Stance stance) const {
     const auto& R = robot_->bodyRotation(robot_data, pelvis_);

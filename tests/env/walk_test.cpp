@@ -1,0 +1,161 @@
+// The closed walking loop: real Simbody model, real NLopt plans, real OSC QPs, real
+// rollouts (shorter than the acceptance walks).
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <limits>
+
+#include "romrl/env.hpp"
+#include "romrl/rom.hpp"
+#include "support/alloc_counter.hpp"
+
+using namespace romrl;
+
+namespace {
+
+using Rom = LipMonomial2;
+using Loop = WalkingLoop<RomPlanner<Rom>>;
+
+const Cassie& springed() {
+  static const Cassie m;
+  return m;
+}
+const CassieFixedSpring& fixedSpring() {
+  static const CassieFixedSpring m;
+  return m;
+}
+
+WalkResult walk(double stride, double duration, WalkOptions o = {}) {
+  o.duration = duration;
+  RomPlanner<Rom> planner(ReducedOrderModel<Rom>{}, walkingPlannerOptions(o.controller));
+  Loop loop(springed(), fixedSpring(), planner, o);
+  PlannerTask task;
+  task.stride_length = stride;
+  return loop.run(task, ReducedOrderModel<Rom>::lipTheta());
+}
+
+}  // namespace
+
+TEST_CASE("state map: the springed Cassie onto the fixed-spring model, knee springs folded", "[walk]") {
+  const Cassie& s = springed();
+  const CassieFixedSpring& f = fixedSpring();
+  StateMap map(s, f);
+  CHECK(map.nq() == f.nq());
+  CHECK(map.nv() == f.nv());
+  Eigen::VectorXd q = standingPose(s, 0.0).q, v = Eigen::VectorXd::LinSpaced(s.nv(), -1.0, 1.0);
+  Eigen::VectorXd qf(f.nq()), vf(f.nv());
+  map.map(q, v, qf, vf);
+  CHECK(qf[f.positionIndex("knee_left")] == q[s.positionIndex("knee_left")]);
+  map.fold(s, f, "knee_joint_left", "knee_left");
+  map.map(q, v, qf, vf);
+  CHECK(qf[f.positionIndex("knee_left")] == Approx(q[s.positionIndex("knee_left")] + q[s.positionIndex("knee_joint_left")]));
+  CHECK(vf[f.velocityIndex("knee_left")] == Approx(v[s.velocityIndex("knee_left")] + v[s.velocityIndex("knee_joint_left")]));
+  CHECK(vf[f.velocityIndex("hip_pitch_right")] == v[s.velocityIndex("hip_pitch_right")]);
+  // Folding moves the foot to within millimetres of the springed kinematics.
+  auto ds = s.makeData();
+  auto df = f.makeData();
+  s.setState(ds, q, Eigen::VectorXd::Zero(s.nv()));
+  f.setState(df, qf, Eigen::VectorXd::Zero(f.nv()));
+  const Eigen::Vector3d toeS = s.pointPosition(ds, s.toeBody(Side::Left), Cassie::toeMid());
+  const Eigen::Vector3d toeF = f.pointPosition(df, f.toeBody(Side::Left), CassieFixedSpring::toeMid());
+  CHECK((toeS - toeF).norm() < 0.01);
+  // The reverse direction has coordinates the source lacks.
+  CHECK_THROWS_AS(StateMap(f, s), std::invalid_argument);
+  CHECK_THROWS_AS(map.fold(s, f, "no_such_joint", "knee_left"), std::invalid_argument);
+}
+
+TEST_CASE("walking controller: no heap allocation per control tick", "[walk]") {
+  const Cassie& s = springed();
+  const CassieFixedSpring& f = fixedSpring();
+  control::WalkingController<CassieFixedSpring> ctrl(f);
+  RomPlanner<Rom> planner(ReducedOrderModel<Rom>{}, walkingPlannerOptions());
+  StateMap map(s, f);
+  const StandingPose pose = standingPose(s, 0.0);
+  Eigen::VectorXd qf(f.nq()), vf(f.nv());
+  map.map(pose.q, pose.v, qf, vf);
+  auto d = f.makeData();
+  f.setState(d, qf, vf);
+  ctrl.setPlan(planner.plan(ctrl.plannerState(0.0, d), PlannerTask{}, ReducedOrderModel<Rom>::lipTheta()));
+  REQUIRE(ctrl.update(0.0, d) == control::QpStatus::kOptimal);
+  REQUIRE(ctrl.update(0.15, d) == control::QpStatus::kOptimal);  // a single support: the swing spline is fitted
+  const Plan plan = planner.plan(ctrl.plannerState(0.15, d), PlannerTask{}, ReducedOrderModel<Rom>::lipTheta());
+  ctrl.setPlan(plan);
+  int optimal = 0;
+  {
+    test::AllocationScope scope;
+    for (int k = 0; k < 50; ++k) {
+      vf[3] = 0.001 * k;
+      f.setState(d, qf, vf);
+      optimal += ctrl.update(0.1 + 0.004 * k, d) == control::QpStatus::kOptimal;  // double and single support
+      ctrl.setPlan(plan);  // same sizes: the copy reuses its storage
+    }
+    CHECK(scope.count() == 0);
+  }
+  CHECK(optimal == 50);
+  CHECK(ctrl.lastTick().gait.state == control::GaitState::kLeftSupport);
+}
+
+TEST_CASE("walking loop: the LIP walks in place 4 s, deterministically", "[walk][sim]") {
+  const WalkResult r = walk(0.0, 4.0);
+  INFO(r.message);
+  REQUIRE(r.walked());
+  CHECK(r.time == Approx(4.0));
+  CHECK(r.qp_failures == 0);
+  CHECK(r.planner_calls == 80);
+  // Touchdowns every 0.4 s, alternating feet, with the feet apart and the pelvis up.
+  REQUIRE(r.steps.size() == 9);
+  for (std::size_t i = 0; i < r.steps.size(); ++i) {
+    CHECK(r.steps[i].time == Approx(0.4 * static_cast<double>(i + 1)).margin(1e-6));
+    CHECK(r.steps[i].stance == (i % 2 == 0 ? Stance::Left : Stance::Right));
+    CHECK(r.steps[i].pelvis_height > 0.8);
+    CHECK(r.steps[i].side_step > 0.02);
+    CHECK(std::abs(r.steps[i].stride) < 0.45);
+  }
+  int solved = r.planner_status[static_cast<std::size_t>(PlanStatus::Solved)] +
+               r.planner_status[static_cast<std::size_t>(PlanStatus::RoundoffLimited)];
+  CHECK(solved >= 70);
+  CHECK(r.torque_cost > 0.0);
+  CHECK(r.times.total > 0.0);
+  // The same task and θ give the same rollout.
+  const WalkResult again = walk(0.0, 4.0);
+  REQUIRE(again.steps.size() == r.steps.size());
+  CHECK(again.torque_cost == r.torque_cost);
+  for (std::size_t i = 0; i < r.steps.size(); ++i) CHECK(again.steps[i].stride == r.steps[i].stride);
+}
+
+TEST_CASE("walking loop: a task the robot cannot do ends as a fall, bad input as a message", "[walk][sim]") {
+  SECTION("motors too weak to carry the robot: a fall, not a crash") {
+    WalkOptions o;
+    o.controller.osc.torqueLimits = Eigen::VectorXd::Constant(10, 2.0);
+    o.sim.saturate = true;
+    const WalkResult r = walk(0.1, 3.0, o);
+    CHECK(r.outcome == Outcome::Fallen);
+    CHECK(r.time < 3.0);
+    CHECK_FALSE(r.message.empty());
+  }
+  SECTION("θ of the wrong size") {
+    RomPlanner<Rom> planner(ReducedOrderModel<Rom>{}, walkingPlannerOptions());
+    Loop loop(springed(), fixedSpring(), planner, {});
+    const WalkResult r = loop.run(PlannerTask{}, Eigen::VectorXd::Zero(7));
+    CHECK(r.outcome == Outcome::Diverged);
+    CHECK(r.message.find("theta") != std::string::npos);
+  }
+  SECTION("NaN θ: every plan falls back, the rollout still ends with an outcome") {
+    RomPlanner<Rom> planner(ReducedOrderModel<Rom>{}, walkingPlannerOptions());
+    WalkOptions o;
+    o.duration = 1.0;
+    Loop loop(springed(), fixedSpring(), planner, o);
+    Eigen::VectorXd theta = ReducedOrderModel<Rom>::lipTheta();
+    theta[3] = std::numeric_limits<double>::quiet_NaN();
+    const WalkResult r = loop.run(PlannerTask{}, theta);
+    CHECK(r.planner_status[static_cast<std::size_t>(PlanStatus::InvalidTheta)] == r.planner_calls);
+    CHECK(r.time > 0.0);
+  }
+  SECTION("an incline out of range") {
+    RomPlanner<Rom> planner(ReducedOrderModel<Rom>{}, walkingPlannerOptions());
+    Loop loop(springed(), fixedSpring(), planner, {});
+    PlannerTask t;
+    t.ground_incline = 0.9;
+    CHECK(loop.run(t, ReducedOrderModel<Rom>::lipTheta()).outcome == Outcome::Diverged);
+  }
+}
