@@ -7,6 +7,10 @@
 #include <cstdio>
 #include <cstdlib>
 
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <Eigen/QR>
+
 #include "romrl/sim.hpp"
 #include "support/alloc_counter.hpp"
 
@@ -61,7 +65,9 @@ struct StandOsc {
   ComTracking<Model>* com;
   OrientationTracking<Model>* pelvis;
   StandOsc(const Model& m, const Eigen::Vector3d& comTarget, const StandTune& t = {}, double incline = 0.0)
-      : osc(m, toeContacts(m), withIncline(t.settings(), incline)) {
+      : StandOsc(m, comTarget, withIncline(t.settings(), incline), t) {}
+  StandOsc(const Model& m, const Eigen::Vector3d& comTarget, const OscSettings& settings, const StandTune& t)
+      : osc(m, toeContacts(m), settings) {
     com = &osc.add<ComTracking<Model>>(m, TrackingGains{Eigen::Vector3d::Constant(t.comW), Eigen::Vector3d::Constant(t.comKp),
                                                         Eigen::Vector3d::Constant(t.comKd)});
     com->setDesired(comTarget);
@@ -301,4 +307,214 @@ TEST_CASE("tracking objectives: J and J̇v against finite differences; the walki
   const auto [rd, rl] = residuals(m, d, osc);
   CHECK(rd < 1e-6);
   CHECK(rl < 1e-8);
+}
+
+namespace {
+
+double relativeDifference(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+  return (a - b).norm() / std::max(b.norm(), 1e-300);
+}
+
+Eigen::VectorXd stackedForces(const Osc& osc) {
+  Eigen::VectorXd f(3 * osc.nContacts());
+  for (int i = 0; i < osc.nContacts(); ++i) f.segment<3>(3 * i) = osc.contactForce(i);
+  return f;
+}
+
+}  // namespace
+
+TEST_CASE("OSC QP: the reduced formulation gives the full formulation's solution", "[osc]") {
+  const Model& m = cassieModel();
+  const StandingPose pose = standingPose(m, 0.0);
+  REQUIRE(pose.converged);
+  auto d = m.makeData();
+  Eigen::VectorXd v = 0.1 * Eigen::VectorXd::LinSpaced(m.nv(), -1.0, 1.0);
+  v[1] = 0.2;
+  v[3] = 0.1;
+  m.setState(d, pose.q, v);
+  const Eigen::Vector3d target = m.comPosition(d) + Eigen::Vector3d(0.01, -0.005, -0.02);
+  struct Case {
+    const char* name;
+    bool doubleSupport;
+    double torqueLimit;  // 0: the model's limits
+  };
+  for (const Case& c : {Case{"double support", true, 0.0}, Case{"left single support", false, 0.0},
+                        Case{"double support, 5 N m limits", true, 5.0},
+                        Case{"left single support, 20 N m limits", false, 20.0}}) {
+    INFO(c.name);
+    const StandTune tune;
+    OscSettings set = tune.settings();
+    if (c.torqueLimit > 0) set.torqueLimits = Eigen::VectorXd::Constant(m.nu(), c.torqueLimit);
+    set.formulation = OscFormulation::Full;
+    StandOsc full(m, target, set, tune);
+    set.formulation = OscFormulation::Reduced;
+    StandOsc reduced(m, target, set, tune);
+    for (StandOsc* s : {&full, &reduced}) {
+      s->osc.setContactActive(2, c.doubleSupport);
+      s->osc.setContactActive(3, c.doubleSupport);
+    }
+    // A cold solve, then a warm one at a nearby state (the active set carried over).
+    for (int tick = 0; tick < 2; ++tick) {
+      INFO("tick " << tick);
+      Eigen::VectorXd vt = v;
+      vt[4] += 0.05 * tick;
+      m.setState(d, pose.q, vt);
+      REQUIRE(full.osc.solve(d) == QpStatus::kOptimal);
+      REQUIRE(reduced.osc.solve(d) == QpStatus::kOptimal);
+      CHECK(reduced.osc.qpInfo().warm_started == (tick == 1));
+      const int nc = c.doubleSupport ? 4 : 2;
+      CHECK(full.osc.nVariables() == m.nv() + m.nu() + 6 * nc + m.nLoop());
+      CHECK(reduced.osc.nVariables() == m.nu() + 3 * nc + m.nLoop());
+      const double du = relativeDifference(reduced.osc.u(), full.osc.u());
+      const double df = relativeDifference(stackedForces(reduced.osc), stackedForces(full.osc));
+      const double dv = relativeDifference(reduced.osc.vdot(), full.osc.vdot());
+      const double dh = relativeDifference(reduced.osc.loopForces(), full.osc.loopForces());
+      const double ds = relativeDifference(reduced.osc.contactSlack(), full.osc.contactSlack());
+      INFO("relative differences: u " << du << ", contact forces " << df << ", vdot " << dv << ", loop forces " << dh
+                                      << ", contact slack " << ds);
+      CHECK(du < 1e-6);
+      CHECK(df < 1e-6);
+      CHECK(dv < 1e-6);
+      CHECK(dh < 1e-6);
+      CHECK(ds < 1e-6);
+      CHECK(reduced.osc.contactSlack().size() == 3 * nc);
+      // The objectives differ by the eliminated constant; the active sets must match.
+      CHECK(reduced.osc.qpInfo().active_count == full.osc.qpInfo().active_count);
+      const auto [rd, rl] = residuals(m, d, reduced.osc);
+      CHECK(rd < 1e-6);
+      CHECK(rl < 1e-8);
+      if (c.torqueLimit > 0) {
+        CHECK((reduced.osc.u().cwiseAbs().array() - c.torqueLimit).maxCoeff() <= 1e-9);
+        CHECK((reduced.osc.u().cwiseAbs().array() - c.torqueLimit).maxCoeff() > -1e-9);  // binding
+      }
+    }
+  }
+}
+
+namespace {
+
+struct Conditioning {
+  double minEig, maxEig, minRelativePivot;  // of the Hessian on the null space of the equalities
+};
+
+// Z = orthonormal basis of null(Aeq); spectrum and Cholesky pivots (relative to the
+// largest diagonal entry, as QpSolver's convexity test) of ZᵀHZ.
+Conditioning reducedHessianConditioning(const Eigen::MatrixXd& H, const Eigen::MatrixXd& Aeq) {
+  const Eigen::Index n = H.rows(), r = Aeq.rows();
+  Eigen::HouseholderQR<Eigen::MatrixXd> qr(Aeq.transpose());
+  const Eigen::MatrixXd Q = qr.householderQ() * Eigen::MatrixXd::Identity(n, n);
+  const Eigen::MatrixXd Z = Q.rightCols(n - r);
+  const Eigen::MatrixXd Hr = Z.transpose() * H * Z;
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(Hr);
+  Eigen::LLT<Eigen::MatrixXd> llt(Hr);
+  const Eigen::VectorXd piv = llt.matrixL().toDenseMatrix().diagonal().array().square();
+  return {es.eigenvalues().minCoeff(), es.eigenvalues().maxCoeff(), piv.minCoeff() / Hr.diagonal().maxCoeff()};
+}
+
+}  // namespace
+
+// Hidden: the spectrum of both formulations' reduced Hessians at the stand (docs/control.md).
+TEST_CASE("OSC QP conditioning of both formulations", "[.conditioning]") {
+  const Model& m = cassieModel();
+  const StandingPose pose = standingPose(m, 0.0);
+  auto d = m.makeData();
+  m.setState(d, pose.q, pose.v);
+  const int nv = m.nv(), nu = m.nu(), nl = m.nLoop();
+  const StandTune tune;
+  const OscSettings set = tune.settings();
+  StandOsc s(m, m.comPosition(d), set, tune);
+  for (int nc : {4, 2}) {
+    s.osc.setContactActive(2, nc == 4);
+    s.osc.setContactActive(3, nc == 4);
+    REQUIRE(s.osc.solve(d) == QpStatus::kOptimal);  // evaluates the objectives
+    Eigen::MatrixXd M(nv, nv), B(nv, nu), Jh(nl, nv), Jc(3 * nc, nv), Jp(3, nv);
+    m.massMatrix(d, M);
+    m.actuationMatrix(B);
+    m.loopConstraintJacobian(d, Jh);
+    const auto contacts = toeContacts(m);
+    for (int i = 0; i < nc; ++i) {
+      m.pointJacobian(d, contacts[static_cast<std::size_t>(i)].body, contacts[static_cast<std::size_t>(i)].offset, Jp);
+      Jc.middleRows(3 * i, 3) = Jp;
+    }
+    Eigen::MatrixXd Hv = 2.0 * set.wAccel * Eigen::MatrixXd::Identity(nv, nv);
+    for (int k = 0; k < s.osc.objectiveCount(); ++k) {
+      auto& o = s.osc.objective(k);
+      if (!o.active()) continue;
+      const Eigen::MatrixXd J = o.J().topRows(o.dim());
+      Hv += 2.0 * J.transpose() * o.weight().head(o.dim()).asDiagonal() * J;
+    }
+    // Full: x = [v̇ | u | λc | λh | ε].
+    const int n = nv + nu + 6 * nc + nl, iu = nv, il = iu + nu, ih = il + 3 * nc, ie = ih + nl;
+    Eigen::MatrixXd H = Eigen::MatrixXd::Zero(n, n), A = Eigen::MatrixXd::Zero(nv + nl + 3 * nc, n);
+    H.topLeftCorner(nv, nv) = Hv;
+    H.diagonal().segment(iu, nu).setConstant(2.0 * set.wInput);
+    H.diagonal().segment(il, 3 * nc).setConstant(2.0 * set.wForce);
+    H.diagonal().segment(ie, 3 * nc).setConstant(2.0 * set.wSoftContact);
+    A.topLeftCorner(nv, nv) = M;
+    A.block(0, iu, nv, nu) = -B;
+    A.block(0, il, nv, 3 * nc) = -Jc.transpose();
+    A.block(0, ih, nv, nl) = -Jh.transpose();
+    A.block(nv, 0, nl, nv) = Jh;
+    A.block(nv + nl, 0, 3 * nc, nv) = Jc;
+    A.block(nv + nl, ie, 3 * nc, 3 * nc) = -Eigen::MatrixXd::Identity(3 * nc, 3 * nc);
+    const Conditioning cf = reducedHessianConditioning(H, A);
+    // Reduced: z = [u | λc | λh], v̇ = M⁻¹S z + a₀.
+    const int nz = nu + 3 * nc + nl;
+    Eigen::MatrixXd S(nv, nz);
+    S << B, Jc.transpose(), Jh.transpose();
+    const Eigen::MatrixXd Az = M.llt().solve(S);
+    Eigen::MatrixXd Hz = Az.transpose() * (Hv + 2.0 * set.wSoftContact * Jc.transpose() * Jc) * Az;
+    Hz = 0.5 * (Hz + Hz.transpose()).eval();
+    Hz.diagonal().head(nu).array() += 2.0 * set.wInput;
+    Hz.diagonal().segment(nu, 3 * nc).array() += 2.0 * set.wForce;
+    const Conditioning cr = reducedHessianConditioning(Hz, Jh * Az);
+    const Eigen::VectorXd D = Hz.diagonal().cwiseSqrt().cwiseInverse();
+    const Conditioning cs = reducedHessianConditioning(D.asDiagonal() * Hz * D.asDiagonal(), Jh * Az * D.asDiagonal());
+    std::printf("  diag(Hz) u:");
+    for (int j = 0; j < nu; ++j) std::printf(" %.3g", Hz(j, j));
+    std::printf("\n  diag(Hz) lambda:");
+    for (int j = nu; j < nz; ++j) std::printf(" %.3g", Hz(j, j));
+    std::printf("\n  scaled  n %d: Z'HZ eig [%.3g, %.3g] cond %.3g, min relative Cholesky pivot %.3g\n", nz, cs.minEig,
+                cs.maxEig, cs.maxEig / cs.minEig, cs.minRelativePivot);
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> esM(M);
+    std::printf("contacts %d: M eig [%.3g, %.3g]; |M^-1|max %.3g\n", nc, esM.eigenvalues().minCoeff(),
+                esM.eigenvalues().maxCoeff(), M.inverse().cwiseAbs().maxCoeff());
+    std::printf("  full    n %d: Z'HZ eig [%.3g, %.3g] cond %.3g, min relative Cholesky pivot %.3g\n", n, cf.minEig,
+                cf.maxEig, cf.maxEig / cf.minEig, cf.minRelativePivot);
+    std::printf("  reduced n %d: Z'HZ eig [%.3g, %.3g] cond %.3g, min relative Cholesky pivot %.3g\n", nz, cr.minEig,
+                cr.maxEig, cr.maxEig / cr.minEig, cr.minRelativePivot);
+    CHECK(cr.minEig > 0.0);
+  }
+}
+
+// Hidden: how much each formulation's solution moves when the state moves by one ulp.
+TEST_CASE("OSC QP sensitivity to rounding", "[.conditioning]") {
+  const Model& m = cassieModel();
+  const StandingPose pose = standingPose(m, 0.0);
+  auto d = m.makeData();
+  Eigen::VectorXd v = 0.1 * Eigen::VectorXd::LinSpaced(m.nv(), -1.0, 1.0);
+  v[1] = 0.2;
+  v[3] = 0.1;
+  m.setState(d, pose.q, v);
+  const Eigen::Vector3d target = m.comPosition(d) + Eigen::Vector3d(0.01, -0.005, -0.02);
+  Eigen::VectorXd q1 = pose.q, v1 = v;
+  for (int i = 0; i < q1.size(); ++i) q1[i] = std::nextafter(q1[i], 10.0);
+  for (int i = 0; i < v1.size(); ++i) v1[i] = std::nextafter(v1[i], 10.0);
+  for (double lim : {0.0, 5.0}) {
+    for (OscFormulation f : {OscFormulation::Full, OscFormulation::Reduced}) {
+      const StandTune tune;
+      OscSettings set = tune.settings();
+      set.formulation = f;
+      if (lim > 0) set.torqueLimits = Eigen::VectorXd::Constant(m.nu(), lim);
+      StandOsc a(m, target, set, tune), b(m, target, set, tune);
+      m.setState(d, pose.q, v);
+      REQUIRE(a.osc.solve(d) == QpStatus::kOptimal);
+      m.setState(d, q1, v1);
+      REQUIRE(b.osc.solve(d) == QpStatus::kOptimal);
+      std::printf("limit %g %s: one-ulp state change moves u %.3g, forces %.3g, vdot %.3g (relative)\n", lim,
+                  f == OscFormulation::Full ? "full" : "reduced", relativeDifference(b.osc.u(), a.osc.u()),
+                  relativeDifference(stackedForces(b.osc), stackedForces(a.osc)),
+                  relativeDifference(b.osc.vdot(), a.osc.vdot()));
+    }
+  }
 }

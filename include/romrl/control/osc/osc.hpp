@@ -1,27 +1,42 @@
 #pragma once
-// Operational space controller: one QP per control tick over
-//   x = [v̇ (nv) | u (nu) | λc (3 per active contact point) | λh (nLoop) | ε (3 per active point)]
+// Operational space controller: one QP per control tick for
 //
-//   minimize   Σ_objectives ‖J v̇ + J̇v − ÿ_cmd‖²_W + w_soft ‖ε‖²
+//   minimize   Σ_objectives ‖J v̇ + J̇v − ÿ_cmd‖²_W + w_soft Σᵢ ‖Jcᵢ v̇ + J̇cᵢ v‖²
 //              + w_accel ‖v̇‖² + w_input ‖u‖² + w_force ‖λc‖²
 //   subject to M v̇ + h = B u + Σ Jcᵢᵀ λcᵢ + Jhᵀ λh      (full dynamics)
 //              Jh v̇ + J̇h v = 0                          (loop closures, hard)
-//              Jcᵢ v̇ + J̇cᵢ v = εᵢ                       (stance contacts, soft)
 //              |tₖ·λcᵢ| ≤ μ n·λcᵢ, n·λcᵢ ≥ 0             (linearized friction pyramid)
 //              −τ_max ≤ u ≤ τ_max                         (joint-side torque limits)
 //
+// where the stance contacts are soft: their acceleration Jcᵢ v̇ + J̇cᵢ v (the slack εᵢ)
+// is penalized, not forced to zero. Two equivalent formulations (OscFormulation):
+//  - Reduced (default): ε substituted into the cost, and v̇ eliminated through the
+//    dynamics, v̇ = M⁻¹(B u + Jcᵀ λc + Jhᵀ λh − h) = A z + a₀, so the QP is over
+//    z = [u (nu) | λc (3 per active point) | λh (nLoop)] with only the nLoop loop-closure
+//    equalities. Every point of the Full problem's feasible set is a z of this one and
+//    back, with the same cost up to a constant: the minimizer is the same.
+//  - Full: the original form over x = [v̇ | u | λc | λh | ε] with the dynamics
+//    (nv rows), loop closures and Jcᵢ v̇ − εᵢ = −J̇cᵢ v as equalities. Kept as the
+//    reference the reduced form is tested against (and measured against, docs/benchmarks.md).
+//
 // Contact forces are world-frame vectors at the contact points; the pyramid uses the
 // ground normal n and two tangents. The small w_accel / w_input / w_force terms make the
-// QP strictly convex on the null space of the equalities (internal forces between the
-// feet and the passive directions are otherwise seen by no cost). w_accel = 1e-2 is
-// 1e-3 of the stand's CoM weight; with 1e-4 an OSC stand of the springed model shows a
-// slowly growing front/rear foot-rocking oscillation (the feet lift at ≈ 2 s), with 1e-2
-// it holds 6 s with < 2 mm CoM error (measured with the [.trace] test of tests/walk).
+// QP strictly convex (internal forces between the feet and the passive directions are
+// otherwise seen by no cost). In the reduced form the Hessian in z is
+// AᵀH_v̇A + diag(2w_input, 2w_force, 0): AᵀH_v̇A is only semidefinite (B, Jcᵀ, Jhᵀ
+// together have more columns than nv in double support), so strict convexity comes
+// from w_input / w_force on the null space of [B Jcᵀ Jhᵀ], exactly as in the full form.
+// w_accel = 1e-2 is 1e-3 of the stand's CoM weight; with 1e-4 an OSC stand of the
+// springed model shows a slowly growing front/rear foot-rocking oscillation (the feet
+// lift at ≈ 2 s), with 1e-2 it holds 6 s with < 2 mm CoM error (measured with the
+// [.trace] test of tests/walk).
 //
 // All memory is sized in the constructor; update() + solve() do not allocate (given
 // objectives that do not) and never throw. When the QP fails, u() keeps the last good
 // torque and the status says why.
+#include <Eigen/Cholesky>
 #include <Eigen/Core>
+#include <Eigen/QR>
 
 #include <memory>
 #include <string>
@@ -40,6 +55,9 @@ struct ContactPoint {
   Eigen::Vector3d offset = Eigen::Vector3d::Zero();  // in the body frame
 };
 
+// How the QP is posed (see the header comment); both give the same solution.
+enum class OscFormulation { Reduced, Full };
+
 struct OscSettings {
   double mu = 0.8;              // friction coefficient of the pyramid
   double wSoftContact = 80.0;   // PIPELINE §4 w_soft_constraint
@@ -48,6 +66,7 @@ struct OscSettings {
   double wForce = 1e-8;
   Eigen::Vector3d groundNormal = Eigen::Vector3d::UnitZ();
   Eigen::VectorXd torqueLimits;  // nu, joint side; empty = the model's torqueLimits()
+  OscFormulation formulation = OscFormulation::Reduced;
   QpSettings qp{};
 };
 
@@ -76,17 +95,18 @@ class OperationalSpaceController {
   // Builds and solves the QP for the state already set in `data` (model.setState).
   QpStatus solve(typename Model::Data& data) noexcept;
 
-  // Results of the last solve (meaningful when status() is kOptimal).
+  // Results of the last optimal solve (meaningful when status() is kOptimal).
   const Eigen::VectorXd& u() const { return uOut_; }          // nu, last good torque
-  auto vdot() const { return xSol_.head(nv_); }
+  const Eigen::VectorXd& vdot() const { return vdot_; }       // nv
   // Force of contact point i (zero when inactive), world frame.
   Eigen::Vector3d contactForce(int i) const;
-  auto loopForces() const { return xSol_.segment(ih_, nl_); }
-  auto contactSlack() const { return xSol_.segment(ie_, 3 * nac_); }
+  const Eigen::VectorXd& loopForces() const { return loopForces_; }  // nLoop
+  // Jcᵢ v̇ + J̇cᵢ v of the active points, stacked in contact order (3 per point).
+  auto contactSlack() const { return slack_.head(3 * nacSol_); }
   QpStatus status() const { return status_; }
   const QpInfo& qpInfo() const { return solver_.info(); }
   double lastSolveSeconds() const { return solveSeconds_; }  // QP solve only
-  int nVariables() const { return n_; }
+  int nVariables() const { return n_; }  // of the last QP posed
 
   const Model& model() const { return model_; }
   const OscSettings& settings() const { return settings_; }
@@ -94,6 +114,12 @@ class OperationalSpaceController {
   Objective& objective(int i) { return *objectives_[static_cast<std::size_t>(i)]; }
 
  private:
+  // Poses the QP of the chosen formulation into H_, g_, Aeq_, beq_, C_, bounds (after the
+  // shared part of solve() has filled the model quantities and the v̇ cost).
+  void poseFull();
+  bool poseReduced();  // false when M is not positive definite
+  void storeSolution();
+
   const Model& model_;
   std::vector<ContactPoint> contacts_;
   std::vector<char> contactActive_;
@@ -101,11 +127,28 @@ class OperationalSpaceController {
   OscSettings settings_;
   std::vector<std::unique_ptr<Objective>> objectives_;
   int nv_, nu_, nl_, nc_;
+  // Sizes and offsets of the current QP. Full: x = [v̇ | u | λc | λh | ε] (v̇ at 0);
+  // Reduced: z = [u | λc | λh] (no v̇, no ε).
   int n_ = 0, neq_ = 0, nin_ = 0, nac_ = 0, iu_ = 0, il_ = 0, ih_ = 0, ie_ = 0;
+  int nacSol_ = 0;  // active points of the last optimal solve (contactSlack)
   QpSolver solver_;
   // Problem storage at capacity.
-  Eigen::MatrixXd H_, Aeq_, C_, M_, B_, Jh_, Jc_, WJ_;
-  Eigen::VectorXd g_, beq_, cl_, cu_, xl_, xu_, h_, Jhdv_, xSol_, uOut_, tauMax_;
+  Eigen::MatrixXd H_, Aeq_, C_;
+  Eigen::VectorXd g_, beq_, cl_, cu_, xl_, xu_, xSol_;
+  // Model quantities of this tick: M, B, Jh, the active contact Jacobians stacked (3 rows
+  // per slot) and their J̇v; the v̇ cost ½v̇ᵀHv v̇ + gvᵀv̇ (tracking + w_accel).
+  Eigen::MatrixXd M_, B_, Jh_, Jc_, WJ_, Hv_;
+  Eigen::VectorXd h_, Jhdv_, Jcdv_, gv_;
+  // Reduced form: the Cholesky factor of M; the contact-force basis λc = T w (T from the
+  // pivoted QR of Jc); A = M⁻¹[B | Jcᵀ T | Jhᵀ], a₀ = −M⁻¹h, Hv·A; the variable scaling
+  // z = D z̃ (diagonal of D); the solution z = [u | w | λh] (zw_).
+  Eigen::LLT<Eigen::MatrixXd> llt_;
+  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qrJc_;
+  Eigen::MatrixXd A_, HvA_, T_, CT_;
+  Eigen::VectorXd a0_, tmp_, scale_, zw_, qrWork_;
+  // Results.
+  Eigen::VectorXd uOut_, vdot_, loopForces_, slack_, tauMax_;
+  Eigen::Matrix3Xd forces_;  // per contact point (zero columns for inactive ones)
   Eigen::Vector3d t1_, t2_, nrm_;
   std::vector<char> lastActive_;
   bool haveWarm_ = false;

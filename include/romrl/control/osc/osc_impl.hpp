@@ -1,11 +1,23 @@
 #pragma once
 // Definitions of OperationalSpaceController (included by osc.hpp).
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
 #include "romrl/core/timer.hpp"
 
 namespace romrl::control {
+
+namespace osc_detail {
+// QP capacity (variables, equalities, general rows) of each formulation.
+struct QpCapacity {
+  int n, neq, nin;
+};
+inline QpCapacity qpCapacity(OscFormulation f, int nv, int nu, int nl, int nc) {
+  if (f == OscFormulation::Full) return {nv + nu + 6 * nc + nl, nv + nl + 3 * nc, 5 * nc};
+  return {nu + 3 * nc + nl, nl, 5 * nc};
+}
+}  // namespace osc_detail
 
 template <DynamicModel Model>
 OperationalSpaceController<Model>::OperationalSpaceController(const Model& model, std::vector<ContactPoint> contacts,
@@ -19,32 +31,51 @@ OperationalSpaceController<Model>::OperationalSpaceController(const Model& model
       nu_(model.nu()),
       nl_(model.nLoop()),
       nc_(static_cast<int>(contacts_.size())),
-      solver_(model.nv() + model.nu() + 6 * static_cast<int>(contacts_.size()) + model.nLoop(),
-              model.nv() + model.nLoop() + 3 * static_cast<int>(contacts_.size()), 5 * static_cast<int>(contacts_.size()),
-              settings_.qp),
+      solver_(osc_detail::qpCapacity(settings_.formulation, nv_, nu_, nl_, nc_).n,
+              osc_detail::qpCapacity(settings_.formulation, nv_, nu_, nl_, nc_).neq,
+              osc_detail::qpCapacity(settings_.formulation, nv_, nu_, nl_, nc_).nin, settings_.qp),
+      llt_(model.nv()),
       lastActive_(contacts_.size(), 0) {
-  const int nmax = nv_ + nu_ + 6 * nc_ + nl_;
-  const int neqMax = nv_ + nl_ + 3 * nc_;
-  const int ninMax = 5 * nc_;
-  H_ = Eigen::MatrixXd::Zero(nmax, nmax);
-  g_ = Eigen::VectorXd::Zero(nmax);
-  Aeq_ = Eigen::MatrixXd::Zero(neqMax, nmax);
-  beq_ = Eigen::VectorXd::Zero(neqMax);
-  C_ = Eigen::MatrixXd::Zero(ninMax, nmax);
-  cl_ = Eigen::VectorXd::Zero(ninMax);
-  cu_ = Eigen::VectorXd::Zero(ninMax);
-  xl_ = Eigen::VectorXd::Zero(nmax);
-  xu_ = Eigen::VectorXd::Zero(nmax);
+  const auto cap = osc_detail::qpCapacity(settings_.formulation, nv_, nu_, nl_, nc_);
+  H_ = Eigen::MatrixXd::Zero(cap.n, cap.n);
+  g_ = Eigen::VectorXd::Zero(cap.n);
+  Aeq_ = Eigen::MatrixXd::Zero(cap.neq, cap.n);
+  beq_ = Eigen::VectorXd::Zero(cap.neq);
+  C_ = Eigen::MatrixXd::Zero(cap.nin, cap.n);
+  cl_ = Eigen::VectorXd::Zero(cap.nin);
+  cu_ = Eigen::VectorXd::Zero(cap.nin);
+  xl_ = Eigen::VectorXd::Zero(cap.n);
+  xu_ = Eigen::VectorXd::Zero(cap.n);
+  xSol_ = Eigen::VectorXd::Zero(cap.n);
   M_ = Eigen::MatrixXd::Zero(nv_, nv_);
   B_ = Eigen::MatrixXd::Zero(nv_, nu_);
   model.actuationMatrix(B_);
   Jh_ = Eigen::MatrixXd::Zero(nl_, nv_);
-  Jc_ = Eigen::MatrixXd::Zero(3, nv_);
+  Jc_ = Eigen::MatrixXd::Zero(3 * nc_, nv_);
   WJ_ = Eigen::MatrixXd::Zero(3, nv_);
+  Hv_ = Eigen::MatrixXd::Zero(nv_, nv_);
   h_ = Eigen::VectorXd::Zero(nv_);
   Jhdv_ = Eigen::VectorXd::Zero(nl_);
-  xSol_ = Eigen::VectorXd::Zero(nmax);
+  Jcdv_ = Eigen::VectorXd::Zero(3 * nc_);
+  gv_ = Eigen::VectorXd::Zero(nv_);
+  // LLT::compute copies into its own nv × nv storage: sized here, so no allocation per tick.
+  llt_.compute(Eigen::MatrixXd::Identity(nv_, nv_));
+  const int nzMax = nu_ + 3 * nc_ + nl_;
+  A_ = Eigen::MatrixXd::Zero(nv_, nzMax);
+  HvA_ = Eigen::MatrixXd::Zero(nv_, nzMax);
+  scale_ = Eigen::VectorXd::Ones(nzMax);
+  zw_ = Eigen::VectorXd::Zero(nzMax);
+  T_ = Eigen::MatrixXd::Identity(3 * nc_, 3 * nc_);
+  CT_ = Eigen::MatrixXd::Zero(5 * nc_, 3 * nc_);
+  qrWork_ = Eigen::VectorXd::Zero(3 * nc_);
+  qrJc_ = Eigen::ColPivHouseholderQR<Eigen::MatrixXd>(3 * nc_, nv_);
+  a0_ = Eigen::VectorXd::Zero(nv_);
+  tmp_ = Eigen::VectorXd::Zero(std::max(nv_, 3 * nc_));
   uOut_ = Eigen::VectorXd::Zero(nu_);
+  vdot_ = Eigen::VectorXd::Zero(nv_);
+  loopForces_ = Eigen::VectorXd::Zero(nl_);
+  slack_ = Eigen::VectorXd::Zero(3 * nc_);
+  forces_ = Eigen::Matrix3Xd::Zero(3, nc_);
   if (settings_.torqueLimits.size() == nu_) {
     tauMax_ = settings_.torqueLimits;
   } else if constexpr (requires { model.torqueLimits(); }) {
@@ -68,14 +99,14 @@ int OperationalSpaceController<Model>::nActiveContacts() const {
 
 template <DynamicModel Model>
 Eigen::Vector3d OperationalSpaceController<Model>::contactForce(int i) const {
-  const int slot = activeIndex_[static_cast<std::size_t>(i)];
-  if (slot < 0 || status_ != QpStatus::kOptimal) return Eigen::Vector3d::Zero();
-  return xSol_.segment<3>(il_ + 3 * slot);
+  if (activeIndex_[static_cast<std::size_t>(i)] < 0 || status_ != QpStatus::kOptimal) return Eigen::Vector3d::Zero();
+  return forces_.col(i);
 }
 
 template <DynamicModel Model>
 QpStatus OperationalSpaceController<Model>::solve(typename Model::Data& data) noexcept {
   constexpr double kInf = std::numeric_limits<double>::infinity();
+  const bool full = settings_.formulation == OscFormulation::Full;
   bool sameContacts = true;
   nac_ = 0;
   for (int i = 0; i < nc_; ++i) {
@@ -84,49 +115,56 @@ QpStatus OperationalSpaceController<Model>::solve(typename Model::Data& data) no
     sameContacts = sameContacts && (lastActive_[si] == contactActive_[si]);
     lastActive_[si] = contactActive_[si];
   }
-  iu_ = nv_;
-  il_ = iu_ + nu_;
-  ih_ = il_ + 3 * nac_;
-  ie_ = ih_ + nl_;
-  n_ = ie_ + 3 * nac_;
-  neq_ = nv_ + nl_ + 3 * nac_;
+  if (full) {
+    iu_ = nv_;  // v̇ first
+    il_ = iu_ + nu_;
+    ih_ = il_ + 3 * nac_;
+    ie_ = ih_ + nl_;
+    n_ = ie_ + 3 * nac_;
+    neq_ = nv_ + nl_ + 3 * nac_;
+  } else {
+    iu_ = 0;
+    il_ = nu_;
+    ih_ = il_ + 3 * nac_;
+    ie_ = n_ = ih_ + nl_;
+    neq_ = nl_;
+  }
   nin_ = 5 * nac_;
 
-  auto H = H_.topLeftCorner(n_, n_);
-  auto g = g_.head(n_);
-  auto A = Aeq_.topLeftCorner(neq_, n_);
-  auto b = beq_.head(neq_);
-  auto C = C_.topLeftCorner(nin_, n_);
-  H.setZero();
-  g.setZero();
-  A.setZero();
-  C.setZero();
-
-  // Dynamics: M v̇ − B u − Jcᵀ λc − Jhᵀ λh = −h.
+  // Model quantities of this tick.
   model_.massMatrix(data, M_);
   model_.biasForces(data, h_);
   model_.loopConstraintJacobian(data, Jh_);
   model_.loopConstraintJdotV(data, Jhdv_);
-  A.topLeftCorner(nv_, nv_) = M_;
-  A.block(0, iu_, nv_, nu_) = -B_;
-  A.block(0, ih_, nv_, nl_) = -Jh_.transpose();
-  b.head(nv_) = -h_;
-  // Loop closures: Jh v̇ = −J̇h v.
-  A.block(nv_, 0, nl_, nv_) = Jh_;
-  b.segment(nv_, nl_) = -Jhdv_;
-  // Contacts: Jc v̇ − ε = −J̇c v, and their forces in the dynamics.
   for (int i = 0; i < nc_; ++i) {
     const int s = activeIndex_[static_cast<std::size_t>(i)];
     if (s < 0) continue;
     const ContactPoint& c = contacts_[static_cast<std::size_t>(i)];
-    model_.pointJacobian(data, c.body, c.offset, Jc_);
-    A.block(0, il_ + 3 * s, nv_, 3) = -Jc_.transpose();
-    const int r = nv_ + nl_ + 3 * s;
-    A.block(r, 0, 3, nv_) = Jc_;
-    A.block(r, ie_ + 3 * s, 3, 3) = -Eigen::Matrix3d::Identity();
-    b.segment<3>(r) = -model_.pointJdotV(data, c.body, c.offset);
-    // Friction pyramid rows on λcᵢ.
-    const double mu = settings_.mu;
+    auto Jci = Jc_.middleRows(3 * s, 3);
+    model_.pointJacobian(data, c.body, c.offset, Jci);
+    Jcdv_.segment<3>(3 * s) = model_.pointJdotV(data, c.body, c.offset);
+  }
+
+  // Cost on v̇, ½v̇ᵀHv v̇ + gvᵀv̇: tracking, Hv = 2ΣJᵀWJ, gv = 2ΣJᵀW(J̇v − ÿ_cmd), and w_accel.
+  Hv_.setZero();
+  gv_.setZero();
+  for (auto& obj : objectives_) {
+    if (!obj->active()) continue;
+    obj->evaluate(model_, data);
+    const int k = obj->dim();
+    const Eigen::Vector3d w = obj->weight();
+    const Eigen::Vector3d r = obj->JdotV() - obj->commandedAcceleration();
+    WJ_.topRows(k).noalias() = w.head(k).asDiagonal() * obj->J().topRows(k);
+    Hv_.noalias() += 2.0 * obj->J().topRows(k).transpose() * WJ_.topRows(k);
+    for (int i = 0; i < k; ++i) gv_ += (2.0 * r[i]) * WJ_.row(i).transpose();
+  }
+  Hv_.diagonal().array() += 2.0 * settings_.wAccel;
+
+  // Friction pyramid rows on each λcᵢ, and the torque bounds on u (both formulations).
+  auto C = C_.topLeftCorner(nin_, n_);
+  C.setZero();
+  const double mu = settings_.mu;
+  for (int s = 0; s < nac_; ++s) {
     const int k = 5 * s;
     const int col = il_ + 3 * s;
     C.block<1, 3>(k + 0, col) = (t1_ - mu * nrm_).transpose();
@@ -137,30 +175,25 @@ QpStatus OperationalSpaceController<Model>::solve(typename Model::Data& data) no
     cl_.segment<5>(k) << -kInf, 0.0, -kInf, 0.0, 0.0;
     cu_.segment<5>(k) << 0.0, kInf, 0.0, kInf, kInf;
   }
-
-  // Tracking costs on v̇: ½xᵀHx + gᵀx with H = 2ΣJᵀWJ, g = 2ΣJᵀW(J̇v − ÿ_cmd).
-  for (auto& obj : objectives_) {
-    if (!obj->active()) continue;
-    obj->evaluate(model_, data);
-    const int k = obj->dim();
-    const Eigen::Vector3d w = obj->weight();
-    const Eigen::Vector3d r = obj->JdotV() - obj->commandedAcceleration();
-    WJ_.topRows(k).noalias() = w.head(k).asDiagonal() * obj->J().topRows(k);
-    H.topLeftCorner(nv_, nv_).noalias() += 2.0 * obj->J().topRows(k).transpose() * WJ_.topRows(k);
-    for (int i = 0; i < k; ++i) g.head(nv_) += (2.0 * r[i]) * WJ_.row(i).transpose();
-  }
-  H.topLeftCorner(nv_, nv_).diagonal().array() += 2.0 * settings_.wAccel;
-  H.diagonal().segment(iu_, nu_).array() += 2.0 * settings_.wInput;
-  H.diagonal().segment(il_, 3 * nac_).array() += 2.0 * settings_.wForce;
-  H.diagonal().segment(ie_, 3 * nac_).array() += 2.0 * settings_.wSoftContact;
-
-  // Bounds: torque limits on u only.
   xl_.head(n_).setConstant(-kInf);
   xu_.head(n_).setConstant(kInf);
   xl_.segment(iu_, nu_) = -tauMax_;
   xu_.segment(iu_, nu_) = tauMax_;
 
-  const QpProblem problem{H, g, A, b, C, cl_.head(nin_), cu_.head(nin_), xl_.head(n_), xu_.head(n_)};
+  if (full) {
+    poseFull();
+  } else if (!poseReduced()) {
+    // M is not positive definite (or not finite): no dynamics to eliminate through.
+    status_ = QpStatus::kNumericalFailure;
+    haveWarm_ = false;
+    solver_.clearActiveSet();
+    solveSeconds_ = 0.0;
+    return status_;
+  }
+
+  const QpProblem problem{H_.topLeftCorner(n_, n_),     g_.head(n_),   Aeq_.topLeftCorner(neq_, n_),
+                          beq_.head(neq_),              C,             cl_.head(nin_),
+                          cu_.head(nin_),               xl_.head(n_),  xu_.head(n_)};
   QpSolveOptions options;
   options.warm_start = haveWarm_ && sameContacts;
   Stopwatch sw;
@@ -169,13 +202,156 @@ QpStatus OperationalSpaceController<Model>::solve(typename Model::Data& data) no
   status_ = info.status;
   if (status_ == QpStatus::kOptimal) {
     xSol_.head(n_) = solver_.x();
-    uOut_ = xSol_.segment(iu_, nu_);
+    if (!full) {
+      // z = D z̃ (kept with w for v̇ = A z + a₀), then λc = T w.
+      xSol_.head(n_).array() *= scale_.head(n_).array();
+      zw_.head(n_) = xSol_.head(n_);
+      const int nlc = 3 * nac_;
+      tmp_.head(nlc).noalias() = T_.topLeftCorner(nlc, nlc) * xSol_.segment(il_, nlc);
+      xSol_.segment(il_, nlc) = tmp_.head(nlc);
+    }
+    storeSolution();
     haveWarm_ = true;
   } else {
     haveWarm_ = false;
     solver_.clearActiveSet();
   }
   return status_;
+}
+
+// x = [v̇ | u | λc | λh | ε]; the dynamics, loop closures and soft contact rows are equalities.
+template <DynamicModel Model>
+void OperationalSpaceController<Model>::poseFull() {
+  auto H = H_.topLeftCorner(n_, n_);
+  auto g = g_.head(n_);
+  auto A = Aeq_.topLeftCorner(neq_, n_);
+  auto b = beq_.head(neq_);
+  H.setZero();
+  g.setZero();
+  A.setZero();
+  // Dynamics: M v̇ − B u − Jcᵀ λc − Jhᵀ λh = −h.
+  A.topLeftCorner(nv_, nv_) = M_;
+  A.block(0, iu_, nv_, nu_) = -B_;
+  A.block(0, ih_, nv_, nl_) = -Jh_.transpose();
+  b.head(nv_) = -h_;
+  // Loop closures: Jh v̇ = −J̇h v.
+  A.block(nv_, 0, nl_, nv_) = Jh_;
+  b.segment(nv_, nl_) = -Jhdv_;
+  // Contacts: Jc v̇ − ε = −J̇c v, and their forces in the dynamics.
+  for (int s = 0; s < nac_; ++s) {
+    A.block(0, il_ + 3 * s, nv_, 3) = -Jc_.middleRows(3 * s, 3).transpose();
+    const int r = nv_ + nl_ + 3 * s;
+    A.block(r, 0, 3, nv_) = Jc_.middleRows(3 * s, 3);
+    A.block(r, ie_ + 3 * s, 3, 3) = -Eigen::Matrix3d::Identity();
+    b.template segment<3>(r) = -Jcdv_.segment<3>(3 * s);
+  }
+  H.topLeftCorner(nv_, nv_) = Hv_;
+  g.head(nv_) = gv_;
+  H.diagonal().segment(iu_, nu_).array() += 2.0 * settings_.wInput;
+  H.diagonal().segment(il_, 3 * nac_).array() += 2.0 * settings_.wForce;
+  H.diagonal().segment(ie_, 3 * nac_).array() += 2.0 * settings_.wSoftContact;
+}
+
+// z = [u | λc | λh]. With ε = Jc v̇ + J̇c v in the cost and v̇ = A z + a₀ (A = M⁻¹[B Jcᵀ Jhᵀ],
+// a₀ = −M⁻¹h), the cost ½v̇ᵀHv v̇ + gvᵀv̇ becomes ½zᵀ(AᵀHvA)z + (Aᵀ(Hv a₀ + gv))ᵀz + const
+// and the loop closures Jh A z = −J̇h v − Jh a₀: the Full problem with its dynamics and
+// contact rows solved exactly, so both have the same minimizer. The friction rows and
+// torque bounds (posed by solve()) are scaled here with the variables.
+template <DynamicModel Model>
+bool OperationalSpaceController<Model>::poseReduced() {
+  llt_.compute(M_);
+  if (llt_.info() != Eigen::Success) return false;
+  const int nlc = 3 * nac_;
+  // Contact forces in an orthonormal basis λc = T w that separates the internal forces
+  // (Jcᵀ T e ≈ 0, e.g. the front/rear pair along a rigid toe): T = Q of the pivoted QR
+  // of Jc. Only w_force sees those directions; in this basis their columns of A are tiny
+  // (not a difference of large numbers), so forming AᵀHvA keeps their curvature 2·w_force
+  // exact instead of burying it under rounding of the 2·10⁴-sized entries.
+  auto T = T_.topLeftCorner(nlc, nlc);
+  if (nlc > 0) {
+    Jc_.bottomRows(3 * nc_ - nlc).setZero();  // inactive slots: zero rows, so Q = diag(T, I)
+    qrJc_.compute(Jc_);
+    qrJc_.householderQ().evalTo(T_, qrWork_);  // no allocation with a caller-given workspace
+  }
+  auto A = A_.leftCols(n_);
+  A.leftCols(nu_) = B_;
+  A.middleCols(il_, nlc).noalias() = Jc_.topRows(nlc).transpose() * T;
+  A.middleCols(ih_, nl_) = Jh_.transpose();
+  llt_.solveInPlace(A);
+  a0_ = -h_;
+  llt_.solveInPlace(a0_);
+  // Soft contacts: w_soft ‖Jc v̇ + J̇c v‖² into the v̇ cost.
+  const double ws = 2.0 * settings_.wSoftContact;
+  Hv_.noalias() += ws * Jc_.topRows(nlc).transpose() * Jc_.topRows(nlc);
+  gv_.noalias() += ws * Jc_.topRows(nlc).transpose() * Jcdv_.head(nlc);
+
+  auto H = H_.topLeftCorner(n_, n_);
+  auto HvA = HvA_.leftCols(n_);
+  HvA.noalias() = Hv_ * A;
+  H.noalias() = A.transpose() * HvA;
+  // Exactly symmetric (the product is only up to rounding): mirror the lower triangle.
+  for (int j = 0; j < n_; ++j)
+    for (int i = j + 1; i < n_; ++i) H(j, i) = H(i, j);
+  H.diagonal().segment(iu_, nu_).array() += 2.0 * settings_.wInput;
+  H.diagonal().segment(il_, nlc).array() += 2.0 * settings_.wForce;
+  tmp_ = gv_;
+  tmp_.noalias() += Hv_ * a0_;
+  g_.head(n_).noalias() = A.transpose() * tmp_;
+  // Loop closures.
+  auto Aeq = Aeq_.topLeftCorner(nl_, n_);
+  Aeq.noalias() = Jh_ * A;
+  beq_.head(nl_) = -Jhdv_;
+  beq_.head(nl_).noalias() -= Jh_ * a0_;
+
+  // Friction rows on w: C_λ T (T orthogonal, so w_force ‖λc‖² = w_force ‖w‖² above).
+  auto Cl = C_.block(0, il_, nin_, nlc);
+  CT_.topLeftCorner(nin_, nlc).noalias() = Cl * T;
+  Cl = CT_.topLeftCorner(nin_, nlc);
+
+  // Solve for z̃ = D⁻¹z with D ≈ diag(H)^−½ rounded to powers of two (so scaling and
+  // unscaling are exact): M⁻¹ makes diag(H) span 6 … 2·10⁴ at the stand (light toe
+  // links); the solver's Cholesky pivot test is relative to the largest diagonal entry.
+  auto D = scale_.head(n_);
+  for (int j = 0; j < n_; ++j) {
+    D[j] = 1.0;
+    const double hjj = H(j, j);
+    if (!(std::isfinite(hjj) && hjj > 0.0)) continue;  // left to the solver's input checks
+    int e = 0;
+    static_cast<void>(std::frexp(hjj, &e));  // hjj = f·2^e, f ∈ [0.5, 1)
+    D[j] = std::ldexp(1.0, -e / 2);
+  }
+  for (int j = 0; j < n_; ++j) {
+    H.col(j) *= D[j];
+    Aeq.col(j) *= D[j];
+    C_.col(j).head(nin_) *= D[j];
+  }
+  for (int i = 0; i < n_; ++i) H.row(i) *= D[i];
+  g_.head(n_).array() *= D.array();
+  xl_.segment(iu_, nu_).array() /= D.head(nu_).array();
+  xu_.segment(iu_, nu_).array() /= D.head(nu_).array();
+  return true;
+}
+
+template <DynamicModel Model>
+void OperationalSpaceController<Model>::storeSolution() {
+  const int nlc = 3 * nac_;
+  uOut_ = xSol_.segment(iu_, nu_);
+  loopForces_ = xSol_.segment(ih_, nl_);
+  forces_.setZero();
+  for (int i = 0; i < nc_; ++i) {
+    const int s = activeIndex_[static_cast<std::size_t>(i)];
+    if (s >= 0) forces_.col(i) = xSol_.segment<3>(il_ + 3 * s);
+  }
+  if (settings_.formulation == OscFormulation::Full) {
+    vdot_ = xSol_.head(nv_);
+    slack_.head(nlc) = xSol_.segment(ie_, nlc);
+  } else {
+    vdot_ = a0_;
+    vdot_.noalias() += A_.leftCols(n_) * zw_.head(n_);
+    slack_.head(nlc) = Jcdv_.head(nlc);
+    slack_.head(nlc).noalias() += Jc_.topRows(nlc) * vdot_;
+  }
+  nacSol_ = nac_;
 }
 
 }  // namespace romrl::control
