@@ -28,6 +28,7 @@ struct Args {
   WalkOptions walk;
   bool quiet = false;
   double trace = 0.0;  // s between trace lines (0 = none)
+  PlannerWeights weights = walkingPlannerOptions().weights;
 };
 
 [[noreturn]] void usage(const std::string& msg) {
@@ -75,8 +76,9 @@ void setGain(control::WalkingSettings& s, const std::string& spec) {
   t->Kd = Eigen::Vector3d(v[6], v[7], v[8]);
 }
 
-// --set KEY=VALUE: wsoft, waccel, winput, depth (touchdown depth), apex, romramp, balanceramp.
-void setOption(control::WalkingSettings& s, const std::string& spec) {
+// --set KEY=VALUE: wsoft, waccel, winput, depth (touchdown depth), apex, romramp,
+// balanceramp; planner weights plan_pos, plan_vel, plan_pred, plan_ipred, plan_yvel, plan_reg.
+void setOption(control::WalkingSettings& s, PlannerWeights& w, const std::string& spec) {
   const auto eq = spec.find('=');
   if (eq == std::string::npos) usage("--set needs KEY=VALUE");
   const std::string key = spec.substr(0, eq);
@@ -85,9 +87,16 @@ void setOption(control::WalkingSettings& s, const std::string& spec) {
   else if (key == "waccel") s.osc.wAccel = v;
   else if (key == "winput") s.osc.wInput = v;
   else if (key == "depth") s.touchdownDepth = v;
+  else if (key == "swingworld") s.swingRelativeToCom = v == 0.0;
   else if (key == "apex") s.swing.apexHeight = v;
   else if (key == "romramp") s.gains.romRampFrom = v;
   else if (key == "balanceramp") s.gains.balanceRampFrom = v;
+  else if (key == "plan_pos") w.position = v;
+  else if (key == "plan_vel") w.velocity = v;
+  else if (key == "plan_pred") w.predicted_velocity = v;
+  else if (key == "plan_ipred") w.intermediate_predicted_velocity = v;
+  else if (key == "plan_yvel") w.lateral_velocity_offset = v;
+  else if (key == "plan_reg") w.regularization = v;
   else usage("--set: unknown key " + key);
 }
 
@@ -114,7 +123,7 @@ Args parse(int argc, char** argv) {
     else if (k == "--quiet") a.quiet = true;
     else if (k == "--trace") a.trace = number(value(), k);
     else if (k == "--gain") setGain(a.walk.controller, value());
-    else if (k == "--set") setOption(a.walk.controller, value());
+    else if (k == "--set") setOption(a.walk.controller, a.weights, value());
     else if (k == "--help" || k == "-h") usage("help");
     else usage("unknown argument " + k);
   }
@@ -153,11 +162,30 @@ int main(int argc, char** argv) {
               a.theta_file.empty() ? "LIP (theta0)" : a.theta_file.c_str());
   const Cassie model;                   // simulated: the springed Cassie
   const CassieFixedSpring qpModel;      // the controller's QP model (springs welded)
-  RomPlanner<Approx> planner(ReducedOrderModel<Approx>{}, walkingPlannerOptions(a.walk.controller));
+  PlannerOptions po = walkingPlannerOptions(a.walk.controller);
+  po.weights = a.weights;
+  RomPlanner<Approx> planner(ReducedOrderModel<Approx>{}, po);
   WalkingLoop<RomPlanner<Approx>> loop(model, qpModel, planner, a.walk);
   RolloutLog log(100.0);
   double nextTrace = 0.0;
+  const bool tracePlans = std::getenv("ROMRL_WALK_TRACE_PLAN") != nullptr;
+  long tick = 0;
   auto trace = [&](double t, Cassie::Data& d, const control::WalkingController<CassieFixedSpring>& c) {
+    if (tracePlans && tick++ % 50 == 0 && c.hasPlan()) {
+      // The plan made at this tick: its initial ROM state and its footsteps (mode frames).
+      const Plan& p = c.plan();
+      const Vector6d& z0 = p.modes[0].z[0];
+      std::printf("plan t %.3f %s %-5s knots %d y %+.3f %+.3f %.3f yd %+.3f %+.3f | steps", t, toString(p.status),
+                  p.modes[0].stance == Stance::Left ? "left" : "right", p.modes[0].knots, z0[0], z0[1], z0[2], z0[3],
+                  z0[4]);
+      for (int i = 0; i < p.n_modes; ++i)
+        std::printf(" (%+.3f %+.3f)", p.footsteps_local[static_cast<std::size_t>(i)].x(), p.footsteps_local[static_cast<std::size_t>(i)].y());
+      for (int i = 1; i < p.n_modes; ++i) {
+        const Vector6d& zi = p.modes[static_cast<std::size_t>(i)].z[0];
+        std::printf(" | m%d start %+.3f %+.3f v %+.3f %+.3f", i, zi[0], zi[1], zi[3], zi[4]);
+      }
+      std::printf(" | end v %+.3f %+.3f\n", p.final_state[3], p.final_state[4]);
+    }
     if (a.trace <= 0.0 || t + 1e-9 < nextTrace) return;
     nextTrace += a.trace;
     const control::WalkingTick& k = c.lastTick();

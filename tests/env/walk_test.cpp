@@ -25,13 +25,30 @@ const CassieFixedSpring& fixedSpring() {
   return m;
 }
 
-WalkResult walk(double stride, double duration, WalkOptions o = {}) {
+WalkResult walk(PlannerTask task, double duration, WalkOptions o = {}) {
   o.duration = duration;
   RomPlanner<Rom> planner(ReducedOrderModel<Rom>{}, walkingPlannerOptions(o.controller));
   Loop loop(springed(), fixedSpring(), planner, o);
+  return loop.run(task, ReducedOrderModel<Rom>::lipTheta());
+}
+
+WalkResult walk(double stride, double duration, WalkOptions o = {}) {
   PlannerTask task;
   task.stride_length = stride;
-  return loop.run(task, ReducedOrderModel<Rom>::lipTheta());
+  return walk(task, duration, o);
+}
+
+PlannerTask task(double stride, double turn = 0.0, double incline = 0.0) {
+  PlannerTask t;
+  t.stride_length = stride;
+  t.turning_rate = turn;
+  t.ground_incline = incline;
+  return t;
+}
+
+int solvedPlans(const WalkResult& r) {
+  return r.planner_status[static_cast<std::size_t>(PlanStatus::Solved)] +
+         r.planner_status[static_cast<std::size_t>(PlanStatus::RoundoffLimited)];
 }
 
 }  // namespace
@@ -108,12 +125,10 @@ TEST_CASE("walking loop: the LIP walks in place 4 s, deterministically", "[walk]
     CHECK(r.steps[i].time == Approx(0.4 * static_cast<double>(i + 1)).margin(1e-6));
     CHECK(r.steps[i].stance == (i % 2 == 0 ? Stance::Left : Stance::Right));
     CHECK(r.steps[i].pelvis_height > 0.8);
-    CHECK(r.steps[i].side_step > 0.02);
+    CHECK(r.steps[i].side_step > 0.01);
     CHECK(std::abs(r.steps[i].stride) < 0.45);
   }
-  int solved = r.planner_status[static_cast<std::size_t>(PlanStatus::Solved)] +
-               r.planner_status[static_cast<std::size_t>(PlanStatus::RoundoffLimited)];
-  CHECK(solved >= 70);
+  CHECK(solvedPlans(r) >= 70);
   CHECK(r.torque_cost > 0.0);
   CHECK(r.times.total > 0.0);
   // The same task and θ give the same rollout.
@@ -121,6 +136,32 @@ TEST_CASE("walking loop: the LIP walks in place 4 s, deterministically", "[walk]
   REQUIRE(again.steps.size() == r.steps.size());
   CHECK(again.torque_cost == r.torque_cost);
   for (std::size_t i = 0; i < r.steps.size(); ++i) CHECK(again.steps[i].stride == r.steps[i].stride);
+}
+
+TEST_CASE("walking loop: the acceptance tasks, 4 s each, without a fall", "[walk][sim]") {
+  // The acceptance walks are 20 s (examples/walk, docs/control.md); the suite runs 4 s of
+  // each: the initial curriculum set, turning ±0.45 rad/s and inclines ±0.1 rad at 0.2 m.
+  const PlannerTask tasks[] = {task(-0.1), task(0.0), task(0.1), task(0.2), task(0.2, 0.45), task(0.2, -0.45),
+                               task(0.2, 0.0, 0.1), task(0.2, 0.0, -0.1)};
+  double strideBack = 0.0, strideFore = 0.0;
+  WalkOptions o;
+  o.settleTime = 1.0;
+  for (const PlannerTask& t : tasks) {
+    INFO("stride " << t.stride_length << " turn " << t.turning_rate << " incline " << t.ground_incline);
+    const WalkResult r = walk(t, 4.0, o);
+    INFO(r.message);
+    CHECK(r.walked());
+    CHECK(r.qp_failures == 0);
+    CHECK(solvedPlans(r) >= r.planner_calls - 8);
+    CHECK(r.steps.size() == 9);
+    for (const StepRecord& st : r.steps) CHECK(st.pelvis_height > 0.8);
+    if (t.turning_rate == 0.0 && t.ground_incline == 0.0) {
+      if (t.stride_length < 0.0) strideBack = r.summary.stride_mean;
+      if (t.stride_length > 0.15) strideFore = r.summary.stride_mean;
+    }
+  }
+  // The achieved stride follows the task's sign (its size does not yet: docs/control.md).
+  CHECK(strideFore > strideBack + 0.05);
 }
 
 TEST_CASE("walking loop: a task the robot cannot do ends as a fall, bad input as a message", "[walk][sim]") {

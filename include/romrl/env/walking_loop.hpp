@@ -151,8 +151,9 @@ class WalkingLoop {
   Eigen::VectorXd qc_, vc_;
 };
 
-// Planner options for rollouts: the springed timing of `settings` and a wall-clock limit
-// far above any 20 Hz solve, so that solves end on the evaluation cap (deterministic).
+// Planner options for rollouts: the timing of `settings`, the closed-loop cost weights,
+// and a wall-clock limit far above any 20 Hz solve, so that solves end on the evaluation
+// cap (deterministic).
 inline PlannerOptions walkingPlannerOptions(const control::WalkingSettings& settings = {});
 
 // Summary statistics of the steps after `settleTime`.

@@ -11,6 +11,13 @@ inline PlannerOptions walkingPlannerOptions(const control::WalkingSettings& sett
   PlannerOptions o = settings.timing.double_support > 0.0 ? PlannerOptions{} : PlannerOptions::fixedSpring();
   o.double_support = settings.timing.double_support;
   o.solver.time_limit = 1.0;
+  // Closed-loop weights (measured, docs/control.md): the reference's fixed-spring velocity
+  // weights and a wider lateral velocity target; with the springed set (0.1, 0.15) the
+  // gait alternates long and short steps and falls within 5 s.
+  o.weights.velocity = 0.4;
+  o.weights.predicted_velocity = 0.4;
+  o.weights.intermediate_predicted_velocity = 0.4;
+  o.weights.lateral_velocity_offset = 0.25;
   return o;
 }
 
@@ -121,7 +128,16 @@ WalkResult WalkingLoop<P, SimVariant, ControlVariant>::run(const PlannerTask& ta
       embedding_.compute(simData_, ps_in.stance, embeddingData_);
       ps_in.time = t;
       ps_in.y = embeddingData_.y;
-      ps_in.ydot = embeddingData_.ydot;
+      // The planner's ROM is a pendulum on a fixed pivot: its velocity is the CoM's, with
+      // the stance foot's own motion removed (the exact embedding derivative includes it,
+      // and a foot that rolls onto its toe in double support shows up as ẏ spikes of
+      // 1–2 m/s that the planner turns into absurd footsteps).
+      const Eigen::Vector3d footVel = simModel_.pointVelocity(
+          simData_, simModel_.toeBody(ps_in.stance == Stance::Left ? Side::Left : Side::Right),
+          options_.controller.embedding.left_contact_point);
+      Eigen::Vector3d fl = control::yawRotation(embeddingData_.yaw).transpose() * footVel;
+      fl.y() *= stanceSign(ps_in.stance);
+      ps_in.ydot = embeddingData_.ydot + fl;
       ps_in.stance_foot_world = embeddingData_.foot_position;
       ps_in.pelvis_yaw = embeddingData_.yaw;
       if (gp.stance == control::StanceFoot::kBoth) {

@@ -44,13 +44,15 @@ struct BipedDescription {
   Eigen::Vector3d contactMid() const { return 0.5 * (contactFront + contactRear); }
 };
 
-// Gains of PIPELINE §4 (the reference's simulation gains) except two, measured here
-// with the real motor torque limits: the swing foot is tracked 10× harder (W 40, Kp 300,
-// Kd 25 instead of 4 / 150–200 / 1) and the ROM height gets damping (Kd_z 10 instead of
-// 1). With the reference values the LIP walks fall within 2–6 s on the initial
-// curriculum tasks; with these all four walk 10 s (docs/control.md).
+// Gains of PIPELINE §4 (the reference's simulation gains) except three, measured here
+// with the real motor torque limits and the fixed-spring QP: the swing foot is tracked
+// 10× harder (W 40, Kp 300, Kd 25 instead of 4 / 150–200 / 1), the ROM height gets
+// damping (Kd_z 10 instead of 1) and the ROM's forward coordinate is tracked (W_x 3,
+// Kp_x 40, Kd_x 8 instead of 0.01 / 1 / 0.02). With the reference values the LIP walks
+// fall within 2–6 s on the initial curriculum tasks; with these every acceptance task
+// walks 20 s (docs/control.md).
 struct WalkingGains {
-  TrackingGains rom{{0.01, 0.0, 1.0}, {1.0, 0.0, 50.0}, {0.02, 0.0, 10.0}};
+  TrackingGains rom{{3.0, 0.0, 1.0}, {40.0, 0.0, 50.0}, {8.0, 0.0, 10.0}};
   TrackingGains swingFoot{{40.0, 40.0, 40.0}, {300.0, 300.0, 300.0}, {25.0, 25.0, 25.0}};
   TrackingGains balance{{2.0, 4.0, 0.0}, {200.0, 200.0, 0.0}, {10.0, 10.0, 0.0}};  // pelvis roll, pitch
   TrackingGains heading{{0.0, 0.0, 0.02}, {0.0, 0.0, 0.0}, {0.0, 0.0, 10.0}};      // pelvis yaw
@@ -69,6 +71,8 @@ struct WalkingSettings {
   OscSettings osc{};  // its groundNormal is set from the incline
   SwingFootSettings swing{};
   double touchdownDepth = 0.0;  // m below the ground the swing spline ends
+  // Track the swing foot relative to the CoM (the reference) or in the world frame.
+  bool swingRelativeToCom = true;
   BipedDescription legs{};
   EmbeddingConfig embedding{};  // the ROM's coordinates (must match the planner's)
 };

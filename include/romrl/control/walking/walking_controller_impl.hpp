@@ -64,7 +64,8 @@ WalkingController<Model>::WalkingController(const Model& model, WalkingSettings 
     throw std::invalid_argument("WalkingController: the ROM embedding names a body the model does not have");
   ed_ = rom_->embedding().makeData();
   swing_ = &osc_.template add<PointTracking<Model>>(model, "swing_foot", foot_[1], settings_.legs.contactMid(), g.swingFoot,
-                                                    TrackingFrame::PelvisYaw, /*relativeToCom=*/true);
+                                                    settings_.swingRelativeToCom ? TrackingFrame::PelvisYaw : TrackingFrame::World,
+                                                    settings_.swingRelativeToCom);
   balance_ = &osc_.template add<OrientationTracking<Model>>(model, "pelvis_balance", pelvis_, g.balance, TrackingFrame::PelvisYaw);
   heading_ = &osc_.template add<OrientationTracking<Model>>(model, "pelvis_heading", pelvis_, g.heading, TrackingFrame::PelvisYaw);
   hipYaw_ = &osc_.template add<JointTracking<Model>>(model, "swing_hip_yaw", hipYawQ_[1], hipYawV_[1], g.swingHipYaw);
@@ -239,8 +240,11 @@ QpStatus WalkingController<Model>::update(double t, typename Model::Data& data) 
     }
     const Eigen::Matrix3d Ry = yawRotation(yaw);
     swing_->setBody(foot_[side], settings_.legs.contactMid());
-    swing_->setDesired(Ry.transpose() * (s.position - c), Ry.transpose() * (s.velocity - cd),
-                       Ry.transpose() * (s.acceleration - cdd));
+    if (settings_.swingRelativeToCom)
+      swing_->setDesired(Ry.transpose() * (s.position - c), Ry.transpose() * (s.velocity - cd),
+                         Ry.transpose() * (s.acceleration - cdd));
+    else
+      swing_->setDesired(s.position, s.velocity, s.acceleration);
     TrackingGains sg = gains.swingFoot;
     sg.Kp.z() *= swingTraj_.zGainScale(t);
     swing_->setGains(sg);

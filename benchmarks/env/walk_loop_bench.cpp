@@ -1,0 +1,61 @@
+// Closed-loop speed of a walking rollout, in the manner of MuJoCo MPC's testspeed: a
+// 10 s LIP walk (simulator + walking controller at 1 kHz, ROM planner at 20 Hz) on one
+// core, with the real-time factor and the share of each stage, and the OSC QP solve
+// time per tick (median, p99).
+//
+//   build/bench/bench_walk_loop --benchmark_format=json
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <vector>
+
+#include "romrl/env.hpp"
+#include "romrl/rom.hpp"
+
+using namespace romrl;
+
+namespace {
+
+using Rom = LipMonomial2;
+
+void BM_WalkLoop(benchmark::State& state) {
+  static const Cassie simModel;
+  static const CassieFixedSpring qpModel;
+  const double stride = static_cast<double>(state.range(0)) / 100.0;
+  WalkOptions o;
+  o.duration = 10.0;
+  RomPlanner<Rom> planner(ReducedOrderModel<Rom>{}, walkingPlannerOptions(o.controller));
+  WalkingLoop<RomPlanner<Rom>> loop(simModel, qpModel, planner, o);
+  loop.recordQpTimes = true;
+  PlannerTask task;
+  task.stride_length = stride;
+  WalkResult r;
+  for (auto _ : state) {
+    r = loop.run(task, ReducedOrderModel<Rom>::lipTheta());
+    benchmark::DoNotOptimize(r.torque_cost);
+  }
+  std::vector<double> qp = r.qp_solve_seconds;
+  std::sort(qp.begin(), qp.end());
+  const auto pct = [&](double p) {
+    return qp.empty() ? 0.0 : 1e6 * qp[std::min(qp.size() - 1, static_cast<std::size_t>(p * static_cast<double>(qp.size())))];
+  };
+  const StageTimes& t = r.times;
+  state.counters["simulated_s"] = r.time;
+  state.counters["walked"] = r.walked() ? 1.0 : 0.0;
+  state.counters["real_time_factor"] = t.realTimeFactor(r.time);
+  state.counters["simulation_pct"] = 100.0 * t.simulation / t.total;
+  state.counters["model_osc_setup_pct"] = 100.0 * t.model / t.total;
+  state.counters["qp_pct"] = 100.0 * t.qp / t.total;
+  state.counters["planner_pct"] = 100.0 * t.planner / t.total;
+  state.counters["qp_median_us"] = pct(0.5);
+  state.counters["qp_p99_us"] = pct(0.99);
+  state.counters["planner_ms_per_call"] = r.planner_calls ? 1e3 * t.planner / r.planner_calls : 0.0;
+  state.counters["steps"] = static_cast<double>(r.steps.size());
+}
+
+}  // namespace
+
+// Strides in cm: in place, and 0.1 m.
+BENCHMARK(BM_WalkLoop)->Arg(0)->Arg(10)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
+
+BENCHMARK_MAIN();
