@@ -88,6 +88,7 @@ void setOption(control::WalkingSettings& s, PlannerWeights& w, const std::string
   else if (key == "winput") s.osc.wInput = v;
   else if (key == "depth") s.touchdownDepth = v;
   else if (key == "swingworld") s.swingRelativeToCom = v == 0.0;
+  else if (key == "romfrozen") s.romFrozenYaw = v != 0.0;
   else if (key == "apex") s.swing.apexHeight = v;
   else if (key == "romramp") s.gains.romRampFrom = v;
   else if (key == "balanceramp") s.gains.balanceRampFrom = v;

@@ -155,6 +155,8 @@ TEST_CASE("walking loop: the acceptance tasks, 4 s each, without a fall", "[walk
     CHECK(solvedPlans(r) >= r.planner_calls - 8);
     CHECK(r.steps.size() == 9);
     for (const StepRecord& st : r.steps) CHECK(st.pelvis_height > 0.8);
+    // The pelvis turns at the task's rate (yaw measured continuously over the turn).
+    CHECK(std::abs(r.summary.yaw_rate - t.turning_rate) < 0.1);
     if (t.turning_rate == 0.0 && t.ground_incline == 0.0) {
       if (t.stride_length < 0.0) strideBack = r.summary.stride_mean;
       if (t.stride_length > 0.15) strideFore = r.summary.stride_mean;

@@ -54,7 +54,7 @@ struct StepRecord {
   double stride_planned = 0.0;     // m: the plan's footstep, same measure
   double side_step = 0.0;          // m: lateral distance between the feet
   double pelvis_height = 0.0;      // m above the ground below the pelvis
-  double yaw = 0.0, yaw_desired = 0.0;  // rad
+  double yaw = 0.0, yaw_desired = 0.0;  // rad, continuous (not wrapped to ±π)
   double torque_cost = 0.0;        // ∫ uᵀu dt over the step, N²m²s
   double mean_torque_sq = 0.0;     // the same per second of the step, N²m²
 };

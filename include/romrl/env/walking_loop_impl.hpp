@@ -2,6 +2,7 @@
 // Definitions of WalkingLoop (included by walking_loop.hpp).
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include "romrl/core/timer.hpp"
 
@@ -100,7 +101,7 @@ WalkResult WalkingLoop<P, SimVariant, ControlVariant>::run(const PlannerTask& ta
   long tick = 0;
   const double Tss = o.controller.timing.single_support;
   const double rate = task.turning_rate;
-  double yaw0 = 0.0;
+  double yaw0 = 0.0, yawPrev = 0.0, yawUnwrapped = 0.0;  // the pelvis yaw, continuous over turns
   bool haveYaw0 = false;
   control::GaitState lastState = o.controller.initialState;
   double stepCost = 0.0, stepStart = 0.0;
@@ -114,9 +115,14 @@ WalkResult WalkingLoop<P, SimVariant, ControlVariant>::run(const PlannerTask& ta
     simModel_.setState(simData_, q, v);
     map_.map(q, v, qc_, vc_);
     controlModel_.setState(controlData_, qc_, vc_);
-    if (!haveYaw0) {
-      yaw0 = control::yawOf(simModel_.bodyRotation(simData_, simModel_.pelvisBody()));
-      haveYaw0 = true;
+    {
+      const double yawNow = control::yawOf(simModel_.bodyRotation(simData_, simModel_.pelvisBody()));
+      if (!haveYaw0) {
+        yaw0 = yawPrev = yawUnwrapped = yawNow;
+        haveYaw0 = true;
+      }
+      yawUnwrapped += std::remainder(yawNow - yawPrev, 2.0 * std::numbers::pi);
+      yawPrev = yawNow;
     }
     // Policy: plan from this tick's state; the plan is used `delay` later.
     if (tick % plannerEvery == 0) {
@@ -195,7 +201,7 @@ WalkResult WalkingLoop<P, SimVariant, ControlVariant>::run(const PlannerTask& ta
       if (pl.usable()) r.stride_planned = pl.footsteps_local[static_cast<std::size_t>(mode)].x();
       const Eigen::Vector3d pelvis = simModel_.pointPosition(simData_, simModel_.pelvisBody(), Eigen::Vector3d::Zero());
       r.pelvis_height = pelvis.z() + (n.x() * pelvis.x()) / n.z();
-      r.yaw = yaw;
+      r.yaw = yawUnwrapped;
       r.yaw_desired = yaw0 + rate * t;
       r.torque_cost = stepCost;
       r.mean_torque_sq = t > stepStart ? stepCost / (t - stepStart) : 0.0;

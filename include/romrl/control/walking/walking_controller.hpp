@@ -44,18 +44,20 @@ struct BipedDescription {
   Eigen::Vector3d contactMid() const { return 0.5 * (contactFront + contactRear); }
 };
 
-// Gains of PIPELINE §4 (the reference's simulation gains) except three, measured here
+// Gains of PIPELINE §4 (the reference's simulation gains) except four, measured here
 // with the real motor torque limits and the fixed-spring QP: the swing foot is tracked
 // 10× harder (W 40, Kp 300, Kd 25 instead of 4 / 150–200 / 1), the ROM height gets
 // damping (Kd_z 10 instead of 1) and the ROM's forward coordinate is tracked (W_x 3,
-// Kp_x 40, Kd_x 8 instead of 0.01 / 1 / 0.02). With the reference values the LIP walks
+// Kp_x 40, Kd_x 8 instead of 0.01 / 1 / 0.02), and the pelvis yaw is tracked with a
+// position gain (W 2, Kp 20 instead of 0.02, 0: the turning rate is then met exactly
+// instead of at 91–96 %, and a yaw offset is held). With the reference values the LIP walks
 // fall within 2–6 s on the initial curriculum tasks; with these every acceptance task
 // walks 20 s (docs/control.md).
 struct WalkingGains {
   TrackingGains rom{{3.0, 0.0, 1.0}, {40.0, 0.0, 50.0}, {8.0, 0.0, 10.0}};
   TrackingGains swingFoot{{40.0, 40.0, 40.0}, {300.0, 300.0, 300.0}, {25.0, 25.0, 25.0}};
   TrackingGains balance{{2.0, 4.0, 0.0}, {200.0, 200.0, 0.0}, {10.0, 10.0, 0.0}};  // pelvis roll, pitch
-  TrackingGains heading{{0.0, 0.0, 0.02}, {0.0, 0.0, 0.0}, {0.0, 0.0, 10.0}};      // pelvis yaw
+  TrackingGains heading{{0.0, 0.0, 2.0}, {0.0, 0.0, 20.0}, {0.0, 0.0, 10.0}};      // pelvis yaw
   TrackingGains swingHipYaw{{0.5, 0.0, 0.0}, {80.0, 0.0, 0.0}, {0.5, 0.0, 0.0}};
   TrackingGains swingToe{{1.0, 0.0, 0.0}, {1500.0, 0.0, 0.0}, {10.0, 0.0, 0.0}};
   // Feedback ratios ramp over the first `rampFraction` of single support (reference).
@@ -75,6 +77,10 @@ struct WalkingSettings {
   bool swingRelativeToCom = true;
   BipedDescription legs{};
   EmbeddingConfig embedding{};  // the ROM's coordinates (must match the planner's)
+  // The OSC's ROM objective treats the pelvis-yaw frame as frozen at its current yaw (the
+  // reference's "world yaw view frame"): its Jacobian then has no yaw column, so tracking
+  // the ROM's x does not resist the pelvis turning.
+  bool romFrozenYaw = false;
 };
 
 // What the controller reports of the last tick.

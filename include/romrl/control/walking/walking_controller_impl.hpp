@@ -59,7 +59,9 @@ WalkingController<Model>::WalkingController(const Model& model, WalkingSettings 
     detail::requireJoint(model, settings_.legs.toeJoint[s], toeQ_[s], toeV_[s]);
   }
   const WalkingGains& g = settings_.gains;
-  rom_ = &osc_.template add<RomTracking<Model>>(model, g.rom, settings_.embedding);
+  EmbeddingConfig romConfig = settings_.embedding;
+  if (settings_.romFrozenYaw) romConfig.yaw_frame = YawFrame::Frozen;
+  rom_ = &osc_.template add<RomTracking<Model>>(model, g.rom, romConfig);
   if (rom_->embedding().status() != EmbeddingStatus::Ok)
     throw std::invalid_argument("WalkingController: the ROM embedding names a body the model does not have");
   ed_ = rom_->embedding().makeData();
