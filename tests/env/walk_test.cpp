@@ -138,6 +138,23 @@ TEST_CASE("walking loop: the LIP walks in place 4 s, deterministically", "[walk]
   for (std::size_t i = 0; i < r.steps.size(); ++i) CHECK(again.steps[i].stride == r.steps[i].stride);
 }
 
+TEST_CASE("walking loop: a fixed planner delay", "[walk][sim]") {
+  WalkOptions o;
+  o.plannerDelay = 0.02;  // 20 ticks between the planner's input state and the plan's first use
+  const WalkResult delayed = walk(0.1, 3.0, o);
+  INFO(delayed.message);
+  CHECK(delayed.walked());
+  CHECK(delayed.planner_calls == 60);
+  const WalkResult immediate = walk(0.1, 3.0);
+  CHECK(immediate.walked());
+  CHECK(delayed.torque_cost != immediate.torque_cost);  // the delay changes the rollout
+  // A delay of a whole period or more is refused with a message.
+  o.plannerDelay = 0.05;
+  const WalkResult bad = walk(0.1, 1.0, o);
+  CHECK(bad.outcome == Outcome::Diverged);
+  CHECK_FALSE(bad.message.empty());
+}
+
 TEST_CASE("walking loop: the acceptance tasks, 4 s each, without a fall", "[walk][sim]") {
   // The acceptance walks are 20 s (examples/walk, docs/control.md); the suite runs 4 s of
   // each: the initial curriculum set, turning ±0.45 rad/s and inclines ±0.1 rad at 0.2 m.
