@@ -221,7 +221,9 @@ int main(int argc, char** argv) {
                 sw.error().y(), sw.error().z(), std::atan2(R(2, 1), R(2, 2)), std::asin(-R(2, 0)), control::yawOf(R), sv.x(), sv.y(),
                 sv.z(), u[0], u[2], u[4], u[6], u[8], u[1], u[3], u[5], u[7], u[9]);
   };
-  const WalkResult r = loop.run(a.task, theta, a.log_file.empty() ? nullptr : &log, trace);
+  // The observer makes the loop evaluate the simulated model every tick: only when tracing.
+  RolloutLog* logPtr = a.log_file.empty() ? nullptr : &log;
+  const WalkResult r = a.trace > 0.0 || tracePlans ? loop.run(a.task, theta, logPtr, trace) : loop.run(a.task, theta, logPtr);
 
   if (!a.quiet) {
     std::printf("%5s %7s %5s %8s %8s %8s %7s %7s %8s %8s %10s\n", "step", "t", "foot", "stride", "desired", "planned",

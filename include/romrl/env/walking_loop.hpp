@@ -126,7 +126,7 @@ class WalkingLoop {
   // simulator's rows. Invalid options or θ size give a result with outcome Diverged and
   // a message; nothing throws.
   WalkResult run(const PlannerTask& task, const Eigen::Ref<const Eigen::VectorXd>& theta, RolloutLog* log = nullptr) {
-    return run(task, theta, log, [](double, typename SimModel::Data&, const Controller&) {});
+    return run(task, theta, log, NoObserver{});
   }
   // The same with an observer called after every control tick as
   //   observer(t, simData, controller)   (simData: the simulated model at the tick's state)
@@ -139,6 +139,11 @@ class WalkingLoop {
   const WalkOptions& options() const { return options_; }
 
  private:
+  // Without an observer the simulated model's state is only set on the ticks that read it
+  // (planner ticks and touchdowns): a Simbody realization per tick saved.
+  struct NoObserver {
+    void operator()(double, typename SimModel::Data&, const Controller&) const noexcept {}
+  };
   const SimModel& simModel_;
   const ControlModel& controlModel_;
   Planner& planner_;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <type_traits>
 
 #include "romrl/core/timer.hpp"
 
@@ -112,11 +113,17 @@ WalkResult WalkingLoop<P, SimVariant, ControlVariant>::run(const PlannerTask& ta
 
   auto controller = [&](double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v, Eigen::Ref<Eigen::VectorXd> u) {
     Stopwatch sw;
-    simModel_.setState(simData_, q, v);
+    bool simSet = false;
+    auto simState = [&]() -> typename SimModel::Data& {
+      if (!simSet) simModel_.setState(simData_, q, v);
+      simSet = true;
+      return simData_;
+    };
     map_.map(q, v, qc_, vc_);
     controlModel_.setState(controlData_, qc_, vc_);
     {
-      const double yawNow = control::yawOf(simModel_.bodyRotation(simData_, simModel_.pelvisBody()));
+      // The floating base is the same coordinates in both models.
+      const double yawNow = control::yawOf(controlModel_.bodyRotation(controlData_, controlModel_.pelvisBody()));
       if (!haveYaw0) {
         yaw0 = yawPrev = yawUnwrapped = yawNow;
         haveYaw0 = true;
@@ -131,7 +138,7 @@ WalkResult WalkingLoop<P, SimVariant, ControlVariant>::run(const PlannerTask& ta
       PlannerState ps_in;
       control::GaitPhase gp;
       ctrl.modeAt(t, ps_in.stance, ps_in.phase, gp);
-      embedding_.compute(simData_, ps_in.stance, embeddingData_);
+      embedding_.compute(simState(), ps_in.stance, embeddingData_);
       ps_in.time = t;
       ps_in.y = embeddingData_.y;
       // The planner's ROM is a pendulum on a fixed pivot: its velocity is the CoM's, with
@@ -180,6 +187,7 @@ WalkResult WalkingLoop<P, SimVariant, ControlVariant>::run(const PlannerTask& ta
       auto foot = [&](Stance s) {
         return simModel_.pointPosition(simData_, simModel_.toeBody(s == Stance::Left ? Side::Left : Side::Right), SimModel::toeMid());
       };
+      simState();
       const Eigen::Vector3d ps = foot(stance);
       const Eigen::Vector3d pn = foot(otherStance(stance));
       const double yaw = control::yawOf(simModel_.bodyRotation(simData_, simModel_.pelvisBody()));
@@ -210,7 +218,7 @@ WalkResult WalkingLoop<P, SimVariant, ControlVariant>::run(const PlannerTask& ta
       stepStart = t;
     }
     lastState = g.state;
-    observer(t, simData_, ctrl);
+    if constexpr (!std::is_same_v<std::decay_t<Observer>, NoObserver>) observer(t, simState(), ctrl);
     const double uu = u.squaredNorm() * ctrlDt;
     stepCost += uu;
     res.torque_cost += uu;

@@ -40,6 +40,7 @@ struct BipedDescription {
   std::string toeJoint[2] = {"toe_left", "toe_right"};
   Eigen::Vector3d contactFront{-0.0457, 0.112, 0.0};
   Eigen::Vector3d contactRear{0.088, 0.0, 0.0};
+  Eigen::Vector3d toeAxis{0.0, 0.0, 1.0};  // the toe joint's axis in the foot body's frame
   // The tracked swing point and the ROM's stance point: the midpoint of the two.
   Eigen::Vector3d contactMid() const { return 0.5 * (contactFront + contactRear); }
 };
@@ -167,7 +168,6 @@ class WalkingController {
   bool headingSet_ = false;
   WalkingTick tick_{};
   EmbeddingData ed_;
-  Eigen::MatrixXd Jf_, Jr_;
 };
 
 }  // namespace romrl::control

@@ -49,9 +49,7 @@ WalkingController<Model>::WalkingController(const Model& model, WalkingSettings 
       foot_{detail::requireBody(model, settings_.legs.foot[0]), detail::requireBody(model, settings_.legs.foot[1])},
       fsm_(settings_.timing, 0.0, settings_.initialState),
       osc_(model, detail::footContacts(settings_.legs, foot_), detail::withNormal(settings_.osc, normal_)),
-      swingTraj_(settings_.swing),
-      Jf_(Eigen::MatrixXd::Zero(3, model.nv())),
-      Jr_(Eigen::MatrixXd::Zero(3, model.nv())) {
+      swingTraj_(settings_.swing) {
   if (!std::isfinite(incline) || std::abs(incline) > 0.5)
     throw std::invalid_argument("WalkingController: incline must be finite and within ±0.5 rad");
   for (int s = 0; s < 2; ++s) {
@@ -167,13 +165,12 @@ template <DynamicModel Model>
 double WalkingController<Model>::flatToeAngle(typename Model::Data& data, int side) noexcept {
   // One Newton step on n·(front − rear) = 0 in the toe angle: the foot parallel to the
   // ground (on an incline too).
+  // The toe joint turns the foot about its axis, so d(front − rear)/dq = axis × (front − rear).
   const int b = foot_[side];
-  const Eigen::Vector3d d = model_.pointPosition(data, b, settings_.legs.contactFront) -
-                            model_.pointPosition(data, b, settings_.legs.contactRear);
-  model_.pointJacobian(data, b, settings_.legs.contactFront, Jf_);
-  model_.pointJacobian(data, b, settings_.legs.contactRear, Jr_);
+  const Eigen::Matrix3d R = model_.bodyRotation(data, b);
+  const Eigen::Vector3d d = R * (settings_.legs.contactFront - settings_.legs.contactRear);
   const double e = normal_.dot(d);
-  const double de = normal_.dot(Jf_.col(toeV_[side]) - Jr_.col(toeV_[side]));
+  const double de = normal_.dot((R * settings_.legs.toeAxis).cross(d));
   const double q = model_.q(data)[toeQ_[side]];
   if (!(std::abs(de) > 1e-6)) return q;
   return q - std::clamp(e / de, -0.5, 0.5);
