@@ -125,6 +125,7 @@ Args parse(int argc, char** argv) {
     else if (k == "--trace") a.trace = number(value(), k);
     else if (k == "--gain") setGain(a.walk.controller, value());
     else if (k == "--set") setOption(a.walk.controller, a.weights, value());
+    else if (k == "--planner-state-from-sim") a.walk.plannerStateFromSimulatedModel = true;
     else if (k == "--help" || k == "-h") usage("help");
     else usage("unknown argument " + k);
   }

@@ -41,7 +41,12 @@ struct WalkOptions {
   bool standAtTaskHeight = true;
   // With a fixed-spring QP model: fold the springed robot's knee-spring deflection into
   // the knee angle (see StateMap::fold); false drops it.
-  bool foldKneeSprings = true;  // start from a standing pose with the CoM at the task's height
+  bool foldKneeSprings = true;
+  // The planner's ROM state: from the controller's QP model (default: the same coordinates
+  // the OSC tracks the plan in, so a plan starts where the tracking says the robot is), or
+  // from the simulated robot's springed kinematics, which differ by the spring deflection
+  // (≈ 6 mm in x; tracked with Kp_x = 40 that bias alone decelerates the CoM by 0.24 m/s²).
+  bool plannerStateFromSimulatedModel = false;  // start from a standing pose with the CoM at the task's height
 };
 
 // One touchdown (end of a single support).

@@ -134,29 +134,29 @@ WalkResult WalkingLoop<P, SimVariant, ControlVariant>::run(const PlannerTask& ta
     // Policy: plan from this tick's state; the plan is used `delay` later.
     if (tick % plannerEvery == 0) {
       Stopwatch ps;
-      // The ROM state from the simulated robot's kinematics (springs included).
+      // The ROM state in the coordinates the OSC tracks the plan in (the QP model's), or
+      // from the simulated robot's kinematics (springs included).
       PlannerState ps_in;
-      control::GaitPhase gp;
-      ctrl.modeAt(t, ps_in.stance, ps_in.phase, gp);
-      embedding_.compute(simState(), ps_in.stance, embeddingData_);
-      ps_in.time = t;
-      ps_in.y = embeddingData_.y;
-      // The planner's ROM is a pendulum on a fixed pivot: its velocity is the CoM's, with
-      // the stance foot's own motion removed (the exact embedding derivative includes it,
-      // and a foot that rolls onto its toe in double support shows up as ẏ spikes of
-      // 1–2 m/s that the planner turns into absurd footsteps).
-      const Eigen::Vector3d footVel = simModel_.pointVelocity(
-          simData_, simModel_.toeBody(ps_in.stance == Stance::Left ? Side::Left : Side::Right),
-          options_.controller.embedding.left_contact_point);
-      Eigen::Vector3d fl = control::yawRotation(embeddingData_.yaw).transpose() * footVel;
-      fl.y() *= stanceSign(ps_in.stance);
-      ps_in.ydot = embeddingData_.ydot + fl;
-      ps_in.stance_foot_world = embeddingData_.foot_position;
-      ps_in.pelvis_yaw = embeddingData_.yaw;
-      if (gp.stance == control::StanceFoot::kBoth) {
-        // Double support: the next stance foot is down; the plan keeps it there.
-        ps_in.first_footstep_fixed = true;
-        ps_in.first_footstep_world = embedding_.footPosition(simData_, otherStance(ps_in.stance));
+      if (o.plannerStateFromSimulatedModel) {
+        control::GaitPhase gp;
+        ctrl.modeAt(t, ps_in.stance, ps_in.phase, gp);
+        embedding_.compute(simState(), ps_in.stance, embeddingData_);
+        ps_in.time = t;
+        ps_in.y = embeddingData_.y;
+        const Eigen::Vector3d footVel = simModel_.pointVelocity(
+            simData_, simModel_.toeBody(ps_in.stance == Stance::Left ? Side::Left : Side::Right),
+            options_.controller.embedding.left_contact_point);
+        Eigen::Vector3d fl = control::yawRotation(embeddingData_.yaw).transpose() * footVel;
+        fl.y() *= stanceSign(ps_in.stance);
+        ps_in.ydot = embeddingData_.ydot + fl;  // pivot velocity removed, as the controller does
+        ps_in.stance_foot_world = embeddingData_.foot_position;
+        ps_in.pelvis_yaw = embeddingData_.yaw;
+        if (gp.stance == control::StanceFoot::kBoth) {
+          ps_in.first_footstep_fixed = true;
+          ps_in.first_footstep_world = embedding_.footPosition(simData_, otherStance(ps_in.stance));
+        }
+      } else {
+        ps_in = ctrl.plannerState(t, controlData_);
       }
       const Plan& plan = planner_.plan(ps_in, task, theta);
       ++res.planner_calls;

@@ -80,8 +80,9 @@ struct WalkingSettings {
   EmbeddingConfig embedding{};  // the ROM's coordinates (must match the planner's)
   // The OSC's ROM objective treats the pelvis-yaw frame as frozen at its current yaw (the
   // reference's "world yaw view frame"): its Jacobian then has no yaw column, so tracking
-  // the ROM's x does not resist the pelvis turning.
-  bool romFrozenYaw = false;
+  // the ROM's x does not resist the pelvis turning (measured: with the differentiated
+  // frame the ±0.45 rad/s walks fall within 3–5 s).
+  bool romFrozenYaw = true;
 };
 
 // What the controller reports of the last tick.
