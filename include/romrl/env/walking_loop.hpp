@@ -105,7 +105,8 @@ struct WalkResult {
 // the springed robot's state mapped onto it (spring deflections dropped), as the reference
 // pipeline does: a QP with the springs in it spends its effort fighting the fast passive
 // spring modes at every lift-off (measured: torques saturate within 10 ms and the stance
-// foot slips). The planner's input always comes from the simulated model's kinematics.
+// foot slips). The planner's input comes from the QP model as well (see
+// WalkOptions::plannerStateFromSimulatedModel).
 template <class Planner, class SimVariant = Springed, class ControlVariant = FixedSpring>
 class WalkingLoop {
   static_assert(romrl::Planner<Planner>, "WalkingLoop<P>: P must satisfy romrl::Planner (plan(state, task, θ), thetaSize(), reset())");
