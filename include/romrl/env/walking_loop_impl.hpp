@@ -138,23 +138,12 @@ WalkResult WalkingLoop<P, SimVariant, ControlVariant>::run(const PlannerTask& ta
       // from the simulated robot's kinematics (springs included).
       PlannerState ps_in;
       if (o.plannerStateFromSimulatedModel) {
+        Stance stance;
+        double phase;
         control::GaitPhase gp;
-        ctrl.modeAt(t, ps_in.stance, ps_in.phase, gp);
-        embedding_.compute(simState(), ps_in.stance, embeddingData_);
-        ps_in.time = t;
-        ps_in.y = embeddingData_.y;
-        const Eigen::Vector3d footVel = simModel_.pointVelocity(
-            simData_, simModel_.toeBody(ps_in.stance == Stance::Left ? Side::Left : Side::Right),
-            options_.controller.embedding.left_contact_point);
-        Eigen::Vector3d fl = control::yawRotation(embeddingData_.yaw).transpose() * footVel;
-        fl.y() *= stanceSign(ps_in.stance);
-        ps_in.ydot = embeddingData_.ydot + fl;  // pivot velocity removed, as the controller does
-        ps_in.stance_foot_world = embeddingData_.foot_position;
-        ps_in.pelvis_yaw = embeddingData_.yaw;
-        if (gp.stance == control::StanceFoot::kBoth) {
-          ps_in.first_footstep_fixed = true;
-          ps_in.first_footstep_world = embedding_.footPosition(simData_, otherStance(ps_in.stance));
-        }
+        ctrl.modeAt(t, stance, phase, gp);
+        ps_in = control::pivotPlannerState(embedding_, simState(), embeddingData_, t, stance, phase,
+                                           gp.stance == control::StanceFoot::kBoth);
       } else {
         ps_in = ctrl.plannerState(t, controlData_);
       }
@@ -184,12 +173,8 @@ WalkResult WalkingLoop<P, SimVariant, ControlVariant>::run(const PlannerTask& ta
     const bool wasSingle = lastState == control::GaitState::kLeftSupport || lastState == control::GaitState::kRightSupport;
     if (g.state != lastState && wasSingle && tick > 0) {
       const Stance stance = lastState == control::GaitState::kLeftSupport ? Stance::Left : Stance::Right;
-      auto foot = [&](Stance s) {
-        return simModel_.pointPosition(simData_, simModel_.toeBody(s == Stance::Left ? Side::Left : Side::Right), SimModel::toeMid());
-      };
-      simState();
-      const Eigen::Vector3d ps = foot(stance);
-      const Eigen::Vector3d pn = foot(otherStance(stance));
+      const Eigen::Vector3d ps = embedding_.footPosition(simState(), stance);
+      const Eigen::Vector3d pn = embedding_.footPosition(simData_, otherStance(stance));
       const double yaw = control::yawOf(simModel_.bodyRotation(simData_, simModel_.pelvisBody()));
       const Eigen::Vector3d d = control::yawRotation(yaw).transpose() * (pn - ps);
       StepRecord r;

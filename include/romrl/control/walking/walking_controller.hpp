@@ -94,6 +94,34 @@ struct WalkingTick {
   bool planUsed = false;   // the plan covered this tick with the right stance
 };
 
+// The planner's input from a ROM embedding of any model, for the state set in `data`:
+// the ROM state in the mode's frame, with the stance foot's own velocity removed from ẏ
+// (the planner's ROM is a pendulum on a fixed pivot; the exact embedding derivative
+// includes the foot's motion, and a foot that rolls onto its toe in double support shows
+// up as ẏ spikes of 1–2 m/s that the planner turns into absurd footsteps). In double
+// support the next stance foot is down, so the first footstep is fixed to it.
+template <KinematicModel M>
+PlannerState pivotPlannerState(const RomEmbedding<M>& embedding, typename M::Data& data, EmbeddingData& ed, double t,
+                               Stance stance, double phase, bool doubleSupport) {
+  PlannerState s;
+  s.time = t;
+  s.stance = stance;
+  s.phase = phase;
+  embedding.compute(data, stance, ed);
+  s.y = ed.y;
+  Eigen::Vector3d fl = yawRotation(ed.yaw).transpose() *
+                       embedding.robot().pointVelocity(data, embedding.footBody(stance), embedding.contactPoint(stance));
+  fl.y() *= stanceSign(stance);
+  s.ydot = ed.ydot + fl;
+  s.stance_foot_world = ed.foot_position;
+  s.pelvis_yaw = ed.yaw;
+  if (doubleSupport) {
+    s.first_footstep_fixed = true;
+    s.first_footstep_world = embedding.footPosition(data, otherStance(stance));
+  }
+  return s;
+}
+
 template <DynamicModel Model>
 class WalkingController {
  public:

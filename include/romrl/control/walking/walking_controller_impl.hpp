@@ -102,30 +102,11 @@ void WalkingController<Model>::modeAt(double t, Stance& stance, double& phase, G
 
 template <DynamicModel Model>
 PlannerState WalkingController<Model>::plannerState(double t, typename Model::Data& data) {
-  PlannerState s;
+  Stance stance;
+  double phase;
   GaitPhase g;
-  modeAt(t, s.stance, s.phase, g);
-  rom_->embedding().compute(data, s.stance, ed_);
-  s.time = t;
-  s.y = ed_.y;
-  // The planner's ROM is a pendulum on a fixed pivot: its velocity is the CoM's, with the
-  // stance foot's own motion removed (the exact embedding derivative includes it, and a
-  // foot that rolls onto its toe in double support shows up as ẏ spikes of 1–2 m/s that
-  // the planner turns into absurd footsteps).
-  Eigen::Vector3d fl = yawRotation(ed_.yaw).transpose() *
-                       model_.pointVelocity(data, foot_[s.stance == Stance::Left ? 0 : 1],
-                                            s.stance == Stance::Left ? settings_.embedding.left_contact_point
-                                                                     : settings_.embedding.right_contact_point);
-  fl.y() *= stanceSign(s.stance);
-  s.ydot = ed_.ydot + fl;
-  s.stance_foot_world = ed_.foot_position;
-  s.pelvis_yaw = ed_.yaw;
-  if (g.stance == StanceFoot::kBoth) {
-    // Double support: the next stance foot is down; the plan keeps it there.
-    s.first_footstep_fixed = true;
-    s.first_footstep_world = rom_->embedding().footPosition(data, otherStance(s.stance));
-  }
-  return s;
+  modeAt(t, stance, phase, g);
+  return pivotPlannerState(rom_->embedding(), data, ed_, t, stance, phase, g.stance == StanceFoot::kBoth);
 }
 
 template <DynamicModel Model>
