@@ -76,8 +76,10 @@ void setGain(control::WalkingSettings& s, const std::string& spec) {
   t->Kd = Eigen::Vector3d(v[6], v[7], v[8]);
 }
 
-// --set KEY=VALUE: wsoft, waccel, winput, depth (touchdown depth), apex, romramp,
-// balanceramp; planner weights plan_pos, plan_vel, plan_pred, plan_ipred, plan_yvel, plan_reg.
+// --set KEY=VALUE: wsoft, waccel, winput, wforce, depth (touchdown depth), apex, romramp,
+// balanceramp, swingworld, romfrozen; double-support weight transfer loadramp (s),
+// loadfactor, unload (0/1); planner weights plan_pos, plan_vel, plan_pred, plan_ipred,
+// plan_yvel, plan_reg.
 void setOption(control::WalkingSettings& s, PlannerWeights& w, const std::string& spec) {
   const auto eq = spec.find('=');
   if (eq == std::string::npos) usage("--set needs KEY=VALUE");
@@ -86,8 +88,12 @@ void setOption(control::WalkingSettings& s, PlannerWeights& w, const std::string
   if (key == "wsoft") s.osc.wSoftContact = v;
   else if (key == "waccel") s.osc.wAccel = v;
   else if (key == "winput") s.osc.wInput = v;
+  else if (key == "wforce") s.osc.wForce = v;
   else if (key == "depth") s.touchdownDepth = v;
   else if (key == "swingworld") s.swingRelativeToCom = v == 0.0;
+  else if (key == "loadramp") s.loadRampTime = v;
+  else if (key == "loadfactor") s.loadFactor = v;
+  else if (key == "unload") s.unloadOverDoubleSupport = v != 0.0;
   else if (key == "romfrozen") s.romFrozenYaw = v != 0.0;
   else if (key == "apex") s.swing.apexHeight = v;
   else if (key == "romramp") s.gains.romRampFrom = v;
@@ -187,6 +193,18 @@ int main(int argc, char** argv) {
         std::printf(" | m%d start %+.3f %+.3f v %+.3f %+.3f", i, zi[0], zi[1], zi[3], zi[4]);
       }
       std::printf(" | end v %+.3f %+.3f\n", p.final_state[3], p.final_state[4]);
+    }
+    // ROMRL_WALK_TRACE_FEET with --trace S: every tick from S on, the simulated toe-front
+    // and toe-rear heights of both feet (does a foot land flat, roll, lift?).
+    if (std::getenv("ROMRL_WALK_TRACE_FEET") && t >= a.trace) {
+      std::printf("feet t %.3f %-28s", t, control::toString(c.lastTick().gait.state));
+      for (Side side : {Side::Left, Side::Right}) {
+        const int b = model.toeBody(side);
+        std::printf(" | %s front %+.4f rear %+.4f", side == Side::Left ? "L" : "R",
+                    model.pointPosition(d, b, Cassie::toeFront()).z(), model.pointPosition(d, b, Cassie::toeRear()).z());
+      }
+      std::printf("\n");
+      return;
     }
     if (a.trace <= 0.0 || t + 1e-9 < nextTrace) return;
     nextTrace += a.trace;

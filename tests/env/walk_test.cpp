@@ -2,6 +2,7 @@
 // rollouts (shorter than the acceptance walks).
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -155,8 +156,8 @@ TEST_CASE("walking loop: a fixed planner delay", "[walk][sim]") {
   CHECK_FALSE(bad.message.empty());
 }
 
-TEST_CASE("walking loop: the acceptance tasks, 4 s each, without a fall", "[walk][sim]") {
-  // The acceptance walks are 20 s (examples/walk, docs/control.md); the suite runs 4 s of
+TEST_CASE("walking loop: the acceptance tasks, 5 s each: no fall, periodic, on task", "[walk][sim]") {
+  // The acceptance walks are 20 s (examples/walk, docs/control.md); the suite runs 5 s of
   // each: the initial curriculum set, turning ±0.45 rad/s and inclines ±0.1 rad at 0.2 m.
   const PlannerTask tasks[] = {task(-0.1), task(0.0), task(0.1), task(0.2), task(0.2, 0.45), task(0.2, -0.45),
                                task(0.2, 0.0, 0.1), task(0.2, 0.0, -0.1)};
@@ -165,12 +166,12 @@ TEST_CASE("walking loop: the acceptance tasks, 4 s each, without a fall", "[walk
   o.settleTime = 1.0;
   for (const PlannerTask& t : tasks) {
     INFO("stride " << t.stride_length << " turn " << t.turning_rate << " incline " << t.ground_incline);
-    const WalkResult r = walk(t, 4.0, o);
+    const WalkResult r = walk(t, 5.0, o);
     INFO(r.message);
     CHECK(r.walked());
     CHECK(r.qp_failures == 0);
     CHECK(solvedPlans(r) >= r.planner_calls - 8);
-    CHECK(r.steps.size() == 9);
+    CHECK(r.steps.size() == 12);
     for (const StepRecord& st : r.steps) CHECK(st.pelvis_height > 0.8);
     // The pelvis turns at the task's rate (yaw measured continuously over the turn).
     CHECK(std::abs(r.summary.yaw_rate - t.turning_rate) < 0.1);
@@ -178,9 +179,32 @@ TEST_CASE("walking loop: the acceptance tasks, 4 s each, without a fall", "[walk
       if (t.stride_length < 0.0) strideBack = r.summary.stride_mean;
       if (t.stride_length > 0.15) strideFore = r.summary.stride_mean;
     }
+    // After 3 s the gait is periodic by the paper's criteria (variation over the steps of
+    // one foot, as turning makes the two feet's steps differ: stride < 2 cm, side step
+    // < 3 cm, pelvis height < 3 cm), and on flat ground the stride is near the task
+    // (docs/control.md has the 20 s figures).
+    double lo[2][3], hi[2][3], worst = 0.0;
+    for (int f = 0; f < 2; ++f)
+      for (int k = 0; k < 3; ++k) lo[f][k] = 1e9, hi[f][k] = -1e9;
+    int late = 0;
+    for (const StepRecord& st : r.steps) {
+      if (st.time <= 3.0) continue;
+      ++late;
+      const int f = st.stance == Stance::Left ? 0 : 1;
+      const double v[3] = {st.stride, st.side_step, st.pelvis_height};
+      for (int k = 0; k < 3; ++k) lo[f][k] = std::min(lo[f][k], v[k]), hi[f][k] = std::max(hi[f][k], v[k]);
+      worst = std::max(worst, std::abs(st.stride - t.stride_length));
+    }
+    REQUIRE(late >= 4);
+    for (int f = 0; f < 2; ++f) {
+      CHECK(hi[f][0] - lo[f][0] < 0.02);
+      CHECK(hi[f][1] - lo[f][1] < 0.03);
+      CHECK(hi[f][2] - lo[f][2] < 0.03);
+    }
+    if (t.turning_rate == 0.0 && t.ground_incline == 0.0) CHECK(worst < 0.045);
   }
-  // The achieved stride follows the task's sign (its size does not yet: docs/control.md).
-  CHECK(strideFore > strideBack + 0.05);
+  // The achieved stride follows the task.
+  CHECK(strideFore > strideBack + 0.2);
 }
 
 TEST_CASE("walking loop: a task the robot cannot do ends as a fall, bad input as a message", "[walk][sim]") {

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <limits>
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
@@ -157,6 +158,38 @@ TEST_CASE("OSC QP: torque limits bind when the task asks for too much", "[osc]")
   const auto [rd, rl] = residuals(m, d, osc);
   CHECK(rd < 1e-6);
   CHECK(rl < 1e-8);
+}
+
+TEST_CASE("OSC QP: a normal-force limit moves the weight to the other foot, in both formulations", "[osc]") {
+  const Model& m = cassieModel();
+  const StandingPose pose = standingPose(m, 0.0);
+  auto d = m.makeData();
+  m.setState(d, pose.q, Eigen::VectorXd::Zero(m.nv()));
+  const double weight = m.totalMass() * 9.81;
+  for (const OscFormulation form : {OscFormulation::Reduced, OscFormulation::Full}) {
+    OscSettings set = StandTune{}.settings();
+    set.formulation = form;
+    StandOsc s(m, m.comPosition(d), set, StandTune{});
+    REQUIRE(s.osc.solve(d) == QpStatus::kOptimal);
+    const double leftFree = s.osc.contactForce(0).z() + s.osc.contactForce(1).z();
+    REQUIRE(leftFree > 0.3 * weight);  // standing: the left foot carries a good share
+    const double limit = 20.0;  // N per point
+    s.osc.setNormalForceLimit(0, limit);
+    s.osc.setNormalForceLimit(1, limit);
+    REQUIRE(s.osc.solve(d) == QpStatus::kOptimal);
+    CHECK(s.osc.contactForce(0).z() <= limit + 1e-8);
+    CHECK(s.osc.contactForce(1).z() <= limit + 1e-8);
+    // The right foot takes more of the weight than it did.
+    CHECK(s.osc.contactForce(2).z() + s.osc.contactForce(3).z() > weight - leftFree + 10.0);
+    const auto [rd, rl] = residuals(m, d, s.osc);
+    CHECK(rd < 1e-6);
+    CHECK(rl < 1e-8);
+    // Lifting the limit restores the unconstrained solution.
+    s.osc.setNormalForceLimit(0, std::numeric_limits<double>::infinity());
+    s.osc.setNormalForceLimit(1, std::numeric_limits<double>::infinity());
+    REQUIRE(s.osc.solve(d) == QpStatus::kOptimal);
+    CHECK(s.osc.contactForce(0).z() + s.osc.contactForce(1).z() == Approx(leftFree).epsilon(1e-6));
+  }
 }
 
 TEST_CASE("OSC: no heap allocation per tick; NaN state gives a status, not a crash", "[osc]") {

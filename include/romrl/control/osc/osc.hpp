@@ -89,6 +89,10 @@ class OperationalSpaceController {
 
   void setContactActive(int i, bool active) { contactActive_[static_cast<std::size_t>(i)] = active; }
   bool contactActive(int i) const { return contactActive_[static_cast<std::size_t>(i)]; }
+  // Upper bound on contact i's normal force (N; +inf = none, the default). Ramping it
+  // up after a touchdown lets the new foot take the weight over a chosen time.
+  void setNormalForceLimit(int i, double fmax) { normalLimit_[static_cast<std::size_t>(i)] = fmax; }
+  double normalForceLimit(int i) const { return normalLimit_[static_cast<std::size_t>(i)]; }
   int nContacts() const { return static_cast<int>(contacts_.size()); }
   int nActiveContacts() const;
 
@@ -123,6 +127,7 @@ class OperationalSpaceController {
   const Model& model_;
   std::vector<ContactPoint> contacts_;
   std::vector<char> contactActive_;
+  std::vector<double> normalLimit_;
   std::vector<int> activeIndex_;  // per contact: slot among active ones, −1 if inactive
   OscSettings settings_;
   std::vector<std::unique_ptr<Objective>> objectives_;

@@ -25,6 +25,7 @@ OperationalSpaceController<Model>::OperationalSpaceController(const Model& model
     : model_(model),
       contacts_(std::move(contacts)),
       contactActive_(contacts_.size(), 1),
+      normalLimit_(contacts_.size(), std::numeric_limits<double>::infinity()),
       activeIndex_(contacts_.size(), -1),
       settings_(std::move(settings)),
       nv_(model.nv()),
@@ -164,7 +165,9 @@ QpStatus OperationalSpaceController<Model>::solve(typename Model::Data& data) no
   auto C = C_.topLeftCorner(nin_, n_);
   C.setZero();
   const double mu = settings_.mu;
-  for (int s = 0; s < nac_; ++s) {
+  for (int i = 0; i < nc_; ++i) {
+    const int s = activeIndex_[static_cast<std::size_t>(i)];
+    if (s < 0) continue;
     const int k = 5 * s;
     const int col = il_ + 3 * s;
     C.block<1, 3>(k + 0, col) = (t1_ - mu * nrm_).transpose();
@@ -173,7 +176,7 @@ QpStatus OperationalSpaceController<Model>::solve(typename Model::Data& data) no
     C.block<1, 3>(k + 3, col) = (t2_ + mu * nrm_).transpose();
     C.block<1, 3>(k + 4, col) = nrm_.transpose();
     cl_.segment<5>(k) << -kInf, 0.0, -kInf, 0.0, 0.0;
-    cu_.segment<5>(k) << 0.0, kInf, 0.0, kInf, kInf;
+    cu_.segment<5>(k) << 0.0, kInf, 0.0, kInf, normalLimit_[static_cast<std::size_t>(i)];
   }
   xl_.head(n_).setConstant(-kInf);
   xu_.head(n_).setConstant(kInf);

@@ -65,13 +65,23 @@ struct WalkingGains {
   double romRampFrom = 0.0, balanceRampFrom = 0.5, hipYawRampFrom = 0.0, rampFraction = 0.5;
 };
 
+// The OSC settings the walking controller starts from: a small contact-force
+// regularization spreads the load over both contact points of a foot (measured: with
+// w_force 1e-8 a stance foot often stands on one point and rocks; 5e-5 makes the gaits
+// periodic, 1e-3 falls).
+inline OscSettings walkingOscSettings() {
+  OscSettings s;
+  s.wForce = 5e-5;
+  return s;
+}
+
 struct WalkingSettings {
   GaitTiming timing = GaitTiming::springed();
   // The gait starts in the double support that moves the weight onto the left foot, so
   // that a standing robot begins with a left single support.
   GaitState initialState = GaitState::kDoubleSupportRightToLeft;
   WalkingGains gains{};
-  OscSettings osc{};  // its groundNormal is set from the incline
+  OscSettings osc = walkingOscSettings();  // its groundNormal is set from the incline
   SwingFootSettings swing{};
   double touchdownDepth = 0.0;  // m below the ground the swing spline ends
   // Track the swing foot relative to the CoM (the reference) or in the world frame.
@@ -83,6 +93,14 @@ struct WalkingSettings {
   // the ROM's x does not resist the pelvis turning (measured: with the differentiated
   // frame the ±0.45 rad/s walks fall within 3–5 s).
   bool romFrozenYaw = true;
+  // Weight transfer in double support (measured: without it the QP moves the whole
+  // weight onto one foot within 10–20 ms, the other foot is kicked off the ground, and
+  // walking in place or backward never settles into a periodic gait). The foot taking the
+  // weight may carry at most loadFactor·m·g, ramped up from 0 over loadRampTime after its
+  // touchdown (0 = no ramp); the foot giving it up at most loadFactor·m·g·(1 − phase).
+  double loadRampTime = 0.05;
+  double loadFactor = 2.0;
+  bool unloadOverDoubleSupport = true;
 };
 
 // What the controller reports of the last tick.
@@ -197,6 +215,7 @@ class WalkingController {
   bool headingSet_ = false;
   WalkingTick tick_{};
   EmbeddingData ed_;
+  double weight_ = 0.0;  // m·g of the model, N
 };
 
 }  // namespace romrl::control

@@ -2,6 +2,7 @@
 // Definitions of WalkingController (included by walking_controller.hpp).
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string_view>
 
@@ -70,6 +71,7 @@ WalkingController<Model>::WalkingController(const Model& model, WalkingSettings 
   heading_ = &osc_.template add<OrientationTracking<Model>>(model, "pelvis_heading", pelvis_, g.heading, TrackingFrame::PelvisYaw);
   hipYaw_ = &osc_.template add<JointTracking<Model>>(model, "swing_hip_yaw", hipYawQ_[1], hipYawV_[1], g.swingHipYaw);
   toe_ = &osc_.template add<JointTracking<Model>>(model, "swing_toe", toeQ_[1], toeV_[1], g.swingToe);
+  weight_ = 9.81 * model.totalMass();
   plan_.modes.reserve(8);
   reset(0.0);
 }
@@ -138,6 +140,22 @@ void WalkingController<Model>::configureContacts(const GaitPhase& g) noexcept {
   osc_.setContactActive(1, left);
   osc_.setContactActive(2, right);
   osc_.setContactActive(3, right);
+  // Double support moves the weight from one foot to the other (WalkingSettings); the
+  // last newton on the unloading foot keeps its bounds apart for the QP solver.
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  double limitNew = kInf, limitOld = kInf;
+  int newFoot = -1;
+  if (g.stance == StanceFoot::kBoth) {
+    newFoot = g.next_stance == StanceFoot::kLeft ? 0 : 1;
+    const double perPoint = 0.5 * settings_.loadFactor * weight_;
+    if (settings_.loadRampTime > 0.0) limitNew = perPoint * std::min(1.0, g.time_in_state / settings_.loadRampTime);
+    if (settings_.unloadOverDoubleSupport) limitOld = perPoint * std::max(0.0, 1.0 - g.phase) + 1.0;
+  }
+  for (int foot = 0; foot < 2; ++foot) {
+    const double l = newFoot < 0 ? kInf : foot == newFoot ? limitNew : limitOld;
+    osc_.setNormalForceLimit(2 * foot, l);
+    osc_.setNormalForceLimit(2 * foot + 1, l);
+  }
 }
 
 template <DynamicModel Model>
