@@ -13,13 +13,6 @@ inline PlannerOptions walkingPlannerOptions(const control::WalkingSettings& sett
   PlannerOptions o = settings.timing.double_support > 0.0 ? PlannerOptions{} : PlannerOptions::fixedSpring();
   o.double_support = settings.timing.double_support;
   o.solver.time_limit = 1.0;
-  // Closed-loop weights (measured, docs/control.md): the reference's fixed-spring velocity
-  // weights and a wider lateral velocity target; with the springed set (0.1, 0.15) the
-  // gait alternates long and short steps and falls within 5 s.
-  o.weights.velocity = 0.4;
-  o.weights.predicted_velocity = 0.4;
-  o.weights.intermediate_predicted_velocity = 0.4;
-  o.weights.lateral_velocity_offset = 0.25;
   return o;
 }
 

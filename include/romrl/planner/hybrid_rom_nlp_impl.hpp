@@ -202,8 +202,13 @@ bool HybridRomNlp<A>::configure(const PlannerState& s, const PlannerTask& task, 
     z_reg_[kk] << p_des_.x() + v_des_.x() * tau, p_des_.y(), z_des_, v_des_.x(), 0.0, 0.0;
   }
   const double omega = std::sqrt(opt_.prediction_gravity / z_des_);
-  pred_a_ = omega * std::sinh(omega * T);
-  pred_b_ = std::cosh(omega * T);
+  // The LIP prediction spans the part of a mode the planner models as a pendulum: with
+  // constant ROM velocity in double support that is the single support alone (measured:
+  // predicting over the whole mode leaves walking in place drifting forward by 2 cm per
+  // step and backward strides 4 cm short).
+  const double Tpred = opt_.constant_rom_vel_during_double_support ? Tss : T;
+  pred_a_ = omega * std::sinh(omega * Tpred);
+  pred_b_ = std::cosh(omega * Tpred);
   z_init_ << s.y.x(), s.y.y(), z_des_, s.ydot.x(), s.ydot.y(), 0.0;
   return true;
 }
