@@ -302,6 +302,95 @@ TEST_CASE("bias forces: inverse dynamics consistency and passive parts", "[robot
   CHECK(v.dot(h - g - kq - m.jointDamping().cwiseProduct(v)) == Approx(0.5 * v.dot(Mdot * v)).epsilon(1e-6));
 }
 
+namespace {
+// Every query of the model at the state set in `d`, in one vector (exact comparisons).
+Eigen::VectorXd allQueries(const Cassie& m, Cassie::Data& d, bool positionsFirst) {
+  std::vector<double> out;
+  auto put = [&](const auto& x) {
+    for (Eigen::Index j = 0; j < x.cols(); ++j)
+      for (Eigen::Index i = 0; i < x.rows(); ++i) out.push_back(x(i, j));
+  };
+  Eigen::MatrixXd J(3, m.nv()), J6(6, m.nv()), G(2, m.nv()), M(m.nv(), m.nv());
+  Eigen::VectorXd h(m.nv()), g(m.nv()), gdv(2);
+  const Eigen::Vector3d p(0.03, -0.02, 0.05);
+  auto positions = [&] {
+    m.loopConstraintJacobian(d, G);
+    put(G);
+    put(m.loopConstraintError(d));
+    m.massMatrix(d, M);
+    put(M);
+    m.comJacobian(d, J);
+    put(J);
+    put(m.comPosition(d));
+    for (int b = 0; b < m.nBodies(); ++b) {
+      put(m.pointPosition(d, b, p));
+      m.pointJacobian(d, b, p, J);
+      put(J);
+      put(m.bodyRotation(d, b));
+      m.frameJacobian(d, b, p, J6);
+      put(J6);
+    }
+    m.gravityForces(d, g);
+    put(g);
+  };
+  auto velocities = [&] {
+    m.biasForces(d, h);
+    put(h);
+    m.loopConstraintJdotV(d, gdv);
+    put(gdv);
+    put(m.comVelocity(d));
+    put(m.comJdotV(d));
+    for (int b = 0; b < m.nBodies(); ++b) {
+      put(m.pointVelocity(d, b, p));
+      put(m.pointJdotV(d, b, p));
+      put(m.bodyAngularVelocity(d, b));
+      put(m.bodyAngularJdotV(d, b));
+      put(m.frameJdotV(d, b, p));
+    }
+    put(Eigen::Vector2d(m.kineticEnergy(d), m.potentialEnergy(d)));
+  };
+  if (positionsFirst) {
+    positions();
+    velocities();
+  } else {
+    velocities();
+    positions();
+  }
+  return Eigen::Map<Eigen::VectorXd>(out.data(), static_cast<Eigen::Index>(out.size()));
+}
+}  // namespace
+
+TEST_CASE("setState's cache reading and setStateLazy give exactly the reference numbers", "[robot]") {
+  // setStateReference reads Simbody's caches one accessor call per body and realizes both
+  // stages at once; setState reads the cache arrays directly, setStateLazy defers the
+  // velocity stage to the first query that needs it. All three must agree bit for bit.
+  const auto& m = model();
+  auto dRef = m.makeData();
+  auto dFast = m.makeData();
+  auto dLazy = m.makeData();
+  Eigen::VectorXd q, v, q2, v2;
+  for (unsigned seed : {3u, 11u, 29u}) {
+    randomState(m, q, v, seed);
+    randomState(m, q2, v2, seed + 100);
+    m.setStateReference(dRef, q, v);
+    const Eigen::VectorXd ref = allQueries(m, dRef, true);
+    m.setState(dFast, q, v);
+    CHECK((allQueries(m, dFast, true).array() == ref.array()).all());
+    // A lazy state replaced before its velocity level was read, then position queries
+    // first (as the rod projection does), or velocity queries first.
+    m.setStateLazy(dLazy, q2, v2);
+    m.pointPosition(dLazy, m.toeBody(Side::Left), Cassie::toeFront());
+    m.setStateLazy(dLazy, q, v);
+    CHECK((allQueries(m, dLazy, true).array() == ref.array()).all());
+    m.setStateLazy(dLazy, q, v);
+    const Eigen::VectorXd velFirst = allQueries(m, dLazy, false);
+    m.setStateReference(dRef, q, v);
+    CHECK((velFirst.array() == allQueries(m, dRef, false).array()).all());
+    CHECK(m.q(dLazy) == q);
+    CHECK(m.v(dLazy) == v);
+  }
+}
+
 TEST_CASE("queries do not allocate after makeData", "[robot]") {
   const auto& m = model();
   auto d = m.makeData();
@@ -318,6 +407,11 @@ TEST_CASE("queries do not allocate after makeData", "[robot]") {
     m.massMatrix(d, M);
     CHECK(s1.count() == 0);
     m.biasForces(d, h);
+    CHECK(s1.count() == 0);
+    m.setStateLazy(d, q, v);
+    m.loopConstraintJacobian(d, G);
+    m.biasForces(d, h);
+    m.setStateReference(d, q, v);
     CHECK(s1.count() == 0);
   }
   romrl::test::AllocationScope scope;

@@ -205,6 +205,36 @@ TEST_CASE("simulator: no allocation per step, bad input gives a defined outcome"
   CHECK(sim.u()[9] == 45.0);
 }
 
+TEST_CASE("the simulator's deferred velocity stage gives the numbers of a full setState", "[sim]") {
+  // step() sets the model state with setStateLazy (the rod projection reads positions
+  // only); every query of sim.data() must equal one on a state set from scratch.
+  const auto& m = model();
+  Simulator<> sim(m);
+  const StandingPose pose = standingPose(m, 0.0);
+  StandController<> ctrl(m, pose.q, pose.u);
+  REQUIRE(sim.setState(pose.q, pose.v) == Outcome::Running);
+  auto ref = m.makeData();
+  Eigen::VectorXd h(m.nv()), hRef(m.nv()), gdv(2), gdvRef(2);
+  int checked = 0;
+  for (int k = 0; k < 100; ++k) {
+    REQUIRE(sim.stepTo(sim.time() + 1e-3, ctrl) == Outcome::Running);
+    m.setStateReference(ref, sim.q(), sim.v());
+    auto& d = sim.data();
+    m.biasForces(d, h);
+    m.biasForces(ref, hRef);
+    m.loopConstraintJdotV(d, gdv);
+    m.loopConstraintJdotV(ref, gdvRef);
+    CHECK(h == hRef);
+    CHECK(gdv == gdvRef);
+    CHECK(m.massMatrix(d) == m.massMatrix(ref));
+    CHECK(m.comVelocity(d) == m.comVelocity(ref));
+    const int toe = m.toeBody(Side::Right);
+    CHECK(m.pointJdotV(d, toe, Cassie::toeRear()) == m.pointJdotV(ref, toe, Cassie::toeRear()));
+    ++checked;
+  }
+  CHECK(checked == 100);
+}
+
 TEST_CASE("rollout log writes a CSV with a header", "[sim]") {
   const auto& m = model();
   Simulator<> sim(m);

@@ -115,7 +115,7 @@ WalkResult WalkingLoop<P, SimVariant, ControlVariant>::run(const PlannerTask& ta
     Stopwatch sw;
     bool simSet = false;
     auto simState = [&]() -> typename SimModel::Data& {
-      if (!simSet) simModel_.setState(simData_, q, v);
+      if (!simSet) simModel_.setStateLazy(simData_, q, v);  // touchdowns read positions only
       simSet = true;
       return simData_;
     };

@@ -139,6 +139,16 @@ class CassieModel {
   // here, dynamics on first use and cached until the next setState().
   void setState(Data& data, const Eigen::Ref<const Eigen::VectorXd>& q,
                 const Eigen::Ref<const Eigen::VectorXd>& v) const;
+  // As setState, with the velocity level (Simbody's velocity stage: body velocities and
+  // Coriolis terms) deferred to the first query that reads it. For code that may change q
+  // again after reading positions only (the simulator's rod projection): the numbers of
+  // every query are those after setState.
+  void setStateLazy(Data& data, const Eigen::Ref<const Eigen::VectorXd>& q,
+                    const Eigen::Ref<const Eigen::VectorXd>& v) const;
+  // As setState, reading Simbody's caches through one accessor call per body and
+  // realizing both stages at once: the reference the fast paths are tested against.
+  void setStateReference(Data& data, const Eigen::Ref<const Eigen::VectorXd>& q,
+                         const Eigen::Ref<const Eigen::VectorXd>& v) const;
   const Eigen::VectorXd& q(const Data& data) const;
   const Eigen::VectorXd& v(const Data& data) const;
 
@@ -179,6 +189,11 @@ class CassieModel {
   void simbodyBiasForces(Data& data, Eigen::Ref<Eigen::VectorXd> h) const;
 
  private:
+  void storeState(detail::CassieWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q,
+                  const Eigen::Ref<const Eigen::VectorXd>& v) const;
+  void readPositions(detail::CassieWorkspace& ws) const;   // from Simbody's position stage
+  void readVelocities(detail::CassieWorkspace& ws) const;  // from its velocity stage
+  void completeVelocity(detail::CassieWorkspace& ws) const;  // the deferred part of setStateLazy
   std::shared_ptr<const detail::CassieSystem> sys_;
   int pelvis_ = -1;
   int toe_[2] = {-1, -1};

@@ -34,6 +34,7 @@ struct CassieSystem {
   SimTK::State defaultState;
   int nq = 0, nv = 0, nb = 0;
   std::vector<int> uStart, uCount;           // per mobod
+  std::vector<int> mbxOffset;                // per mobod: MobilizedBodyIndex − that of mobods[0]
   std::vector<std::vector<int>> ancestors;   // per mobod: itself, parent, ..., root
   std::vector<Eigen::Vector3d> axisB, comB;  // per mobod, body frame
   std::vector<Eigen::Matrix3d> inertiaB;     // about the CoM, body frame
@@ -67,7 +68,16 @@ struct CassieWorkspace {
   Eigen::VectorXd h, g, passive;
   Eigen::Vector3d comJdv{0, 0, 0};
   Eigen::Vector2d loopJdv{0, 0}, loopErr{0, 0};
-  bool haveM = false, haveH = false, haveG = false, haveComJ = false, haveComJdv = false, haveLoop = false;
+  bool haveM = false, haveH = false, haveG = false, haveComJ = false, haveComJdv = false, haveLoop = false,
+       haveLoopJdv = false;
+  // setStateLazy(): the velocity level (Simbody's velocity stage and w, vo, the Coriolis
+  // terms, comVel) is computed on the first query that reads it.
+  bool velocityPending = false;
+  // Simbody keeps X_GB, V_GB and the total Coriolis accelerations in arrays indexed by
+  // MobilizedBodyIndex; when they are contiguous (checked once in makeData) one accessor
+  // call per array replaces one per body (each a cache lookup with a dynamic_cast). The
+  // numbers read are the same either way.
+  bool contiguousCaches = false;
   SimTK::Vector simApplied, simZeroUdot, simResidual;
   SimTK::Vector_<SimTK::SpatialVec> simBodyForces;
   SimTK::Matrix simM;
@@ -108,6 +118,8 @@ CassieModel<V>::CassieModel(const std::string& urdfPath) {
   sys->nq = s.getNQ();
   sys->nv = s.getNU();
   sys->nb = static_cast<int>(tree.mobods.size());
+  for (const auto& mb : tree.mobods)
+    sys->mbxOffset.push_back(static_cast<int>(mb.getMobilizedBodyIndex()) - static_cast<int>(tree.mobods[0].getMobilizedBodyIndex()));
   if (sys->nq != kNq || sys->nv != kNv)
     throw UrdfError(urdfPath, "", std::string("not a Cassie: the ") + V::kName + " model needs nq=" +
                                       std::to_string(kNq) + ", nv=" + std::to_string(kNv) + " but the file gives nq=" +
@@ -231,6 +243,22 @@ typename CassieModel<V>::Data CassieModel<V>::makeData() const {
   ws->simBodyForces.resize(s.matter.getNumBodies());
   ws->simBodyForces = SimTK::SpatialVec(SimTK::Vec3(0), SimTK::Vec3(0));
   ws->simM.resize(kNv, kNv);
+  {
+    // Are the per-body cache entries one array each (see CassieWorkspace)?
+    const auto& st = ws->state;
+    const auto& mobods = s.tree.mobods;
+    const SimTK::Transform* X0 = &mobods[0].getBodyTransform(st);
+    const SimTK::SpatialVec* V0 = &mobods[0].getBodyVelocity(st);
+    const SimTK::SpatialVec* A0 = &s.matter.getTotalCoriolisAcceleration(st, mobods[0].getMobilizedBodyIndex());
+    const int i0 = mobods[0].getMobilizedBodyIndex();
+    bool ok = true;
+    for (std::size_t b = 0; b < nb; ++b) {
+      const int k = static_cast<int>(mobods[b].getMobilizedBodyIndex()) - i0;
+      ok = ok && &mobods[b].getBodyTransform(st) == X0 + k && &mobods[b].getBodyVelocity(st) == V0 + k &&
+           &s.matter.getTotalCoriolisAcceleration(st, mobods[b].getMobilizedBodyIndex()) == A0 + k;
+    }
+    ws->contiguousCaches = ok;
+  }
   Data d(std::move(ws));
   Eigen::VectorXd q0 = neutralConfiguration();
   setState(d, q0, Eigen::VectorXd::Zero(kNv));
@@ -323,28 +351,64 @@ void CassieModel<V>::integrate(const Eigen::Ref<const Eigen::VectorXd>& q, const
 template <class V>
 void CassieModel<V>::setState(Data& data, const Eigen::Ref<const Eigen::VectorXd>& q,
                               const Eigen::Ref<const Eigen::VectorXd>& v) const {
+  setStateLazy(data, q, v);
+  completeVelocity(*data.ws_);
+}
+
+template <class V>
+void CassieModel<V>::setStateLazy(Data& data, const Eigen::Ref<const Eigen::VectorXd>& q,
+                                  const Eigen::Ref<const Eigen::VectorXd>& v) const {
   auto& ws = *data.ws_;
-  const auto& s = *sys_;
+  storeState(ws, q, v);
+  sys_->system.realize(ws.state, SimTK::Stage::Position);
+  readPositions(ws);
+  ws.velocityPending = true;
+}
+
+template <class V>
+void CassieModel<V>::completeVelocity(detail::CassieWorkspace& ws) const {
+  if (!ws.velocityPending) return;
+  sys_->system.realize(ws.state, SimTK::Stage::Velocity);
+  readVelocities(ws);
+  ws.velocityPending = false;
+}
+
+template <class V>
+void CassieModel<V>::setStateReference(Data& data, const Eigen::Ref<const Eigen::VectorXd>& q,
+                                       const Eigen::Ref<const Eigen::VectorXd>& v) const {
+  auto& ws = *data.ws_;
+  storeState(ws, q, v);
+  sys_->system.realize(ws.state, SimTK::Stage::Velocity);
+  const bool contiguous = ws.contiguousCaches;
+  ws.contiguousCaches = false;
+  readPositions(ws);
+  readVelocities(ws);
+  ws.contiguousCaches = contiguous;
+  ws.velocityPending = false;
+}
+
+template <class V>
+void CassieModel<V>::storeState(detail::CassieWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q,
+                                const Eigen::Ref<const Eigen::VectorXd>& v) const {
   ws.q = q;
   ws.v = v;
   SimTK::Vector& sq = ws.state.updQ();
   for (int i = 0; i < kNq; ++i) sq[i] = q[i];
   SimTK::Vector& su = ws.state.updU();
   for (int i = 0; i < kNv; ++i) su[i] = v[i];
-  s.system.realize(ws.state, SimTK::Stage::Velocity);
-  ws.haveM = ws.haveH = ws.haveG = ws.haveComJ = ws.haveComJdv = ws.haveLoop = false;
+  ws.haveM = ws.haveH = ws.haveG = ws.haveComJ = ws.haveComJdv = ws.haveLoop = ws.haveLoopJdv = false;
+}
+
+template <class V>
+void CassieModel<V>::readPositions(detail::CassieWorkspace& ws) const {
+  const auto& s = *sys_;
   const auto nb = static_cast<std::size_t>(s.nb);
+  const SimTK::Transform* X0 = ws.contiguousCaches ? &s.tree.mobods[0].getBodyTransform(ws.state) : nullptr;
   for (std::size_t b = 0; b < nb; ++b) {
     const auto& mb = s.tree.mobods[b];
-    const SimTK::Transform& X = mb.getBodyTransform(ws.state);
-    const SimTK::SpatialVec& Vb = mb.getBodyVelocity(ws.state);
-    const SimTK::SpatialVec& Ab = s.matter.getTotalCoriolisAcceleration(ws.state, mb.getMobilizedBodyIndex());
+    const SimTK::Transform& X = X0 ? X0[s.mbxOffset[b]] : mb.getBodyTransform(ws.state);
     ws.R[b] = detail::toEigen(X.R());
     ws.p[b] = detail::toEigen(X.p());
-    ws.w[b] = detail::toEigen(Vb[0]);
-    ws.vo[b] = detail::toEigen(Vb[1]);
-    ws.alphaBias[b] = detail::toEigen(Ab[0]);
-    ws.aBias[b] = detail::toEigen(Ab[1]);
     ws.c[b] = ws.p[b] + ws.R[b] * s.comB[b];
     // Motion subspace in world coordinates about the world origin: twist (ω, v_O).
     const int u0 = s.uStart[b];
@@ -367,6 +431,28 @@ void CassieModel<V>::setState(Data& data, const Eigen::Ref<const Eigen::VectorXd
     ws.subMc[par] += ws.subMc[b];
   }
   ws.com = ws.subMc[0] / ws.subMass[0];
+}
+
+template <class V>
+void CassieModel<V>::readVelocities(detail::CassieWorkspace& ws) const {
+  const auto& s = *sys_;
+  const auto nb = static_cast<std::size_t>(s.nb);
+  const SimTK::SpatialVec* V0 = nullptr;
+  const SimTK::SpatialVec* A0 = nullptr;
+  if (ws.contiguousCaches) {
+    V0 = &s.tree.mobods[0].getBodyVelocity(ws.state);
+    A0 = &s.matter.getTotalCoriolisAcceleration(ws.state, s.tree.mobods[0].getMobilizedBodyIndex());
+  }
+  for (std::size_t b = 0; b < nb; ++b) {
+    const auto& mb = s.tree.mobods[b];
+    const int k = s.mbxOffset[b];
+    const SimTK::SpatialVec& Vb = V0 ? V0[k] : mb.getBodyVelocity(ws.state);
+    const SimTK::SpatialVec& Ab = A0 ? A0[k] : s.matter.getTotalCoriolisAcceleration(ws.state, mb.getMobilizedBodyIndex());
+    ws.w[b] = detail::toEigen(Vb[0]);
+    ws.vo[b] = detail::toEigen(Vb[1]);
+    ws.alphaBias[b] = detail::toEigen(Ab[0]);
+    ws.aBias[b] = detail::toEigen(Ab[1]);
+  }
   Eigen::Vector3d mv = Eigen::Vector3d::Zero();
   for (std::size_t b = 0; b < nb; ++b) mv += s.massB[b] * (ws.vo[b] + ws.w[b].cross(ws.c[b] - ws.p[b]));
   ws.comVel = mv / s.totalMass;
@@ -387,6 +473,7 @@ Eigen::Vector3d CassieModel<V>::comPosition(Data& data) const {
 }
 template <class V>
 Eigen::Vector3d CassieModel<V>::comVelocity(Data& data) const {
+  completeVelocity(*data.ws_);
   return data.ws_->comVel;
 }
 template <class V>
@@ -410,6 +497,7 @@ Eigen::Vector3d CassieModel<V>::comJdotV(Data& data) const {
   auto& ws = *data.ws_;
   const auto& s = *sys_;
   if (!ws.haveComJdv) {
+    completeVelocity(ws);
     Eigen::Vector3d a = Eigen::Vector3d::Zero();
     for (std::size_t b = 0; b < static_cast<std::size_t>(s.nb); ++b) {
       const Eigen::Vector3d r = ws.c[b] - ws.p[b];
@@ -431,6 +519,7 @@ Eigen::Vector3d CassieModel<V>::pointPosition(Data& data, int body, const Eigen:
 }
 template <class V>
 Eigen::Vector3d CassieModel<V>::pointVelocity(Data& data, int body, const Eigen::Vector3d& p) const {
+  completeVelocity(*data.ws_);
   const auto& ws = *data.ws_;
   const auto b = static_cast<std::size_t>(sys_->linkMobod[static_cast<std::size_t>(body)]);
   return ws.vo[b] + ws.w[b].cross(pointPosition(data, body, p) - ws.p[b]);
@@ -450,6 +539,7 @@ void CassieModel<V>::pointJacobian(Data& data, int body, const Eigen::Vector3d& 
 }
 template <class V>
 Eigen::Vector3d CassieModel<V>::pointJdotV(Data& data, int body, const Eigen::Vector3d& p) const {
+  completeVelocity(*data.ws_);
   const auto& ws = *data.ws_;
   const auto b = static_cast<std::size_t>(sys_->linkMobod[static_cast<std::size_t>(body)]);
   const Eigen::Vector3d r = pointPosition(data, body, p) - ws.p[b];
@@ -462,6 +552,7 @@ Eigen::Matrix3d CassieModel<V>::bodyRotation(Data& data, int body) const {
 }
 template <class V>
 Eigen::Vector3d CassieModel<V>::bodyAngularVelocity(Data& data, int body) const {
+  completeVelocity(*data.ws_);
   return data.ws_->w[static_cast<std::size_t>(sys_->linkMobod[static_cast<std::size_t>(body)])];
 }
 template <class V>
@@ -476,6 +567,7 @@ void CassieModel<V>::bodyAngularJacobian(Data& data, int body, Eigen::Ref<Eigen:
 }
 template <class V>
 Eigen::Vector3d CassieModel<V>::bodyAngularJdotV(Data& data, int body) const {
+  completeVelocity(*data.ws_);
   return data.ws_->alphaBias[static_cast<std::size_t>(sys_->linkMobod[static_cast<std::size_t>(body)])];
 }
 template <class V>
@@ -563,6 +655,7 @@ void CassieModel<V>::biasForces(Data& data, Eigen::Ref<Eigen::VectorXd> h) const
   auto& ws = *data.ws_;
   const auto& s = *sys_;
   if (!ws.haveH) {
+    completeVelocity(ws);
     // Velocity-product forces by a two-sweep Newton-Euler pass at v̇ = 0: each body's
     // wrench for its Coriolis acceleration (Simbody's, no allocation), moved to the
     // world origin, summed over subtrees and projected on the motion subspaces.
@@ -589,6 +682,7 @@ void CassieModel<V>::biasForces(Data& data, Eigen::Ref<Eigen::VectorXd> h) const
 template <class V>
 void CassieModel<V>::simbodyBiasForces(Data& data, Eigen::Ref<Eigen::VectorXd> h) const {
   auto& ws = *data.ws_;
+  completeVelocity(ws);
   sys_->matter.calcResidualForceIgnoringConstraints(ws.state, ws.simApplied, ws.simBodyForces, ws.simZeroUdot,
                                                      ws.simResidual);
   Eigen::VectorXd g(kNv), f(kNv);
@@ -602,19 +696,16 @@ void CassieModel<V>::loopConstraintJacobian(Data& data, Eigen::Ref<Eigen::Matrix
   auto& ws = *data.ws_;
   const auto& s = *sys_;
   if (!ws.haveLoop) {
+    // Position level only (the rod projection reads these before the velocity level).
     Eigen::Matrix<double, 3, kNv> JA, JH;
     for (int k = 0; k < 2; ++k) {
       const auto& rod = s.rods[k];
       const Eigen::Vector3d d = pointPosition(data, rod.thighLink, rod.pThigh) - pointPosition(data, rod.heelLink, rod.pHeel);
-      const Eigen::Vector3d dd = pointVelocity(data, rod.thighLink, rod.pThigh) - pointVelocity(data, rod.heelLink, rod.pHeel);
       const double len = d.norm();
       const Eigen::Vector3d e = d / len;
       pointJacobian(data, rod.thighLink, rod.pThigh, JA);
       pointJacobian(data, rod.heelLink, rod.pHeel, JH);
       ws.loopJ.row(k) = e.transpose() * (JA - JH);
-      const Eigen::Vector3d ab = pointJdotV(data, rod.thighLink, rod.pThigh) - pointJdotV(data, rod.heelLink, rod.pHeel);
-      const double ed = e.dot(dd);
-      ws.loopJdv[k] = e.dot(ab) + (dd.squaredNorm() - ed * ed) / len;
       ws.loopErr[k] = len - cassie::kAchillesLength;
     }
     ws.haveLoop = true;
@@ -624,7 +715,21 @@ void CassieModel<V>::loopConstraintJacobian(Data& data, Eigen::Ref<Eigen::Matrix
 template <class V>
 void CassieModel<V>::loopConstraintJdotV(Data& data, Eigen::Ref<Eigen::VectorXd> b) const {
   auto& ws = *data.ws_;
-  if (!ws.haveLoop) loopConstraintJacobian(data, ws.loopJ);
+  const auto& s = *sys_;
+  if (!ws.haveLoopJdv) {
+    completeVelocity(ws);
+    for (int k = 0; k < 2; ++k) {
+      const auto& rod = s.rods[k];
+      const Eigen::Vector3d d = pointPosition(data, rod.thighLink, rod.pThigh) - pointPosition(data, rod.heelLink, rod.pHeel);
+      const Eigen::Vector3d dd = pointVelocity(data, rod.thighLink, rod.pThigh) - pointVelocity(data, rod.heelLink, rod.pHeel);
+      const double len = d.norm();
+      const Eigen::Vector3d e = d / len;
+      const Eigen::Vector3d ab = pointJdotV(data, rod.thighLink, rod.pThigh) - pointJdotV(data, rod.heelLink, rod.pHeel);
+      const double ed = e.dot(dd);
+      ws.loopJdv[k] = e.dot(ab) + (dd.squaredNorm() - ed * ed) / len;
+    }
+    ws.haveLoopJdv = true;
+  }
   b = ws.loopJdv;
 }
 template <class V>

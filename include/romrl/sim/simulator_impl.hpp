@@ -100,7 +100,7 @@ bool Simulator<V>::project(bool velocity) {
     const Eigen::Vector2d y = S_.ldlt().solve(phi);
     tmpV_.noalias() = -G_.transpose() * y;
     for (int i = 6; i < kNv; ++i) q_[i + 1] += tmpV_[i];
-    model_.setState(data_, q_, v_);
+    model_.setStateLazy(data_, q_, v_);  // positions first: the loop reads only φ and G
   }
   const Eigen::Vector2d phi = model_.loopConstraintError(data_);
   rodErr_ = phi.cwiseAbs().maxCoeff();
@@ -250,7 +250,9 @@ Outcome Simulator<V>::step() {
       v_ = tmpV_;
       model_.integrate(q_, v_, dt, qNext_);
       q_ = qNext_;
-      model_.setState(data_, q_, v_);
+      // The projection reads positions only and usually moves q: Simbody's velocity stage
+      // waits for the first query that needs it (the next step's bias forces).
+      model_.setStateLazy(data_, q_, v_);
     }
     t_ += dt;
     ++steps_;
