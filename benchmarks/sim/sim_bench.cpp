@@ -120,6 +120,30 @@ void setStateOnly(benchmark::State& st) {
     benchmark::DoNotOptimize(m.comPosition(d));
   }
 }
+// setState reading Simbody's caches one accessor call per body (the reference path).
+void setStateReference(benchmark::State& st) {
+  const auto& m = springed();
+  auto d = m.makeData();
+  const StandingPose pose = standingPose(m, 0.0);
+  Eigen::VectorXd v = 0.1 * Eigen::VectorXd::Random(m.nv());
+  for (auto _ : st) {
+    v[0] += 1e-9;
+    m.setStateReference(d, pose.q, v);
+    benchmark::DoNotOptimize(m.comPosition(d));
+  }
+}
+// Simbody's position stage only (what the simulator's rod projection reads).
+void setStateLazyOnly(benchmark::State& st) {
+  const auto& m = springed();
+  auto d = m.makeData();
+  const StandingPose pose = standingPose(m, 0.0);
+  Eigen::VectorXd v = 0.1 * Eigen::VectorXd::Random(m.nv());
+  for (auto _ : st) {
+    v[0] += 1e-9;
+    m.setStateLazy(d, pose.q, v);
+    benchmark::DoNotOptimize(m.loopConstraintError(d));
+  }
+}
 void massMatrixOwn(benchmark::State& st) {
   const auto& m = springed();
   auto d = m.makeData();
@@ -189,6 +213,8 @@ int main(int argc, char** argv) {
   benchmark::RegisterBenchmark("OscInputs/fixed-spring", [](benchmark::State& st) { oscInputs(st, fixedSpring()); })
       ->Unit(benchmark::kMicrosecond);
   benchmark::RegisterBenchmark("Piece/setState", setStateOnly)->Unit(benchmark::kMicrosecond);
+  benchmark::RegisterBenchmark("Piece/setStateReference", setStateReference)->Unit(benchmark::kMicrosecond);
+  benchmark::RegisterBenchmark("Piece/setStateLazy", setStateLazyOnly)->Unit(benchmark::kMicrosecond);
   benchmark::RegisterBenchmark("Piece/massMatrix_CRBA", massMatrixOwn)->Unit(benchmark::kMicrosecond);
   benchmark::RegisterBenchmark("Piece/massMatrix_SimbodyCalcM", massMatrixSimbody)->Unit(benchmark::kMicrosecond);
   benchmark::RegisterBenchmark("Piece/bias_NewtonEuler", biasOwn)->Unit(benchmark::kMicrosecond);

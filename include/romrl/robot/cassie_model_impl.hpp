@@ -351,8 +351,12 @@ void CassieModel<V>::integrate(const Eigen::Ref<const Eigen::VectorXd>& q, const
 template <class V>
 void CassieModel<V>::setState(Data& data, const Eigen::Ref<const Eigen::VectorXd>& q,
                               const Eigen::Ref<const Eigen::VectorXd>& v) const {
-  setStateLazy(data, q, v);
-  completeVelocity(*data.ws_);
+  auto& ws = *data.ws_;
+  storeState(ws, q, v);
+  sys_->system.realize(ws.state, SimTK::Stage::Velocity);  // both stages in one call
+  readPositions(ws);
+  readVelocities(ws);
+  ws.velocityPending = false;
 }
 
 template <class V>
