@@ -29,6 +29,7 @@ struct Args {
   bool quiet = false;
   double trace = 0.0;  // s between trace lines (0 = none)
   PlannerWeights weights = walkingPlannerOptions().weights;
+  SolverSettings solver = walkingPlannerOptions().solver;
 };
 
 [[noreturn]] void usage(const std::string& msg) {
@@ -79,8 +80,8 @@ void setGain(control::WalkingSettings& s, const std::string& spec) {
 // --set KEY=VALUE: wsoft, waccel, winput, wforce, depth (touchdown depth), apex, romramp,
 // balanceramp, swingworld, romfrozen; double-support weight transfer loadramp (s),
 // loadfactor, unload (0/1); planner weights plan_pos, plan_vel, plan_pred, plan_ipred,
-// plan_yvel, plan_reg.
-void setOption(control::WalkingSettings& s, PlannerWeights& w, const std::string& spec) {
+// plan_yvel, plan_reg; planner solver plan_xtol, plan_ftol, plan_maxeval.
+void setOption(control::WalkingSettings& s, PlannerWeights& w, SolverSettings& so, const std::string& spec) {
   const auto eq = spec.find('=');
   if (eq == std::string::npos) usage("--set needs KEY=VALUE");
   const std::string key = spec.substr(0, eq);
@@ -104,6 +105,9 @@ void setOption(control::WalkingSettings& s, PlannerWeights& w, const std::string
   else if (key == "plan_ipred") w.intermediate_predicted_velocity = v;
   else if (key == "plan_yvel") w.lateral_velocity_offset = v;
   else if (key == "plan_reg") w.regularization = v;
+  else if (key == "plan_xtol") so.xtol_rel = v;
+  else if (key == "plan_ftol") so.ftol_rel = v;
+  else if (key == "plan_maxeval") so.max_evaluations = static_cast<int>(v);
   else usage("--set: unknown key " + key);
 }
 
@@ -130,7 +134,7 @@ Args parse(int argc, char** argv) {
     else if (k == "--quiet") a.quiet = true;
     else if (k == "--trace") a.trace = number(value(), k);
     else if (k == "--gain") setGain(a.walk.controller, value());
-    else if (k == "--set") setOption(a.walk.controller, a.weights, value());
+    else if (k == "--set") setOption(a.walk.controller, a.weights, a.solver, value());
     else if (k == "--planner-state-from-sim") a.walk.plannerStateFromSimulatedModel = true;
     else if (k == "--help" || k == "-h") usage("help");
     else usage("unknown argument " + k);
@@ -172,6 +176,7 @@ int main(int argc, char** argv) {
   const CassieFixedSpring qpModel;      // the controller's QP model (springs welded)
   PlannerOptions po = walkingPlannerOptions(a.walk.controller);
   po.weights = a.weights;
+  po.solver = a.solver;
   RomPlanner<Approx> planner(ReducedOrderModel<Approx>{}, po);
   WalkingLoop<RomPlanner<Approx>> loop(model, qpModel, planner, a.walk);
   RolloutLog log(100.0);
