@@ -109,40 +109,35 @@ void oscInputs(benchmark::State& st, const CassieModel<V>& m) {
 }
 
 // Pieces: which part of a tick or step costs what.
+// One way of setting the state (`set`), then the query that forces what it realized:
+// setState (both Simbody stages), setStateReference (one cache accessor call per body),
+// setStateLazy (the position stage only, what the simulator's rod projection reads).
+template <class Set, class Read>
+void setStatePiece(benchmark::State& st, Set set, Read read) {
+  const auto& m = springed();
+  auto d = m.makeData();
+  const StandingPose pose = standingPose(m, 0.0);
+  Eigen::VectorXd v = 0.1 * Eigen::VectorXd::Random(m.nv());
+  for (auto _ : st) {
+    v[0] += 1e-9;
+    set(m, d, pose.q, v);
+    benchmark::DoNotOptimize(read(m, d));
+  }
+}
 void setStateOnly(benchmark::State& st) {
-  const auto& m = springed();
-  auto d = m.makeData();
-  const StandingPose pose = standingPose(m, 0.0);
-  Eigen::VectorXd v = 0.1 * Eigen::VectorXd::Random(m.nv());
-  for (auto _ : st) {
-    v[0] += 1e-9;
-    m.setState(d, pose.q, v);
-    benchmark::DoNotOptimize(m.comPosition(d));
-  }
+  setStatePiece(
+      st, [](const auto& m, auto& d, const auto& q, const auto& v) { m.setState(d, q, v); },
+      [](const auto& m, auto& d) { return m.comPosition(d); });
 }
-// setState reading Simbody's caches one accessor call per body (the reference path).
 void setStateReference(benchmark::State& st) {
-  const auto& m = springed();
-  auto d = m.makeData();
-  const StandingPose pose = standingPose(m, 0.0);
-  Eigen::VectorXd v = 0.1 * Eigen::VectorXd::Random(m.nv());
-  for (auto _ : st) {
-    v[0] += 1e-9;
-    m.setStateReference(d, pose.q, v);
-    benchmark::DoNotOptimize(m.comPosition(d));
-  }
+  setStatePiece(
+      st, [](const auto& m, auto& d, const auto& q, const auto& v) { m.setStateReference(d, q, v); },
+      [](const auto& m, auto& d) { return m.comPosition(d); });
 }
-// Simbody's position stage only (what the simulator's rod projection reads).
 void setStateLazyOnly(benchmark::State& st) {
-  const auto& m = springed();
-  auto d = m.makeData();
-  const StandingPose pose = standingPose(m, 0.0);
-  Eigen::VectorXd v = 0.1 * Eigen::VectorXd::Random(m.nv());
-  for (auto _ : st) {
-    v[0] += 1e-9;
-    m.setStateLazy(d, pose.q, v);
-    benchmark::DoNotOptimize(m.loopConstraintError(d));
-  }
+  setStatePiece(
+      st, [](const auto& m, auto& d, const auto& q, const auto& v) { m.setStateLazy(d, q, v); },
+      [](const auto& m, auto& d) { return m.loopConstraintError(d); });
 }
 void massMatrixOwn(benchmark::State& st) {
   const auto& m = springed();
