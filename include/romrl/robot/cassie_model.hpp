@@ -191,8 +191,10 @@ class CassieModel {
  private:
   void storeState(detail::CassieWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q,
                   const Eigen::Ref<const Eigen::VectorXd>& v) const;
-  void readPositions(detail::CassieWorkspace& ws) const;   // from Simbody's position stage
-  void readVelocities(detail::CassieWorkspace& ws) const;  // from its velocity stage
+  // From Simbody's position / velocity stage; `arrays`: read its caches as one array each
+  // (only where ws.contiguousCaches), else one accessor call per body.
+  void readPositions(detail::CassieWorkspace& ws, bool arrays) const;
+  void readVelocities(detail::CassieWorkspace& ws, bool arrays) const;
   void completeVelocity(detail::CassieWorkspace& ws) const;  // the deferred part of setStateLazy
   std::shared_ptr<const detail::CassieSystem> sys_;
   int pelvis_ = -1;

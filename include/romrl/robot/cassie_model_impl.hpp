@@ -250,10 +250,9 @@ typename CassieModel<V>::Data CassieModel<V>::makeData() const {
     const SimTK::Transform* X0 = &mobods[0].getBodyTransform(st);
     const SimTK::SpatialVec* V0 = &mobods[0].getBodyVelocity(st);
     const SimTK::SpatialVec* A0 = &s.matter.getTotalCoriolisAcceleration(st, mobods[0].getMobilizedBodyIndex());
-    const int i0 = mobods[0].getMobilizedBodyIndex();
     bool ok = true;
     for (std::size_t b = 0; b < nb; ++b) {
-      const int k = static_cast<int>(mobods[b].getMobilizedBodyIndex()) - i0;
+      const int k = s.mbxOffset[b];
       ok = ok && &mobods[b].getBodyTransform(st) == X0 + k && &mobods[b].getBodyVelocity(st) == V0 + k &&
            &s.matter.getTotalCoriolisAcceleration(st, mobods[b].getMobilizedBodyIndex()) == A0 + k;
     }
@@ -354,8 +353,8 @@ void CassieModel<V>::setState(Data& data, const Eigen::Ref<const Eigen::VectorXd
   auto& ws = *data.ws_;
   storeState(ws, q, v);
   sys_->system.realize(ws.state, SimTK::Stage::Velocity);  // both stages in one call
-  readPositions(ws);
-  readVelocities(ws);
+  readPositions(ws, ws.contiguousCaches);
+  readVelocities(ws, ws.contiguousCaches);
   ws.velocityPending = false;
 }
 
@@ -365,7 +364,7 @@ void CassieModel<V>::setStateLazy(Data& data, const Eigen::Ref<const Eigen::Vect
   auto& ws = *data.ws_;
   storeState(ws, q, v);
   sys_->system.realize(ws.state, SimTK::Stage::Position);
-  readPositions(ws);
+  readPositions(ws, ws.contiguousCaches);
   ws.velocityPending = true;
 }
 
@@ -373,7 +372,7 @@ template <class V>
 void CassieModel<V>::completeVelocity(detail::CassieWorkspace& ws) const {
   if (!ws.velocityPending) return;
   sys_->system.realize(ws.state, SimTK::Stage::Velocity);
-  readVelocities(ws);
+  readVelocities(ws, ws.contiguousCaches);
   ws.velocityPending = false;
 }
 
@@ -383,11 +382,8 @@ void CassieModel<V>::setStateReference(Data& data, const Eigen::Ref<const Eigen:
   auto& ws = *data.ws_;
   storeState(ws, q, v);
   sys_->system.realize(ws.state, SimTK::Stage::Velocity);
-  const bool contiguous = ws.contiguousCaches;
-  ws.contiguousCaches = false;
-  readPositions(ws);
-  readVelocities(ws);
-  ws.contiguousCaches = contiguous;
+  readPositions(ws, false);
+  readVelocities(ws, false);
   ws.velocityPending = false;
 }
 
@@ -404,10 +400,10 @@ void CassieModel<V>::storeState(detail::CassieWorkspace& ws, const Eigen::Ref<co
 }
 
 template <class V>
-void CassieModel<V>::readPositions(detail::CassieWorkspace& ws) const {
+void CassieModel<V>::readPositions(detail::CassieWorkspace& ws, bool arrays) const {
   const auto& s = *sys_;
   const auto nb = static_cast<std::size_t>(s.nb);
-  const SimTK::Transform* X0 = ws.contiguousCaches ? &s.tree.mobods[0].getBodyTransform(ws.state) : nullptr;
+  const SimTK::Transform* X0 = arrays ? &s.tree.mobods[0].getBodyTransform(ws.state) : nullptr;
   for (std::size_t b = 0; b < nb; ++b) {
     const auto& mb = s.tree.mobods[b];
     const SimTK::Transform& X = X0 ? X0[s.mbxOffset[b]] : mb.getBodyTransform(ws.state);
@@ -438,12 +434,12 @@ void CassieModel<V>::readPositions(detail::CassieWorkspace& ws) const {
 }
 
 template <class V>
-void CassieModel<V>::readVelocities(detail::CassieWorkspace& ws) const {
+void CassieModel<V>::readVelocities(detail::CassieWorkspace& ws, bool arrays) const {
   const auto& s = *sys_;
   const auto nb = static_cast<std::size_t>(s.nb);
   const SimTK::SpatialVec* V0 = nullptr;
   const SimTK::SpatialVec* A0 = nullptr;
-  if (ws.contiguousCaches) {
+  if (arrays) {
     V0 = &s.tree.mobods[0].getBodyVelocity(ws.state);
     A0 = &s.matter.getTotalCoriolisAcceleration(ws.state, s.tree.mobods[0].getMobilizedBodyIndex());
   }
