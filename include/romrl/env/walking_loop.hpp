@@ -38,7 +38,7 @@ struct WalkOptions {
   control::WalkingSettings controller{};
   SimulatorOptions sim{};       // its incline is taken from the task
   double settleTime = 2.0;      // s: steps before it are left out of the summary statistics
-  bool standAtTaskHeight = true;
+  bool standAtTaskHeight = true;  // start from a standing pose with the CoM at the task's height
   // With a fixed-spring QP model: fold the springed robot's knee-spring deflection into
   // the knee angle (see StateMap::fold); false drops it.
   bool foldKneeSprings = true;
@@ -46,7 +46,7 @@ struct WalkOptions {
   // the OSC tracks the plan in, so a plan starts where the tracking says the robot is), or
   // from the simulated robot's springed kinematics, which differ by the spring deflection
   // (≈ 6 mm in x; tracked with Kp_x = 40 that bias alone decelerates the CoM by 0.24 m/s²).
-  bool plannerStateFromSimulatedModel = false;  // start from a standing pose with the CoM at the task's height
+  bool plannerStateFromSimulatedModel = false;
 };
 
 // One touchdown (end of a single support).

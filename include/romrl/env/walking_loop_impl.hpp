@@ -166,9 +166,10 @@ WalkResult WalkingLoop<P, SimVariant, ControlVariant>::run(const PlannerTask& ta
     const bool wasSingle = lastState == control::GaitState::kLeftSupport || lastState == control::GaitState::kRightSupport;
     if (g.state != lastState && wasSingle && tick > 0) {
       const Stance stance = lastState == control::GaitState::kLeftSupport ? Stance::Left : Stance::Right;
-      const Eigen::Vector3d ps = embedding_.footPosition(simState(), stance);
-      const Eigen::Vector3d pn = embedding_.footPosition(simData_, otherStance(stance));
-      const double yaw = control::yawOf(simModel_.bodyRotation(simData_, simModel_.pelvisBody()));
+      typename SimModel::Data& sd = simState();
+      const Eigen::Vector3d ps = embedding_.footPosition(sd, stance);
+      const Eigen::Vector3d pn = embedding_.footPosition(sd, otherStance(stance));
+      const double yaw = control::yawOf(simModel_.bodyRotation(sd, simModel_.pelvisBody()));
       const Eigen::Vector3d d = control::yawRotation(yaw).transpose() * (pn - ps);
       StepRecord r;
       r.index = static_cast<int>(res.steps.size());
@@ -185,7 +186,7 @@ WalkResult WalkingLoop<P, SimVariant, ControlVariant>::run(const PlannerTask& ta
           break;
         }
       if (pl.usable()) r.stride_planned = pl.footsteps_local[static_cast<std::size_t>(mode)].x();
-      const Eigen::Vector3d pelvis = simModel_.pointPosition(simData_, simModel_.pelvisBody(), Eigen::Vector3d::Zero());
+      const Eigen::Vector3d pelvis = simModel_.pointPosition(sd, simModel_.pelvisBody(), Eigen::Vector3d::Zero());
       r.pelvis_height = pelvis.z() + (n.x() * pelvis.x()) / n.z();
       r.yaw = yawUnwrapped;
       r.yaw_desired = yaw0 + rate * t;
