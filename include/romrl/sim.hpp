@@ -5,6 +5,9 @@
 #include "romrl/robot/cassie_model_impl.hpp"
 #include "romrl/sim/rollout_log.hpp"
 #include "romrl/sim/simulator.hpp"
+#include "romrl/sim/simulator_concept.hpp"
 #include "romrl/sim/stand_controller.hpp"
 #include "romrl/sim/standing_pose.hpp"
 #include "romrl/control.hpp"  // the OSC runs on the Cassie model
+
+static_assert(romrl::RobotSimulator<romrl::Simulator<romrl::Springed>>, "romrl::Simulator must model romrl::RobotSimulator");

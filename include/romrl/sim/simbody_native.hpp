@@ -23,6 +23,7 @@
 
 #include "romrl/robot/cassie_model.hpp"
 #include "romrl/sim/simulator.hpp"  // Outcome
+#include "romrl/sim/simulator_concept.hpp"
 
 namespace romrl {
 
@@ -68,6 +69,7 @@ template <class Variant = Springed>
 class SimbodyNativeSimulator {
  public:
   using Model = CassieModel<Variant>;
+  using Options = SimbodyNativeOptions;
 
   // Builds the Simbody system from `urdfPath` (the file `model` was built from; default
   // the model's default) and checks that its q/v layout matches `model`'s.
@@ -119,3 +121,6 @@ class SimbodyNativeSimulator {
 }  // namespace romrl
 
 #include "romrl/sim/simbody_native_impl.hpp"
+
+static_assert(romrl::RobotSimulator<romrl::SimbodyNativeSimulator<romrl::Springed>>,
+              "SimbodyNativeSimulator must model romrl::RobotSimulator");

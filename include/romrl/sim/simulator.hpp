@@ -72,6 +72,7 @@ template <class Variant = Springed>
 class Simulator {
  public:
   using Model = CassieModel<Variant>;
+  using Options = SimulatorOptions;
   static constexpr int kNq = Model::kNq, kNv = Model::kNv, kNu = Model::kNu;
   static constexpr int kNc = 4;  // contact points: left front, left rear, right front, right rear
   using ContactForces = Eigen::Matrix<double, 3, kNc>;  // world frame, N
