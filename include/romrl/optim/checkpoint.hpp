@@ -172,8 +172,10 @@ class Reader {
 };
 
 // Writes header + payload to `path` atomically (temporary file in the same folder, then rename).
-inline void writeFile(const std::string& path, Header header, const std::vector<char>& payload) {
-  std::memcpy(header.magic, kMagic, sizeof kMagic);
+// `magic` tells one kind of file from another (default: a CMA-ES state).
+inline void writeFile(const std::string& path, Header header, const std::vector<char>& payload,
+                      const char (&magic)[8] = kMagic) {
+  std::memcpy(header.magic, magic, sizeof kMagic);
   header.endianTag = kEndianTag;
   header.payloadBytes = payload.size();
   header.checksum = fnv1a(payload.data(), payload.size());
@@ -201,7 +203,7 @@ inline void writeFile(const std::string& path, Header header, const std::vector<
 
 // Reads and validates a file; returns the header and fills `payload`.
 inline Header readFile(const std::string& path, std::uint32_t expectedVersion, std::uint32_t scalarBytes,
-                       std::vector<char>& payload) {
+                       std::vector<char>& payload, const char (&magic)[8] = kMagic, const char* kind = "CMA-ES") {
   std::FILE* f = std::fopen(path.c_str(), "rb");
   if (!f) throw CheckpointError("romrl checkpoint '" + path + "': cannot open: " + std::strerror(errno));
   std::vector<char> all;
@@ -212,8 +214,8 @@ inline Header readFile(const std::string& path, std::uint32_t expectedVersion, s
   std::fclose(f);
   if (readError) throw CheckpointError("romrl checkpoint '" + path + "': read error");
   Header h{};
-  if (all.size() < sizeof(char[8]) || std::memcmp(all.data(), kMagic, sizeof kMagic) != 0)
-    throw CheckpointError("romrl checkpoint '" + path + "': not a romrl CMA-ES checkpoint (bad magic)");
+  if (all.size() < sizeof(char[8]) || std::memcmp(all.data(), magic, sizeof kMagic) != 0)
+    throw CheckpointError("romrl checkpoint '" + path + "': not a romrl " + kind + " checkpoint (bad magic)");
   if (all.size() < sizeof h) throw CheckpointError("romrl checkpoint '" + path + "': truncated header");
   std::memcpy(&h, all.data(), sizeof h);
   if (h.endianTag != kEndianTag)

@@ -32,6 +32,10 @@ class RomPlanner {
   const Plan& plan(const PlannerState& state, const PlannerTask& task,
                    const Eigen::Ref<const Eigen::VectorXd>& theta) noexcept;
 
+  // The heuristic plan alone (the fallback's LIP rollout and rule-based footsteps, LIP θ0),
+  // status Heuristic: a policy without optimization.
+  const Plan& heuristicPlan(const PlannerState& state, const PlannerTask& task) noexcept;
+
   void reset() noexcept { have_previous_ = false; }
   int thetaSize() const noexcept { return kThetaSize; }
   const Rom& rom() const noexcept { return rom_; }

@@ -132,6 +132,16 @@ void RomPlanner<A>::fallback(PlanStatus status, const PlannerState& state, const
 }
 
 template <class A>
+const Plan& RomPlanner<A>::heuristicPlan(const PlannerState& state, const PlannerTask& task) noexcept {
+  const Stopwatch total;
+  plan_.stats = SolveStats{};
+  if constexpr (requires { Rom::lipTheta(); }) theta_ = Rom::lipTheta();
+  fallback(PlanStatus::Heuristic, state, task);
+  plan_.stats.solve_seconds = total.seconds();
+  return plan_;
+}
+
+template <class A>
 bool RomPlanner<A>::warmGuess(const PlannerState& state, double* x) const noexcept {
   const Plan& old = previous_;
   if (!have_previous_ || !old.usable()) return false;

@@ -20,6 +20,10 @@ struct PlannerTask {
   double step_duration = 0.30;  // s, single-support duration of one step
   double com_height = 0.80;     // m, desired CoM height above the stance contact point
   double yaw_offset = 0.0;      // rad, extra heading change at the first touchdown (0 = none)
+
+  // The steepest ground the walking stack accepts (the paper's evaluation grid reaches
+  // ±0.7 rad; its training grid ±0.6). Checked once, by validateTask() in env/.
+  static constexpr double kMaxIncline = 0.7;
 };
 
 // What the planner is given each time it runs.
@@ -113,7 +117,9 @@ enum class PlanStatus {
   InvalidTheta,     // θ has the wrong size, NaN/inf or absurdly large entries → fallback
   InvalidInput,     // non-finite or out-of-range state/task/options → fallback
   SolverFailure,    // NLopt failed or threw, or produced non-finite values → fallback
+  Heuristic,        // asked for the heuristic LIP plan (RomPlanner::heuristicPlan), no NLP
 };
+inline constexpr int kPlanStatusCount = 9;
 
 constexpr const char* toString(PlanStatus s) noexcept {
   switch (s) {
@@ -125,6 +131,7 @@ constexpr const char* toString(PlanStatus s) noexcept {
     case PlanStatus::InvalidTheta: return "invalid-theta";
     case PlanStatus::InvalidInput: return "invalid-input";
     case PlanStatus::SolverFailure: return "solver-failure";
+    case PlanStatus::Heuristic: return "heuristic";
   }
   return "?";
 }

@@ -90,9 +90,11 @@ class Simulator {
   // Runs to time `tEnd`: every controlPeriod the controller is called as
   //   controller(t, q, v, u)   (u: Eigen::Ref<Eigen::VectorXd>, preset to the held u)
   // and its output held. Stops early when the outcome is not Running. If `log` is
-  // given, it records rows at its own rate. Never throws; loops are bounded.
+  // given, it records rows at its own rate; `recordEnd` false leaves the row due at tEnd
+  // to the next call (whose first tick records it with its control), so a run split into
+  // several calls logs what one call would. Never throws; loops are bounded.
   template <class Controller>
-  Outcome stepTo(double tEnd, Controller&& controller, RolloutLog* log = nullptr);
+  Outcome stepTo(double tEnd, Controller&& controller, RolloutLog* log = nullptr, bool recordEnd = true);
 
   double time() const { return t_; }
   const Eigen::VectorXd& q() const { return q_; }

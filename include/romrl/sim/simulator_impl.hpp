@@ -314,7 +314,7 @@ Outcome Simulator<V>::checkOutcome() {
 
 template <class V>
 template <class Controller>
-Outcome Simulator<V>::stepTo(double tEnd, Controller&& controller, RolloutLog* log) {
+Outcome Simulator<V>::stepTo(double tEnd, Controller&& controller, RolloutLog* log, bool recordEnd) {
   if (outcome_ != Outcome::Running) return outcome_;
   if (!std::isfinite(tEnd)) return fail(Outcome::Diverged, "end time is not finite");
   if (log && log->columns().empty()) {
@@ -339,7 +339,7 @@ Outcome Simulator<V>::stepTo(double tEnd, Controller&& controller, RolloutLog* l
     for (int s = 0; s < stepsPerTick; ++s)
       if (step() != Outcome::Running) return outcome_;
   }
-  if (log && log->due(t_)) log->record(t_, q_, v_, u_, fc_);
+  if (recordEnd && log && log->due(t_)) log->record(t_, q_, v_, u_, fc_);
   return outcome_;
 }
 

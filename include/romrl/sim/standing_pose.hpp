@@ -4,6 +4,8 @@
 // the leaf springs at their static deflection under the robot's weight (static balance
 // of gravity, spring torques, motor torques, rod and contact forces).
 #include <Eigen/Dense>
+#include <cmath>
+#include <limits>
 
 #include "romrl/robot/cassie_model.hpp"
 
@@ -134,6 +136,19 @@ StandingPose standingPose(const CassieModel<Variant>& model, double incline = 0.
   out.rodForces = x.segment<2>(nu + 12);
   out.converged = out.ikResidual < 1e-9 && out.balanceResidual < 1e-6 && out.q.allFinite();
   return out;
+}
+
+// The reference's default CoM-height task (PIPELINE.md §1.3, RunIkForCoMHeight): the
+// height of the CoM above the stance contact point (toe midpoint) of the standing pose
+// with the pelvis at `pelvisHeight` (0.85 m) on flat ground. NaN if no pose converges.
+template <class Variant>
+double referenceComHeight(const CassieModel<Variant>& model, double pelvisHeight = cassie::kNominalPelvisHeight) {
+  const StandingPose pose = standingPose(model, 0.0, pelvisHeight);
+  if (!pose.converged) return std::numeric_limits<double>::quiet_NaN();
+  auto data = model.makeData();
+  model.setState(data, pose.q, pose.v);
+  return model.comPosition(data).z() -
+         model.pointPosition(data, model.toeBody(Side::Left), CassieModel<Variant>::toeMid()).z();
 }
 
 }  // namespace romrl

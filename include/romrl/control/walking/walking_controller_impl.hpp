@@ -51,8 +51,8 @@ WalkingController<Model>::WalkingController(const Model& model, WalkingSettings 
       fsm_(settings_.timing, 0.0, settings_.initialState),
       osc_(model, detail::footContacts(settings_.legs, foot_), detail::withNormal(settings_.osc, normal_)),
       swingTraj_(settings_.swing) {
-  if (!std::isfinite(incline) || std::abs(incline) > 0.5)
-    throw std::invalid_argument("WalkingController: incline must be finite and within ±0.5 rad");
+  if (!std::isfinite(incline) || std::abs(incline) > PlannerTask::kMaxIncline)
+    throw std::invalid_argument("WalkingController: incline must be finite and within ±PlannerTask::kMaxIncline");
   for (int s = 0; s < 2; ++s) {
     detail::requireJoint(model, settings_.legs.hipYawJoint[s], hipYawQ_[s], hipYawV_[s]);
     detail::requireJoint(model, settings_.legs.toeJoint[s], toeQ_[s], toeV_[s]);
