@@ -49,6 +49,20 @@ set_target_properties(romrl_sim PROPERTIES EXPORT_NAME sim)
 target_link_libraries(romrl_sim INTERFACE romrl ${Simbody_LIBRARIES} ${urdfdom_LIBRARIES})
 target_include_directories(romrl_sim SYSTEM INTERFACE ${urdfdom_INCLUDE_DIRS})
 
+# romrl::mpi   : adds the MPI rollout evaluator (romrl/learn/mpi); optional, built when MPI is found
+find_package(MPI COMPONENTS CXX)
+if(MPI_CXX_FOUND)
+  set(ROMRL_HAS_MPI ON)
+  add_library(romrl_mpi INTERFACE)
+  add_library(romrl::mpi ALIAS romrl_mpi)
+  set_target_properties(romrl_mpi PROPERTIES EXPORT_NAME mpi)
+  target_link_libraries(romrl_mpi INTERFACE romrl MPI::MPI_CXX)
+  install(TARGETS romrl_mpi EXPORT romrlTargets)
+else()
+  set(ROMRL_HAS_MPI OFF)
+  message(STATUS "romrl: MPI (C++) not found: romrl::mpi and its tests are not built (Debian: libopenmpi-dev openmpi-bin)")
+endif()
+
 # Warnings apply to what this project builds, never to consumers of the targets.
 add_library(romrl_warnings INTERFACE)
 target_compile_options(romrl_warnings INTERFACE -Wall -Wextra -Wpedantic)

@@ -1,0 +1,441 @@
+#pragma once
+// Implementation of MpiEvaluator (included by mpi_evaluator.hpp); the protocol is described there.
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <type_traits>
+
+#include "romrl/learn/mpi/mpi_evaluator.hpp"
+
+namespace romrl::learn {
+
+namespace detail {
+
+// The Generation message sends a task as its fields; a new field must be added there too.
+static_assert(sizeof(PlannerTask) == 6 * sizeof(double),
+              "PlannerTask changed: update the task encoding of the MPI Generation message (mpi_evaluator_impl.hpp)");
+
+inline void mpiCheck(int code, const char* what) {
+  if (code == MPI_SUCCESS) return;
+  char text[MPI_MAX_ERROR_STRING];
+  int length = 0;
+  MPI_Error_string(code, text, &length);
+  throw std::runtime_error(std::string("romrl::learn::MpiEvaluator: ") + what + ": " + std::string(text, static_cast<std::size_t>(length)));
+}
+
+class ByteWriter {
+ public:
+  template <class T>
+  void put(const T& value) {
+    static_assert(std::is_trivially_copyable_v<T>);
+    putBytes(reinterpret_cast<const char*>(&value), sizeof(T));
+  }
+  void putBytes(const char* p, std::size_t n) {
+    if (n == 0) return;
+    const std::size_t at = bytes.size();
+    bytes.resize(at + n);
+    std::memcpy(bytes.data() + at, p, n);
+  }
+  std::vector<char> bytes;
+};
+
+class ByteReader {
+ public:
+  explicit ByteReader(const std::vector<char>& bytes) : bytes_(bytes) {}
+  template <class T>
+  T get() {
+    static_assert(std::is_trivially_copyable_v<T>);
+    if (remaining() < sizeof(T)) throw std::runtime_error("romrl::learn::MpiEvaluator: truncated message");
+    T value;
+    std::memcpy(&value, bytes_.data() + offset_, sizeof(T));
+    offset_ += sizeof(T);
+    return value;
+  }
+  std::string rest() {
+    std::string s(bytes_.data() + offset_, remaining());
+    offset_ = bytes_.size();
+    return s;
+  }
+  std::size_t remaining() const noexcept { return bytes_.size() - offset_; }
+
+ private:
+  const std::vector<char>& bytes_;
+  std::size_t offset_ = 0;
+};
+
+inline std::shared_ptr<const std::vector<char>> messageOf(ByteWriter&& w) {
+  return std::make_shared<const std::vector<char>>(std::move(w.bytes));
+}
+
+inline std::shared_ptr<const std::vector<char>> emptyMessage() { return std::make_shared<const std::vector<char>>(); }
+
+// Receives the message that MPI_Iprobe reported in status.
+inline std::vector<char> receiveProbed(MPI_Comm comm, const MPI_Status& status) {
+  int count = 0;
+  MPI_Status probed = status;
+  mpiCheck(MPI_Get_count(&probed, MPI_BYTE, &count), "MPI_Get_count");
+  std::vector<char> bytes(static_cast<std::size_t>(count));
+  mpiCheck(MPI_Recv(bytes.data(), count, MPI_BYTE, status.MPI_SOURCE, status.MPI_TAG, comm, MPI_STATUS_IGNORE), "MPI_Recv");
+  return bytes;
+}
+
+inline void MpiSendQueue::post(MPI_Comm comm, int dest, int tag, std::shared_ptr<const std::vector<char>> data) {
+  auto& p = pending_.emplace_back();
+  p.data = std::move(data);
+  // MPI-3 takes a const buffer; the cast keeps older headers happy.
+  mpiCheck(MPI_Isend(const_cast<char*>(p.data->data()), static_cast<int>(p.data->size()), MPI_BYTE, dest, tag, comm,
+                     &p.request),
+           "MPI_Isend");
+}
+
+inline void MpiSendQueue::poll() {
+  for (auto it = pending_.begin(); it != pending_.end();) {
+    int flag = 0;
+    mpiCheck(MPI_Test(&it->request, &flag, MPI_STATUS_IGNORE), "MPI_Test");
+    it = flag ? pending_.erase(it) : std::next(it);
+  }
+}
+
+inline void MpiSendQueue::drain() {
+  PollBackoff backoff;
+  for (poll(); !pending_.empty(); poll()) std::this_thread::sleep_for(backoff.next());
+}
+
+struct RemoteError {
+  int job = INT_MAX;
+  int rank = 0;
+  std::string what;
+};
+
+}  // namespace detail
+
+template <class F>
+MpiEvaluator<F>::MpiEvaluator(int workers, F f, MPI_Comm comm)
+    : f_(std::move(f)), pool_(detail::resolveWorkers(workers, "romrl::learn::MpiEvaluator")) {
+  int initialized = 0;
+  MPI_Initialized(&initialized);
+  if (!initialized) throw std::logic_error("romrl::learn::MpiEvaluator: MPI is not initialized (construct an MpiSession first)");
+  int level = MPI_THREAD_SINGLE;
+  MPI_Query_thread(&level);
+  if (level < MPI_THREAD_FUNNELED)
+    throw std::logic_error("romrl::learn::MpiEvaluator: MPI was initialized below MPI_THREAD_FUNNELED; the rollout "
+                           "threads need it (use MpiSession or MPI_Init_thread)");
+  requireMainThread("MpiEvaluator");
+  MPI_Request request = MPI_REQUEST_NULL;
+  detail::mpiCheck(MPI_Comm_idup(comm, &comm_, &request), "MPI_Comm_idup");
+  waitRequest(request);
+  MPI_Comm_rank(comm_, &rank_);
+  MPI_Comm_size(comm_, &size_);
+
+  // Worker counts, and a check that every rank lays out the messages the same way.
+  const double probe = 1.0 / 3.0;
+  std::int64_t probeBits = 0;
+  std::memcpy(&probeBits, &probe, sizeof(probe));
+  constexpr int kHello = 5;
+  const int mine[kHello] = {pool_.size(), static_cast<int>(sizeof(RolloutResult)), static_cast<int>(sizeof(PlannerTask)),
+                            static_cast<int>(probeBits & 0x7fffffff), static_cast<int>(probeBits >> 33)};
+  std::vector<int> all(static_cast<std::size_t>(kHello * size_));
+  detail::mpiCheck(MPI_Iallgather(mine, kHello, MPI_INT, all.data(), kHello, MPI_INT, comm_, &request), "MPI_Iallgather");
+  waitRequest(request);
+  rankWorkers_.resize(static_cast<std::size_t>(size_));
+  for (int r = 0; r < size_; ++r) {
+    const int* h = &all[static_cast<std::size_t>(kHello * r)];
+    rankWorkers_[static_cast<std::size_t>(r)] = h[0];
+    totalWorkers_ += h[0];
+    if (rank_ == 0 && !std::equal(mine + 1, mine + kHello, h + 1)) {
+      shutdown();
+      throw std::runtime_error("romrl::learn::MpiEvaluator: rank " + std::to_string(r) +
+                               " lays out doubles or the rollout records differently from rank 0 (mixed builds or "
+                               "architectures); run the same binary on like machines");
+    }
+  }
+  inFlight_.assign(static_cast<std::size_t>(size_), 0);
+  jobsPerRank_.assign(static_cast<std::size_t>(size_), 0);
+}
+
+template <class F>
+MpiEvaluator<F>::~MpiEvaluator() {
+  int finalized = 0;
+  MPI_Finalized(&finalized);
+  if (finalized) return;
+  try {
+    if (rank_ == 0) shutdown();
+    sends_.drain();
+  } catch (...) {
+    // A destructor must not throw; the other ranks are told to stop whenever possible.
+  }
+  if (comm_ != MPI_COMM_NULL) MPI_Comm_free(&comm_);
+}
+
+template <class F>
+void MpiEvaluator<F>::requireMainThread(const char* who) const {
+  int isMain = 0;
+  MPI_Is_thread_main(&isMain);
+  if (!isMain)
+    throw std::logic_error(std::string("romrl::learn::MpiEvaluator::") + who +
+                           ": call it from the thread that initialized MPI (MPI_THREAD_FUNNELED)");
+}
+
+template <class F>
+void MpiEvaluator<F>::waitRequest(MPI_Request& request) {
+  detail::PollBackoff backoff;
+  for (;;) {
+    int flag = 0;
+    detail::mpiCheck(MPI_Test(&request, &flag, MPI_STATUS_IGNORE), "MPI_Test");
+    if (flag) return;
+    std::this_thread::sleep_for(backoff.next());
+  }
+}
+
+template <class F>
+void MpiEvaluator<F>::shutdown() {
+  if (rank_ != 0 || shutDown_) return;
+  shutDown_ = true;
+  requireMainThread("shutdown");
+  for (int r = 1; r < size_; ++r) sends_.post(comm_, r, kTagShutdown, detail::emptyMessage());
+  sends_.drain();
+}
+
+template <class F>
+template <class Progress>
+void MpiEvaluator<F>::evaluate(const Eigen::MatrixXd& thetas, const std::vector<PlannerTask>& tasks,
+                               std::vector<RolloutResult>& out, Progress&& progress) {
+  if (rank_ != 0) throw std::logic_error("romrl::learn::MpiEvaluator::evaluate: only rank 0 evaluates; other ranks call serve()");
+  if (shutDown_) throw std::logic_error("romrl::learn::MpiEvaluator::evaluate: called after shutdown()");
+  requireMainThread("evaluate");
+  const int jobs = detail::rolloutJobCount(thetas, tasks, "romrl::learn::MpiEvaluator::evaluate");
+  out.assign(static_cast<std::size_t>(jobs), RolloutResult{});
+  std::fill(jobsPerRank_.begin(), jobsPerRank_.end(), 0);
+  if (jobs == 0) return;
+  const int nTasks = static_cast<int>(tasks.size());
+  detail::splitColumns(thetas, columns_);
+
+  if (size_ > 1) {
+    detail::ByteWriter w;
+    w.put(static_cast<std::int32_t>(thetas.rows()));
+    w.put(static_cast<std::int32_t>(thetas.cols()));
+    w.put(static_cast<std::int32_t>(nTasks));
+    w.putBytes(reinterpret_cast<const char*>(thetas.data()), static_cast<std::size_t>(thetas.size()) * sizeof(double));
+    for (const PlannerTask& t : tasks)
+      for (double v : {t.stride_length, t.turning_rate, t.ground_incline, t.step_duration, t.com_height, t.yaw_offset})
+        w.put(v);
+    const auto message = detail::messageOf(std::move(w));
+    for (int r = 1; r < size_; ++r) sends_.post(comm_, r, kTagGeneration, message);
+  }
+
+  // The first jobs go to the other ranks before the local threads start, so every rank gets work.
+  int next = 0;
+  std::fill(inFlight_.begin(), inFlight_.end(), 0);
+  auto sendJob = [&](int r, int job) {
+    detail::ByteWriter w;
+    w.put(static_cast<std::int32_t>(job));
+    sends_.post(comm_, r, kTagJob, detail::messageOf(std::move(w)));
+    ++inFlight_[static_cast<std::size_t>(r)];
+  };
+  for (int r = 1; r < size_; ++r)
+    for (int c = 0; c < rankWorkers_[static_cast<std::size_t>(r)] && next < jobs; ++c) sendJob(r, next++);
+
+  auto run = [&](int job, int worker) {
+    const RolloutJob j = rolloutJob(job, nTasks);
+    detail::runRollout(f_, worker, columns_[static_cast<std::size_t>(j.candidate)], tasks[static_cast<std::size_t>(j.task)],
+                       out[static_cast<std::size_t>(job)]);
+  };
+  pool_.start(run, jobs, next);
+
+  int done = 0;
+  bool exhausted = next >= jobs;
+  int localErrorJob = INT_MAX;
+  std::exception_ptr localError, progressError;
+  detail::RemoteError remoteError;
+  backoff_.reset();
+  try {
+    while (done < jobs) {
+      const int before = done;
+      // Results from the other ranks.
+      for (;;) {
+        int flag = 0;
+        MPI_Status status;
+        detail::mpiCheck(MPI_Iprobe(MPI_ANY_SOURCE, kTagResult, comm_, &flag, &status), "MPI_Iprobe");
+        if (!flag) break;
+        const std::vector<char> bytes = detail::receiveProbed(comm_, status);
+        detail::ByteReader rd(bytes);
+        const int job = rd.get<std::int32_t>();
+        const int failed = rd.get<std::int32_t>();
+        const int src = status.MPI_SOURCE;
+        if (job < 0 || job >= jobs || src <= 0 || src >= size_)
+          throw std::runtime_error("romrl::learn::MpiEvaluator: a result for an unknown job " + std::to_string(job) +
+                                   " from rank " + std::to_string(src));
+        RolloutResult& slot = out[static_cast<std::size_t>(job)];
+        slot.outcome = rd.get<std::int32_t>();
+        slot.steps = rd.get<std::int32_t>();
+        slot.ret = rd.get<double>();
+        slot.simulated = rd.get<double>();
+        slot.seconds = rd.get<double>();
+        if (failed && job < remoteError.job) remoteError = {job, src, rd.rest()};
+        --inFlight_[static_cast<std::size_t>(src)];
+        ++jobsPerRank_[static_cast<std::size_t>(src)];
+        ++done;
+      }
+      // Each free slot on another rank takes the next unclaimed job.
+      for (int r = 1; r < size_ && !exhausted; ++r) {
+        while (inFlight_[static_cast<std::size_t>(r)] < rankWorkers_[static_cast<std::size_t>(r)]) {
+          const int job = pool_.claim();
+          if (job >= jobs) {
+            exhausted = true;
+            break;
+          }
+          sendJob(r, job);
+        }
+      }
+      sends_.poll();
+      // Local results; the wait is cut short by the first one.
+      pool_.collect(finished_, done > before ? std::chrono::microseconds(0) : backoff_.next());
+      for (const auto& d : finished_) {
+        if (d.error && d.job < localErrorJob) {
+          localErrorJob = d.job;
+          localError = d.error;
+        }
+      }
+      done += static_cast<int>(finished_.size());
+      jobsPerRank_[0] += static_cast<int>(finished_.size());
+      if (done > before) {
+        backoff_.reset();
+        detail::reportProgress(progress, progressError, static_cast<std::size_t>(done), static_cast<std::size_t>(jobs));
+      }
+    }
+  } catch (...) {
+    pool_.finish();  // the workers reference this frame; the other ranks abort on the next message
+    throw;
+  }
+  pool_.finish();
+  for (int r = 1; r < size_; ++r) sends_.post(comm_, r, kTagEnd, detail::emptyMessage());
+  sends_.drain();
+
+  if (localError && localErrorJob < remoteError.job) std::rethrow_exception(localError);
+  if (remoteError.job != INT_MAX) {
+    const RolloutJob j = rolloutJob(remoteError.job, nTasks);
+    throw std::runtime_error("romrl::learn::MpiEvaluator: rollout " + std::to_string(remoteError.job) + " (candidate " +
+                             std::to_string(j.candidate) + ", task " + std::to_string(j.task) + ") failed on rank " +
+                             std::to_string(remoteError.rank) + ": " + remoteError.what);
+  }
+  if (progressError) std::rethrow_exception(progressError);
+}
+
+template <class F>
+void MpiEvaluator<F>::serve() {
+  if (rank_ == 0) throw std::logic_error("romrl::learn::MpiEvaluator::serve: rank 0 evaluates; only other ranks serve");
+  requireMainThread("serve");
+  try {
+    backoff_.reset();
+    for (;;) {
+      int flag = 0;
+      MPI_Status status;
+      detail::mpiCheck(MPI_Iprobe(0, MPI_ANY_TAG, comm_, &flag, &status), "MPI_Iprobe");
+      if (!flag) {
+        sends_.poll();
+        std::this_thread::sleep_for(backoff_.next());
+        continue;
+      }
+      backoff_.reset();
+      const std::vector<char> bytes = detail::receiveProbed(comm_, status);
+      if (status.MPI_TAG == kTagShutdown) break;
+      if (status.MPI_TAG != kTagGeneration)
+        throw std::runtime_error("unexpected message tag " + std::to_string(status.MPI_TAG) + " between generations");
+      serveGeneration(bytes);
+    }
+    sends_.drain();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "romrl::learn::MpiEvaluator::serve on rank %d: %s; aborting the MPI job\n", rank_, e.what());
+    std::fflush(stderr);
+    MPI_Abort(comm_, 3);
+  }
+}
+
+template <class F>
+void MpiEvaluator<F>::serveGeneration(const std::vector<char>& message) {
+  detail::ByteReader rd(message);
+  const int n = rd.get<std::int32_t>();
+  const int lambda = rd.get<std::int32_t>();
+  const int nTasks = rd.get<std::int32_t>();
+  if (n < 0 || lambda < 0 || nTasks < 0 ||
+      rd.remaining() != (static_cast<std::size_t>(n) * lambda + static_cast<std::size_t>(nTasks) * 6) * sizeof(double))
+    throw std::runtime_error("malformed generation message");
+  columns_.resize(static_cast<std::size_t>(lambda));
+  for (auto& c : columns_) {
+    c.resize(n);
+    for (int i = 0; i < n; ++i) c[i] = rd.get<double>();
+  }
+  tasks_.resize(static_cast<std::size_t>(nTasks));
+  for (PlannerTask& t : tasks_)
+    for (double* v : {&t.stride_length, &t.turning_rate, &t.ground_incline, &t.step_duration, &t.com_height, &t.yaw_offset})
+      *v = rd.get<double>();
+  const int jobs = lambda * nTasks;
+  results_.assign(static_cast<std::size_t>(jobs), RolloutResult{});
+
+  auto run = [&](int job, int worker) {
+    const RolloutJob j = rolloutJob(job, nTasks);
+    detail::runRollout(f_, worker, columns_[static_cast<std::size_t>(j.candidate)],
+                       tasks_[static_cast<std::size_t>(j.task)], results_[static_cast<std::size_t>(job)]);
+  };
+  pool_.start(run, -1);
+  int received = 0, reported = 0;
+  bool ended = false;
+  backoff_.reset();
+  try {
+    while (!ended || reported < received) {
+      bool progressed = false;
+      for (;;) {
+        int flag = 0;
+        MPI_Status status;
+        detail::mpiCheck(MPI_Iprobe(0, MPI_ANY_TAG, comm_, &flag, &status), "MPI_Iprobe");
+        if (!flag) break;
+        const std::vector<char> bytes = detail::receiveProbed(comm_, status);
+        progressed = true;
+        if (status.MPI_TAG == kTagEnd) {
+          ended = true;
+          break;
+        }
+        if (status.MPI_TAG != kTagJob)
+          throw std::runtime_error("unexpected message tag " + std::to_string(status.MPI_TAG) + " within a generation");
+        detail::ByteReader jr(bytes);
+        const int job = jr.get<std::int32_t>();
+        if (job < 0 || job >= jobs) throw std::runtime_error("job index " + std::to_string(job) + " out of range");
+        pool_.push(job);
+        ++received;
+      }
+      pool_.collect(finished_, progressed ? std::chrono::microseconds(0) : backoff_.next());
+      for (const auto& d : finished_) {
+        const RolloutResult& r = results_[static_cast<std::size_t>(d.job)];
+        detail::ByteWriter w;
+        w.put(static_cast<std::int32_t>(d.job));
+        w.put(static_cast<std::int32_t>(d.error ? 1 : 0));
+        w.put(static_cast<std::int32_t>(r.outcome));
+        w.put(static_cast<std::int32_t>(r.steps));
+        w.put(r.ret);
+        w.put(r.simulated);
+        w.put(r.seconds);
+        if (d.error) {
+          std::string what = "unknown exception";
+          try {
+            std::rethrow_exception(d.error);
+          } catch (const std::exception& e) {
+            what = e.what();
+          } catch (...) {
+          }
+          w.putBytes(what.data(), what.size());
+        }
+        sends_.post(comm_, 0, kTagResult, detail::messageOf(std::move(w)));
+        ++reported;
+      }
+      if (!finished_.empty()) progressed = true;
+      sends_.poll();
+      if (progressed) backoff_.reset();
+    }
+  } catch (...) {
+    pool_.finish();
+    throw;
+  }
+  pool_.finish();
+}
+
+}  // namespace romrl::learn

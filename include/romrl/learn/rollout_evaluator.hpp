@@ -1,0 +1,325 @@
+#pragma once
+// Parallel evaluation of one generation's rollouts: every candidate θ (a column of an n × λ
+// matrix) on every task, job j = candidate · nTasks + task. ThreadedEvaluator runs them on
+// the threads of one process; MpiEvaluator (romrl/learn/mpi/mpi_evaluator.hpp) spreads them
+// over ranks × threads. Both write each job's result into its own slot, so the output is
+// bit-identical for any number of workers as long as the rollout function is deterministic
+// for a given (θ, task), whatever worker runs it and whatever that worker ran before.
+#include <Eigen/Core>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <climits>
+#include <concepts>
+#include <condition_variable>
+#include <cstddef>
+#include <deque>
+#include <exception>
+#include <mutex>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <type_traits>
+#include <utility>
+#include <vector>
+
+#include "romrl/core/timer.hpp"
+#include "romrl/planner/types.hpp"
+
+namespace romrl::learn {
+
+struct RolloutJob {
+  int candidate = 0;
+  int task = 0;
+};
+
+struct RolloutResult {
+  double ret = 0.0;        // episode return
+  int outcome = 0;         // a code chosen by the caller (e.g. success, fell, planner failure)
+  int steps = 0;           // scored policy steps
+  double simulated = 0.0;  // s of simulated time
+  double seconds = 0.0;    // wall time of the rollout, set by the evaluator (the only non-deterministic field)
+};
+
+// Job j ↔ (candidate, task) for nTasks tasks per candidate.
+constexpr RolloutJob rolloutJob(int job, int nTasks) noexcept { return {job / nTasks, job % nTasks}; }
+constexpr int rolloutJobIndex(RolloutJob j, int nTasks) noexcept { return j.candidate * nTasks + j.task; }
+
+// RolloutResult f(int worker, const Eigen::VectorXd& theta, const PlannerTask& task).
+// worker ∈ [0, workers()) names the calling thread, so f can keep one environment and one
+// policy per worker; calls with different worker ids run concurrently.
+template <class F>
+concept RolloutFunction = std::invocable<F&, int, const Eigen::VectorXd&, const PlannerTask&> &&
+    std::convertible_to<std::invoke_result_t<F&, int, const Eigen::VectorXd&, const PlannerTask&>, RolloutResult>;
+
+// e.evaluate(thetas, tasks, out[, progress]) fills out[k · tasks.size() + i] for every
+// candidate k (column of thetas) and task i and returns when all are done. progress(done,
+// total) is called on the calling thread after results come in (done rises to total).
+template <class E>
+concept RolloutEvaluator = requires(E& e, const Eigen::MatrixXd& thetas, const std::vector<PlannerTask>& tasks,
+                                    std::vector<RolloutResult>& out) {
+  e.evaluate(thetas, tasks, out);
+  e.evaluate(thetas, tasks, out, [](std::size_t, std::size_t) {});
+  { e.workers() } -> std::convertible_to<int>;
+};
+
+namespace detail {
+
+inline int resolveWorkers(int workers, const char* who) {
+  if (workers < 0) throw std::invalid_argument(std::string(who) + ": workers must be >= 0 (0 = all cores), got " + std::to_string(workers));
+  if (workers == 0) workers = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  return workers;
+}
+
+// Checks a generation's shape and returns the number of jobs.
+inline int rolloutJobCount(const Eigen::MatrixXd& thetas, const std::vector<PlannerTask>& tasks, const char* who) {
+  const long long jobs = static_cast<long long>(thetas.cols()) * static_cast<long long>(tasks.size());
+  if (jobs > INT_MAX) throw std::invalid_argument(std::string(who) + ": too many rollouts in one generation (" + std::to_string(jobs) + ")");
+  if (thetas.cols() > 0 && thetas.rows() == 0) throw std::invalid_argument(std::string(who) + ": thetas has candidates but no rows");
+  return static_cast<int>(jobs);
+}
+
+// Persistent worker threads that run one batch of jobs at a time. The calling thread only
+// coordinates (it never runs a job), so progress callbacks and, with MPI, all communication
+// stay on it while the workers compute. Jobs come either from a shared atomic counter over
+// [0, count) (taken in index order by whichever worker is free: dynamic scheduling, since
+// rollouts that fall end early) or from a queue the coordinator feeds (an MPI rank's share).
+class RolloutPool {
+ public:
+  struct Done {
+    int job = 0;
+    std::exception_ptr error;  // null when the job succeeded
+  };
+
+  explicit RolloutPool(int workers) {
+    threads_.reserve(static_cast<std::size_t>(workers));
+    for (int w = 0; w < workers; ++w) threads_.emplace_back([this, w] { workerLoop(w); });
+  }
+  RolloutPool(const RolloutPool&) = delete;
+  RolloutPool& operator=(const RolloutPool&) = delete;
+  ~RolloutPool() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      stopping_ = true;
+    }
+    wake_.notify_all();
+    for (auto& t : threads_) t.join();
+  }
+
+  int size() const noexcept { return static_cast<int>(threads_.size()); }
+
+  // Starts a batch whose jobs are [first, count), handed out in order by claim(); count < 0 =
+  // queue mode (jobs come from push()). run(job, worker) must outlive the batch (until finish()).
+  template <class Run>
+  void start(Run& run, int count, int first = 0) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (active_) throw std::logic_error("romrl::learn::RolloutPool: a batch is already running");
+    context_ = &run;
+    call_ = [](void* c, int job, int worker) { (*static_cast<Run*>(c))(job, worker); };
+    queueMode_ = count < 0;
+    count_ = queueMode_ ? 0 : count;
+    next_.store(first, std::memory_order_relaxed);
+    queue_.clear();
+    done_.clear();
+    closed_ = false;
+    active_ = true;
+    ++epoch_;
+    wake_.notify_all();
+  }
+
+  // Counter mode: the next unclaimed job index (≥ count = none left). A coordinator may
+  // claim jobs here too, to hand them to other processes.
+  int claim() noexcept { return next_.fetch_add(1, std::memory_order_relaxed); }
+
+  // Queue mode: hands one job to the workers.
+  void push(int job) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      queue_.push_back(job);
+    }
+    wake_.notify_all();  // wake_ is shared with idle workers: notify_one could wake one that is not taking
+  }
+
+  // Moves finished jobs into out (cleared first), waiting up to timeout for the first one.
+  void collect(std::vector<Done>& out, std::chrono::microseconds timeout) {
+    out.clear();
+    std::unique_lock<std::mutex> lock(mutex_);
+    if (done_.empty()) finished_.wait_for(lock, timeout, [&] { return !done_.empty(); });
+    out.swap(done_);
+  }
+
+  // Ends the batch: no more jobs are handed out (unclaimed ones are dropped), and it returns
+  // once every worker has finished its current job and left. Call it after all jobs of the
+  // batch have been collected, or to abandon the batch when the coordinator fails.
+  void finish() {
+    next_.store(count_, std::memory_order_relaxed);
+    std::unique_lock<std::mutex> lock(mutex_);
+    queue_.clear();
+    closed_ = true;
+    active_ = false;
+    wake_.notify_all();
+    finished_.wait(lock, [&] { return attached_ == 0; });
+  }
+
+ private:
+  int take() {
+    if (!queueMode_) {
+      const int j = claim();
+      return j < count_ ? j : -1;
+    }
+    std::unique_lock<std::mutex> lock(mutex_);
+    wake_.wait(lock, [&] { return stopping_ || closed_ || !queue_.empty(); });
+    if (queue_.empty()) return -1;
+    const int j = queue_.front();
+    queue_.pop_front();
+    return j;
+  }
+
+  void workerLoop(int worker) {
+    std::size_t seenEpoch = 0;
+    for (;;) {
+      {
+        std::unique_lock<std::mutex> lock(mutex_);
+        wake_.wait(lock, [&] { return stopping_ || (active_ && epoch_ != seenEpoch); });
+        if (stopping_) return;
+        seenEpoch = epoch_;
+        ++attached_;
+      }
+      for (int job; (job = take()) >= 0;) {
+        Done d{job, nullptr};
+        try {
+          call_(context_, job, worker);
+        } catch (...) {
+          d.error = std::current_exception();
+        }
+        {
+          std::lock_guard<std::mutex> lock(mutex_);
+          done_.push_back(std::move(d));
+        }
+        finished_.notify_all();
+      }
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        --attached_;
+      }
+      finished_.notify_all();
+    }
+  }
+
+  std::vector<std::thread> threads_;
+  std::mutex mutex_;
+  std::condition_variable wake_;      // workers: a batch started, a job was queued, stop
+  std::condition_variable finished_;  // coordinator: a job finished, a worker left the batch
+  void* context_ = nullptr;
+  void (*call_)(void*, int, int) = nullptr;
+  bool queueMode_ = false;
+  int count_ = 0;
+  std::atomic<int> next_{0};
+  std::deque<int> queue_;        // guarded by mutex_
+  std::vector<Done> done_;       // guarded by mutex_
+  bool closed_ = false;          // guarded by mutex_
+  bool active_ = false;          // guarded by mutex_
+  bool stopping_ = false;        // guarded by mutex_
+  int attached_ = 0;             // workers inside the current batch; guarded by mutex_
+  std::size_t epoch_ = 0;        // guarded by mutex_
+};
+
+// Runs f on one job and times it; the result lands in its own slot.
+template <class F>
+void runRollout(F& f, int worker, const Eigen::VectorXd& theta, const PlannerTask& task, RolloutResult& slot) {
+  const Stopwatch watch;
+  RolloutResult r = f(worker, theta, task);
+  r.seconds = watch.seconds();
+  slot = r;
+}
+
+// Copies the candidates out of the matrix once per generation, so f gets a contiguous
+// Eigen::VectorXd without a copy per job.
+inline void splitColumns(const Eigen::MatrixXd& thetas, std::vector<Eigen::VectorXd>& columns) {
+  columns.resize(static_cast<std::size_t>(thetas.cols()));
+  for (Eigen::Index k = 0; k < thetas.cols(); ++k) columns[static_cast<std::size_t>(k)] = thetas.col(k);
+}
+
+// Calls progress unless an earlier call threw; the first exception is kept for the end of
+// the generation, so a failing progress bar never leaves jobs (or other ranks) behind.
+template <class Progress>
+void reportProgress(Progress& progress, std::exception_ptr& error, std::size_t done, std::size_t total) {
+  if (error) return;
+  try {
+    progress(done, total);
+  } catch (...) {
+    error = std::current_exception();
+  }
+}
+
+struct NoProgress {
+  void operator()(std::size_t, std::size_t) const noexcept {}
+};
+
+}  // namespace detail
+
+// All rollouts of a generation on `workers` threads of this process.
+template <class F>
+class ThreadedEvaluator {
+  static_assert(RolloutFunction<F>,
+                "ThreadedEvaluator<F>: F must be callable as RolloutResult f(int worker, const Eigen::VectorXd& theta, "
+                "const romrl::PlannerTask& task)");
+
+ public:
+  // workers = threads that run rollouts (0 = all cores); the calling thread only waits.
+  explicit ThreadedEvaluator(int workers, F f)
+      : f_(std::move(f)), pool_(detail::resolveWorkers(workers, "romrl::learn::ThreadedEvaluator")) {}
+
+  int workers() const noexcept { return pool_.size(); }
+
+  // Fills out (resized to thetas.cols() · tasks.size()) with out[k · tasks.size() + i] =
+  // f(worker, θ_k, task_i). If f throws, every other job still runs, then the exception of
+  // the lowest failing job is rethrown (deterministic). progress(done, total) runs on the
+  // calling thread; an exception from it is rethrown after the generation.
+  template <class Progress>
+  void evaluate(const Eigen::MatrixXd& thetas, const std::vector<PlannerTask>& tasks, std::vector<RolloutResult>& out,
+                Progress&& progress) {
+    const int jobs = detail::rolloutJobCount(thetas, tasks, "romrl::learn::ThreadedEvaluator::evaluate");
+    out.assign(static_cast<std::size_t>(jobs), RolloutResult{});
+    if (jobs == 0) return;
+    detail::splitColumns(thetas, columns_);
+    const int nTasks = static_cast<int>(tasks.size());
+    auto run = [&](int job, int worker) {
+      const RolloutJob j = rolloutJob(job, nTasks);
+      detail::runRollout(f_, worker, columns_[static_cast<std::size_t>(j.candidate)],
+                         tasks[static_cast<std::size_t>(j.task)], out[static_cast<std::size_t>(job)]);
+    };
+    pool_.start(run, jobs);
+    int done = 0;
+    int errorJob = INT_MAX;
+    std::exception_ptr error, progressError;
+    while (done < jobs) {
+      pool_.collect(finished_, std::chrono::hours(1));
+      for (const auto& d : finished_) {
+        if (d.error && d.job < errorJob) {
+          errorJob = d.job;
+          error = d.error;
+        }
+      }
+      if (finished_.empty()) continue;
+      done += static_cast<int>(finished_.size());
+      detail::reportProgress(progress, progressError, static_cast<std::size_t>(done), static_cast<std::size_t>(jobs));
+    }
+    pool_.finish();
+    if (error) std::rethrow_exception(error);
+    if (progressError) std::rethrow_exception(progressError);
+  }
+
+  void evaluate(const Eigen::MatrixXd& thetas, const std::vector<PlannerTask>& tasks, std::vector<RolloutResult>& out) {
+    evaluate(thetas, tasks, out, detail::NoProgress{});
+  }
+
+ private:
+  F f_;
+  detail::RolloutPool pool_;
+  std::vector<Eigen::VectorXd> columns_;
+  std::vector<detail::RolloutPool::Done> finished_;
+};
+
+}  // namespace romrl::learn

@@ -1,0 +1,8 @@
+cmake_minimum_required(VERSION 3.25)
+project(romrl_consumer_mpi LANGUAGES CXX)
+find_package(romrl 0.1 CONFIG REQUIRED COMPONENTS mpi)
+if(NOT TARGET romrl::mpi)
+  message(FATAL_ERROR "find_package(romrl COMPONENTS mpi) succeeded without a romrl::mpi target")
+endif()
+add_executable(romrl_consumer main.cpp)
+target_link_libraries(romrl_consumer PRIVATE romrl::mpi)
