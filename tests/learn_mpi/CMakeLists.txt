@@ -10,11 +10,12 @@ endif()
 add_executable(test_mpi_evaluator mpi_evaluator_test.cpp)
 target_link_libraries(test_mpi_evaluator PRIVATE romrl::mpi romrl_warnings)
 target_include_directories(test_mpi_evaluator PRIVATE ${PROJECT_SOURCE_DIR}/tests)
-# 2 ranks on any machine, however few its cores (OpenMPI refuses more ranks than cores unless told).
+# 2 ranks on any machine, however few its cores (OpenMPI refuses more ranks than cores unless told),
+# and unbound, so each rank's threads may use every core (OpenMPI binds a rank to one core by default).
 set(_romrl_oversubscribe "")
 execute_process(COMMAND ${MPIEXEC_EXECUTABLE} --version OUTPUT_VARIABLE _romrl_mpiexec_version ERROR_QUIET)
 if(_romrl_mpiexec_version MATCHES "Open MPI|OpenRTE")
-  set(_romrl_oversubscribe --oversubscribe)
+  set(_romrl_oversubscribe --oversubscribe --bind-to none)
 endif()
 add_test(NAME test_mpi_evaluator
   COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 ${_romrl_oversubscribe} ${MPIEXEC_PREFLAGS}
@@ -31,4 +32,5 @@ add_test(NAME install_consumer_mpi
     -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_test
     -DCMAKE_CXX_COMPILER=${CMAKE_CXX_COMPILER}
     -P ${PROJECT_SOURCE_DIR}/tests/install/run_install_test.cmake)
-set_tests_properties(install_consumer_mpi PROPERTIES TIMEOUT 600 LABELS "install;mpi")
+set_tests_properties(install_consumer_mpi PROPERTIES TIMEOUT 600 LABELS "install;mpi"
+  ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")

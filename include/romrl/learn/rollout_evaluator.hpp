@@ -24,6 +24,10 @@
 #include <utility>
 #include <vector>
 
+#ifdef __linux__
+#include <sched.h>
+#endif
+
 #include "romrl/core/timer.hpp"
 #include "romrl/planner/types.hpp"
 
@@ -66,10 +70,20 @@ concept RolloutEvaluator = requires(E& e, const Eigen::MatrixXd& thetas, const s
 
 namespace detail {
 
+// Cores this process may run on: its CPU affinity where the OS tells (taskset, a container,
+// an MPI launcher that binds ranks), else the hardware's thread count.
+inline int availableCores() {
+#ifdef __linux__
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (sched_getaffinity(0, sizeof(set), &set) == 0 && CPU_COUNT(&set) > 0) return CPU_COUNT(&set);
+#endif
+  return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+}
+
 inline int resolveWorkers(int workers, const char* who) {
   if (workers < 0) throw std::invalid_argument(std::string(who) + ": workers must be >= 0 (0 = all cores), got " + std::to_string(workers));
-  if (workers == 0) workers = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  return workers;
+  return workers == 0 ? availableCores() : workers;
 }
 
 // Checks a generation's shape and returns the number of jobs.

@@ -149,6 +149,13 @@ MpiEvaluator<F>::MpiEvaluator(int workers, F f, MPI_Comm comm)
                                "architectures); run the same binary on like machines");
     }
   }
+  // OpenMPI binds each rank to one core by default when it starts ≤ 2 ranks: its threads would
+  // then share that core. Say so once, since results stay right and only speed suffers.
+  if (const int cores = detail::availableCores(); pool_.size() > cores)
+    std::fprintf(stderr,
+                 "romrl::learn::MpiEvaluator: rank %d runs %d rollout threads on %d allowed core(s); start mpirun with "
+                 "--bind-to none (or --map-by <unit>:PE=%d) to give each rank its cores\n",
+                 rank_, pool_.size(), cores, pool_.size());
   inFlight_.assign(static_cast<std::size_t>(size_), 0);
   jobsPerRank_.assign(static_cast<std::size_t>(size_), 0);
 }
