@@ -1,0 +1,5 @@
+# Training tasks, curriculum (Algorithm 2) and the learning-curve figure. No Simbody; < 5 s.
+romrl_add_test(test_curriculum
+  SOURCES curriculum_test.cpp
+  LABELS learn
+  TIMEOUT 60)
