@@ -33,6 +33,7 @@ void check(bool ok, const std::string& what) {
 }
 
 constexpr double kThrowOnRank1 = 0.123;  // a task com_height that makes f throw on rank 1
+constexpr double kThrowOnRank0 = 0.789;  // … and on rank 0, as a std::domain_error
 constexpr double kSleep = 0.456;         // a task com_height that makes f sleep 10 ms (a slow rollout)
 
 double cpuSeconds() {
@@ -83,6 +84,7 @@ int main(int argc, char** argv) {
   auto f = [rank](int worker, const Eigen::VectorXd& theta, const PlannerTask& task) {
     if (rank == 1 && task.com_height == kThrowOnRank1)
       throw std::runtime_error("synthetic failure on rank 1, worker " + std::to_string(worker));
+    if (rank == 0 && task.com_height == kThrowOnRank0) throw std::domain_error("synthetic failure on rank 0");
     if (task.com_height == kSleep) std::this_thread::sleep_for(std::chrono::milliseconds(10));
     return syntheticRollout(theta, task);
   };
@@ -129,6 +131,17 @@ int main(int argc, char** argv) {
     check(filled == eval.jobsPerRank()[0], setup + ": rank 0's results of the failed generation are kept");
     // And the next generation works again.
     compareGeneration(eval, reference, 1, setup + ", after the failure");
+
+    // f throws on rank 0: its own exception comes back unchanged.
+    for (auto& t : tasks) t.com_height = kThrowOnRank0;
+    bool domainError = false;
+    try {
+      eval.evaluate(thetas, tasks, out);
+    } catch (const std::domain_error& e) {
+      domainError = std::string(e.what()) == "synthetic failure on rank 0";
+    } catch (...) {
+    }
+    check(domainError, setup + ": an exception thrown on rank 0 is rethrown as it was");
 
     // Slow rollouts (10 ms) are shared about evenly between the ranks.
     for (auto& t : tasks) t.com_height = kSleep;
