@@ -1,0 +1,1 @@
+romrl_add_benchmark(bench_train SOURCES train_bench.cpp LIBS romrl::sim)

@@ -1,0 +1,430 @@
+// train: learns the θ of a reduced-order model by CMA-ES over closed-loop walking
+// rollouts of the springed Cassie (the paper's Algorithms 1 and 2), with a curriculum over
+// stride, turning rate and incline. Crash-safe: every generation is checkpointed, and
+// `train --resume DIR` continues bit for bit. `train --help` lists every flag.
+//
+//   train                              the main job: the initial curriculum, 30 generations
+//   train --paper --out runs/paper     the paper's experiment (1857 generations)
+//   train --resume runs/paper          continue a run (after a kill, Ctrl-C or the end)
+//   mpirun -np R train …               ranks × threads (when built with MPI)
+//
+// Exit status: 0 done or interrupted (resumable), 1 a run-time failure, 2 bad arguments.
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <atomic>
+#include <csignal>
+#include <cstdlib>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <optional>
+#include <string>
+#include <thread>
+#include <unistd.h>
+
+#include "romrl/env.hpp"
+#include "romrl/learn/learning_curve.hpp"
+#include "romrl/learn/rollout_evaluator.hpp"
+#include "romrl/learn/rollout_workers.hpp"
+#include "romrl/learn/trainer.hpp"
+#include "romrl/optim.hpp"
+#include "romrl/rom.hpp"
+#ifdef ROMRL_WITH_MPI
+#include "romrl/learn/mpi/mpi_evaluator.hpp"
+#endif
+
+using namespace romrl;
+
+namespace {
+
+// Every setting of a run: written to DIR/config.json, read back by --config and --resume.
+struct TrainConfig {
+  std::string rom = "lip-monomial2";
+  long generations = 30;
+  std::uint64_t seed = 1;
+  int episodeSteps = 100;     // T: scored policy steps (20 Hz)
+  double warmup = 1.0;        // s before scoring starts (docs/learning.md: chosen by measurement)
+  double sigma0 = 1e-3;
+  bool sigmaNormalized = false;  // σ0 relative to the [−bound, bound] box (Optuna ≥ 3.2's reading)
+  int population = 0;         // 0 = 4 + ⌊3 ln n⌋
+  double bound = 2.0;         // box [−bound, bound] on every θ entry
+  double comHeight = 0.0;     // m; 0 = the reference's (standing pose with the pelvis at 0.85 m)
+  double density = 0.1;       // ρ: N_γ = max(minTasks, ⌊ρ·|Γ_d|⌋)
+  int minTasks = 3;
+  int growEvery = 30;         // N_c
+  std::string theta0;         // θ0 file; empty = the LIP
+};
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(TrainConfig, rom, generations, seed, episodeSteps, warmup, sigma0,
+                                                sigmaNormalized, population, bound, comHeight, density, minTasks,
+                                                growEvery, theta0)
+
+std::atomic<bool> gStop{false};
+
+bool launchedByMpi() {
+  for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_RANK"})
+    if (std::getenv(v)) return true;
+  return false;
+}
+extern "C" void onSignal(int) { gStop.store(true); }
+
+std::string duration(double s) {
+  char b[64];
+  if (!std::isfinite(s) || s < 0) return "?";
+  const long t = std::lround(s);
+  if (t >= 3600) std::snprintf(b, sizeof b, "%ldh%02ldm", t / 3600, (t / 60) % 60);
+  else if (t >= 60) std::snprintf(b, sizeof b, "%ldm%02lds", t / 60, t % 60);
+  else std::snprintf(b, sizeof b, "%lds", t);
+  return b;
+}
+
+// One line per generation; on a terminal, a live bar within the generation.
+struct Progress {
+  long target = 0;
+  long startGeneration = 0;
+  double startElapsed = 0.0;
+  bool tty = false, quiet = false;
+  long generation = 0;
+  void onRollout(std::size_t done, std::size_t total) {
+    if (!tty || quiet) return;
+    std::fprintf(stderr, "\r  generation %ld: %zu/%zu rollouts", generation + 1, done, total);
+    std::fflush(stderr);
+  }
+  template <class T>
+  void onGeneration(const T& tr, const learn::GenerationRecord& r) {
+    generation = r.generation;
+    if (quiet) return;
+    if (tty) std::fprintf(stderr, "\r%60s\r", "");
+    const double el = tr.elapsedSeconds();
+    const double per = (el - startElapsed) / static_cast<double>(std::max(1L, r.generation - startGeneration));
+    std::printf("gen %4ld/%ld  best %8.3f  mean %8.3f  median %8.3f  sigma %.2e  tasks %3d (N=%d)  success %5.1f%%  "
+                "%5.1f rollouts/s  elapsed %s  ETA %s\n",
+                r.generation, target, r.best, r.mean, r.median, r.sigma, r.activeTasks, r.sampledTasks,
+                100.0 * r.successRate, r.seconds > 0 ? static_cast<double>(r.rollouts) / r.seconds : 0.0,
+                duration(el).c_str(), duration(per * static_cast<double>(target - r.generation)).c_str());
+    std::fflush(stdout);
+  }
+};
+
+using Env = CassieWalkingEnv<>;
+
+// Mean return of candidate `column` over the tasks.
+double meanReturn(const std::vector<learn::RolloutResult>& res, int column, std::size_t nt) {
+  double s = 0.0;
+  for (std::size_t i = 0; i < nt; ++i) s += res[static_cast<std::size_t>(column) * nt + i].ret;
+  return nt ? s / static_cast<double>(nt) : 0.0;
+}
+
+// The grid keeps the straight flat tasks in both planes (the reference's 176); a
+// comparison runs each physical task once.
+std::vector<int> uniqueTasks(const learn::TaskGrid& grid, const std::vector<int>& ids) {
+  std::vector<int> out;
+  for (int id : ids) {
+    const int twin = grid.twin(id);
+    if (twin < 0 || id < twin || std::find(ids.begin(), ids.end(), twin) == ids.end()) out.push_back(id);
+  }
+  return out;
+}
+
+struct Run {
+  TrainConfig cfg;
+  std::string out;
+  bool resume = false;
+  int workers = 0;
+  bool quiet = false;
+  bool compare = true;
+  bool warmupStudy = false;
+};
+
+template <class A>
+int train(const Run& run, int ranks, bool useMpi) {
+  using Pol = RomPolicy<A>;
+  using Rom = ReducedOrderModel<A>;
+  const TrainConfig& cfg = run.cfg;
+  const Cassie model;
+  const CassieFixedSpring qpModel;
+  PlannerTask taskTemplate;
+  taskTemplate.com_height = cfg.comHeight > 0.0 ? cfg.comHeight : referenceComHeight(model);
+  if (!std::isfinite(taskTemplate.com_height)) {
+    std::fprintf(stderr, "train: no standing pose for the reference CoM height\n");
+    return 1;
+  }
+  WalkOptions wo;
+  wo.warmup = cfg.warmup;
+  wo.duration = cfg.warmup + cfg.episodeSteps * wo.plannerPeriod;
+  const int nWorkers = run.workers > 0 ? run.workers : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  learn::RolloutWorkers<Env, Pol> workers(
+      nWorkers, [&] { return std::make_unique<Env>(model, qpModel, wo); },
+      [&] { return std::make_unique<Pol>(walkingPlannerOptions(wo.controller)); });
+  workers.setStopFlag(&gStop);
+  auto f = std::ref(workers);
+
+  Eigen::VectorXd theta0 = Rom::lipTheta();
+  if (!cfg.theta0.empty()) theta0 = readThetaCsv(cfg.theta0, {Rom::kParameters}).values;  // checked in main
+
+  auto body = [&](auto& evaluator) -> int {
+    learn::CurriculumOptions co;
+    co.samplingRatio = cfg.density;
+    co.minTasks = cfg.minTasks;
+    co.growthPeriod = cfg.growEvery;
+    learn::Curriculum curriculum(learn::TaskGrid{}, co);
+
+    if (run.warmupStudy) {
+      // The LIP's returns on the initial tasks for warm-ups of 1, 2, 3 and 5 s.
+      const std::vector<PlannerTask> tasks = [&] {
+        std::vector<PlannerTask> t;
+        for (int id : uniqueTasks(curriculum.grid(), curriculum.active())) {
+          PlannerTask k = taskTemplate;
+          const PlannerTask g = curriculum.grid().task(id);
+          k.stride_length = g.stride_length;
+          k.turning_rate = g.turning_rate;
+          k.ground_incline = g.ground_incline;
+          t.push_back(k);
+        }
+        return t;
+      }();
+      std::printf("warm-up study: LIP θ0, %zu initial tasks, T = %d scored steps\n", tasks.size(), cfg.episodeSteps);
+      std::printf("%8s %12s %s\n", "warmup", "mean return", "per task");
+      for (double w : {1.0, 2.0, 3.0, 5.0}) {
+        for (int k = 0; k < workers.size(); ++k) {
+          workers.environment(k).options().warmup = w;
+          workers.environment(k).options().duration = w + cfg.episodeSteps * wo.plannerPeriod;
+        }
+        std::vector<learn::RolloutResult> res(tasks.size());
+        Eigen::MatrixXd th(theta0.size(), 1);
+        th.col(0) = theta0;
+        evaluator.evaluate(th, tasks, res);
+        double s = 0;
+        for (const auto& r : res) s += r.ret;
+        std::printf("%7.1fs %12.4f", w, s / static_cast<double>(tasks.size()));
+        for (std::size_t i = 0; i < tasks.size(); ++i)
+          std::printf("  %+.1f m: %.3f (%s)", tasks[i].stride_length, res[i].ret,
+                      toString(static_cast<learn::EpisodeOutcome>(res[i].outcome)));
+        std::printf("\n");
+      }
+      return 0;
+    }
+
+    optim::CmaEsOptions eo;
+    eo.populationSize = cfg.population;
+    eo.seed = cfg.seed;
+    eo.normalizeToBox = cfg.sigmaNormalized;
+    eo.termination = optim::TerminationOptions::none();  // a fixed budget, as the paper's study
+    const int n = static_cast<int>(theta0.size());
+    optim::CmaEs<> es(theta0, cfg.sigma0, eo, optim::Box<>::uniform(n, -cfg.bound, cfg.bound));
+
+    learn::TrainerSettings ts;
+    ts.outDir = run.out;
+    ts.generations = cfg.generations;
+    ts.seed = cfg.seed;
+    ts.taskTemplate = taskTemplate;
+    learn::Trainer<optim::CmaEs<>, Env, Pol> trainer(std::move(es), std::move(curriculum), ts);
+    trainer.setStopFlag(&gStop);
+    const bool resumed = trainer.resume();
+    {
+      std::ofstream c(run.out + "/config.json");
+      c << nlohmann::json(cfg).dump(2) << '\n';
+    }
+    std::printf("train: %s, θ ∈ R^%d (%s), λ = %d, σ0 = %g%s, seed %llu, %d worker%s%s\n",
+                resumed ? ("resuming at generation " + std::to_string(trainer.generation())).c_str() : "new run", n,
+                cfg.rom.c_str(), trainer.optimizer().populationSize(), cfg.sigma0,
+                cfg.sigmaNormalized ? " (box-normalized)" : "", static_cast<unsigned long long>(cfg.seed), nWorkers,
+                nWorkers == 1 ? "" : "s", ranks > 1 ? (" × " + std::to_string(ranks) + " MPI ranks").c_str() : "");
+    std::printf("episode: %.1f s warm-up + %d scored steps at 20 Hz; CoM height task %.4f m; output %s\n", cfg.warmup,
+                cfg.episodeSteps, taskTemplate.com_height, run.out.c_str());
+    std::fflush(stdout);
+
+    Progress progress;
+    progress.target = cfg.generations;
+    progress.startGeneration = trainer.generation();
+    progress.startElapsed = trainer.elapsedSeconds();
+    progress.generation = trainer.generation();
+    progress.tty = ::isatty(::fileno(stderr)) != 0;
+    progress.quiet = run.quiet;
+    const learn::TrainResult res = trainer.train(evaluator, progress);
+    const PlotResult curve = learn::renderLearningCurve(run.out);
+    if (!curve.rendered) std::fprintf(stderr, "train: %s\n", curve.message.c_str());
+    if (res.interrupted) {
+      std::printf("interrupted after generation %ld (checkpointed); resume with: train --resume %s\n", res.generations,
+                  run.out.c_str());
+      return 0;
+    }
+    std::printf("done: %ld generations, %ld rollouts, %s of training; best J = %.4f\n", res.generations,
+                trainer.rollouts(), duration(trainer.elapsedSeconds()).c_str(), res.bestReturn);
+
+    if (run.compare && res.bestTheta.size() == theta0.size()) {
+      // θ_best against θ0 on the initial tasks, same episodes.
+      std::vector<PlannerTask> tasks;
+      learn::Curriculum initial(learn::TaskGrid{}, co);
+      const std::vector<int> ids = uniqueTasks(initial.grid(), initial.active());
+      tasks = trainer.tasksOf(ids);
+      Eigen::MatrixXd th(n, 2);
+      th.col(0) = theta0;
+      th.col(1) = res.bestTheta;
+      std::vector<learn::RolloutResult> r(2 * tasks.size());
+      evaluator.evaluate(th, tasks, r);
+      if (gStop.load()) return 0;
+      std::ofstream csv(run.out + "/comparison.csv");
+      csv << "stride,turning,incline,return_theta0,outcome_theta0,return_learned,outcome_learned\n";
+      std::printf("%8s %8s %8s %14s %14s\n", "stride", "turning", "incline", "return θ0", "return learned");
+      const std::size_t nt = tasks.size();
+      for (std::size_t i = 0; i < nt; ++i) {
+        const auto& a = r[i];
+        const auto& b = r[nt + i];
+        std::printf("%+8.2f %+8.2f %+8.2f %14.4f %14.4f%s\n", tasks[i].stride_length, tasks[i].turning_rate,
+                    tasks[i].ground_incline, a.ret, b.ret,
+                    b.outcome != 0 || a.outcome != 0 ? "  (a fall cut an episode short)" : "");
+        csv << tasks[i].stride_length << ',' << tasks[i].turning_rate << ',' << tasks[i].ground_incline << ',' << a.ret
+            << ',' << toString(static_cast<learn::EpisodeOutcome>(a.outcome)) << ',' << b.ret << ','
+            << toString(static_cast<learn::EpisodeOutcome>(b.outcome)) << '\n';
+      }
+      const double m0 = meanReturn(r, 0, nt), m1 = meanReturn(r, 1, nt);
+      std::printf("mean return on the initial tasks: θ0 %.4f, learned %.4f (%+.4f, %+.3f%%)\n", m0, m1, m1 - m0,
+                  m0 != 0 ? 100.0 * (m1 - m0) / m0 : 0.0);
+    }
+    std::printf("files: %s/{generations.csv, rollouts.csv, theta/best.csv, theta/gen_<g>.csv, learning_curve.png, "
+                "config.json, comparison.csv}\n",
+                run.out.c_str());
+    return 0;
+
+  };
+#ifdef ROMRL_WITH_MPI
+  if (useMpi) {
+    learn::MpiEvaluator evaluator(nWorkers, f);
+    if (evaluator.rank() != 0) {
+      evaluator.serve();  // rollouts for rank 0 until it shuts the evaluator down
+      return 0;
+    }
+    return body(evaluator);
+  }
+#endif
+  (void)useMpi;
+  learn::ThreadedEvaluator evaluator(nWorkers, f);
+  return body(evaluator);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int rank = 0, ranks = 1;
+  // MPI only when started by an MPI launcher (a plain run needs no MPI runtime).
+  const bool useMpi = launchedByMpi();
+#ifdef ROMRL_WITH_MPI
+  std::optional<learn::MpiSession> mpi;
+  if (useMpi) {
+    mpi.emplace(argc, argv);
+    rank = mpi->rank();
+    ranks = mpi->size();
+  }
+#endif
+  TrainConfig cfg;
+  Run run;
+  run.out = "train_out";
+  std::string resumeDir, configFile;
+  bool paper = false;
+  CLI::App app{"train: learn a reduced-order model's θ by CMA-ES over closed-loop Cassie walking (Algorithms 1-2)"};
+  app.option_defaults()->always_capture_default();
+  app.add_option("--out", run.out, "output folder (created)");
+  app.add_option("--resume", resumeDir, "continue the run in this folder (its config.json; --generations may extend it)");
+  app.add_option("--config", configFile, "read the settings from a config.json (flags given after it override)")
+      ->check(CLI::ExistingFile);
+  app.add_flag("--paper", paper, "the paper's experiment: 1857 generations, every other setting the paper's default");
+  auto* gen = app.add_option("--generations", cfg.generations, "generations to run (in total)")->check(CLI::Range(0L, 10000000L));
+  auto* wrk = app.add_option("--workers", run.workers, "rollout threads per process (0 = all cores)")->check(CLI::Range(0, 1024));
+  auto* seed = app.add_option("--seed", cfg.seed, "seed of the optimizer and the task sampling");
+  auto* rom = app.add_option("--rom", cfg.rom, "the ROM: lip-monomial2 (θ ∈ R^90, the paper's) or fixed-lip-monomial1 (R^27)")
+      ->check(CLI::IsMember({"lip-monomial2", "fixed-lip-monomial1"}));
+  auto* steps = app.add_option("--episode-steps", cfg.episodeSteps, "T: scored policy steps per episode (20 Hz)")
+      ->check(CLI::Range(1, 100000));
+  auto* warm = app.add_option("--warmup", cfg.warmup, "s of walking before the reward counts")->check(CLI::Range(0.0, 600.0));
+  auto* sig = app.add_option("--sigma0", cfg.sigma0, "initial CMA-ES step size, in θ units")->check(CLI::PositiveNumber);
+  auto* sn = app.add_flag("--sigma-normalized", cfg.sigmaNormalized, "σ0 relative to the box (Optuna >= 3.2's reading)");
+  auto* pop = app.add_option("--population", cfg.population, "λ (0 = 4 + floor(3 ln n))")->check(CLI::Range(0, 100000));
+  auto* bnd = app.add_option("--bound", cfg.bound, "box [-bound, bound] on every θ entry")->check(CLI::PositiveNumber);
+  auto* com = app.add_option("--com-height", cfg.comHeight, "m, the CoM-height task (0 = the reference's standing pose at 0.85 m)")
+      ->check(CLI::Range(0.0, 1.2));
+  auto* den = app.add_option("--density", cfg.density, "ρ: tasks per generation = max(min-tasks, floor(ρ |active|))")
+      ->check(CLI::Range(0.0, 1.0));
+  auto* mt = app.add_option("--min-tasks", cfg.minTasks, "at least this many tasks per generation")->check(CLI::Range(1, 1000));
+  auto* ge = app.add_option("--grow-every", cfg.growEvery, "N_c: generations between curriculum growths")->check(CLI::Range(1, 1000000));
+  auto* th0 = app.add_option("--theta0", cfg.theta0, "start from this θ file (default: the LIP)");
+  app.add_flag("--quiet", run.quiet, "no per-generation lines");
+  bool noCompare = false;
+  app.add_flag("--no-compare", noCompare, "skip the final learned-vs-θ0 rollouts");
+  app.add_flag("--warmup-study", run.warmupStudy, "print the LIP's returns on the initial tasks for warm-ups of 1, 2, 3, 5 s and exit");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    if (rank != 0) return e.get_exit_code() == 0 ? 0 : 2;
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;
+  }
+  run.compare = !noCompare;
+  auto fail = [&](const std::string& msg) {
+    if (rank == 0) std::fprintf(stderr, "train: %s\n", msg.c_str());
+    return 2;
+  };
+  // Settings: defaults ← --paper ← --config / the resumed run's config.json ← flags.
+  const TrainConfig fromFlags = cfg;
+  TrainConfig base;
+  if (paper) base.generations = 1857;
+  std::string cfgPath = configFile;
+  if (!resumeDir.empty()) {
+    run.out = resumeDir;
+    run.resume = true;
+    cfgPath = resumeDir + "/config.json";
+    if (!std::filesystem::exists(cfgPath)) return fail("--resume " + resumeDir + ": no config.json there (not a train output folder)");
+    for (CLI::Option* o : {seed, rom, steps, warm, sig, sn, pop, bnd, com, den, mt, ge, th0})
+      if (o->count()) return fail("--resume: " + o->get_name() + " cannot change in a resumed run (only --generations and --workers)");
+  }
+  if (!cfgPath.empty()) {
+    try {
+      std::ifstream in(cfgPath);
+      base = nlohmann::json::parse(in).get<TrainConfig>();
+    } catch (const std::exception& e) {
+      return fail(cfgPath + ": " + e.what());
+    }
+  }
+  cfg = base;
+  auto take = [&](CLI::Option* o, auto& field, const auto& value) {
+    if (o->count()) field = value;
+  };
+  take(gen, cfg.generations, fromFlags.generations);
+  take(seed, cfg.seed, fromFlags.seed);
+  take(rom, cfg.rom, fromFlags.rom);
+  take(steps, cfg.episodeSteps, fromFlags.episodeSteps);
+  take(warm, cfg.warmup, fromFlags.warmup);
+  take(sig, cfg.sigma0, fromFlags.sigma0);
+  take(sn, cfg.sigmaNormalized, fromFlags.sigmaNormalized);
+  take(pop, cfg.population, fromFlags.population);
+  take(bnd, cfg.bound, fromFlags.bound);
+  take(com, cfg.comHeight, fromFlags.comHeight);
+  take(den, cfg.density, fromFlags.density);
+  take(mt, cfg.minTasks, fromFlags.minTasks);
+  take(ge, cfg.growEvery, fromFlags.growEvery);
+  take(th0, cfg.theta0, fromFlags.theta0);
+  (void)wrk;
+  if (cfg.rom != "lip-monomial2" && cfg.rom != "fixed-lip-monomial1") return fail("unknown --rom " + cfg.rom);
+  if (!(cfg.sigma0 > 0) || !(cfg.bound > 0) || cfg.episodeSteps < 1 || !(cfg.warmup >= 0))
+    return fail("config: sigma0 and bound must be positive, episodeSteps >= 1, warmup >= 0");
+  if (!run.resume && !run.warmupStudy && std::filesystem::exists(run.out + "/checkpoint/state.bin"))
+    return fail(run.out + " holds a run already: resume it with --resume " + run.out + " or choose another --out");
+  if (!cfg.theta0.empty()) {
+    const int want = cfg.rom == "lip-monomial2" ? ReducedOrderModel<LipMonomial2>::kParameters
+                                                : ReducedOrderModel<FixedLipMonomial1>::kParameters;
+    const ThetaFile tf = readThetaCsv(cfg.theta0, {want});
+    if (!tf.ok()) return fail(tf.message);
+  }
+  run.cfg = cfg;
+  std::signal(SIGINT, onSignal);
+  std::signal(SIGTERM, onSignal);
+  try {
+    if (cfg.rom == "lip-monomial2") return train<LipMonomial2>(run, ranks, useMpi);
+    return train<FixedLipMonomial1>(run, ranks, useMpi);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "train: %s\n", e.what());
+    return 1;
+  }
+}

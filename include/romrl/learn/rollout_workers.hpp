@@ -1,0 +1,79 @@
+#pragma once
+// One environment and one policy per worker thread, and the rollout function the
+// evaluators call: f(worker, θ, task) → RolloutResult. Environments and policies are
+// built once by the user's factories (they own per-thread workspaces; the robot models
+// they point to are shared read-only).
+#include <Eigen/Core>
+
+#include <atomic>
+#include <functional>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "romrl/core/timer.hpp"
+#include "romrl/env/environment.hpp"
+#include "romrl/learn/episode.hpp"
+#include "romrl/learn/rollout_evaluator.hpp"
+#include "romrl/sim/simulator.hpp"  // Outcome
+
+namespace romrl::learn {
+
+// Maps a terminated episode to Fallen or Diverged: environments that report a
+// romrl::Outcome (the Cassie walking environment) say which; others count as fallen.
+template <class Env>
+EpisodeOutcome terminationOf(const Env& env) {
+  if constexpr (requires { { env.outcome() } -> std::convertible_to<Outcome>; }) {
+    return env.outcome() == Outcome::Fallen ? EpisodeOutcome::Fallen : EpisodeOutcome::Diverged;
+  } else {
+    return EpisodeOutcome::Fallen;
+  }
+}
+
+template <class Env, class Pol>
+  requires Environment<Env> && ParametricPolicy<Pol, Env>
+class RolloutWorkers {
+ public:
+  using EnvFactory = std::function<std::unique_ptr<Env>()>;
+  using PolicyFactory = std::function<std::unique_ptr<Pol>()>;
+
+  RolloutWorkers(int workers, EnvFactory makeEnv, PolicyFactory makePolicy) {
+    if (workers < 1) throw std::invalid_argument("RolloutWorkers: need at least one worker");
+    for (int w = 0; w < workers; ++w) {
+      envs_.push_back(makeEnv());
+      policies_.push_back(makePolicy());
+      if (!envs_.back() || !policies_.back()) throw std::invalid_argument("RolloutWorkers: a factory returned null");
+    }
+  }
+
+  int size() const noexcept { return static_cast<int>(envs_.size()); }
+  int parameterCount() const { return policies_.front()->parameterCount(); }
+  Env& environment(int w) { return *envs_.at(static_cast<std::size_t>(w)); }
+  Pol& policy(int w) { return *policies_.at(static_cast<std::size_t>(w)); }
+  // Set, the running episodes end at their next decision (outcome Cancelled).
+  void setStopFlag(const std::atomic<bool>* stop) noexcept { stop_ = stop; }
+
+  // One episode of θ on `task` with worker w's environment and policy.
+  RolloutResult operator()(int w, const Eigen::VectorXd& theta, const typename Env::Task& task) {
+    Stopwatch sw;
+    Env& env = environment(w);
+    Pol& pol = policy(w);
+    pol.setParameters(theta);
+    const EpisodeResult e = runEpisode(env, pol, task, [](const Env& en) { return terminationOf(en); }, stop_);
+    RolloutResult r;
+    r.ret = e.ret;
+    r.outcome = static_cast<int>(e.outcome);
+    r.steps = e.scoredSteps;
+    r.simulated = e.simulated;
+    r.seconds = sw.seconds();
+    return r;
+  }
+
+ private:
+  std::vector<std::unique_ptr<Env>> envs_;
+  std::vector<std::unique_ptr<Pol>> policies_;
+  const std::atomic<bool>* stop_ = nullptr;
+};
+
+}  // namespace romrl::learn

@@ -1,0 +1,141 @@
+#pragma once
+// The learning loop of the paper (Algorithms 1 and 2): an optimizer over θ, a curriculum
+// over tasks, and rollouts of an environment with a parametric policy.
+//
+//   per generation g:
+//     candidates θ_1..θ_λ = optimizer.ask()
+//     tasks γ_1..γ_N      = curriculum.sample(rng)              (the same for every θ_k)
+//     R_ki                = episode return of θ_k on γ_i        (λ·N rollouts, in parallel)
+//     J(θ_k)              = Σ_i R_ki / N;  optimizer.tell(−J)    (CMA-ES minimises)
+//     curriculum.record(success of every rollout); every N_c generations it grows
+//     logs, θ files and a checkpoint (atomically) → a run killed at any moment resumes
+//     bit-identically from the last finished generation
+//
+// Composed by the user in one translation unit:
+//   Trainer<optim::CmaEs<90>, CassieWalkingEnv<>, RomPolicy<LipMonomial2>> trainer(es, curriculum, settings);
+//   RolloutWorkers<CassieWalkingEnv<>, RomPolicy<LipMonomial2>> workers(n, makeEnv, makePolicy);
+//   ThreadedEvaluator evaluator(n, std::ref(workers));     // or MpiEvaluator (ranks × threads)
+//   trainer.train(evaluator, callbacks...);
+//
+// Callbacks are found by detection (all optional):
+//   bool onGeneration(const Trainer&, const GenerationRecord&)   (return true to stop; or void)
+//   void onRollout(std::size_t done, std::size_t total)           (live progress within a generation)
+//   void onCheckpoint(const Trainer&, const std::string& path)
+//
+// Output folder (settings.outDir):
+//   generations.csv  generation,best_return,mean_return,median_return,sigma,active_tasks,
+//                    sampled_tasks,success_rate,rollouts,seconds
+//   rollouts.csv     generation,candidate,task,stride,turning,incline,return,outcome,steps
+//   theta/gen_<g>.csv (the generation's best θ), theta/best.csv (best J so far)
+//   checkpoint/state.bin + checkpoint/optimizer_<g>.bin
+// Every column but `seconds` is a function of the seed alone.
+#include <Eigen/Core>
+
+#include <atomic>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "romrl/core/rng.hpp"
+#include "romrl/env/environment.hpp"
+#include "romrl/learn/curriculum.hpp"
+#include "romrl/learn/episode.hpp"
+#include "romrl/learn/rollout_evaluator.hpp"
+#include "romrl/optim/optimizer.hpp"
+#include "romrl/planner/types.hpp"
+
+namespace romrl::learn {
+
+struct TrainerSettings {
+  std::string outDir;              // where logs, θ files and checkpoints go (created)
+  long generations = 30;           // stop after this many (a resumed run continues to it)
+  std::uint64_t seed = 1;          // task sampling; the optimizer has its own seed
+  PlannerTask taskTemplate{};      // CoM height, step duration … of every grid task
+  bool thetaPerGeneration = true;  // theta/gen_<g>.csv for every generation
+  bool checkpoints = true;
+};
+
+// One generation, as its row of generations.csv.
+struct GenerationRecord {
+  long generation = 0;             // 1, 2, …
+  double best = 0.0, mean = 0.0, median = 0.0;  // of J over the candidates
+  double sigma = 0.0;              // the optimizer's step size after tell (NaN if it has none)
+  int activeTasks = 0, sampledTasks = 0;
+  double successRate = 0.0;        // of this generation's rollouts
+  long rollouts = 0;               // this generation's
+  double seconds = 0.0;            // wall time of this generation (not reproducible)
+  std::vector<int> tasks;          // sampled task ids
+};
+
+struct TrainResult {
+  long generations = 0;     // completed, in total
+  bool interrupted = false; // stopped by the stop flag (the last checkpoint is the last finished generation)
+  bool stoppedByCallback = false;
+  double bestReturn = 0.0;  // best J seen
+  Eigen::VectorXd bestTheta;
+};
+
+template <optim::Optimizer O, class Env, class Pol>
+class Trainer {
+  static_assert(Environment<Env>, "Trainer<O, Env, Pol>: Env must model romrl::Environment (reset, step, observation)");
+  static_assert(ParametricPolicy<Pol, Env>,
+                "Trainer<O, Env, Pol>: Pol must model romrl::ParametricPolicy for Env (act, reset, setParameters)");
+  static_assert(std::is_same_v<typename Env::Task, PlannerTask>,
+                "Trainer<O, Env, Pol>: the curriculum's tasks are PlannerTasks; Env::Task must be romrl::PlannerTask");
+
+ public:
+  static constexpr std::uint32_t kStateVersion = 1;
+
+  Trainer(O optimizer, Curriculum curriculum, TrainerSettings settings);
+
+  // Continues the run saved in settings.outDir if it has a checkpoint (returns true), or
+  // starts a new one (false). Throws optim::CheckpointError for a damaged or foreign
+  // checkpoint, std::runtime_error when the logs do not match it.
+  bool resume();
+
+  // Trains until settings.generations, the optimizer's own stop, a callback's stop or
+  // the stop flag. Rollouts run through `evaluator` (a RolloutEvaluator).
+  template <class Evaluator, class... Callbacks>
+  TrainResult train(Evaluator& evaluator, Callbacks&&... callbacks);
+
+  // Set (e.g. from a signal handler), the running generation is abandoned at its next
+  // decision and train() returns; nothing of that generation is kept.
+  void setStopFlag(const std::atomic<bool>* stop) noexcept { stop_ = stop; }
+
+  const O& optimizer() const noexcept { return opt_; }
+  const Curriculum& curriculum() const noexcept { return curriculum_; }
+  const TrainerSettings& settings() const noexcept { return settings_; }
+  TrainerSettings& settings() noexcept { return settings_; }
+  long generation() const noexcept { return generation_; }  // completed
+  long rollouts() const noexcept { return rollouts_; }
+  double elapsedSeconds() const noexcept { return elapsed_; }
+  double bestReturn() const noexcept { return bestReturn_; }
+  const Eigen::VectorXd& bestTheta() const noexcept { return bestTheta_; }
+  std::string statePath() const { return settings_.outDir + "/checkpoint/state.bin"; }
+  // The tasks of one generation as the environments get them.
+  std::vector<PlannerTask> tasksOf(const std::vector<int>& ids) const;
+
+ private:
+  template <class Archive>
+  void serializeState(Archive& ar);
+  void openLogs(bool fresh);
+  void writeGeneration(const GenerationRecord& rec, const Eigen::MatrixXd& thetas, const std::vector<double>& J,
+                       const std::vector<RolloutResult>& results, const std::vector<PlannerTask>& tasks);
+  void saveCheckpoint();
+
+  O opt_;
+  Curriculum curriculum_;
+  TrainerSettings settings_;
+  Rng taskRng_;
+  long generation_ = 0, rollouts_ = 0;
+  double elapsed_ = 0.0;
+  double bestReturn_ = 0.0;
+  bool haveBest_ = false;
+  Eigen::VectorXd bestTheta_;
+  std::uint64_t generationsBytes_ = 0, rolloutsBytes_ = 0;  // the logs' sizes at the last checkpoint
+  const std::atomic<bool>* stop_ = nullptr;
+};
+
+}  // namespace romrl::learn
+
+#include "romrl/learn/trainer_impl.hpp"

@@ -1,0 +1,36 @@
+# The train binary's command line: bad input is one clear message and exit status 2,
+# before anything is built or simulated.
+# Included from examples/train/CMakeLists.txt (the target must exist first).
+set(_here ${PROJECT_SOURCE_DIR}/tests/train)
+if(TARGET train)
+  set(_d ${_here}/data)
+  foreach(case IN ITEMS
+      "text_theta|--theta0|${_d}/theta_text.csv|not a number"
+      "short_theta|--theta0|${_d}/theta_89.csv|89"
+      "missing_theta|--theta0|${_d}/no_such_file.csv|cannot open"
+      "bad_generations|--generations|many|generations"
+      "bad_rom|--rom|rbf|rom"
+      "resume_nothing|--resume|${CMAKE_CURRENT_BINARY_DIR}/no_such_run|config.json")
+    string(REPLACE "|" ";" _c "${case}")
+    list(GET _c 0 _name)
+    list(GET _c -1 _expect)
+    list(SUBLIST _c 1 2 _args)
+    string(REPLACE ";" "|" _args "${_args}")
+    add_test(NAME train_cli_${_name}
+             COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:train> "-DARGS=${_args}" -DEXPECT_RC=2
+                     "-DEXPECT_OUT=${_expect}" -P ${_here}/expect_exit.cmake)
+    set_tests_properties(train_cli_${_name} PROPERTIES TIMEOUT 120 LABELS train)
+  endforeach()
+
+  # 2 MPI ranks × 1 thread give the same run as 1 process × 2 threads (real rollouts,
+  # 2 generations of 6 candidates, 1 s episodes).
+  if(TARGET romrl_mpi AND MPIEXEC_EXECUTABLE)
+    set(_train_args "--generations|2|--population|6|--episode-steps|10|--warmup|0.5|--seed|3|--quiet|--no-compare")
+    add_test(NAME train_mpi_matches_threads
+             COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:train> "-DARGS=${_train_args}"
+                     "-DLAUNCHER=${MPIEXEC_EXECUTABLE}|${MPIEXEC_NUMPROC_FLAG}|2|--oversubscribe|--bind-to|none"
+                     -DOUT=${CMAKE_CURRENT_BINARY_DIR}/mpi_runs -P ${_here}/compare_runs.cmake)
+    set_tests_properties(train_mpi_matches_threads PROPERTIES TIMEOUT 600 LABELS "train;mpi"
+      ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
+  endif()
+endif()

@@ -1,0 +1,294 @@
+// The learning loop with real rollouts (springed Cassie, NLopt planner, OSC), shortened:
+// 0.5 s warm-up + 10 scored steps per episode, small populations, 2 generations.
+#include <catch2/catch.hpp>
+
+#include <sys/types.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <limits>
+#include <sstream>
+#include <thread>
+
+#include "romrl/env.hpp"
+#include "romrl/learn/rollout_evaluator.hpp"
+#include "romrl/learn/rollout_workers.hpp"
+#include "romrl/learn/trainer.hpp"
+#include "romrl/optim.hpp"
+#include "romrl/rom.hpp"
+
+using namespace romrl;
+namespace fs = std::filesystem;
+
+namespace {
+
+using Env = CassieWalkingEnv<>;
+using Pol = RomPolicy<LipMonomial2>;
+using Rom = ReducedOrderModel<LipMonomial2>;
+
+const Cassie& springed() {
+  static const Cassie m;
+  return m;
+}
+const CassieFixedSpring& fixedSpring() {
+  static const CassieFixedSpring m;
+  return m;
+}
+
+WalkOptions shortEpisode() {
+  WalkOptions o;
+  o.warmup = 0.5;
+  o.duration = 0.5 + 10 * o.plannerPeriod;
+  return o;
+}
+
+learn::RolloutWorkers<Env, Pol> makeWorkers(int n, WalkOptions o = shortEpisode()) {
+  return learn::RolloutWorkers<Env, Pol>(
+      n, [o] { return std::make_unique<Env>(springed(), fixedSpring(), o); },
+      [o] { return std::make_unique<Pol>(walkingPlannerOptions(o.controller)); });
+}
+
+std::string readFile(const std::string& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// generations.csv without its wall-time column (the last one).
+std::string withoutSeconds(const std::string& csv) {
+  std::stringstream in(csv), out;
+  std::string line;
+  while (std::getline(in, line)) out << line.substr(0, line.rfind(',')) << '\n';
+  return out.str();
+}
+
+struct RunSpec {
+  std::string dir;
+  int workers = 1;
+  long generations = 2;
+  int population = 6;
+};
+
+learn::Trainer<optim::CmaEs<>, Env, Pol> makeTrainer(const RunSpec& s) {
+  optim::CmaEsOptions eo;
+  eo.populationSize = s.population;
+  eo.seed = 7;
+  eo.termination = optim::TerminationOptions::none();
+  optim::CmaEs<> es(Rom::lipTheta(), 1e-3, eo, optim::Box<>::uniform(Rom::kParameters, -2.0, 2.0));
+  learn::TrainerSettings ts;
+  ts.outDir = s.dir;
+  ts.generations = s.generations;
+  ts.seed = 7;
+  ts.taskTemplate.com_height = 0.8;
+  return learn::Trainer<optim::CmaEs<>, Env, Pol>(std::move(es), learn::Curriculum(learn::TaskGrid{}, {}), ts);
+}
+
+void runTraining(const RunSpec& s) {
+  auto trainer = makeTrainer(s);
+  trainer.resume();
+  auto workers = makeWorkers(s.workers);
+  learn::ThreadedEvaluator evaluator(s.workers, std::ref(workers));
+  trainer.train(evaluator);
+}
+
+std::string tempDir(const std::string& name) {
+  const fs::path p = fs::temp_directory_path() / ("romrl_train_test_" + std::to_string(::getpid()) + "_" + name);
+  fs::remove_all(p);
+  return p.string();
+}
+
+void requireSameRun(const std::string& a, const std::string& b, long generations) {
+  CHECK(readFile(a + "/rollouts.csv") == readFile(b + "/rollouts.csv"));
+  CHECK(withoutSeconds(readFile(a + "/generations.csv")) == withoutSeconds(readFile(b + "/generations.csv")));
+  for (long g = 1; g <= generations; ++g) {
+    const std::string f = "/theta/gen_" + std::to_string(g) + ".csv";
+    INFO(f);
+    CHECK(!readFile(a + f).empty());
+    CHECK(readFile(a + f) == readFile(b + f));
+  }
+  CHECK(readFile(a + "/theta/best.csv") == readFile(b + "/theta/best.csv"));
+}
+
+}  // namespace
+
+TEST_CASE("reward: the reference's form against hand-computed values", "[train]") {
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(10);
+  // Perfect tracking and no torque: 1 + 0.5.
+  CHECK(walkingReward(zero, 0.25, 0.8, 0.1, 0.4, 0.8).total == Approx(1.5).epsilon(1e-15));
+  // ‖u‖² = 8000 → e^-1; Δv = 0.1 → e^-0.1; Δz = 0.01 → e^-0.1.
+  const Eigen::VectorXd u = Eigen::VectorXd::Constant(10, std::sqrt(800.0));
+  const RewardTerms r = walkingReward(u, 0.35, 0.81, 0.1, 0.4, 0.8);
+  CHECK(r.torque == Approx(std::exp(-1.0)).epsilon(1e-14));
+  CHECK(r.velocity == Approx(std::exp(-0.1)).epsilon(1e-14));
+  CHECK(r.height == Approx(std::exp(-0.1)).epsilon(1e-14));
+  CHECK(r.total == Approx(std::exp(-1.0) + 0.5 * std::exp(-0.1)).epsilon(1e-14));
+  // The desired velocity uses the stride clamped to 0.5 m per step.
+  CHECK(walkingReward(zero, 0.5 / 0.4, 0.8, 0.9, 0.4, 0.8).velocity == Approx(1.0));
+  // A non-finite state earns nothing.
+  CHECK(walkingReward(zero, std::numeric_limits<double>::quiet_NaN(), 0.8, 0.1, 0.4, 0.8).total == 0.0);
+}
+
+TEST_CASE("concepts: the walking environment and its policies", "[train]") {
+  STATIC_REQUIRE(Environment<Env>);
+  STATIC_REQUIRE(ParametricPolicy<Pol, Env>);
+  STATIC_REQUIRE(Policy<HeuristicLipPolicy<>, Env>);
+  STATIC_REQUIRE_FALSE(ParametricPolicy<HeuristicLipPolicy<>, Env>);
+  STATIC_REQUIRE_FALSE(Environment<int>);
+  STATIC_REQUIRE_FALSE(Policy<Env, Env>);
+}
+
+TEST_CASE("environment: a scored episode, the observation and a policy that is not a planner", "[train][sim]") {
+  Env env(springed(), fixedSpring(), shortEpisode());
+  PlannerTask task;
+  task.stride_length = 0.1;
+  task.com_height = 0.8;
+  SECTION("RomPolicy with θ0") {
+    Pol pol(walkingPlannerOptions());
+    const learn::EpisodeResult e = learn::runEpisode(env, pol, task, [](const Env& en) { return learn::terminationOf(en); });
+    CHECK(e.outcome == learn::EpisodeOutcome::Success);
+    CHECK(e.steps == 20);
+    CHECK(e.scoredSteps == 10);
+    CHECK(e.ret > 5.0);   // each step's reward ∈ [0, 1.5]
+    CHECK(e.ret <= 15.0);
+    CHECK(e.simulated == Approx(1.0));
+    const WalkingObservation& o = env.observation();
+    CHECK(o.q.size() == Cassie::kNq);
+    CHECK(o.v.size() == Cassie::kNv);
+    CHECK(o.u.size() == Cassie::kNu);
+    CHECK(o.vector().size() == Cassie::kNq + Cassie::kNv + Cassie::kNu + 4);
+    CHECK(o.desiredVelocity == Approx(0.1 / 0.4));
+    CHECK(o.u.cwiseAbs().maxCoeff() > 1.0);  // the robot is held up by its motors
+  }
+  SECTION("HeuristicLipPolicy plugs into the same episode") {
+    HeuristicLipPolicy<> pol;
+    const learn::EpisodeResult e = learn::runEpisode(env, pol, task, [](const Env& en) { return learn::terminationOf(en); });
+    CHECK(e.steps >= 1);
+    CHECK(std::isfinite(e.ret));
+    CHECK(e.outcome != learn::EpisodeOutcome::Diverged);
+  }
+  SECTION("an invalid task ends the episode at reset with a message") {
+    PlannerTask bad = task;
+    bad.ground_incline = 0.9;
+    env.reset(bad);
+    CHECK(env.done());
+    CHECK(env.outcome() == Outcome::Diverged);
+    CHECK(env.message().find("incline") != std::string::npos);
+  }
+  SECTION("every grid incline is accepted (±0.6 rad)") {
+    PlannerTask steep = task;
+    steep.ground_incline = -0.6;
+    env.reset(steep);
+    CHECK_FALSE(env.done());
+  }
+}
+
+TEST_CASE("rollouts: 200 random, NaN and huge θ end in a defined outcome", "[train][sim]") {
+  WalkOptions o;
+  o.warmup = 0.0;
+  o.duration = 0.5;
+  auto workers = makeWorkers(2, o);
+  learn::ThreadedEvaluator evaluator(2, std::ref(workers));
+  Rng rng(11);
+  const int n = Rom::kParameters;
+  Eigen::MatrixXd th(n, 200);
+  for (int k = 0; k < 200; ++k) {
+    Eigen::VectorXd t = Rom::lipTheta();
+    switch (k % 4) {
+      case 0: for (int i = 0; i < n; ++i) t[i] = rng.uniform(-2.0, 2.0); break;
+      case 1: t[static_cast<int>(rng.below(n))] = std::numeric_limits<double>::quiet_NaN(); break;
+      case 2: for (int i = 0; i < n; ++i) t[i] = rng.uniform() < 0.5 ? 1e6 : -1e6; break;
+      default: t += 1e-1 * Eigen::VectorXd::NullaryExpr(n, [&] { return rng.normal(); });
+    }
+    th.col(k) = t;
+  }
+  std::vector<PlannerTask> tasks(1);
+  tasks[0].stride_length = 0.2;
+  tasks[0].com_height = 0.8;
+  std::vector<learn::RolloutResult> res(200);
+  const auto t0 = std::chrono::steady_clock::now();
+  evaluator.evaluate(th, tasks, res);
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  int success = 0;
+  for (const auto& r : res) {
+    CHECK(std::isfinite(r.ret));
+    CHECK(r.outcome >= 0);
+    CHECK(r.outcome <= 2);
+    CHECK(r.simulated <= 0.5 + 1e-9);
+    success += r.outcome == 0;
+  }
+  CHECK(secs < 300.0);  // bounded: no rollout can stall (a generous ceiling, not a speed target)
+  INFO("successes " << success);
+  CHECK(success > 0);
+}
+
+TEST_CASE("training: the same seed gives the same run for 1 and 2 workers", "[train][sim]") {
+  const std::string a = tempDir("w1"), b = tempDir("w2");
+  runTraining({a, 1, 2, 6});
+  runTraining({b, 2, 2, 6});
+  requireSameRun(a, b, 2);
+  // All candidates of a generation saw the same tasks, N_γ = max(3, ⌊0.1·4⌋) = 3 of them.
+  std::ifstream in(a + "/rollouts.csv");
+  std::string line;
+  std::getline(in, line);
+  std::map<std::pair<int, int>, std::vector<int>> tasksOf;
+  while (std::getline(in, line)) {
+    std::stringstream s(line);
+    std::string g, k, t;
+    std::getline(s, g, ',');
+    std::getline(s, k, ',');
+    std::getline(s, t, ',');
+    tasksOf[{std::stoi(g), std::stoi(k)}].push_back(std::stoi(t));
+  }
+  REQUIRE(tasksOf.size() == 12);
+  for (const auto& [key, ids] : tasksOf) {
+    CHECK(ids.size() == 3);
+    CHECK(ids == tasksOf[{key.first, 0}]);
+  }
+  fs::remove_all(a);
+  fs::remove_all(b);
+}
+
+TEST_CASE("training: a run killed with SIGKILL and resumed equals an uninterrupted run", "[train][sim]") {
+  const std::string ref = tempDir("ref");
+  runTraining({ref, 1, 3, 6});
+  Rng rng(2024);
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    const std::string dir = tempDir("killed" + std::to_string(attempt));
+    const pid_t pid = ::fork();
+    REQUIRE(pid >= 0);
+    if (pid == 0) {
+      runTraining({dir, 1, 3, 6});
+      ::_exit(0);
+    }
+    // Somewhere in the first two generations (a generation is a few seconds here).
+    const double delay = rng.uniform(0.5, 6.0);
+    std::this_thread::sleep_for(std::chrono::duration<double>(delay));
+    ::kill(pid, SIGKILL);
+    int status = 0;
+    ::waitpid(pid, &status, 0);
+    INFO("killed after " << delay << " s");
+    runTraining({dir, 1, 3, 6});  // resume (or start, if it died before its first checkpoint)
+    requireSameRun(ref, dir, 3);
+    fs::remove_all(dir);
+  }
+  fs::remove_all(ref);
+}
+
+TEST_CASE("training: a damaged checkpoint is a clear error, not a crash", "[train]") {
+  const std::string dir = tempDir("bad");
+  fs::create_directories(dir + "/checkpoint");
+  {
+    std::ofstream f(dir + "/checkpoint/state.bin");
+    f << "not a checkpoint";
+  }
+  auto trainer = makeTrainer({dir, 1, 1, 6});
+  CHECK_THROWS_WITH(trainer.resume(), Catch::Contains("not a romrl trainer checkpoint"));
+  fs::remove_all(dir);
+}
