@@ -54,6 +54,27 @@ struct BasicWalkOptions {
 
 using WalkOptions = BasicWalkOptions<SimulatorOptions>;
 
+// The same walk settings with another simulator's options (e.g. a walk on
+// SimbodyNativeSimulator with the settings of a WalkOptions); the control period is kept.
+template <class ToSim, class FromSim>
+BasicWalkOptions<ToSim> withSimulatorOptions(const BasicWalkOptions<FromSim>& from, ToSim sim) {
+  BasicWalkOptions<ToSim> to;
+  to.duration = from.duration;
+  to.plannerPeriod = from.plannerPeriod;
+  to.plannerDelay = from.plannerDelay;
+  to.warmup = from.warmup;
+  to.controller = from.controller;
+  to.sim = std::move(sim);
+  to.sim.controlPeriod = from.sim.controlPeriod;
+  to.settleTime = from.settleTime;
+  to.standAtTaskHeight = from.standAtTaskHeight;
+  to.foldKneeSprings = from.foldKneeSprings;
+  to.plannerStateFromSimulatedModel = from.plannerStateFromSimulatedModel;
+  to.reward = from.reward;
+  to.recordQpTimes = from.recordQpTimes;
+  return to;
+}
+
 // Why a task cannot be walked, or empty (the incline limit is PlannerTask::kMaxIncline).
 inline std::string validateTask(const PlannerTask& t) {
   if (!std::isfinite(t.stride_length) || !std::isfinite(t.turning_rate) || !std::isfinite(t.ground_incline) ||
