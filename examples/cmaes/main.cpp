@@ -14,9 +14,12 @@
 #include <cstdlib>
 #include <filesystem>
 #include <numbers>
+#include <limits>
 #include <optional>
 #include <string>
+#include <vector>
 
+#include "common/cli.hpp"
 #include "romrl/optim.hpp"
 
 namespace {
@@ -36,52 +39,46 @@ struct Args {
   std::string checkpoint;
 };
 
-[[noreturn]] void usage(const char* why) {
-  std::fprintf(stderr,
-               "cmaes_example: %s\n"
-               "usage: cmaes_example [--function sphere|elli|rosen|cigar|tablet|diffpow|rastrigin] [--dim N]\n"
-               "       [--seed S] [--threads T] [--sigma0 s] [--lambda L] [--ftarget f] [--maxfevals N]\n"
-               "       [--box LO,HI] [--normalize] [--ipop] [--every K] [--checkpoint FILE] [--resume]\n",
-               why);
-  std::exit(2);
-}
-
-Args parse(int argc, char** argv) {
-  Args a;
-  for (int i = 1; i < argc; ++i) {
-    const std::string k = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) usage(("missing value after " + k).c_str());
-      return argv[++i];
-    };
-    try {
-      if (k == "--function") a.function = value();
-      else if (k == "--dim") a.dim = std::stoi(value());
-      else if (k == "--seed") a.seed = std::stoull(value());
-      else if (k == "--threads") a.threads = std::stoul(value());
-      else if (k == "--sigma0") a.sigma0 = std::stod(value());
-      else if (k == "--lambda") a.lambda = std::stoi(value());
-      else if (k == "--ftarget") a.ftarget = std::stod(value());
-      else if (k == "--maxfevals") a.maxfevals = std::stoll(value());
-      else if (k == "--every") a.every = std::stoull(value());
-      else if (k == "--checkpoint") a.checkpoint = value();
-      else if (k == "--normalize") a.normalize = true;
-      else if (k == "--ipop") a.ipop = true;
-      else if (k == "--resume") a.resume = true;
-      else if (k == "--box") {
-        const std::string v = value();
-        const auto comma = v.find(',');
-        if (comma == std::string::npos) usage("--box needs LO,HI");
-        a.box = std::pair{std::stod(v.substr(0, comma)), std::stod(v.substr(comma + 1))};
-      } else if (k == "--help" || k == "-h") usage("help");
-      else usage(("unknown option " + k).c_str());
-    } catch (const std::logic_error&) {
-      usage(("bad value for " + k).c_str());
-    }
+// Returns −1 to go on, else the exit code.
+int parse(int argc, char** argv, Args& a) {
+  CLI::App app{"Minimises a classic test function with romrl's CMA-ES, one line per generation.\n"
+               "Exit status: 0 reached --ftarget, 1 stopped before it, 2 bad arguments or checkpoint.",
+               "cmaes_example"};
+  romrl::examples::useDefaults(app);
+  const auto finite = romrl::examples::finite();
+  app.add_option("--function", a.function, "test function")
+      ->check(CLI::IsMember({"sphere", "elli", "rosen", "cigar", "tablet", "diffpow", "rastrigin"}));
+  app.add_option("--dim", a.dim, "dimension n")->check(romrl::examples::range(1, 100000));
+  app.add_option("--seed", a.seed, "random seed")->check(romrl::examples::range(0.0, romrl::examples::kInf));
+  app.add_option("--threads", a.threads, "threads evaluating each generation's candidates (0 = all cores)")
+      ->check(romrl::examples::range(0, 1024));
+  app.add_option("--sigma0", a.sigma0, "initial step size (relative to the box with --normalize)")
+      ->check(romrl::examples::above(0.0));
+  app.add_option("--lambda", a.lambda, "population size (0 = 4 + floor(3 ln n))")->check(romrl::examples::range(0, 1000000));
+  app.add_option("--ftarget", a.ftarget, "stop when f <= this")->check(finite);
+  app.add_option("--maxfevals", a.maxfevals, "evaluation budget (0 = none)")->check(romrl::examples::range(0.0, romrl::examples::kInf));
+  std::vector<double> box;
+  app.add_option("--box", box, "lower and upper bound of every coordinate (default: unbounded)")
+      ->type_name("LO,HI")
+      ->delimiter(',')
+      ->expected(2)
+      ->check(finite)
+      ->default_str("unbounded");
+  app.add_flag("--normalize", a.normalize, "run in the box mapped to [0,1]^n, as Optuna does (needs --box)");
+  app.add_flag("--ipop", a.ipop, "IPOP restarts with growing population");
+  app.add_option("--every", a.every, "print every K-th generation (0 = none)")
+      ->type_name("K")
+      ->check(romrl::examples::range(0.0, romrl::examples::kInf));
+  auto* ckpt = app.add_option("--checkpoint", a.checkpoint, "save the whole state here (atomically) every generation")
+                   ->type_name("FILE");
+  app.add_flag("--resume", a.resume, "continue bit-identically from --checkpoint FILE if it exists")->needs(ckpt);
+  if (const int rc = romrl::examples::parse(app, argc, argv); rc >= 0) return rc;
+  if (!box.empty()) {
+    if (!(box[0] < box[1])) return romrl::examples::usageError(app, "--box: LO must be below HI");
+    a.box = std::pair{box[0], box[1]};
   }
-  if (a.dim < 1) usage("--dim must be >= 1");
-  if (a.resume && a.checkpoint.empty()) usage("--resume needs --checkpoint FILE");
-  return a;
+  if (a.normalize && !a.box) return romrl::examples::usageError(app, "--normalize needs --box LO,HI");
+  return -1;
 }
 
 // The test functions of Hansen & Ostermeier; all have their minimum 0.
@@ -107,7 +104,7 @@ double evaluate(const std::string& name, const Eigen::VectorXd& x) {
     for (Eigen::Index i = 0; i < n; ++i) s += x[i] * x[i] - 10 * std::cos(2 * std::numbers::pi * x[i]);
     return 10.0 * double(n) + s;
   }
-  usage(("unknown function " + name).c_str());
+  throw std::invalid_argument("unknown function " + name);
 }
 
 }  // namespace
@@ -115,7 +112,8 @@ double evaluate(const std::string& name, const Eigen::VectorXd& x) {
 int run(const Args& args);
 
 int main(int argc, char** argv) {
-  const Args args = parse(argc, argv);
+  Args args;
+  if (const int rc = parse(argc, argv, args); rc >= 0) return rc;
   try {
     return run(args);
   } catch (const std::exception& e) {  // e.g. CheckpointError for a bad --resume file
@@ -125,8 +123,6 @@ int main(int argc, char** argv) {
 }
 
 int run(const Args& args) {
-  evaluate(args.function, Eigen::VectorXd::Zero(1));  // rejects an unknown name before any work
-
   using romrl::optim::CmaEs;
   namespace ro = romrl::optim;
 

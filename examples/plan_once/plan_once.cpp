@@ -11,10 +11,10 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
-#include <cstring>
 #include <string>
 #include <vector>
 
+#include "common/cli.hpp"
 #include "romrl/planner.hpp"
 #include "romrl/rom.hpp"
 
@@ -23,82 +23,64 @@ using namespace romrl;
 namespace {
 
 struct Args {
-  std::string theta_file;
+  examples::ThetaArgument theta;
   PlannerState state;
   PlannerTask task;
   PlannerOptions options;
   int repeat = 0;
 };
 
-[[noreturn]] void usage(const char* msg) {
-  std::fprintf(stderr, "plan_once: %s\n", msg);
-  std::fprintf(stderr,
-               "usage: plan_once [--theta FILE] [--state x,y,z,xd,yd,zd] [--phase P] [--stance left|right]\n"
-               "                 [--stride M] [--turn RAD_S] [--incline RAD] [--duration S] [--height M]\n"
-               "                 [--n-step N] [--knots K] [--fixed-spring] [--repeat R]\n");
-  std::exit(2);
-}
-
-double number(const char* s, const char* what) {
-  char* end = nullptr;
-  const double v = std::strtod(s, &end);
-  if (end == s || *end != '\0') usage((std::string("not a number for ") + what + ": '" + s + "'").c_str());
-  return v;
-}
-
-Args parse(int argc, char** argv) {
-  Args a;
+// Returns −1 to go on, else the exit code.
+int parse(int argc, char** argv, Args& a) {
   a.state.y = Eigen::Vector3d(-0.05, -0.1, 0.8);
   a.state.ydot = Eigen::Vector3d(0.3, 0.2, 0.0);
-  for (int i = 1; i < argc; ++i) {
-    const std::string k = argv[i];
-    auto value = [&]() -> const char* {
-      if (i + 1 >= argc) usage(("missing value after " + k).c_str());
-      return argv[++i];
-    };
-    if (k == "--theta") a.theta_file = value();
-    else if (k == "--state") {
-      std::string s = value();
-      std::replace(s.begin(), s.end(), ',', ' ');
-      double v[6];
-      int n = 0;
-      char* p = s.data();
-      while (n < 6) {
-        char* end = nullptr;
-        v[n] = std::strtod(p, &end);
-        if (end == p) break;
-        p = end;
-        ++n;
-      }
-      if (n != 6) usage("--state needs 6 comma-separated numbers x,y,z,xd,yd,zd");
-      a.state.y = Eigen::Vector3d(v[0], v[1], v[2]);
-      a.state.ydot = Eigen::Vector3d(v[3], v[4], v[5]);
-    } else if (k == "--phase") a.state.phase = number(value(), "--phase");
-    else if (k == "--stance") {
-      const std::string s = value();
-      if (s == "left") a.state.stance = Stance::Left;
-      else if (s == "right") a.state.stance = Stance::Right;
-      else usage("--stance is left or right");
-    } else if (k == "--stride") a.task.stride_length = number(value(), "--stride");
-    else if (k == "--turn") a.task.turning_rate = number(value(), "--turn");
-    else if (k == "--incline") a.task.ground_incline = number(value(), "--incline");
-    else if (k == "--duration") a.task.step_duration = number(value(), "--duration");
-    else if (k == "--height") a.task.com_height = number(value(), "--height");
-    else if (k == "--n-step") a.options.n_step = static_cast<int>(number(value(), "--n-step"));
-    else if (k == "--knots") a.options.knots_per_mode = static_cast<int>(number(value(), "--knots"));
-    else if (k == "--repeat") a.repeat = static_cast<int>(number(value(), "--repeat"));
-    else if (k == "--fixed-spring") {
-      const auto keep = a.options;
-      a.options = PlannerOptions::fixedSpring();
-      a.options.n_step = keep.n_step;
-      a.options.knots_per_mode = keep.knots_per_mode;
-      a.task.step_duration = 0.35;
-    } else if (k == "--help" || k == "-h") usage("help");
-    else usage(("unknown option " + k).c_str());
+  CLI::App app{"Solves the ROM planner once from a given ROM state and task, and prints the plan and its timing.\n"
+               "Exit status: 0 planned, 1 the planner fell back, 2 bad arguments.",
+               "plan_once"};
+  examples::useDefaults(app);
+  const auto finite = examples::finite();
+  examples::addThetaOption(app, a.theta,
+                           {ReducedOrderModel<LipMonomial2>::kParameters, ReducedOrderModel<FixedLipMonomial1>::kParameters},
+                           "CSV of 90 numbers (LIP + monomials <= 2, the paper's model) or 27 (fixed-height LIP + "
+                           "monomials <= 1); default: theta0 = the LIP");
+  std::vector<double> state{a.state.y.x(), a.state.y.y(), a.state.y.z(), a.state.ydot.x(), a.state.ydot.y(), a.state.ydot.z()};
+  app.add_option("--state", state, "ROM state: CoM - stance point and its velocity, left-stance frame")
+      ->type_name("x,y,z,xd,yd,zd")
+      ->delimiter(',')
+      ->expected(6)
+      ->check(finite);
+  app.add_option("--phase", a.state.phase, "elapsed fraction of the stance mode, in [0, 1)")
+      ->check(examples::range(0.0, 1.0, true));
+  std::string stance = "left";
+  app.add_option("--stance", stance, "stance foot")->check(CLI::IsMember({"left", "right"}));
+  app.add_option("--stride", a.task.stride_length, "stride length, m per step")->check(finite);
+  app.add_option("--turn", a.task.turning_rate, "turning rate, rad/s (positive = left)")->check(finite);
+  app.add_option("--incline", a.task.ground_incline, "ground incline, rad (positive = downhill)")->check(finite);
+  double duration = a.task.step_duration;
+  auto* durationOpt = app.add_option("--duration", duration, "single-support duration of a step, s (0.35 with --fixed-spring)")
+                          ->check(examples::range(0.05, 2.0));
+  app.add_option("--height", a.task.com_height, "desired CoM height, m")->check(examples::range(0.5, 1.1));
+  app.add_option("--n-step", a.options.n_step, "modes (steps) in the horizon")->check(examples::range(1, 10));
+  app.add_option("--knots", a.options.knots_per_mode, "knots per full mode")->check(examples::range(2, 40));
+  bool fixedSpring = false;
+  app.add_flag("--fixed-spring", fixedSpring, "the reference's fixed-spring timing (0.35 s steps, no double support) and weights");
+  app.add_option("--repeat", a.repeat, "solve R more times, warm-started along the plan at 20 Hz, and report the timing")
+      ->type_name("R")
+      ->check(examples::range(0, 1000000));
+  if (const int rc = examples::parse(app, argc, argv); rc >= 0) return rc;
+
+  a.state.y = Eigen::Vector3d(state[0], state[1], state[2]);
+  a.state.ydot = Eigen::Vector3d(state[3], state[4], state[5]);
+  a.state.stance = stance == "right" ? Stance::Right : Stance::Left;
+  a.task.step_duration = duration;
+  if (fixedSpring) {
+    const auto keep = a.options;
+    a.options = PlannerOptions::fixedSpring();
+    a.options.n_step = keep.n_step;
+    a.options.knots_per_mode = keep.knots_per_mode;
+    if (durationOpt->count() == 0) a.task.step_duration = 0.35;
   }
-  if (a.options.n_step < 1 || a.options.n_step > 10) usage("--n-step must be in 1..10");
-  if (a.options.knots_per_mode < 2 || a.options.knots_per_mode > 40) usage("--knots must be in 2..40");
-  return a;
+  return -1;
 }
 
 void print(const Plan& p) {
@@ -166,15 +148,12 @@ int run(const Args& a, const Eigen::VectorXd& theta) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const Args a = parse(argc, argv);
-  if (a.theta_file.empty()) return run<LipMonomial2>(a, ReducedOrderModel<LipMonomial2>::lipTheta());
-  const ThetaFile f = readThetaCsv(a.theta_file, {ReducedOrderModel<LipMonomial2>::kParameters,
-                                                  ReducedOrderModel<FixedLipMonomial1>::kParameters});
-  if (!f.ok()) {
-    std::fprintf(stderr, "plan_once: %s\n", f.message.c_str());
-    return 2;
-  }
-  std::printf("theta: %zd values from %s\n", static_cast<std::ptrdiff_t>(f.values.size()), a.theta_file.c_str());
-  if (f.values.size() == ReducedOrderModel<LipMonomial2>::kParameters) return run<LipMonomial2>(a, f.values);
-  return run<FixedLipMonomial1>(a, f.values);
+  Args a;
+  if (const int rc = parse(argc, argv, a); rc >= 0) return rc;
+  // A bad θ file has already stopped the parse with readThetaCsv's message.
+  if (a.theta.path.empty()) return run<LipMonomial2>(a, ReducedOrderModel<LipMonomial2>::lipTheta());
+  const Eigen::VectorXd& theta = a.theta.file.values;
+  std::printf("theta: %zd values from %s\n", static_cast<std::ptrdiff_t>(theta.size()), a.theta.path.c_str());
+  if (theta.size() == ReducedOrderModel<LipMonomial2>::kParameters) return run<LipMonomial2>(a, theta);
+  return run<FixedLipMonomial1>(a, theta);
 }

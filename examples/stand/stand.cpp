@@ -2,9 +2,12 @@
 // the rollout as CSV.
 //   stand [--time 5] [--incline 0.1] [--dt 0.001] [--csv stand.csv] [--rate 100]
 //         [--law kv|hc] [--vt 0.001] [--fixed-spring]
+// Exit status: 0 stood the whole time, 1 fell or diverged, 2 bad arguments or model error.
 #include <cstdio>
 #include <cstring>
 #include <string>
+
+#include "common/cli.hpp"
 
 #include "romrl/core/timer.hpp"
 #include "romrl/sim.hpp"
@@ -72,21 +75,20 @@ int run(const Args& a) {
 
 int main(int argc, char** argv) {
   Args a;
-  for (int i = 1; i < argc; ++i) {
-    const std::string k = argv[i];
-    auto next = [&]() -> const char* { return i + 1 < argc ? argv[++i] : ""; };
-    if (k == "--time") a.time = std::atof(next());
-    else if (k == "--incline") a.incline = std::atof(next());
-    else if (k == "--dt") a.dt = std::atof(next());
-    else if (k == "--rate") a.rate = std::atof(next());
-    else if (k == "--vt") a.vt = std::atof(next());
-    else if (k == "--csv") a.csv = next();
-    else if (k == "--law") a.law = next();
-    else if (k == "--fixed-spring") a.fixedSpring = true;
-    else {
-      std::printf("usage: stand [--time s] [--incline rad] [--dt s] [--csv file|''] [--rate Hz] [--law kv|hc] [--vt m/s] [--fixed-spring]\n");
-      return k == "--help" ? 0 : 2;
-    }
-  }
+  CLI::App app{"Stands Cassie on (possibly inclined) ground under the stand controller and writes the rollout as CSV.\n"
+               "Exit status: 0 stood the whole time, 1 fell or diverged, 2 bad arguments or model error.",
+               "stand"};
+  romrl::examples::useDefaults(app);
+  app.add_option("--time", a.time, "simulated time, s")->check(romrl::examples::range(0.0, 3600.0));
+  app.add_option("--incline", a.incline, "ground incline, rad (positive = downhill)")
+      ->check(romrl::examples::range(-0.6, 0.6));
+  app.add_option("--dt", a.dt, "simulator time step, s")->check(romrl::examples::range(1e-6, 0.01));
+  app.add_option("--csv", a.csv, "rollout CSV file ('' = none)")->type_name("FILE");
+  app.add_option("--rate", a.rate, "CSV rows per simulated second, Hz")->check(romrl::examples::range(0.1, 1e6));
+  app.add_option("--law", a.law, "contact law: kv (stiffness-velocity) or hc (Hunt-Crossley)")
+      ->check(CLI::IsMember({"kv", "hc"}));
+  app.add_option("--vt", a.vt, "contact friction transition velocity, m/s")->check(romrl::examples::above(0.0));
+  app.add_flag("--fixed-spring", a.fixedSpring, "the fixed-spring Cassie (springs welded) instead of the springed one");
+  if (const int rc = romrl::examples::parse(app, argc, argv); rc >= 0) return rc;
   return a.fixedSpring ? run<romrl::FixedSpring>(a) : run<romrl::Springed>(a);
 }

@@ -1,1 +1,3 @@
-romrl_add_example(walk SOURCES walk.cpp LIBS romrl::sim)
+find_package(CLI11 CONFIG REQUIRED)
+romrl_add_example(walk SOURCES walk.cpp LIBS romrl::sim CLI11::CLI11)
+target_include_directories(walk PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)  # common/cli.hpp

@@ -3,6 +3,8 @@
 //
 //   walk [--theta FILE] [--stride M] [--turn RAD_S] [--incline RAD] [--yaw-offset RAD]
 //        [--height M] [--duration S] [--delay S] [--log FILE.csv] [--steps FILE.csv] [--quiet]
+//        tuning: [--set KEY=VALUE]... [--gain NAME=9 numbers]... [--planner-state-from-sim]
+//        tracing: [--trace S] [--trace-plan] [--trace-feet] [--trace-qp]
 //
 // --theta: a CSV of the 90 parameters of LIP ⊕ monomials ≤ 2 (default θ0 = the LIP).
 // Prints per step the achieved vs desired stride, the side step, pelvis height, pelvis
@@ -12,7 +14,9 @@
 #include <cstdlib>
 #include <fstream>
 #include <string>
+#include <vector>
 
+#include "common/cli.hpp"
 #include "romrl/env.hpp"
 #include "romrl/rom.hpp"
 
@@ -22,70 +26,54 @@ namespace {
 
 using Approx = LipMonomial2;
 
+constexpr double kMaxIncline = 0.6;  // rad: the training grid's steepest slope
+
 struct Args {
-  std::string theta_file, log_file, steps_file;
+  examples::ThetaArgument theta;
+  std::string log_file, steps_file;
   PlannerTask task;
   WalkOptions walk;
   bool quiet = false;
   double trace = 0.0;  // s between trace lines (0 = none)
+  bool tracePlan = false, traceFeet = false, traceQp = false;
   PlannerWeights weights = walkingPlannerOptions().weights;
   SolverSettings solver = walkingPlannerOptions().solver;
 };
-
-[[noreturn]] void usage(const std::string& msg) {
-  std::fprintf(stderr, "walk: %s\n", msg.c_str());
-  std::fprintf(stderr,
-               "usage: walk [--theta FILE] [--stride M] [--turn RAD_S] [--incline RAD] [--yaw-offset RAD]\n"
-               "            [--height M] [--duration S] [--delay S] [--log FILE.csv] [--steps FILE.csv] [--quiet]\n");
-  std::exit(2);
-}
-
-double number(const char* s, const std::string& what) {
-  char* end = nullptr;
-  const double v = std::strtod(s, &end);
-  if (end == s || *end != '\0' || !std::isfinite(v)) usage("not a number for " + what + ": '" + s + "'");
-  return v;
-}
 
 // --gain NAME=W0,W1,W2,KP0,KP1,KP2,KD0,KD1,KD2 (NAME: rom, swing, balance, heading,
 // hipyaw, toe): overrides one objective's gains, for tuning without a rebuild.
 void setGain(control::WalkingSettings& s, const std::string& spec) {
   const auto eq = spec.find('=');
-  if (eq == std::string::npos) usage("--gain needs NAME=9 comma-separated numbers");
+  if (eq == std::string::npos) throw CLI::ValidationError("--gain", "needs NAME=9 comma-separated numbers, got '" + spec + "'");
   const std::string name = spec.substr(0, eq);
   control::WalkingGains& g = s.gains;
   control::TrackingGains* t = name == "rom" ? &g.rom : name == "swing" ? &g.swingFoot : name == "balance" ? &g.balance
                             : name == "heading" ? &g.heading : name == "hipyaw" ? &g.swingHipYaw : name == "toe" ? &g.swingToe
                                                                                                    : nullptr;
-  if (!t) usage("--gain: unknown objective " + name);
-  double v[9];
-  int n = 0;
-  std::string rest = spec.substr(eq + 1);
-  for (char& c : rest)
-    if (c == ',') c = ' ';
-  char* p = rest.data();
-  while (n < 9) {
-    char* end = nullptr;
-    v[n] = std::strtod(p, &end);
-    if (end == p) break;
-    p = end;
-    ++n;
-  }
-  if (n != 9) usage("--gain " + name + " needs 9 numbers (W, Kp, Kd per axis)");
+  if (!t) throw CLI::ValidationError("--gain", "unknown objective '" + name + "' (rom, swing, balance, heading, hipyaw, toe)");
+  std::vector<double> v;
+  if (!examples::parseNumberList(spec.substr(eq + 1), v) || v.size() != 9)
+    throw CLI::ValidationError("--gain", name + " needs 9 comma-separated numbers (W, Kp, Kd per axis)");
   t->W = Eigen::Vector3d(v[0], v[1], v[2]);
   t->Kp = Eigen::Vector3d(v[3], v[4], v[5]);
   t->Kd = Eigen::Vector3d(v[6], v[7], v[8]);
 }
 
-// --set KEY=VALUE: wsoft, waccel, winput, wforce, depth (touchdown depth), apex, romramp,
-// balanceramp, swingworld, romfrozen; double-support weight transfer loadramp (s),
-// loadfactor, unload (0/1); planner weights plan_pos, plan_vel, plan_pred, plan_ipred,
-// plan_yvel, plan_reg; planner solver plan_xtol, plan_ftol, plan_maxeval.
+constexpr const char* kSetKeys =
+    "KEY=VALUE, repeatable. Controller: wsoft, waccel, winput, wforce (OSC weights), depth (touchdown depth), "
+    "apex (swing apex height), romramp, balanceramp (gain ramps), swingworld (0/1), romfrozen (0/1); "
+    "double-support weight transfer: loadramp (s), loadfactor, unload (0/1); planner weights: plan_pos, plan_vel, "
+    "plan_pred, plan_ipred, plan_yvel, plan_reg; planner solver: plan_xtol, plan_ftol, plan_maxeval";
+
+// --set KEY=VALUE (keys in kSetKeys).
 void setOption(control::WalkingSettings& s, PlannerWeights& w, SolverSettings& so, const std::string& spec) {
   const auto eq = spec.find('=');
-  if (eq == std::string::npos) usage("--set needs KEY=VALUE");
+  if (eq == std::string::npos) throw CLI::ValidationError("--set", "needs KEY=VALUE, got '" + spec + "'");
   const std::string key = spec.substr(0, eq);
-  const double v = number(spec.c_str() + eq + 1, key);
+  std::vector<double> parsed;
+  if (!examples::parseNumberList(spec.substr(eq + 1), parsed) || parsed.size() != 1)
+    throw CLI::ValidationError("--set", key + ": '" + spec.substr(eq + 1) + "' is not a finite number");
+  const double v = parsed[0];
   if (key == "wsoft") s.osc.wSoftContact = v;
   else if (key == "waccel") s.osc.wAccel = v;
   else if (key == "winput") s.osc.wInput = v;
@@ -108,41 +96,72 @@ void setOption(control::WalkingSettings& s, PlannerWeights& w, SolverSettings& s
   else if (key == "plan_xtol") so.xtol_rel = v;
   else if (key == "plan_ftol") so.ftol_rel = v;
   else if (key == "plan_maxeval") so.max_evaluations = static_cast<int>(v);
-  else usage("--set: unknown key " + key);
+  else throw CLI::ValidationError("--set", "unknown key '" + key + "'");
 }
 
-Args parse(int argc, char** argv) {
-  Args a;
+// Returns −1 to go on, else the exit code.
+int parse(int argc, char** argv, Args& a) {
   a.task.stride_length = 0.1;
   a.walk.duration = 10.0;
-  for (int i = 1; i < argc; ++i) {
-    const std::string k = argv[i];
-    auto value = [&]() -> const char* {
-      if (i + 1 >= argc) usage("missing value after " + k);
-      return argv[++i];
-    };
-    if (k == "--theta") a.theta_file = value();
-    else if (k == "--stride") a.task.stride_length = number(value(), k);
-    else if (k == "--turn") a.task.turning_rate = number(value(), k);
-    else if (k == "--incline") a.task.ground_incline = number(value(), k);
-    else if (k == "--yaw-offset") a.task.yaw_offset = number(value(), k);
-    else if (k == "--height") a.task.com_height = number(value(), k);
-    else if (k == "--duration") a.walk.duration = number(value(), k);
-    else if (k == "--delay") a.walk.plannerDelay = number(value(), k);
-    else if (k == "--log") a.log_file = value();
-    else if (k == "--steps") a.steps_file = value();
-    else if (k == "--quiet") a.quiet = true;
-    else if (k == "--trace") a.trace = number(value(), k);
-    else if (k == "--gain") setGain(a.walk.controller, value());
-    else if (k == "--set") setOption(a.walk.controller, a.weights, a.solver, value());
-    else if (k == "--planner-state-from-sim") a.walk.plannerStateFromSimulatedModel = true;
-    else if (k == "--help" || k == "-h") usage("help");
-    else usage("unknown argument " + k);
-  }
-  if (std::abs(a.task.ground_incline) > 0.5) usage("--incline must be within ±0.5 rad");
-  if (a.walk.duration < 0 || a.walk.duration > 3600) usage("--duration must be within [0, 3600] s");
-  if (a.walk.plannerDelay < 0 || a.walk.plannerDelay >= a.walk.plannerPeriod) usage("--delay must be in [0, 0.05) s");
-  return a;
+  CLI::App app{"Cassie walks one task with the ROM planner in the closed loop (simulator <-> OSC at 1 kHz, planner at "
+               "20 Hz) and reports every step.\nExit status: 0 walked the whole duration, 1 fell or diverged, 2 bad "
+               "arguments.",
+               "walk"};
+  examples::useDefaults(app);
+  const auto finite = examples::finite();
+  examples::addThetaOption(app, a.theta, {ReducedOrderModel<Approx>::kParameters},
+                           "CSV of the 90 parameters of LIP + monomials <= 2 (default: theta0 = the LIP)");
+  app.add_option("--stride", a.task.stride_length, "stride length, m per step")->check(finite);
+  app.add_option("--turn", a.task.turning_rate, "turning rate, rad/s (positive = left)")->check(finite);
+  app.add_option("--incline", a.task.ground_incline, "ground incline, rad (positive = downhill)")
+      ->check(examples::range(-kMaxIncline, kMaxIncline));
+  app.add_option("--yaw-offset", a.task.yaw_offset, "extra heading change at the first touchdown, rad")->check(finite);
+  app.add_option("--height", a.task.com_height, "desired CoM height above the stance contact point, m")
+      ->check(examples::range(0.5, 1.1));
+  app.add_option("--duration", a.walk.duration, "simulated time, s")->check(examples::range(0.0, 3600.0));
+  app.add_option("--delay", a.walk.plannerDelay, "planner latency, s, in [0, planner period)")
+      ->check(examples::range(0.0, a.walk.plannerPeriod, true));
+  app.add_option("--log", a.log_file, "write the rollout (100 Hz) as CSV to this file")->type_name("FILE.csv");
+  app.add_option("--steps", a.steps_file, "write the step table as CSV to this file")->type_name("FILE.csv");
+  app.add_flag("--quiet", a.quiet, "no step table, only the summary");
+
+  const std::string tuning = "Tuning (developers)";
+  app.add_option_function<std::string>(
+         "--set", [&a](const std::string& v) { setOption(a.walk.controller, a.weights, a.solver, v); }, kSetKeys)
+      ->type_name("KEY=VALUE")
+      ->allow_extra_args(false)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
+      ->trigger_on_parse()
+      ->group(tuning);
+  app.add_option_function<std::string>(
+         "--gain", [&a](const std::string& v) { setGain(a.walk.controller, v); },
+         "NAME=W0,W1,W2,KP0,KP1,KP2,KD0,KD1,KD2, repeatable: one objective's weights and gains per axis; NAME: rom, "
+         "swing, balance, heading, hipyaw, toe")
+      ->type_name("NAME=9 numbers")
+      ->allow_extra_args(false)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
+      ->trigger_on_parse()
+      ->group(tuning);
+  app.add_flag("--planner-state-from-sim", a.walk.plannerStateFromSimulatedModel,
+               "feed the planner from the simulated (springed) model instead of the controller's model")
+      ->group(tuning);
+
+  const std::string tracing = "Tracing (developers)";
+  app.add_option("--trace", a.trace, "print the controller's state every S seconds of simulated time (0 = off)")
+      ->type_name("S")
+      ->check(examples::range(0.0, examples::kInf))
+      ->group(tracing);
+  app.add_flag("--trace-plan", a.tracePlan, "print each plan's initial ROM state and footsteps every 50 ticks (or set the variable to 1)")
+      ->envname("ROMRL_WALK_TRACE_PLAN")
+      ->group(tracing);
+  app.add_flag("--trace-feet", a.traceFeet,
+               "with --trace S: print the toe heights of both feet every tick from t = S on, instead of the trace lines (or set the variable to 1)")
+      ->envname("ROMRL_WALK_TRACE_FEET")
+      ->group(tracing);
+  app.add_flag("--trace-qp", a.traceQp, "with --trace S: add the QP's weighted residuals and contact forces to each line (or set the variable to 1)")
+      ->envname("ROMRL_WALK_TRACE_QP")
+      ->group(tracing);
+  return examples::parse(app, argc, argv);
 }
 
 bool writeSteps(const std::string& path, const WalkResult& r) {
@@ -159,19 +178,14 @@ bool writeSteps(const std::string& path, const WalkResult& r) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const Args a = parse(argc, argv);
+  Args a;
+  if (const int rc = parse(argc, argv, a); rc >= 0) return rc;
+  // A bad θ file has already stopped the parse with readThetaCsv's message.
   Eigen::VectorXd theta = ReducedOrderModel<Approx>::lipTheta();
-  if (!a.theta_file.empty()) {
-    try {
-      theta = readThetaCsv(a.theta_file, {ReducedOrderModel<Approx>::kParameters}).values;
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "walk: %s\n", e.what());
-      return 2;
-    }
-  }
+  if (!a.theta.path.empty()) theta = a.theta.file.values;
   std::printf("task: stride %.3f m, turning %.3f rad/s, incline %.3f rad, yaw offset %.3f rad, %.1f s; theta %s\n",
               a.task.stride_length, a.task.turning_rate, a.task.ground_incline, a.task.yaw_offset, a.walk.duration,
-              a.theta_file.empty() ? "LIP (theta0)" : a.theta_file.c_str());
+              a.theta.path.empty() ? "LIP (theta0)" : a.theta.path.c_str());
   const Cassie model;                   // simulated: the springed Cassie
   const CassieFixedSpring qpModel;      // the controller's QP model (springs welded)
   PlannerOptions po = walkingPlannerOptions(a.walk.controller);
@@ -181,7 +195,7 @@ int main(int argc, char** argv) {
   WalkingLoop<RomPlanner<Approx>> loop(model, qpModel, planner, a.walk);
   RolloutLog log(100.0);
   double nextTrace = 0.0;
-  const bool tracePlans = std::getenv("ROMRL_WALK_TRACE_PLAN") != nullptr;
+  const bool tracePlans = a.tracePlan;
   long tick = 0;
   auto trace = [&](double t, Cassie::Data& d, const control::WalkingController<CassieFixedSpring>& c) {
     if (tracePlans && tick++ % 50 == 0 && c.hasPlan()) {
@@ -199,9 +213,9 @@ int main(int argc, char** argv) {
       }
       std::printf(" | end v %+.3f %+.3f\n", p.final_state[3], p.final_state[4]);
     }
-    // ROMRL_WALK_TRACE_FEET with --trace S: every tick from S on, the simulated toe-front
-    // and toe-rear heights of both feet (does a foot land flat, roll, lift?).
-    if (std::getenv("ROMRL_WALK_TRACE_FEET") && t >= a.trace) {
+    // --trace-feet with --trace S: every tick from S on, the simulated toe-front and
+    // toe-rear heights of both feet (does a foot land flat, roll, lift?).
+    if (a.traceFeet && t >= a.trace) {
       std::printf("feet t %.3f %-28s", t, control::toString(c.lastTick().gait.state));
       for (Side side : {Side::Left, Side::Right}) {
         const int b = model.toeBody(side);
@@ -221,7 +235,7 @@ int main(int argc, char** argv) {
     const Eigen::Vector3d sv = model.pointVelocity(d, model.toeBody(k.modeStance == Stance::Left ? Side::Left : Side::Right),
                                                    Cassie::toeMid());
     const Eigen::VectorXd& u = c.u();
-    if (std::getenv("ROMRL_WALK_TRACE_QP")) {
+    if (a.traceQp) {
       // Weighted residual of each objective and the contact slack of the QP solution.
       const auto& osc = c.osc();
       const Eigen::VectorXd vd = osc.vdot();
@@ -260,10 +274,13 @@ int main(int argc, char** argv) {
   const WalkSummary& m = r.summary;
   std::printf("outcome: %s at t = %.3f s%s%s\n", r.walked() ? "walked" : toString(r.outcome), r.time,
               r.message.empty() ? "" : ": ", r.message.c_str());
-  std::printf("after %.1f s: %d steps, stride %.3f m (max error %.3f), side step %.3f m, pelvis %.3f m, yaw rate %+.3f rad/s, "
-              "torque cost %.0f N²m² per s\n",
-              a.walk.settleTime, m.steps, m.stride_mean, m.stride_max_error, m.side_step_mean, m.pelvis_height_mean,
-              m.yaw_rate, m.torque_cost_per_second);
+  if (m.steps > 0)
+    std::printf("after %.1f s: %d steps, stride %.3f m (max error %.3f), side step %.3f m, pelvis %.3f m, yaw rate %+.3f "
+                "rad/s, torque cost %.0f N²m² per s\n",
+                a.walk.settleTime, m.steps, m.stride_mean, m.stride_max_error, m.side_step_mean, m.pelvis_height_mean,
+                m.yaw_rate, m.torque_cost_per_second);
+  else
+    std::printf("after %.1f s: no steps to summarize\n", a.walk.settleTime);
   int fallbacks = 0;
   for (std::size_t i = 0; i < r.planner_status.size(); ++i)
     if (i != static_cast<std::size_t>(PlanStatus::Solved) && i != static_cast<std::size_t>(PlanStatus::RoundoffLimited))
@@ -271,10 +288,13 @@ int main(int argc, char** argv) {
   const StageTimes& st = r.times;
   std::printf("planner: %d calls, %d not solved; QP failures: %ld of %ld ticks\n", r.planner_calls, fallbacks,
               r.qp_failures, r.ticks);
-  std::printf("time: %.3f s for %.3f s simulated (real-time factor %.2f): simulation %.1f%%, model+OSC setup %.1f%%, "
-              "QP %.1f%%, planner %.1f%%\n",
-              st.total, r.time, st.realTimeFactor(r.time), 100 * st.simulation / st.total, 100 * st.model / st.total,
-              100 * st.qp / st.total, 100 * st.planner / st.total);
+  if (r.ticks > 0 && st.total > 0.0)  // shares of nothing would print nan
+    std::printf("time: %.3f s for %.3f s simulated (real-time factor %.2f): simulation %.1f%%, model+OSC setup %.1f%%, "
+                "QP %.1f%%, planner %.1f%%\n",
+                st.total, r.time, st.realTimeFactor(r.time), 100 * st.simulation / st.total, 100 * st.model / st.total,
+                100 * st.qp / st.total, 100 * st.planner / st.total);
+  else
+    std::printf("time: %.3f s, nothing simulated\n", st.total);
   if (!a.log_file.empty()) {
     if (!log.writeCsv(a.log_file)) std::fprintf(stderr, "walk: cannot write %s\n", a.log_file.c_str());
     else std::printf("log: %zu rows in %s\n", log.rows(), a.log_file.c_str());

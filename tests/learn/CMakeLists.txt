@@ -1,5 +1,5 @@
 # Training tasks, curriculum (Algorithm 2) and the learning-curve figure. No Simbody; < 5 s.
 romrl_add_test(test_curriculum
-  SOURCES curriculum_test.cpp
+  SOURCES curriculum_test.cpp learning_curve_test.cpp
   LABELS learn
   TIMEOUT 60)
