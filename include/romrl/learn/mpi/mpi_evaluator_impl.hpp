@@ -32,9 +32,7 @@ class ByteWriter {
   }
   void putBytes(const char* p, std::size_t n) {
     if (n == 0) return;
-    const std::size_t at = bytes.size();
-    bytes.resize(at + n);
-    std::memcpy(bytes.data() + at, p, n);
+    bytes.insert(bytes.end(), p, p + n);  // (resize + memcpy trips GCC 12's -Warray-bounds)
   }
   std::vector<char> bytes;
 };
