@@ -1,0 +1,77 @@
+// replay: walks Cassie on one task (the closed loop of examples/walk) and writes the
+// rollout as a self-contained HTML replay (docs/replay.md): open it in any browser.
+//
+//   replay [--stride M] [--turn RAD_S] [--incline RAD] [--duration S] [--theta FILE.csv]
+//          [--fps N] [--out FILE.html]
+//
+// Exit status: 0 walked the whole duration, 1 fell or diverged (the replay is written
+// all the same: it shows the fall), 2 bad arguments, 3 the file could not be written.
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <filesystem>
+#include <string>
+
+#include "romrl/env.hpp"
+#include "romrl/rom.hpp"
+#include "romrl/viz/replay.hpp"
+
+using namespace romrl;
+
+int main(int argc, char** argv) {
+  using Approx = LipMonomial2;
+  PlannerTask task;
+  task.stride_length = 0.2;
+  WalkOptions walk;
+  walk.duration = 10.0;
+  std::string thetaFile, out = "replay.html";
+  viz::RecorderOptions ro;
+
+  CLI::App app{"Walk Cassie on one task and write a self-contained HTML replay of the rollout"};
+  app.add_option("--stride", task.stride_length, "stride length, m")->capture_default_str()->check(CLI::Range(-0.5, 0.5));
+  app.add_option("--turn", task.turning_rate, "turning rate, rad/s")->capture_default_str()->check(CLI::Range(-1.0, 1.0));
+  app.add_option("--incline", task.ground_incline, "ground incline, rad (positive: downhill)")
+      ->capture_default_str()->check(CLI::Range(-0.5, 0.5));
+  app.add_option("--duration", walk.duration, "simulated seconds")->capture_default_str()->check(CLI::Range(0.0, 600.0));
+  app.add_option("--theta", thetaFile, "CSV of the 90 ROM parameters (default: the LIP, theta0)")->check(CLI::ExistingFile);
+  app.add_option("--fps", ro.fps, "frames per simulated second")->capture_default_str()->check(CLI::Range(1.0, 1000.0));
+  app.add_option("--out", out, "the HTML file to write")->capture_default_str();
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "replay: %s\n", e.what());
+    return 2;
+  }
+
+  Eigen::VectorXd theta = ReducedOrderModel<Approx>::lipTheta();
+  if (!thetaFile.empty()) {
+    try {
+      theta = readThetaCsv(thetaFile, {ReducedOrderModel<Approx>::kParameters}).values;
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "replay: %s\n", e.what());
+      return 2;
+    }
+  }
+  const Cassie model;
+  const CassieFixedSpring qpModel;
+  RomPlanner<Approx> planner(ReducedOrderModel<Approx>{}, walkingPlannerOptions(walk.controller));
+  WalkingLoop<RomPlanner<Approx>> loop(model, qpModel, planner, walk);
+
+  viz::RolloutRecorder<Cassie> rec(model, ro);
+  rec.setTitle("Cassie, " + std::string(thetaFile.empty() ? "LIP (theta0)" : thetaFile));
+  rec.setTask(task);
+  const WalkResult r = loop.run(task, theta, nullptr, rec);
+  rec.setInfo("outcome", r.walked() ? "walked " + std::to_string(r.steps.size()) + " steps" : r.message);
+  try {
+    viz::writeReplayHtml(out, rec.recording());
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "replay: %s\n", e.what());
+    return 3;
+  }
+  std::printf("%s: %d frames over %.2f s, %zu plans, %.0f kB (%s)\n", out.c_str(), rec.recording().frames(),
+              rec.recording().duration(), rec.recording().plans.size(),
+              static_cast<double>(std::filesystem::file_size(out)) / 1000.0, r.walked() ? "walked" : r.message.c_str());
+  return r.walked() ? 0 : 1;
+}

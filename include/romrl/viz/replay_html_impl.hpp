@@ -1,0 +1,245 @@
+#pragma once
+// Definitions of replayHtml / writeReplayHtml (included by replay_html.hpp).
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "romrl/viz/replay_page.hpp"
+
+namespace romrl::viz {
+
+namespace detail {
+
+inline std::string base64(const void* data, std::size_t n) {
+  static constexpr char kAlphabet[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  const auto* p = static_cast<const unsigned char*>(data);
+  std::string out;
+  out.reserve((n + 2) / 3 * 4);
+  std::size_t i = 0;
+  for (; i + 2 < n; i += 3) {
+    const std::uint32_t v = (std::uint32_t(p[i]) << 16) | (std::uint32_t(p[i + 1]) << 8) | p[i + 2];
+    for (int s = 18; s >= 0; s -= 6) out.push_back(kAlphabet[(v >> s) & 63]);
+  }
+  if (i < n) {
+    std::uint32_t v = std::uint32_t(p[i]) << 16;
+    if (i + 1 < n) v |= std::uint32_t(p[i + 1]) << 8;
+    out.push_back(kAlphabet[(v >> 18) & 63]);
+    out.push_back(kAlphabet[(v >> 12) & 63]);
+    out.push_back(i + 1 < n ? kAlphabet[(v >> 6) & 63] : '=');
+    out.push_back('=');
+  }
+  return out;
+}
+
+// Little-endian byte streams, whatever the host's order.
+struct Bytes {
+  std::vector<unsigned char> b;
+  void i16(double x) {
+    // Non-finite values (a diverged rollout) become 0 rather than undefined casts.
+    const double r = std::isfinite(x) ? std::clamp(std::round(x), -32767.0, 32767.0) : 0.0;
+    const auto v = static_cast<std::uint16_t>(static_cast<std::int16_t>(r));
+    b.push_back(static_cast<unsigned char>(v & 0xff));
+    b.push_back(static_cast<unsigned char>(v >> 8));
+  }
+  void f32(double x) {
+    const float f = std::isfinite(x) ? static_cast<float>(x) : 0.0f;
+    std::uint32_t v;
+    std::memcpy(&v, &f, 4);
+    for (int s = 0; s < 32; s += 8) b.push_back(static_cast<unsigned char>((v >> s) & 0xff));
+  }
+  std::string str() const { return base64(b.data(), b.size()); }
+};
+
+inline void jsonString(std::string& out, const std::string& s) {
+  out.push_back('"');
+  for (unsigned char c : s) {
+    if (c == '"' || c == '\\') {
+      out.push_back('\\');
+      out.push_back(static_cast<char>(c));
+    } else if (c < 0x20 || c == '<' || c == '>' || c == '&') {  // also keeps "</script>" out
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\u%04x", c);
+      out += buf;
+    } else {
+      out.push_back(static_cast<char>(c));
+    }
+  }
+  out.push_back('"');
+}
+inline void jsonNumber(std::string& out, double x, const char* format = "%.6g") {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, format, std::isfinite(x) ? x : 0.0);
+  out += buf;
+}
+template <class V>
+void jsonVec(std::string& out, const V& v, int n) {
+  out.push_back('[');
+  for (int k = 0; k < n; ++k) {
+    if (k) out.push_back(',');
+    jsonNumber(out, static_cast<double>(v[k]));
+  }
+  out.push_back(']');
+}
+
+}  // namespace detail
+
+inline std::string replayHtml(const Recording& r, const ReplayOptions& o) {
+  const int F = r.frames(), NB = r.bodies(), NC = static_cast<int>(r.contacts.size());
+  if (F == 0) throw std::invalid_argument("replayHtml: the recording has no frames");
+  if (r.pose.size() != std::size_t(F) * NB * 7 || r.com.size() != std::size_t(F) * 3 ||
+      r.touching.size() != std::size_t(F) * NC)
+    throw std::invalid_argument("replayHtml: the recording's frame arrays have inconsistent sizes");
+  if (r.followBody < 0 || r.followBody >= NB) throw std::invalid_argument("replayHtml: followBody out of range");
+  for (const Shape& s : r.shapes)
+    if (s.body < 0 || s.body >= NB) throw std::invalid_argument("replayHtml: a shape's body index is out of range");
+  for (const ContactPointDef& c : r.contacts)
+    if (c.body < 0 || c.body >= NB) throw std::invalid_argument("replayHtml: a contact point's body index is out of range");
+
+  // Only the bodies something is drawn on travel.
+  std::vector<int> slot(std::size_t(NB), -1), used;
+  auto use = [&](int b) {
+    if (slot[std::size_t(b)] < 0) slot[std::size_t(b)] = 0;
+  };
+  for (const Shape& s : r.shapes) use(s.body);
+  for (const ContactPointDef& c : r.contacts) use(c.body);
+  use(r.followBody);
+  for (int b = 0; b < NB; ++b)
+    if (slot[std::size_t(b)] >= 0) {
+      slot[std::size_t(b)] = static_cast<int>(used.size());
+      used.push_back(b);
+    }
+  const int nu = static_cast<int>(used.size());
+
+  // The position grid: centre and half-range of every recorded position (bodies and CoM).
+  double lo[3], hi[3];
+  for (int k = 0; k < 3; ++k) lo[k] = std::numeric_limits<double>::infinity(), hi[k] = -lo[k];
+  auto extend = [&](const float* p) {
+    for (int k = 0; k < 3; ++k)
+      if (std::isfinite(p[k])) lo[k] = std::min(lo[k], double(p[k])), hi[k] = std::max(hi[k], double(p[k]));
+  };
+  for (int f = 0; f < F; ++f) {
+    for (int b : used) extend(&r.pose[(std::size_t(f) * NB + b) * 7]);
+    extend(&r.com[std::size_t(f) * 3]);
+  }
+  double offset[3], half = 1e-3;
+  for (int k = 0; k < 3; ++k) {
+    if (!(lo[k] <= hi[k])) lo[k] = hi[k] = 0.0;
+    offset[k] = 0.5 * (lo[k] + hi[k]);
+    half = std::max(half, 0.5 * (hi[k] - lo[k]));
+  }
+  const double scale = half / 32000.0;
+
+  detail::Bytes time, pos, quat, com, plans;
+  std::vector<unsigned char> touch(r.touching.begin(), r.touching.end());
+  for (int f = 0; f < F; ++f) {
+    time.f32(r.time[std::size_t(f)]);
+    for (int b : used) {
+      const float* p = &r.pose[(std::size_t(f) * NB + b) * 7];
+      for (int k = 0; k < 3; ++k) pos.i16((p[k] - offset[k]) / scale);
+      for (int k = 3; k < 7; ++k) quat.i16(p[k] * 32767.0);
+    }
+    for (int k = 0; k < 3; ++k) com.i16((r.com[std::size_t(f) * 3 + k] - offset[k]) / scale);
+  }
+  for (const PlanOverlay& pl : r.plans) {
+    plans.f32(pl.time);
+    plans.f32(double(pl.footsteps.size()));
+    plans.f32(double(pl.com.size()));
+    for (const auto& p : pl.footsteps) plans.f32(p.x()), plans.f32(p.y()), plans.f32(p.z());
+    for (const auto& p : pl.com) plans.f32(p.x()), plans.f32(p.y()), plans.f32(p.z());
+  }
+
+  std::string m;
+  m += "{\"title\":";
+  detail::jsonString(m, r.title);
+  m += ",\"info\":[";
+  for (std::size_t i = 0; i < r.info.size(); ++i) {
+    if (i) m += ',';
+    m += '[';
+    detail::jsonString(m, r.info[i].first);
+    m += ',';
+    detail::jsonString(m, r.info[i].second);
+    m += ']';
+  }
+  m += "],\"bodies\":[";
+  for (int i = 0; i < nu; ++i) {
+    if (i) m += ',';
+    detail::jsonString(m, r.bodyNames[std::size_t(used[std::size_t(i)])]);
+  }
+  m += "],\"follow\":" + std::to_string(slot[std::size_t(r.followBody)]);
+  m += ",\"frames\":" + std::to_string(F) + ",\"incline\":";
+  detail::jsonNumber(m, r.incline, "%.9g");
+  m += ",\"scale\":";
+  detail::jsonNumber(m, scale, "%.9g");
+  m += ",\"offset\":[";
+  for (int k = 0; k < 3; ++k) {
+    if (k) m += ',';
+    detail::jsonNumber(m, offset[k], "%.9g");
+  }
+  m += "],\"shapes\":[";
+  for (std::size_t i = 0; i < r.shapes.size(); ++i) {
+    const Shape& s = r.shapes[i];
+    if (i) m += ',';
+    m += "{\"k\":" + std::to_string(s.kind == Shape::Kind::Box ? 1 : 0) + ",\"b\":" + std::to_string(slot[std::size_t(s.body)]);
+    m += ",\"a\":";
+    detail::jsonVec(m, s.a, 3);
+    m += ",\"e\":";
+    detail::jsonVec(m, s.b, 3);
+    m += ",\"r\":";
+    detail::jsonNumber(m, s.radius);
+    m += ",\"h\":";
+    detail::jsonVec(m, s.half, 3);
+    const float q[4] = {s.rotation.w(), s.rotation.x(), s.rotation.y(), s.rotation.z()};
+    m += ",\"q\":";
+    detail::jsonVec(m, q, 4);
+    m += ",\"c\":" + std::to_string(s.colour & 0xffffffu) + "}";
+  }
+  m += "],\"contacts\":[";
+  for (std::size_t i = 0; i < r.contacts.size(); ++i) {
+    const ContactPointDef& c = r.contacts[i];
+    if (i) m += ',';
+    m += "{\"b\":" + std::to_string(slot[std::size_t(c.body)]) + ",\"p\":";
+    detail::jsonVec(m, c.point, 3);
+    m += ",\"n\":";
+    detail::jsonString(m, c.name);
+    m += '}';
+  }
+  m += "],\"planCount\":" + std::to_string(r.plans.size());
+  m += ",\"view\":{\"autoplay\":" + std::string(o.autoplay ? "true" : "false");
+  m += ",\"follow\":" + std::string(o.follow ? "true" : "false");
+  m += ",\"plan\":" + std::string(o.showPlan ? "true" : "false") + ",\"speed\":";
+  detail::jsonNumber(m, o.speed);
+  m += ",\"az\":";
+  detail::jsonNumber(m, o.azimuth);
+  m += ",\"el\":";
+  detail::jsonNumber(m, o.elevation);
+  m += ",\"dist\":";
+  detail::jsonNumber(m, o.distance);
+  m += "},\"time\":\"" + time.str() + "\",\"pos\":\"" + pos.str() + "\",\"quat\":\"" + quat.str() + "\",\"com\":\"" +
+       com.str() + "\",\"touch\":\"" + detail::base64(touch.data(), touch.size()) + "\",\"plans\":\"" + plans.str() +
+       "\"}";
+
+  std::string html = detail::kReplayHead;
+  html += "<script id=\"meta\" type=\"application/json\">";
+  html += m;
+  html += "</script>\n";
+  html += detail::kReplayScript;
+  return html;
+}
+
+inline void writeReplayHtml(const std::string& path, const Recording& recording, const ReplayOptions& options) {
+  const std::string html = replayHtml(recording, options);
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  if (!out) throw std::runtime_error("writeReplayHtml: cannot open " + path + " for writing");
+  out.write(html.data(), static_cast<std::streamsize>(html.size()));
+  out.close();
+  if (!out) throw std::runtime_error("writeReplayHtml: writing " + path + " failed");
+}
+
+}  // namespace romrl::viz
