@@ -22,7 +22,7 @@ struct ReplayOptions {
   bool showPlan = true;     // planned footsteps, planned CoM and the CoM trail
   double azimuth = -2.0;    // rad: camera direction from the target, about +z from +x
   double elevation = 0.32;  // rad above the horizontal
-  double distance = 3.2;    // m
+  double distance = 3.0;    // m
 };
 
 // The page as a string. Throws std::invalid_argument for a recording without frames or

@@ -228,7 +228,7 @@ function drawShadows() {  // opaque on a layer, then blended once: overlaps do n
 }
 function drawFootsteps(pl) {
   pl.steps.forEach(function (f, j) {
-    var p = onGround(f, 0.002), r = 0.045, pts = [];
+    var p = onGround(f, 0.002), r = 0.06, pts = [];
     var cs = [[r, 0], [0, r], [-r, 0], [0, -r]];
     for (var m = 0; m < 4; m++) { var q = proj(add(p, add(mul(e1, cs[m][0]), mul(e2, cs[m][1])))); if (!q) return; pts.push(q); }
     g.fillStyle = 'rgba(255,204,0,0.85)';
