@@ -16,6 +16,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <numbers>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -78,7 +79,7 @@ std::vector<Shape> urdfShapes(const std::string& urdfPath, const Model& model, c
       s.kind = Shape::Kind::Capsule;
       s.body = body;
       s.b = e;
-      const double r = mass > 0.0 ? std::sqrt(mass / (o.density * M_PI * length)) : o.minRadius;
+      const double r = mass > 0.0 ? std::sqrt(mass / (o.density * std::numbers::pi * length)) : o.minRadius;
       s.radius = float(std::clamp(r, o.minRadius, o.maxRadius));
       s.colour = colour;
       shapes.push_back(s);
