@@ -19,6 +19,8 @@
 #include "common/cli.hpp"
 #include "romrl/env.hpp"
 #include "romrl/rom.hpp"
+#include "romrl/sim/simbody_native.hpp"
+#include "romrl/viz/replay.hpp"
 
 using namespace romrl;
 
@@ -36,6 +38,8 @@ struct Args {
   bool quiet = false;
   double trace = 0.0;  // s between trace lines (0 = none)
   bool tracePlan = false, traceFeet = false, traceQp = false;
+  std::string simulator = "project";  // project | simbody
+  std::string replay;                 // HTML replay file
   PlannerWeights weights = walkingPlannerOptions().weights;
   SolverSettings solver = walkingPlannerOptions().solver;
 };
@@ -102,6 +106,7 @@ void setOption(control::WalkingSettings& s, PlannerWeights& w, SolverSettings& s
 // Returns −1 to go on, else the exit code.
 int parse(int argc, char** argv, Args& a) {
   a.task.stride_length = 0.1;
+  a.task.com_height = 0.0;  // the reference's, computed from the model in main()
   a.walk.duration = 10.0;
   CLI::App app{"Cassie walks one task with the ROM planner in the closed loop (simulator <-> OSC at 1 kHz, planner at "
                "20 Hz) and reports every step.\nExit status: 0 walked the whole duration, 1 fell or diverged, 2 bad "
@@ -116,14 +121,28 @@ int parse(int argc, char** argv, Args& a) {
   app.add_option("--incline", a.task.ground_incline, "ground incline, rad (positive = downhill)")
       ->check(examples::range(-kMaxIncline, kMaxIncline));
   app.add_option("--yaw-offset", a.task.yaw_offset, "extra heading change at the first touchdown, rad")->check(finite);
-  app.add_option("--height", a.task.com_height, "desired CoM height above the stance contact point, m")
-      ->check(examples::range(0.5, 1.1));
+  app.add_option("--height", a.task.com_height,
+                 "desired CoM height above the stance contact point, m (0 = the reference's: the standing pose with "
+                 "the pelvis at 0.85 m, 0.7311 m)")
+      ->check(CLI::Validator(
+          [](std::string& v) -> std::string {
+            char* end = nullptr;
+            const double h = std::strtod(v.c_str(), &end);
+            if (end == v.c_str() || *end != '\0' || !(h == 0.0 || (h >= 0.5 && h <= 1.1))) return "must be 0 or in [0.5, 1.1]";
+            return {};
+          },
+          "0 or [0.5, 1.1]"));
   app.add_option("--duration", a.walk.duration, "simulated time, s")->check(examples::range(0.0, 3600.0));
   app.add_option("--delay", a.walk.plannerDelay, "planner latency, s, in [0, planner period)")
       ->check(examples::range(0.0, a.walk.plannerPeriod, true));
   app.add_option("--log", a.log_file, "write the rollout (100 Hz) as CSV to this file")->type_name("FILE.csv");
   app.add_option("--steps", a.steps_file, "write the step table as CSV to this file")->type_name("FILE.csv");
   app.add_flag("--quiet", a.quiet, "no step table, only the summary");
+  app.add_option("--simulator", a.simulator,
+                 "project (romrl::Simulator) or simbody (Simbody's integrator and force elements; docs/sim.md)")
+      ->check(CLI::IsMember({"project", "simbody"}));
+  app.add_option("--replay", a.replay, "write a self-contained HTML replay of the walk (docs/replay.md)")
+      ->type_name("FILE.html");
 
   const std::string tuning = "Tuning (developers)";
   app.add_option_function<std::string>(
@@ -177,22 +196,16 @@ bool writeSteps(const std::string& path, const WalkResult& r) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  Args a;
-  if (const int rc = parse(argc, argv, a); rc >= 0) return rc;
-  // A bad θ file has already stopped the parse with readThetaCsv's message.
-  Eigen::VectorXd theta = ReducedOrderModel<Approx>::lipTheta();
-  if (!a.theta.path.empty()) theta = a.theta.file.values;
-  std::printf("task: stride %.3f m, turning %.3f rad/s, incline %.3f rad, yaw offset %.3f rad, %.1f s; theta %s\n",
-              a.task.stride_length, a.task.turning_rate, a.task.ground_incline, a.task.yaw_offset, a.walk.duration,
-              a.theta.path.empty() ? "LIP (theta0)" : a.theta.path.c_str());
-  const Cassie model;                   // simulated: the springed Cassie
-  const CassieFixedSpring qpModel;      // the controller's QP model (springs welded)
+// The walk on simulator Sim (romrl::Simulator or SimbodyNativeSimulator).
+template <class Sim>
+int walkOn(const Args& a, const Cassie& model, const CassieFixedSpring& qpModel, const Eigen::VectorXd& theta,
+           typename Sim::Options simOptions) {
   PlannerOptions po = walkingPlannerOptions(a.walk.controller);
   po.weights = a.weights;
   po.solver = a.solver;
   RomPlanner<Approx> planner(ReducedOrderModel<Approx>{}, po);
-  WalkingLoop<RomPlanner<Approx>> loop(model, qpModel, planner, a.walk);
+  WalkingLoop<RomPlanner<Approx>, Springed, FixedSpring, Sim> loop(model, qpModel, planner,
+                                                               withSimulatorOptions(a.walk, simOptions));
   RolloutLog log(100.0);
   double nextTrace = 0.0;
   const bool tracePlans = a.tracePlan;
@@ -261,7 +274,24 @@ int main(int argc, char** argv) {
   };
   // The observer makes the loop evaluate the simulated model every tick: only when tracing.
   RolloutLog* logPtr = a.log_file.empty() ? nullptr : &log;
-  const WalkResult r = a.trace > 0.0 || tracePlans ? loop.run(a.task, theta, logPtr, trace) : loop.run(a.task, theta, logPtr);
+  viz::RolloutRecorder<Cassie> rec(model);
+  rec.setTask(a.task);
+  auto observe = [&](double t, Cassie::Data& d, const control::WalkingController<CassieFixedSpring>& c) {
+    if (!a.replay.empty()) rec(t, d, c);
+    if (a.trace > 0.0 || tracePlans) trace(t, d, c);
+  };
+  const bool observed = !a.replay.empty() || a.trace > 0.0 || tracePlans;
+  const WalkResult r = observed ? loop.run(a.task, theta, logPtr, observe) : loop.run(a.task, theta, logPtr);
+  if (!a.replay.empty()) {
+    rec.setInfo("outcome", r.walked() ? "walked" : r.message);
+    rec.setInfo("simulator", a.simulator);
+    try {
+      viz::writeReplayHtml(a.replay, rec.recording());
+      std::printf("replay: %s\n", a.replay.c_str());
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "walk: %s\n", e.what());
+    }
+  }
 
   if (!a.quiet) {
     std::printf("%5s %7s %5s %8s %8s %8s %7s %7s %8s %8s %10s\n", "step", "t", "foot", "stride", "desired", "planned",
@@ -295,11 +325,29 @@ int main(int argc, char** argv) {
                 100 * st.qp / st.total, 100 * st.planner / st.total);
   else
     std::printf("time: %.3f s, nothing simulated\n", st.total);
-  if (!a.log_file.empty()) {
+  if (!a.log_file.empty() && log.rows() == 0) std::fprintf(stderr, "walk: --log records rows of the project's simulator only\n");
+  else if (!a.log_file.empty()) {
     if (!log.writeCsv(a.log_file)) std::fprintf(stderr, "walk: cannot write %s\n", a.log_file.c_str());
     else std::printf("log: %zu rows in %s\n", log.rows(), a.log_file.c_str());
   }
   if (!a.steps_file.empty() && !writeSteps(a.steps_file, r))
     std::fprintf(stderr, "walk: cannot write %s\n", a.steps_file.c_str());
   return r.walked() ? 0 : 1;
+}
+
+int main(int argc, char** argv) {
+  Args a;
+  if (const int rc = parse(argc, argv, a); rc >= 0) return rc;
+  // A bad θ file has already stopped the parse with readThetaCsv's message.
+  Eigen::VectorXd theta = ReducedOrderModel<Approx>::lipTheta();
+  if (!a.theta.path.empty()) theta = a.theta.file.values;
+  const Cassie model;                   // simulated: the springed Cassie
+  const CassieFixedSpring qpModel;      // the controller's QP model (springs welded)
+  if (a.task.com_height == 0.0) a.task.com_height = referenceComHeight(model);
+  std::printf("task: stride %.3f m, turning %.3f rad/s, incline %.3f rad, yaw offset %.3f rad, CoM height %.4f m, %.1f s; "
+              "theta %s\n",
+              a.task.stride_length, a.task.turning_rate, a.task.ground_incline, a.task.yaw_offset, a.task.com_height,
+              a.walk.duration, a.theta.path.empty() ? "LIP (theta0)" : a.theta.path.c_str());
+  if (a.simulator == "simbody") return walkOn<SimbodyNativeSimulator<Springed>>(a, model, qpModel, theta, {});
+  return walkOn<Simulator<Springed>>(a, model, qpModel, theta, a.walk.sim);
 }
