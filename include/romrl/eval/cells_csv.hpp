@@ -1,0 +1,248 @@
+#pragma once
+// Task grids of the evaluation and the per-cell CSV (one row per closed-loop rollout).
+//
+// Planes: stride × turning at incline 0, stride × incline at turning 0 (the paper's two
+// landscapes). A cell is keyed by its plane, task, the θ hash and the rollout's duration and
+// settle time; the values are written with 6 significant digits and compared in that form,
+// so a key read back from the CSV equals the key of the grid cell it came from.
+#include <Eigen/Core>
+
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "romrl/eval/periodic.hpp"
+
+namespace romrl::eval {
+
+enum class Plane { StrideTurning, StrideIncline };
+
+constexpr const char* toString(Plane p) noexcept {
+  return p == Plane::StrideTurning ? "stride-turning" : "stride-incline";
+}
+inline bool parsePlane(const std::string& s, Plane& p) noexcept {
+  if (s == "stride-turning") p = Plane::StrideTurning;
+  else if (s == "stride-incline") p = Plane::StrideIncline;
+  else return false;
+  return true;
+}
+
+inline std::vector<double> linspace(double a, double b, int n) {
+  std::vector<double> v(static_cast<std::size_t>(std::max(n, 0)));
+  for (int i = 0; i < n; ++i) v[static_cast<std::size_t>(i)] = n == 1 ? a : a + (b - a) * i / (n - 1);
+  return v;
+}
+
+struct TaskGrid {
+  std::vector<double> stride, turning, incline;
+  // The paper's closed-loop evaluation grid: 25 × 30 (turning) and 25 × 35 (incline) cells.
+  static TaskGrid paper() { return {linspace(-0.2, 0.7, 25), linspace(-1.8, 1.8, 30), linspace(-0.7, 0.7, 35)}; }
+  // The training tasks: 8 × 9 and 8 × 13 = 176 cells (a quick look).
+  static TaskGrid coarse() { return {linspace(-0.1, 0.6, 8), linspace(-1.8, 1.8, 9), linspace(-0.6, 0.6, 13)}; }
+};
+
+struct CellTask {
+  Plane plane = Plane::StrideTurning;
+  double stride = 0.0, turning = 0.0, incline = 0.0;
+};
+
+// The cells of the chosen planes, stride-turning first, stride outermost.
+inline std::vector<CellTask> gridCells(const TaskGrid& g, bool strideTurning = true, bool strideIncline = true) {
+  std::vector<CellTask> out;
+  if (strideTurning)
+    for (double s : g.stride)
+      for (double t : g.turning) out.push_back({Plane::StrideTurning, s, t, 0.0});
+  if (strideIncline)
+    for (double s : g.stride)
+      for (double i : g.incline) out.push_back({Plane::StrideIncline, s, 0.0, i});
+  return out;
+}
+
+// FNV-1a over the bytes of θ's values: the same numbers give the same hash whatever the
+// file's formatting.
+inline std::string thetaHash(const Eigen::Ref<const Eigen::VectorXd>& theta) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (Eigen::Index i = 0; i < theta.size(); ++i) {
+    double d = theta[i];
+    if (d == 0.0) d = 0.0;  // −0 and +0 alike
+    unsigned char b[sizeof(double)];
+    std::memcpy(b, &d, sizeof d);
+    for (unsigned char c : b) {
+      h ^= c;
+      h *= 1099511628211ull;
+    }
+  }
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+inline std::string fmt6(double v) {
+  if (std::isnan(v)) return "nan";
+  char b[32];
+  std::snprintf(b, sizeof b, "%.6g", v == 0.0 ? 0.0 : v);
+  return b;
+}
+
+// One evaluated cell (a CSV row).
+struct CellResult {
+  CellTask task;
+  std::string theta_hash;
+  double duration = 0.0, settle = 0.0;  // s
+  Outcome outcome = Outcome::Running;
+  double time = 0.0;                    // simulated time reached
+  int steps = 0;                        // touchdowns
+  GaitCheck check = GaitCheck::TooFewSteps;
+  bool periodic() const noexcept { return check == GaitCheck::Periodic; }
+  int window_steps = 0;                 // steps in the periodic stretch
+  double stride = 0.0, side_step = 0.0, pelvis_height = 0.0, yaw_rate = 0.0;  // over the stretch
+  double cost = NAN;                    // H, N²m² per s (NaN when not periodic)
+  bool task_ok = false, viable = false;
+  std::string message;                  // why the rollout ended early (no commas)
+};
+
+inline std::string cellKey(const CellTask& t, const std::string& hash, double duration, double settle) {
+  return std::string(toString(t.plane)) + '|' + fmt6(t.stride) + '|' + fmt6(t.turning) + '|' + fmt6(t.incline) + '|' +
+         hash + '|' + fmt6(duration) + '|' + fmt6(settle);
+}
+inline std::string cellKey(const CellResult& c) { return cellKey(c.task, c.theta_hash, c.duration, c.settle); }
+
+inline const char* cellsCsvHeader() {
+  return "plane,stride,turning,incline,theta_hash,duration,settle,outcome,time,steps,periodic,failed,window_steps,"
+         "stride_achieved,side_step,pelvis_height,yaw_rate,cost,task_ok,viable,message";
+}
+constexpr int kCellsCsvColumns = 21;
+
+inline bool parseOutcome(const std::string& s, Outcome& o) noexcept {
+  for (Outcome c : {Outcome::Running, Outcome::Fallen, Outcome::Diverged})
+    if (s == toString(c)) {
+      o = c;
+      return true;
+    }
+  return false;
+}
+
+// The row of a cell, newline included. "failed" is the failing periodic criterion, or "-".
+inline std::string cellsCsvRow(const CellResult& c) {
+  std::string msg = c.message;
+  for (char& ch : msg)
+    if (ch == ',' || ch == '\n' || ch == '\r' || ch == '"') ch = ' ';
+  char num[512];
+  std::snprintf(num, sizeof num, "%.4f,%d,%s,%s,%d,%.6g,%.6g,%.6g,%.6g,%.8g,%s,%s,", c.time, c.steps,
+                c.periodic() ? "yes" : "no", c.periodic() ? "-" : toString(c.check), c.window_steps, c.stride, c.side_step,
+                c.pelvis_height, c.yaw_rate, c.cost, c.task_ok ? "yes" : "no", c.viable ? "yes" : "no");
+  return std::string(toString(c.task.plane)) + ',' + fmt6(c.task.stride) + ',' + fmt6(c.task.turning) + ',' +
+         fmt6(c.task.incline) + ',' + c.theta_hash + ',' + fmt6(c.duration) + ',' + fmt6(c.settle) + ',' +
+         toString(c.outcome) + ',' + num + msg + '\n';
+}
+
+// Parses one row (without its newline); false when it is malformed.
+inline bool parseCellsCsvRow(const std::string& line, CellResult& c) {
+  std::vector<std::string> f;
+  std::string cur;
+  for (char ch : line) {
+    if (ch == ',') {
+      f.push_back(cur);
+      cur.clear();
+    } else cur += ch;
+  }
+  f.push_back(cur);
+  if (static_cast<int>(f.size()) != kCellsCsvColumns) return false;
+  auto num = [](const std::string& s, double& v) {
+    if (s == "nan") {
+      v = NAN;
+      return true;
+    }
+    char* end = nullptr;
+    v = std::strtod(s.c_str(), &end);
+    return !s.empty() && end && *end == '\0';
+  };
+  auto yesno = [](const std::string& s, bool& b) {
+    if (s != "yes" && s != "no") return false;
+    b = s == "yes";
+    return true;
+  };
+  double steps = 0, ws = 0;
+  bool periodic = false;
+  if (!parsePlane(f[0], c.task.plane) || !num(f[1], c.task.stride) || !num(f[2], c.task.turning) ||
+      !num(f[3], c.task.incline) || f[4].empty() || !num(f[5], c.duration) || !num(f[6], c.settle) ||
+      !parseOutcome(f[7], c.outcome) || !num(f[8], c.time) || !num(f[9], steps) || !yesno(f[10], periodic) ||
+      !num(f[12], ws) || !num(f[13], c.stride) || !num(f[14], c.side_step) || !num(f[15], c.pelvis_height) ||
+      !num(f[16], c.yaw_rate) || !num(f[17], c.cost) || !yesno(f[18], c.task_ok) || !yesno(f[19], c.viable))
+    return false;
+  c.theta_hash = f[4];
+  c.steps = static_cast<int>(steps);
+  c.window_steps = static_cast<int>(ws);
+  if (periodic) c.check = GaitCheck::Periodic;
+  else if (!parseGaitCheck(f[11], c.check) || c.check == GaitCheck::Periodic) return false;
+  c.message = f[20];
+  return true;
+}
+
+struct CellsFile {
+  std::vector<CellResult> cells;  // the well-formed rows, in file order
+  int malformed = 0;              // complete lines that did not parse (skipped)
+  bool torn = false;              // the file ended in a partial line (a killed write)
+  std::uintmax_t goodBytes = 0;   // length up to the end of the last complete line
+  std::string error;              // set when the file exists but cannot be read
+};
+
+// Reads DIR/cells.csv-style files; a missing file gives an empty result.
+inline CellsFile readCellsCsv(const std::string& path) {
+  CellsFile out;
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) return out;
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    out.error = "cannot read '" + path + "'";
+    return out;
+  }
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string all = ss.str();
+  std::size_t pos = 0;
+  bool header = true;
+  while (pos < all.size()) {
+    const std::size_t nl = all.find('\n', pos);
+    if (nl == std::string::npos) {
+      out.torn = true;  // no newline: the write was cut off
+      break;
+    }
+    std::string line = all.substr(pos, nl - pos);
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    pos = nl + 1;
+    out.goodBytes = pos;
+    if (header) {
+      header = false;
+      if (line.rfind("plane,", 0) == 0) continue;
+    }
+    if (line.empty()) continue;
+    CellResult c;
+    if (parseCellsCsvRow(line, c)) out.cells.push_back(std::move(c));
+    else ++out.malformed;
+  }
+  return out;
+}
+
+// Writes a whole cells file (header + rows) atomically: to PATH.tmp, then renamed.
+inline bool writeCellsCsv(const std::string& path, const std::vector<CellResult>& cells) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) return false;
+    out << cellsCsvHeader() << '\n';
+    for (const CellResult& c : cells) out << cellsCsvRow(c);
+    if (!out) return false;
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  return !ec;
+}
+
+}  // namespace romrl::eval

@@ -1,0 +1,196 @@
+#pragma once
+// The landscape runner: closed-loop rollouts of one θ over a task grid, in parallel and
+// resumable.
+//
+//   romrl::eval::LandscapeOptions o;             // the paper's grid, 10 s, settle 6 s
+//   o.workers = 2;
+//   const auto run = romrl::eval::runLandscape(theta, "out/eval", o);   // → out/eval/cells.csv
+//
+// Each cell is one WalkingLoop<RomPlanner<Approx>>::run(task, θ) judged by judgeRollout.
+// Every finished cell is appended (and flushed) to DIR/cells.csv as it completes, so a
+// killed run loses only the cells in flight; a rerun reads the file back, skips the cells
+// already there (keyed by plane, task, θ hash, duration and settle time), drops a torn last
+// line, and at the end rewrites the file in grid order, so the final file is the same for
+// any number of workers. One loop and planner per worker; the Cassie models are shared
+// read-only. A rollout is deterministic (walkingPlannerOptions stops every solve on its
+// evaluation cap), so the result does not depend on the worker count or on the order.
+#include <Eigen/Core>
+
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "romrl/core/thread_pool.hpp"
+#include "romrl/env.hpp"
+#include "romrl/eval/cells_csv.hpp"
+#include "romrl/eval/periodic.hpp"
+#include "romrl/rom.hpp"
+
+namespace romrl::eval {
+
+struct LandscapeProgress {
+  std::size_t done = 0, total = 0;  // cells finished in this run / to run in this run
+  std::size_t skipped = 0;          // already in the file
+  double elapsed = 0.0;             // s of wall time
+  double eta() const noexcept { return done > 0 ? elapsed * static_cast<double>(total - done) / static_cast<double>(done) : 0.0; }
+  const CellResult* last = nullptr;  // the cell just finished
+};
+
+struct LandscapeOptions {
+  TaskGrid grid = TaskGrid::paper();
+  bool strideTurning = true, strideIncline = true;
+  WalkOptions walk = defaultWalk();  // duration 10 s; its settleTime is set from viability
+  ViabilityCriteria viability{};     // settle 6 s, tolerances
+  std::size_t workers = 0;           // 0 = all cores
+  std::size_t maxCells = 0;          // 0 = the whole grid; else only the first N cells of it
+  std::function<void(const LandscapeProgress&)> progress;  // called after each cell (under a lock)
+
+  static WalkOptions defaultWalk() {
+    WalkOptions w;
+    w.duration = 10.0;
+    return w;
+  }
+};
+
+struct LandscapeRun {
+  std::vector<CellResult> cells;  // this θ's cells of the grid, in grid order
+  std::size_t ran = 0, skipped = 0;
+  int malformedRows = 0;          // rows of the old file that did not parse (dropped)
+  bool tornLine = false;          // the old file ended in a partial line (dropped)
+  std::string error;              // set when the output cannot be written (nothing ran)
+  bool ok() const noexcept { return error.empty(); }
+};
+
+// Judges one finished rollout into a CSV row.
+inline CellResult makeCellResult(const CellTask& t, const std::string& hash, const WalkResult& r, double duration,
+                                 const ViabilityCriteria& c) {
+  CellResult out;
+  out.task = t;
+  out.theta_hash = hash;
+  out.duration = duration;
+  out.settle = c.settle_time;
+  PlannerTask task;
+  task.stride_length = t.stride;
+  task.turning_rate = t.turning;
+  task.ground_incline = t.incline;
+  const CellVerdict v = judgeRollout(r, task, c);
+  out.outcome = r.outcome;
+  out.time = r.time;
+  out.steps = static_cast<int>(r.steps.size());
+  out.check = v.gait.check;
+  out.window_steps = v.gait.periodic() ? v.gait.last - v.gait.first + 1 : 0;
+  out.stride = v.gait.periodic() ? v.gait.stride : r.summary.stride_mean;
+  out.side_step = v.gait.periodic() ? v.gait.side_step : r.summary.side_step_mean;
+  out.pelvis_height = v.gait.periodic() ? v.gait.pelvis_height : r.summary.pelvis_height_mean;
+  out.yaw_rate = v.gait.periodic() ? v.gait.yaw_rate : r.summary.yaw_rate;
+  out.cost = v.gait.periodic() ? v.gait.cost : NAN;
+  out.task_ok = v.task_ok();
+  out.viable = v.viable();
+  out.message = r.message;
+  return out;
+}
+
+template <class Approx = LipMonomial2>
+LandscapeRun runLandscape(const Eigen::VectorXd& theta, const std::string& dir, const LandscapeOptions& opt) {
+  namespace fs = std::filesystem;
+  LandscapeRun run;
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  const std::string path = (fs::path(dir) / "cells.csv").string();
+  const std::string hash = thetaHash(theta);
+  WalkOptions walk = opt.walk;
+  walk.settleTime = opt.viability.settle_time;
+
+  // What is already done; the torn tail (if any) is cut so appends start on a fresh line.
+  CellsFile old = readCellsCsv(path);
+  if (!old.error.empty()) {
+    run.error = old.error;
+    return run;
+  }
+  run.malformedRows = old.malformed;
+  run.tornLine = old.torn;
+  if (old.torn) fs::resize_file(path, old.goodBytes, ec);
+  std::unordered_map<std::string, std::size_t> done;
+  for (std::size_t i = 0; i < old.cells.size(); ++i) done[cellKey(old.cells[i])] = i;
+
+  std::vector<CellTask> grid = gridCells(opt.grid, opt.strideTurning, opt.strideIncline);
+  if (opt.maxCells > 0 && grid.size() > opt.maxCells) grid.resize(opt.maxCells);
+  std::vector<CellResult> results(grid.size());
+  std::vector<std::size_t> todo;
+  for (std::size_t i = 0; i < grid.size(); ++i) {
+    const auto it = done.find(cellKey(grid[i], hash, walk.duration, walk.settleTime));
+    if (it != done.end()) {
+      results[i] = old.cells[it->second];
+      ++run.skipped;
+    } else todo.push_back(i);
+  }
+
+  std::FILE* out = std::fopen(path.c_str(), "ab");
+  if (!out) {
+    run.error = "cannot write '" + path + "'";
+    return run;
+  }
+  if (old.goodBytes == 0 && std::ftell(out) == 0) {
+    std::fprintf(out, "%s\n", cellsCsvHeader());
+    std::fflush(out);
+  }
+
+  if (!todo.empty()) {
+    const Cassie model;
+    const CassieFixedSpring qpModel;
+    ThreadPool pool(opt.workers);
+    using Loop = WalkingLoop<RomPlanner<Approx>>;
+    std::vector<std::unique_ptr<RomPlanner<Approx>>> planners(pool.size());
+    std::vector<std::unique_ptr<Loop>> loops(pool.size());
+    std::mutex mutex;
+    LandscapeProgress prog;
+    prog.total = todo.size();
+    prog.skipped = run.skipped;
+    const auto t0 = std::chrono::steady_clock::now();
+    pool.parallelFor(todo.size(), [&](std::size_t k, std::size_t w) {
+      if (!loops[w]) {
+        planners[w] = std::make_unique<RomPlanner<Approx>>(ReducedOrderModel<Approx>{}, walkingPlannerOptions(walk.controller));
+        loops[w] = std::make_unique<Loop>(model, qpModel, *planners[w], walk);
+      }
+      const std::size_t i = todo[k];
+      PlannerTask task;
+      task.stride_length = grid[i].stride;
+      task.turning_rate = grid[i].turning;
+      task.ground_incline = grid[i].incline;
+      const WalkResult r = loops[w]->run(task, theta);
+      CellResult c = makeCellResult(grid[i], hash, r, walk.duration, opt.viability);
+      const std::string row = cellsCsvRow(c);
+      std::lock_guard<std::mutex> lock(mutex);
+      std::fputs(row.c_str(), out);
+      std::fflush(out);
+      results[i] = std::move(c);
+      ++prog.done;
+      prog.elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      prog.last = &results[i];
+      if (opt.progress) opt.progress(prog);
+    });
+    run.ran = todo.size();
+  }
+  std::fclose(out);
+
+  // Final file: the other rows (other θ, other grids) first as they were, then this grid in
+  // grid order, so the file does not depend on the completion order.
+  std::unordered_map<std::string, bool> mine;
+  for (const CellResult& c : results) mine[cellKey(c)] = true;
+  std::vector<CellResult> all;
+  for (const CellResult& c : old.cells)
+    if (!mine.count(cellKey(c))) all.push_back(c);
+  all.insert(all.end(), results.begin(), results.end());
+  if (!writeCellsCsv(path, all)) run.error = "cannot rewrite '" + path + "'";
+  run.cells = std::move(results);
+  return run;
+}
+
+}  // namespace romrl::eval

@@ -1,0 +1,213 @@
+#pragma once
+// Periodic-gait detection and viability of one closed-loop rollout (the paper's Table II).
+//
+// A rollout's touchdowns (StepRecord) are searched for a window of `window` consecutive
+// footsteps over which every per-step quantity varies less than its limit, where the
+// variation of a quantity over a window is max − min of its values at those steps:
+//
+//   stride          StepRecord::stride          < 2 cm
+//   side step       StepRecord::side_step       < 3 cm
+//   pelvis height   StepRecord::pelvis_height   < 3 cm
+//   pelvis yaw      StepRecord::yaw             < 0.1 rad  (turning task: the per-step
+//                   yaw change yaw_i − yaw_{i−1}, since the yaw itself grows with time)
+//
+// Every per-step quantity of a window step i refers to the interval (t_{i−1}, t_i], so a
+// window counts only when the touchdown before its first step is at or after the settle
+// time. The periodic stretch is the first passing window extended step by step while the
+// next window (shifted by one) passes too; the achieved task (mean stride, side step,
+// pelvis height, yaw rate) and the cost H = Σ uᵀu dt / duration (N²m² per second) are
+// measured over that stretch.
+//
+// A rollout is viable when it walked the whole duration (no fall, no divergence), has a
+// periodic stretch, and its achieved stride and turning rate are within tolerance of the
+// task (ViabilityCriteria).
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "romrl/env/walking_loop.hpp"
+
+namespace romrl::eval {
+
+struct PeriodicCriteria {
+  int window = 4;               // consecutive footsteps
+  double stride = 0.02;         // m, max − min of the stride
+  double side_step = 0.03;      // m
+  double pelvis_height = 0.03;  // m
+  double yaw = 0.1;             // rad: of the yaw (straight) or of the per-step yaw change (turning)
+};
+
+// Why a rollout is not periodic (the first failing criterion of the window that came
+// closest), or Periodic.
+enum class GaitCheck { Periodic, TooFewSteps, Stride, SideStep, PelvisHeight, Yaw };
+
+constexpr const char* toString(GaitCheck c) noexcept {
+  switch (c) {
+    case GaitCheck::Periodic: return "periodic";
+    case GaitCheck::TooFewSteps: return "too-few-steps";
+    case GaitCheck::Stride: return "stride";
+    case GaitCheck::SideStep: return "side-step";
+    case GaitCheck::PelvisHeight: return "pelvis-height";
+    case GaitCheck::Yaw: return "yaw";
+  }
+  return "?";
+}
+
+inline bool parseGaitCheck(const std::string& s, GaitCheck& out) noexcept {
+  for (GaitCheck c : {GaitCheck::Periodic, GaitCheck::TooFewSteps, GaitCheck::Stride, GaitCheck::SideStep,
+                      GaitCheck::PelvisHeight, GaitCheck::Yaw})
+    if (s == toString(c)) {
+      out = c;
+      return true;
+    }
+  return false;
+}
+
+// max − min of each quantity over one window.
+struct WindowVariation {
+  double stride = 0.0, side_step = 0.0, pelvis_height = 0.0, yaw = 0.0;
+};
+
+struct PeriodicGait {
+  GaitCheck check = GaitCheck::TooFewSteps;
+  bool periodic() const noexcept { return check == GaitCheck::Periodic; }
+  int windows = 0;             // candidate windows after the settle time
+  int first = -1, last = -1;   // step indices of the periodic stretch (inclusive)
+  WindowVariation variation;   // the first periodic window's, or the closest window's
+  // Over the stretch (zero when not periodic):
+  double stride = 0.0, side_step = 0.0, pelvis_height = 0.0;  // m, means
+  double yaw_rate = 0.0;       // rad/s
+  double duration = 0.0;       // s, t_last − t_{first−1}
+  double cost = 0.0;           // H: Σ uᵀu dt over the stretch per second, N²m²
+};
+
+namespace detail {
+
+inline WindowVariation windowVariation(const std::vector<StepRecord>& s, int first, int n, bool yawPerStep) {
+  double lo[4], hi[4];
+  std::fill(lo, lo + 4, std::numeric_limits<double>::infinity());
+  std::fill(hi, hi + 4, -std::numeric_limits<double>::infinity());
+  for (int i = first; i < first + n; ++i) {
+    const StepRecord& r = s[static_cast<std::size_t>(i)];
+    const double yaw = yawPerStep ? r.yaw - s[static_cast<std::size_t>(i - 1)].yaw : r.yaw;
+    const double v[4] = {r.stride, r.side_step, r.pelvis_height, yaw};
+    for (int k = 0; k < 4; ++k) {
+      lo[k] = std::min(lo[k], v[k]);
+      hi[k] = std::max(hi[k], v[k]);
+    }
+  }
+  return {hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2], hi[3] - lo[3]};
+}
+
+// The first failing criterion (in the table's order) and the largest variation/limit.
+inline GaitCheck judge(const WindowVariation& w, const PeriodicCriteria& c, double& worst) {
+  const double r[4] = {w.stride / c.stride, w.side_step / c.side_step, w.pelvis_height / c.pelvis_height, w.yaw / c.yaw};
+  const GaitCheck k[4] = {GaitCheck::Stride, GaitCheck::SideStep, GaitCheck::PelvisHeight, GaitCheck::Yaw};
+  worst = 0.0;
+  GaitCheck failed = GaitCheck::Periodic;
+  for (int i = 0; i < 4; ++i) {
+    const double ri = std::isfinite(r[i]) ? r[i] : std::numeric_limits<double>::infinity();
+    worst = std::max(worst, ri);
+    if (!(ri < 1.0) && failed == GaitCheck::Periodic) failed = k[i];
+  }
+  return failed;
+}
+
+}  // namespace detail
+
+// Searches `steps` for the periodic stretch after `settleTime`. The yaw criterion is on the
+// per-step yaw change when turningRate ≠ 0, on the yaw itself otherwise.
+inline PeriodicGait findPeriodicGait(const std::vector<StepRecord>& steps, double settleTime, double turningRate = 0.0,
+                                     const PeriodicCriteria& c = {}) {
+  PeriodicGait g;
+  const int n = static_cast<int>(steps.size());
+  const int w = std::max(1, c.window);
+  const bool yawPerStep = turningRate != 0.0;
+  // The first window step i needs its previous touchdown at or after the settle time.
+  int start = 1;
+  while (start < n && steps[static_cast<std::size_t>(start - 1)].time < settleTime) ++start;
+  double closest = std::numeric_limits<double>::infinity();
+  GaitCheck closestCheck = GaitCheck::TooFewSteps;
+  for (int first = start; first + w <= n; ++first) {
+    ++g.windows;
+    const WindowVariation v = detail::windowVariation(steps, first, w, yawPerStep);
+    double worst = 0.0;
+    const GaitCheck k = detail::judge(v, c, worst);
+    if (k == GaitCheck::Periodic) {
+      g.check = GaitCheck::Periodic;
+      g.variation = v;
+      g.first = first;
+      g.last = first + w - 1;
+      while (g.last + 1 < n) {
+        double wo = 0.0;
+        if (detail::judge(detail::windowVariation(steps, g.last + 2 - w, w, yawPerStep), c, wo) != GaitCheck::Periodic) break;
+        ++g.last;
+      }
+      break;
+    }
+    if (worst < closest) {
+      closest = worst;
+      closestCheck = k;
+      g.variation = v;
+    }
+  }
+  if (!g.periodic()) {
+    g.check = closestCheck;
+    return g;
+  }
+  const StepRecord& before = steps[static_cast<std::size_t>(g.first - 1)];
+  const StepRecord& end = steps[static_cast<std::size_t>(g.last)];
+  double cost = 0.0;
+  for (int i = g.first; i <= g.last; ++i) {
+    const StepRecord& r = steps[static_cast<std::size_t>(i)];
+    g.stride += r.stride;
+    g.side_step += r.side_step;
+    g.pelvis_height += r.pelvis_height;
+    cost += r.torque_cost;
+  }
+  const double m = g.last - g.first + 1;
+  g.stride /= m;
+  g.side_step /= m;
+  g.pelvis_height /= m;
+  g.duration = end.time - before.time;
+  if (g.duration > 0.0) {
+    g.yaw_rate = (end.yaw - before.yaw) / g.duration;
+    g.cost = cost / g.duration;
+  }
+  return g;
+}
+
+struct ViabilityCriteria {
+  PeriodicCriteria periodic{};
+  double settle_time = 6.0;        // s: windows start after it (the paper logs the cost after 6 s)
+  double stride_tolerance = 0.05;  // m: |achieved − commanded stride|
+  // Turning: |achieved − commanded rate| ≤ max(turning_tolerance·|commanded|, turning_floor);
+  // the floor keeps straight walking (commanded 0) from needing an exact zero.
+  double turning_tolerance = 0.10;
+  double turning_floor = 0.05;     // rad/s
+};
+
+// Why a rollout is or is not viable.
+struct CellVerdict {
+  Outcome outcome = Outcome::Running;
+  PeriodicGait gait{};
+  bool stride_ok = false, turning_ok = false;
+  bool task_ok() const noexcept { return stride_ok && turning_ok; }
+  bool viable() const noexcept { return outcome == Outcome::Running && gait.periodic() && task_ok(); }
+};
+
+inline CellVerdict judgeRollout(const WalkResult& r, const PlannerTask& task, const ViabilityCriteria& c = {}) {
+  CellVerdict v;
+  v.outcome = r.outcome;
+  v.gait = findPeriodicGait(r.steps, c.settle_time, task.turning_rate, c.periodic);
+  if (v.gait.periodic()) {
+    v.stride_ok = std::abs(v.gait.stride - task.stride_length) <= c.stride_tolerance;
+    v.turning_ok = std::abs(v.gait.yaw_rate - task.turning_rate) <=
+                   std::max(c.turning_tolerance * std::abs(task.turning_rate), c.turning_floor);
+  }
+  return v;
+}
+
+}  // namespace romrl::eval

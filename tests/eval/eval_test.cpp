@@ -1,0 +1,356 @@
+// Evaluation: the periodic-gait detector on synthetic step sequences, the comparison on
+// hand-made landscapes, the resumable cells CSV, and a real evaluation of a tiny grid
+// (real Simbody rollouts, real NLopt plans, short horizons).
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "romrl/eval/compare.hpp"
+#include "romrl/eval/landscape.hpp"
+
+using namespace romrl;
+using namespace romrl::eval;
+
+namespace {
+
+constexpr double kStep = 0.45;  // s per step (0.35 single + 0.10 double support)
+
+// n steady steps: stride 0.2, side step 0.25, pelvis 0.85, yaw `rate` per second, 100 N²m²
+// per second of torque cost.
+std::vector<StepRecord> steady(int n, double rate = 0.0) {
+  std::vector<StepRecord> s(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    StepRecord& r = s[static_cast<std::size_t>(i)];
+    r.index = i;
+    r.time = kStep * (i + 1);
+    r.stride = 0.2;
+    r.side_step = 0.25;
+    r.pelvis_height = 0.85;
+    r.yaw = rate * r.time;
+    r.torque_cost = 100.0 * kStep;
+  }
+  return s;
+}
+
+std::string tempDir(const std::string& name) {
+  const auto p = std::filesystem::temp_directory_path() / ("romrl_eval_test_" + name);
+  std::filesystem::remove_all(p);
+  std::filesystem::create_directories(p);
+  return p.string();
+}
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+}  // namespace
+
+TEST_CASE("periodic: a steady gait passes; the stretch, achieved task and cost are measured after the settle time", "[eval]") {
+  const std::vector<StepRecord> s = steady(20);  // touchdowns at 0.45 … 9.0 s
+  const PeriodicGait g = findPeriodicGait(s, 6.0);
+  REQUIRE(g.periodic());
+  // The first window step's previous touchdown is the first at or after 6 s (step 13, t = 6.3).
+  CHECK(s[static_cast<std::size_t>(g.first - 1)].time >= 6.0);
+  CHECK(s[static_cast<std::size_t>(g.first - 2)].time < 6.0);
+  CHECK(g.last == 19);
+  CHECK(g.stride == Approx(0.2));
+  CHECK(g.side_step == Approx(0.25));
+  CHECK(g.pelvis_height == Approx(0.85));
+  CHECK(g.yaw_rate == Approx(0.0).margin(1e-12));
+  CHECK(g.cost == Approx(100.0));
+  CHECK(g.duration == Approx(kStep * (g.last - g.first + 1)));
+  CHECK(g.variation.stride == 0.0);
+}
+
+TEST_CASE("periodic: each criterion alone fails it, and says which", "[eval]") {
+  struct Case {
+    double StepRecord::*field;
+    double jump;
+    GaitCheck expect;
+  };
+  // Alternating values: the variation over every window is the jump.
+  const Case cases[] = {{&StepRecord::stride, 0.021, GaitCheck::Stride},
+                        {&StepRecord::side_step, 0.031, GaitCheck::SideStep},
+                        {&StepRecord::pelvis_height, 0.031, GaitCheck::PelvisHeight},
+                        {&StepRecord::yaw, 0.101, GaitCheck::Yaw}};
+  for (const Case& c : cases) {
+    std::vector<StepRecord> s = steady(20);
+    for (std::size_t i = 0; i < s.size(); i += 2) s[i].*(c.field) += c.jump;
+    const PeriodicGait g = findPeriodicGait(s, 2.0);
+    CHECK_FALSE(g.periodic());
+    CHECK(g.check == c.expect);
+    CHECK(g.windows > 0);
+    CHECK(std::isnan(g.cost) == false);
+    CHECK(g.cost == 0.0);
+    // Just below the limit it passes.
+    std::vector<StepRecord> ok = steady(20);
+    for (std::size_t i = 0; i < ok.size(); i += 2) ok[i].*(c.field) += c.jump - 0.0015;
+    CHECK(findPeriodicGait(ok, 2.0).periodic());
+  }
+}
+
+TEST_CASE("periodic: a turning gait is judged by the per-step yaw change", "[eval]") {
+  const std::vector<StepRecord> s = steady(20, 0.9);  // 0.405 rad per step
+  CHECK_FALSE(findPeriodicGait(s, 2.0, 0.0).periodic());  // as straight walking: the yaw grows
+  const PeriodicGait g = findPeriodicGait(s, 2.0, 0.9);
+  REQUIRE(g.periodic());
+  CHECK(g.yaw_rate == Approx(0.9));
+  // Per-step changes alternating by 0.12 rad fail it.
+  std::vector<StepRecord> w = s;
+  for (std::size_t i = 0; i < w.size(); i += 2) w[i].yaw += 0.06;  // changes +0.06 / −0.06 around 0.405
+  const PeriodicGait gw = findPeriodicGait(w, 2.0, 0.9);
+  CHECK_FALSE(gw.periodic());
+  CHECK(gw.check == GaitCheck::Yaw);
+}
+
+TEST_CASE("periodic: only windows after the settle time count", "[eval]") {
+  // Steady until 5 s, then alternating strides: nothing periodic after 6 s.
+  std::vector<StepRecord> s = steady(20);
+  for (auto& r : s)
+    if (r.time > 5.0 && r.index % 2 == 0) r.stride += 0.05;
+  CHECK(findPeriodicGait(s, 0.0).periodic());
+  const PeriodicGait late = findPeriodicGait(s, 6.0);
+  CHECK_FALSE(late.periodic());
+  CHECK(late.check == GaitCheck::Stride);
+  // The reverse: aperiodic early, steady from 4 s on; the stretch starts after the settle.
+  std::vector<StepRecord> r = steady(20);
+  for (auto& x : r)
+    if (x.time < 4.0 && x.index % 2 == 0) x.stride += 0.05;
+  const PeriodicGait g = findPeriodicGait(r, 1.0);
+  REQUIRE(g.periodic());
+  CHECK(g.first == 7);  // steps 3 … 6 hold perturbed strides (indices 4 and 6)
+  CHECK(g.stride == Approx(0.2));
+  // Too few steps after the settle time.
+  const PeriodicGait few = findPeriodicGait(steady(20), 8.0);
+  CHECK(few.check == GaitCheck::TooFewSteps);
+  CHECK(few.windows == 0);
+  CHECK(findPeriodicGait({}, 0.0).check == GaitCheck::TooFewSteps);
+}
+
+TEST_CASE("viability: walked, periodic and on task within the tolerances", "[eval]") {
+  WalkResult r;
+  r.outcome = Outcome::Running;
+  r.steps = steady(24);
+  PlannerTask t;
+  t.stride_length = 0.2;
+  CHECK(judgeRollout(r, t).viable());
+  t.stride_length = 0.26;  // achieved 0.2: 6 cm off
+  CHECK_FALSE(judgeRollout(r, t).viable());
+  CHECK_FALSE(judgeRollout(r, t).stride_ok);
+  t.stride_length = 0.24;
+  CHECK(judgeRollout(r, t).viable());
+  ViabilityCriteria tight;
+  tight.stride_tolerance = 0.03;
+  CHECK_FALSE(judgeRollout(r, t, tight).viable());
+  // Turning 10 %: commanded 1.0, achieved 0.9 is in, 0.85 is out.
+  r.steps = steady(24, 0.9);
+  t.stride_length = 0.2;
+  t.turning_rate = 0.99;
+  CHECK(judgeRollout(r, t).viable());
+  t.turning_rate = 1.06;
+  CHECK_FALSE(judgeRollout(r, t).turning_ok);
+  r.outcome = Outcome::Fallen;
+  t.turning_rate = 0.9;
+  CHECK_FALSE(judgeRollout(r, t).viable());
+}
+
+namespace {
+
+CellResult cell(Plane p, double stride, double y, bool viable, double cost) {
+  CellResult c;
+  c.task = {p, stride, p == Plane::StrideTurning ? y : 0.0, p == Plane::StrideIncline ? y : 0.0};
+  c.theta_hash.assign(1, 'h');
+  c.viable = viable;
+  c.check = viable ? GaitCheck::Periodic : GaitCheck::Stride;
+  c.cost = viable ? cost : NAN;
+  return c;
+}
+
+}  // namespace
+
+TEST_CASE("comparison: ratios, gained, lost and region change on hand-made landscapes", "[eval]") {
+  const Plane T = Plane::StrideTurning, I = Plane::StrideIncline;
+  // Turning plane, 2 × 3: A viable on 5 (one gained), B on 5 (one lost), both on 4.
+  const std::vector<CellResult> a = {cell(T, 0.0, -1, true, 80),  cell(T, 0.0, 0, true, 90),  cell(T, 0.0, 1, true, 100),
+                                     cell(T, 0.1, -1, true, 120), cell(T, 0.1, 0, true, 50),  cell(T, 0.1, 1, false, 0),
+                                     cell(I, 0.0, 0.0, true, 10), cell(I, 0.1, 0.0, true, 10), cell(I, 0.2, 0.0, false, 0)};
+  const std::vector<CellResult> b = {cell(T, 0.0, -1, true, 100), cell(T, 0.0, 0, true, 100), cell(T, 0.0, 1, true, 100),
+                                     cell(T, 0.1, -1, true, 100), cell(T, 0.1, 0, false, 0),  cell(T, 0.1, 1, true, 70),
+                                     cell(I, 0.0, 0.0, true, 20), cell(I, 0.1, 0.0, false, 0), cell(I, 0.2, 0.0, false, 0)};
+  const auto cmp = compareLandscapes(a, b);
+  REQUIRE(cmp.size() == 2);
+  const PlaneComparison& t = cmp[0];
+  CHECK(t.plane == T);
+  CHECK(t.cells.size() == 6);
+  CHECK(t.viableA == 5);
+  CHECK(t.viableB == 5);
+  CHECK(t.both == 4);
+  CHECK(t.gained == 1);
+  CHECK(t.lost == 1);
+  CHECK(t.neither == 0);
+  CHECK(t.regionChangePct == 0.0);
+  CHECK(t.meanRatio == Approx((0.8 + 0.9 + 1.0 + 1.2) / 4));
+  CHECK(t.minRatio == Approx(0.8));
+  CHECK(t.minRatioTask.turning == -1);
+  CHECK(t.maxRatio == Approx(1.2));
+  CHECK(t.cells[4].kind == CellKind::Gained);
+  CHECK(t.cells[5].kind == CellKind::Lost);
+  CHECK(std::isnan(t.cells[4].ratio));
+  const PlaneComparison& i = cmp[1];
+  CHECK(i.viableA == 2);
+  CHECK(i.viableB == 1);
+  CHECK(i.regionChangePct == Approx(100.0));
+  CHECK(i.gained == 1);
+  CHECK(i.neither == 1);
+  CHECK(i.meanRatio == Approx(0.5));
+  // Cells evaluated for one model only are left out and counted.
+  std::vector<CellResult> b2 = b;
+  b2.pop_back();
+  CHECK(comparePlane(I, a, b2).onlyInA == 1);
+  CHECK(comparePlane(I, a, b2).cells.size() == 2);
+  const auto m = maxViableStrideByIncline(a);
+  CHECK(m.at("0") == 0.1);
+
+  // The heat maps and the Markdown.
+  const std::string dir = tempDir("compare");
+  const PlotResult pr = plotComparison(t, dir + "/compare_stride-turning", "A", "B");
+  CHECK(pr.scriptWritten);
+  if (gnuplotAvailable()) CHECK(pr.rendered);
+  const std::string csv = slurp(dir + "/compare_stride-turning.csv");
+  CHECK(csv.find(",gained\n") != std::string::npos);
+  CHECK(csv.find(",lost\n") != std::string::npos);
+  const std::string md = comparisonMarkdown(cmp, a, b, "A", "B");
+  CHECK(md.find("| stride-incline | 3 | 2 | 1 | +100.0 % |") != std::string::npos);
+  const PlotResult pl = plotLandscape(a, T, dir + "/landscape", "A");
+  CHECK(pl.scriptWritten);
+}
+
+TEST_CASE("cells CSV: rows round-trip, a torn last line is reported, malformed rows are skipped", "[eval]") {
+  CellResult c = cell(Plane::StrideIncline, 0.2125, -0.0411765, true, 1234.5);
+  c.duration = 10;
+  c.settle = 6;
+  c.steps = 21;
+  c.window_steps = 9;
+  c.message = "a, b\nc";
+  const std::string row = cellsCsvRow(c);
+  CHECK(std::count(row.begin(), row.end(), ',') == kCellsCsvColumns - 1);
+  CellResult back;
+  REQUIRE(parseCellsCsvRow(row.substr(0, row.size() - 1), back));
+  CHECK(cellKey(back) == cellKey(c));
+  CHECK(back.cost == Approx(1234.5));
+  CHECK(back.viable);
+  CHECK(back.window_steps == 9);
+  CellResult nv = cell(Plane::StrideTurning, 0.1, 0.45, false, 0);
+  nv.check = GaitCheck::Yaw;
+  REQUIRE(parseCellsCsvRow(cellsCsvRow(nv).substr(0, cellsCsvRow(nv).size() - 1), back));
+  CHECK(back.check == GaitCheck::Yaw);
+  CHECK(std::isnan(back.cost));
+
+  const std::string dir = tempDir("csv");
+  const std::string path = dir + "/cells.csv";
+  {
+    std::ofstream out(path, std::ios::binary);
+    out << cellsCsvHeader() << '\n' << row << "garbage,row\n" << row.substr(0, 30);
+  }
+  const CellsFile f = readCellsCsv(path);
+  CHECK(f.cells.size() == 1);
+  CHECK(f.malformed == 1);
+  CHECK(f.torn);
+  CHECK(f.goodBytes == std::string(cellsCsvHeader()).size() + 1 + row.size() + 12);
+  CHECK(readCellsCsv(dir + "/missing.csv").cells.empty());
+}
+
+namespace {
+
+// Two straight cells, one turning cell, one beyond the library's incline limit.
+LandscapeOptions tinyGrid(double duration, std::size_t workers) {
+  LandscapeOptions o;
+  o.grid.stride = {0.1};
+  o.grid.turning = {0.0, 0.45};
+  o.grid.incline = {0.7};
+  o.walk.duration = duration;
+  o.viability.settle_time = 1.0;
+  o.workers = workers;
+  return o;
+}
+
+}  // namespace
+
+TEST_CASE("landscape runner: a tiny grid of real rollouts, deterministic across worker counts; the CSV is complete",
+          "[eval][rollout]") {
+  const Eigen::VectorXd theta = ReducedOrderModel<LipMonomial2>::lipTheta();
+  const std::string d1 = tempDir("tiny1"), d2 = tempDir("tiny2");
+  const LandscapeRun r1 = runLandscape(theta, d1, tinyGrid(3.0, 1));
+  REQUIRE(r1.ok());
+  REQUIRE(r1.cells.size() == 3);
+  CHECK(r1.ran == 3);
+  const CellResult& straight = r1.cells[0];
+  CHECK(straight.task.plane == Plane::StrideTurning);
+  CHECK(straight.outcome == Outcome::Running);
+  CHECK(straight.steps >= 5);
+  CHECK(std::abs(straight.stride - 0.1) < 0.05);
+  if (straight.periodic()) {
+    CHECK(straight.cost > 0.0);
+    CHECK(straight.window_steps >= 4);
+  }
+  // |incline| 0.7 is beyond the walking loop's limit: recorded as diverged with its message.
+  const CellResult& steep = r1.cells[2];
+  CHECK(steep.task.plane == Plane::StrideIncline);
+  CHECK(steep.outcome == Outcome::Diverged);
+  CHECK_FALSE(steep.viable);
+  CHECK_FALSE(steep.message.empty());
+  // Two workers: the same file, byte for byte.
+  const LandscapeRun r2 = runLandscape(theta, d2, tinyGrid(3.0, 2));
+  REQUIRE(r2.ok());
+  const std::string f1 = slurp(d1 + "/cells.csv");
+  CHECK(f1 == slurp(d2 + "/cells.csv"));
+  CHECK(std::count(f1.begin(), f1.end(), '\n') == 4);
+  CHECK(f1.rfind(cellsCsvHeader(), 0) == 0);
+  // The file read back gives the same rows.
+  const CellsFile back = readCellsCsv(d1 + "/cells.csv");
+  REQUIRE(back.cells.size() == 3);
+  CHECK(cellKey(back.cells[1]) == cellKey(r1.cells[1]));
+  CHECK(back.cells[1].stride == Approx(r1.cells[1].stride).epsilon(1e-5));
+}
+
+TEST_CASE("landscape runner: resumes, runs nothing twice, recovers from a torn last line", "[eval][rollout]") {
+  const Eigen::VectorXd theta = ReducedOrderModel<LipMonomial2>::lipTheta();
+  const std::string d = tempDir("resume");
+  LandscapeOptions o = tinyGrid(1.0, 2);
+  o.maxCells = 1;
+  const LandscapeRun part = runLandscape(theta, d, o);
+  REQUIRE(part.ok());
+  CHECK(part.ran == 1);
+  o.maxCells = 0;
+  const LandscapeRun rest = runLandscape(theta, d, o);
+  CHECK(rest.ran == 2);
+  CHECK(rest.skipped == 1);
+  const std::string full = slurp(d + "/cells.csv");
+  const LandscapeRun again = runLandscape(theta, d, o);
+  CHECK(again.ran == 0);
+  CHECK(again.skipped == 3);
+  CHECK(slurp(d + "/cells.csv") == full);
+  // A killed write: the last row cut in half. That cell alone runs again, to the same row.
+  std::filesystem::resize_file(d + "/cells.csv", full.size() - 20);
+  const LandscapeRun torn = runLandscape(theta, d, o);
+  CHECK(torn.tornLine);
+  CHECK(torn.ran == 1);
+  CHECK(torn.skipped == 2);
+  CHECK(slurp(d + "/cells.csv") == full);
+  // Another θ in the same file: its cells are new, the old rows are kept.
+  Eigen::VectorXd other = theta;
+  other[0] += 1e-3;
+  o.maxCells = 1;
+  const LandscapeRun second = runLandscape(other, d, o);
+  CHECK(second.ran == 1);
+  CHECK(readCellsCsv(d + "/cells.csv").cells.size() == 4);
+}
