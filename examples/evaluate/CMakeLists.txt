@@ -1,0 +1,1 @@
+romrl_add_example(evaluate SOURCES evaluate.cpp LIBS romrl::sim)

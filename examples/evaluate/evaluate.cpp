@@ -1,0 +1,250 @@
+// evaluate: closed-loop cost landscapes of one θ over the paper's task grid, and the
+// comparison of two θ (A against B, e.g. learned against the LIP).
+//
+//   evaluate --theta A.csv [--against B.csv] [--grid paper|coarse] [--plane stride-turning|stride-incline|both]
+//            [--workers N] --out DIR [--duration S] [--settle S] [--max-cells N] [--stride-values LIST] ...
+//
+// Writes DIR/cells.csv (A; B in DIR/against/cells.csv), DIR/summary.md, the single-model
+// landscapes DIR/landscape_<plane>.png (B: DIR/against/...), and with --against the ratio
+// maps DIR/compare_<plane>.png and DIR/comparison.csv. Resumable: rerun the same command
+// and only the cells missing from the CSV files run. docs/eval.md explains the outputs.
+// Exit status: 0 done, 1 an output could not be written, 2 bad arguments or θ file.
+#include <CLI/CLI.hpp>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "romrl/eval/compare.hpp"
+#include "romrl/eval/landscape.hpp"
+
+using namespace romrl;
+using namespace romrl::eval;
+
+namespace {
+
+using Approx = LipMonomial2;
+
+std::string clock(double s) {
+  if (!std::isfinite(s) || s < 0) return "?";
+  char b[32];
+  const long t = std::lround(s);
+  if (t >= 3600) std::snprintf(b, sizeof b, "%ldh%02ldm", t / 3600, (t / 60) % 60);
+  else std::snprintf(b, sizeof b, "%ldm%02lds", t / 60, t % 60);
+  return b;
+}
+
+bool parseList(const std::string& s, std::vector<double>& out, std::string& err) {
+  out.clear();
+  std::string item;
+  std::stringstream ss(s);
+  while (std::getline(ss, item, ',')) {
+    char* end = nullptr;
+    const double v = std::strtod(item.c_str(), &end);
+    if (item.empty() || *end != '\0' || !std::isfinite(v)) {
+      err = "not a number in the list: '" + item + "'";
+      return false;
+    }
+    out.push_back(v);
+  }
+  if (out.empty()) err = "empty list";
+  return !out.empty();
+}
+
+std::string stemName(const std::string& path) { return std::filesystem::path(path).stem().string(); }
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"evaluate: closed-loop cost landscapes of a θ over the task grid, and A against B"};
+  std::string thetaA, thetaB, grid = "paper", plane = "both", out;
+  std::size_t workers = 0, maxCells = 0, progressEvery = 0;
+  double duration = 10.0, settle = 6.0, strideTol = 0.05, turningTol = 0.10, turningFloor = 0.05;
+  std::string strideValues, turningValues, inclineValues, nameA, nameB;
+  app.add_option("--theta", thetaA, "θ file of model A (90 values, LIP ⊕ monomials ≤ 2)")->required();
+  app.add_option("--against", thetaB, "θ file of model B to compare A against (e.g. data/theta/theta0_lip_monomial2.csv)");
+  app.add_option("--grid", grid, "task grid: paper (25 strides × 30 turning / 35 inclines) or coarse (the 176 training tasks)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"paper", "coarse"}));
+  app.add_option("--plane", plane, "planes: stride-turning (incline 0), stride-incline (turning 0) or both")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"stride-turning", "stride-incline", "both"}));
+  app.add_option("--workers", workers, "parallel rollouts (0 = all cores)")->capture_default_str();
+  app.add_option("--out", out, "output folder (created; rerunning resumes)")->required();
+  app.add_option("--duration", duration, "simulated seconds per rollout")->capture_default_str()->check(CLI::Range(0.5, 600.0));
+  app.add_option("--settle", settle, "seconds before periodic windows and the cost count")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 600.0));
+  app.add_option("--max-cells", maxCells, "run only the first N cells of the grid (0 = all)")->capture_default_str();
+  app.add_option("--stride-values", strideValues, "comma-separated strides (m) replacing the grid's");
+  app.add_option("--turning-values", turningValues, "comma-separated turning rates (rad/s) replacing the grid's");
+  app.add_option("--incline-values", inclineValues, "comma-separated inclines (rad) replacing the grid's");
+  app.add_option("--stride-tol", strideTol, "viable: |achieved − commanded stride| ≤ this (m)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--turning-tol", turningTol, "viable: turning-rate error ≤ this fraction of the commanded rate")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--turning-floor", turningFloor, "viable: ... or ≤ this (rad/s), whichever is larger")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--name-a", nameA, "label of A in figures and summary (default: file stem)");
+  app.add_option("--name-b", nameB, "label of B (default: file stem)");
+  app.add_option("--progress-every", progressEvery, "progress line every N cells when not a terminal (0 = about 20 lines)")
+      ->capture_default_str();
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "evaluate: %s (see --help)\n", e.what());
+    return 2;
+  }
+
+  LandscapeOptions o;
+  o.grid = grid == "coarse" ? TaskGrid::coarse() : TaskGrid::paper();
+  std::string err;
+  if (!strideValues.empty() && !parseList(strideValues, o.grid.stride, err)) {
+    std::fprintf(stderr, "evaluate: --stride-values: %s\n", err.c_str());
+    return 2;
+  }
+  if (!turningValues.empty() && !parseList(turningValues, o.grid.turning, err)) {
+    std::fprintf(stderr, "evaluate: --turning-values: %s\n", err.c_str());
+    return 2;
+  }
+  if (!inclineValues.empty() && !parseList(inclineValues, o.grid.incline, err)) {
+    std::fprintf(stderr, "evaluate: --incline-values: %s\n", err.c_str());
+    return 2;
+  }
+  if (settle >= duration) {
+    std::fprintf(stderr, "evaluate: --settle (%g s) must be below --duration (%g s)\n", settle, duration);
+    return 2;
+  }
+  o.strideTurning = plane != "stride-incline";
+  o.strideIncline = plane != "stride-turning";
+  o.walk.duration = duration;
+  o.viability.settle_time = settle;
+  o.viability.stride_tolerance = strideTol;
+  o.viability.turning_tolerance = turningTol;
+  o.viability.turning_floor = turningFloor;
+  o.workers = workers;
+  o.maxCells = maxCells;
+
+  const int nTheta = ReducedOrderModel<Approx>::kParameters;
+  const ThetaFile a = readThetaCsv(thetaA, {nTheta});
+  if (!a.ok()) {
+    std::fprintf(stderr, "evaluate: --theta: %s\n", a.message.c_str());
+    return 2;
+  }
+  ThetaFile b;
+  if (!thetaB.empty()) {
+    b = readThetaCsv(thetaB, {nTheta});
+    if (!b.ok()) {
+      std::fprintf(stderr, "evaluate: --against: %s\n", b.message.c_str());
+      return 2;
+    }
+  }
+  if (nameA.empty()) nameA = stemName(thetaA);
+  if (nameB.empty() && !thetaB.empty()) nameB = stemName(thetaB);
+
+  namespace fs = std::filesystem;
+  const bool tty = isatty(fileno(stderr)) != 0;
+  const std::size_t cellsPerModel = [&] {
+    std::size_t n = gridCells(o.grid, o.strideTurning, o.strideIncline).size();
+    return maxCells > 0 ? std::min(n, maxCells) : n;
+  }();
+  std::printf("evaluate: %zu cells per model (%s grid, %s), %.1f s rollouts, cost after %.1f s, %zu workers\n",
+              cellsPerModel, grid.c_str(), plane.c_str(), duration, settle,
+              workers ? workers : static_cast<std::size_t>(std::max(1u, std::thread::hardware_concurrency())));
+  std::fflush(stdout);
+
+  auto runOne = [&](const Eigen::VectorXd& theta, const std::string& dir, const std::string& label) {
+    LandscapeOptions oo = o;
+    const std::size_t every = progressEvery ? progressEvery : std::max<std::size_t>(1, cellsPerModel / 20);
+    oo.progress = [&, every](const LandscapeProgress& p) {
+      const double perMin = p.elapsed > 0 ? 60.0 * p.done / p.elapsed : 0.0;
+      if (tty) {
+        std::fprintf(stderr, "\r%s: %zu/%zu cells (%zu done before), %.1f cells/min, ETA %s   ", label.c_str(), p.done,
+                     p.total, p.skipped, perMin, clock(p.eta()).c_str());
+        if (p.done == p.total) std::fprintf(stderr, "\n");
+      } else if (p.done % every == 0 || p.done == p.total) {
+        std::fprintf(stderr, "%s: %zu/%zu cells (%zu done before), %.1f cells/min, elapsed %s, ETA %s\n", label.c_str(),
+                     p.done, p.total, p.skipped, perMin, clock(p.elapsed).c_str(), clock(p.eta()).c_str());
+      }
+    };
+    return runLandscape<Approx>(theta, dir, oo);
+  };
+
+  const LandscapeRun ra = runOne(a.values, out, nameA);
+  if (!ra.ok()) {
+    std::fprintf(stderr, "evaluate: %s\n", ra.error.c_str());
+    return 1;
+  }
+  if (ra.tornLine) std::fprintf(stderr, "evaluate: %s/cells.csv ended in a partial line (dropped, that cell reruns)\n", out.c_str());
+  std::printf("%s: %zu cells run, %zu already in %s/cells.csv\n", nameA.c_str(), ra.ran, ra.skipped, out.c_str());
+  LandscapeRun rb;
+  const std::string dirB = (fs::path(out) / "against").string();
+  if (!thetaB.empty()) {
+    rb = runOne(b.values, dirB, nameB);
+    if (!rb.ok()) {
+      std::fprintf(stderr, "evaluate: %s\n", rb.error.c_str());
+      return 1;
+    }
+    std::printf("%s: %zu cells run, %zu already in %s/cells.csv\n", nameB.c_str(), rb.ran, rb.skipped, dirB.c_str());
+  }
+
+  // Figures and the summary.
+  int failures = 0;
+  std::vector<std::string> pngs;
+  auto render = [&](const PlotResult& r) {
+    if (r.rendered) pngs.push_back(r.pngPath);
+    else {
+      std::fprintf(stderr, "evaluate: %s\n", r.message.c_str());
+      if (!r.scriptWritten) ++failures;
+    }
+  };
+  const std::vector<Plane> planes = [&] {
+    std::vector<Plane> p;
+    if (o.strideTurning) p.push_back(Plane::StrideTurning);
+    if (o.strideIncline) p.push_back(Plane::StrideIncline);
+    return p;
+  }();
+  for (Plane p : planes) {
+    render(plotLandscape(ra.cells, p, (fs::path(out) / (std::string("landscape_") + toString(p))).string(), nameA));
+    if (!thetaB.empty())
+      render(plotLandscape(rb.cells, p, (fs::path(dirB) / (std::string("landscape_") + toString(p))).string(), nameB));
+  }
+  std::ostringstream md;
+  md << "# Evaluation\n\n"
+     << "A: `" << thetaA << "` (θ hash " << thetaHash(a.values) << ")";
+  if (!thetaB.empty()) md << "; B: `" << thetaB << "` (θ hash " << thetaHash(b.values) << ")";
+  md << "\n\nGrid: " << grid << ", planes: " << plane << ", " << cellsPerModel << " cells per model; " << duration
+     << " s rollouts, cost and periodic windows after " << settle << " s; viable: walked, periodic (4 steps: stride < 2 cm, "
+     << "side step < 3 cm, pelvis height < 3 cm, yaw < 0.1 rad), stride within " << strideTol << " m, turning rate within "
+     << 100 * turningTol << " % (at least " << turningFloor << " rad/s).\n\n"
+     << landscapeMarkdown(ra.cells, nameA) << "\n";
+  if (!thetaB.empty()) {
+    md << landscapeMarkdown(rb.cells, nameB) << "\n";
+    const std::vector<PlaneComparison> cmp = compareLandscapes(ra.cells, rb.cells);
+    md << comparisonMarkdown(cmp, ra.cells, rb.cells, nameA, nameB) << "\n";
+    if (!writeComparisonSummaryCsv((fs::path(out) / "comparison.csv").string(), cmp)) ++failures;
+    for (const PlaneComparison& pc : cmp)
+      render(plotComparison(pc, (fs::path(out) / (std::string("compare_") + toString(pc.plane))).string(), nameA, nameB));
+  }
+  md << "Figures:";
+  for (const std::string& p : pngs) md << " `" << fs::relative(p, out).string() << "`";
+  md << "\n";
+  {
+    std::ofstream f((fs::path(out) / "summary.md").string());
+    f << md.str();
+    if (!f) ++failures;
+  }
+  std::printf("%s", md.str().c_str());
+  return failures ? 1 : 0;
+}
