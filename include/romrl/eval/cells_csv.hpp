@@ -101,6 +101,7 @@ struct CellResult {
   GaitCheck check = GaitCheck::TooFewSteps;
   bool periodic() const noexcept { return check == GaitCheck::Periodic; }
   int window_steps = 0;                 // steps in the periodic stretch
+  WindowVariation variation{};          // of the first periodic window, or of the closest one
   double stride = 0.0, side_step = 0.0, pelvis_height = 0.0, yaw_rate = 0.0;  // over the stretch
   double cost = NAN;                    // H, N²m² per s (NaN when not periodic)
   bool task_ok = false, viable = false;
@@ -114,10 +115,11 @@ inline std::string cellKey(const CellTask& t, const std::string& hash, double du
 inline std::string cellKey(const CellResult& c) { return cellKey(c.task, c.theta_hash, c.duration, c.settle); }
 
 inline const char* cellsCsvHeader() {
-  return "plane,stride,turning,incline,theta_hash,duration,settle,outcome,time,steps,periodic,failed,window_steps,"
+  return "plane,stride,turning,incline,theta_hash,duration,settle,outcome,time,steps,periodic,failed,var_stride,var_side_step,"
+         "var_pelvis_height,var_yaw,window_steps,"
          "stride_achieved,side_step,pelvis_height,yaw_rate,cost,task_ok,viable,message";
 }
-constexpr int kCellsCsvColumns = 21;
+constexpr int kCellsCsvColumns = 25;
 
 inline bool parseOutcome(const std::string& s, Outcome& o) noexcept {
   for (Outcome c : {Outcome::Running, Outcome::Fallen, Outcome::Diverged})
@@ -134,8 +136,9 @@ inline std::string cellsCsvRow(const CellResult& c) {
   for (char& ch : msg)
     if (ch == ',' || ch == '\n' || ch == '\r' || ch == '"') ch = ' ';
   char num[512];
-  std::snprintf(num, sizeof num, "%.4f,%d,%s,%s,%d,%.6g,%.6g,%.6g,%.6g,%.8g,%s,%s,", c.time, c.steps,
-                c.periodic() ? "yes" : "no", c.periodic() ? "-" : toString(c.check), c.window_steps, c.stride, c.side_step,
+  std::snprintf(num, sizeof num, "%.4f,%d,%s,%s,%.4g,%.4g,%.4g,%.4g,%d,%.6g,%.6g,%.6g,%.6g,%.8g,%s,%s,", c.time, c.steps,
+                c.periodic() ? "yes" : "no", c.periodic() ? "-" : toString(c.check), c.variation.stride,
+                c.variation.side_step, c.variation.pelvis_height, c.variation.yaw, c.window_steps, c.stride, c.side_step,
                 c.pelvis_height, c.yaw_rate, c.cost, c.task_ok ? "yes" : "no", c.viable ? "yes" : "no");
   return std::string(toString(c.task.plane)) + ',' + fmt6(c.task.stride) + ',' + fmt6(c.task.turning) + ',' +
          fmt6(c.task.incline) + ',' + c.theta_hash + ',' + fmt6(c.duration) + ',' + fmt6(c.settle) + ',' +
@@ -173,15 +176,17 @@ inline bool parseCellsCsvRow(const std::string& line, CellResult& c) {
   if (!parsePlane(f[0], c.task.plane) || !num(f[1], c.task.stride) || !num(f[2], c.task.turning) ||
       !num(f[3], c.task.incline) || f[4].empty() || !num(f[5], c.duration) || !num(f[6], c.settle) ||
       !parseOutcome(f[7], c.outcome) || !num(f[8], c.time) || !num(f[9], steps) || !yesno(f[10], periodic) ||
-      !num(f[12], ws) || !num(f[13], c.stride) || !num(f[14], c.side_step) || !num(f[15], c.pelvis_height) ||
-      !num(f[16], c.yaw_rate) || !num(f[17], c.cost) || !yesno(f[18], c.task_ok) || !yesno(f[19], c.viable))
+      !num(f[12], c.variation.stride) || !num(f[13], c.variation.side_step) ||
+      !num(f[14], c.variation.pelvis_height) || !num(f[15], c.variation.yaw) || !num(f[16], ws) ||
+      !num(f[17], c.stride) || !num(f[18], c.side_step) || !num(f[19], c.pelvis_height) || !num(f[20], c.yaw_rate) ||
+      !num(f[21], c.cost) || !yesno(f[22], c.task_ok) || !yesno(f[23], c.viable))
     return false;
   c.theta_hash = f[4];
   c.steps = static_cast<int>(steps);
   c.window_steps = static_cast<int>(ws);
   if (periodic) c.check = GaitCheck::Periodic;
   else if (!parseGaitCheck(f[11], c.check) || c.check == GaitCheck::Periodic) return false;
-  c.message = f[20];
+  c.message = f[24];
   return true;
 }
 

@@ -85,6 +85,7 @@ inline CellResult makeCellResult(const CellTask& t, const std::string& hash, con
   out.time = r.time;
   out.steps = static_cast<int>(r.steps.size());
   out.check = v.gait.check;
+  out.variation = v.gait.variation;
   out.window_steps = v.gait.periodic() ? v.gait.last - v.gait.first + 1 : 0;
   out.stride = v.gait.periodic() ? v.gait.stride : r.summary.stride_mean;
   out.side_step = v.gait.periodic() ? v.gait.side_step : r.summary.side_step_mean;

@@ -11,6 +11,15 @@
 //   pelvis yaw      StepRecord::yaw             < 0.1 rad  (turning task: the per-step
 //                   yaw change yaw_i − yaw_{i−1}, since the yaw itself grows with time)
 //
+// A turning gait is periodic over two steps, not one: the stride is measured along the
+// pelvis heading at touchdown, which in a turn sits between the two feet's headings, so the
+// inner and the outer foot's strides differ by ≈ 2·w·sin(Δψ/2) (w the side step, Δψ the
+// per-step yaw change: ≈ 3.6 cm for w = 0.18 m at 0.45 rad/s; pooled, every turning cell of
+// a 55-cell LIP test grid failed on the stride though its turning rate was met), and the
+// per-step yaw change alternates likewise. For a turning task every variation is therefore
+// taken among the window's left steps and among its right steps (the larger of the two);
+// straight walking pools all steps, as the table reads.
+//
 // Every per-step quantity of a window step i refers to the interval (t_{i−1}, t_i], so a
 // window counts only when the touchdown before its first step is at or after the settle
 // time. The periodic stretch is the first passing window extended step by step while the
@@ -85,20 +94,28 @@ struct PeriodicGait {
 
 namespace detail {
 
-inline WindowVariation windowVariation(const std::vector<StepRecord>& s, int first, int n, bool yawPerStep) {
-  double lo[4], hi[4];
-  std::fill(lo, lo + 4, std::numeric_limits<double>::infinity());
-  std::fill(hi, hi + 4, -std::numeric_limits<double>::infinity());
+inline WindowVariation windowVariation(const std::vector<StepRecord>& s, int first, int n, bool turning) {
+  // [stance][quantity]; straight walking pools both stances (index 0).
+  double lo[2][4], hi[2][4];
+  for (int k = 0; k < 2; ++k) {
+    std::fill(lo[k], lo[k] + 4, std::numeric_limits<double>::infinity());
+    std::fill(hi[k], hi[k] + 4, -std::numeric_limits<double>::infinity());
+  }
   for (int i = first; i < first + n; ++i) {
     const StepRecord& r = s[static_cast<std::size_t>(i)];
-    const double yaw = yawPerStep ? r.yaw - s[static_cast<std::size_t>(i - 1)].yaw : r.yaw;
+    const double yaw = turning ? r.yaw - s[static_cast<std::size_t>(i - 1)].yaw : r.yaw;
     const double v[4] = {r.stride, r.side_step, r.pelvis_height, yaw};
+    const int g = turning && r.stance == Stance::Right ? 1 : 0;
     for (int k = 0; k < 4; ++k) {
-      lo[k] = std::min(lo[k], v[k]);
-      hi[k] = std::max(hi[k], v[k]);
+      lo[g][k] = std::min(lo[g][k], v[k]);
+      hi[g][k] = std::max(hi[g][k], v[k]);
     }
   }
-  return {hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2], hi[3] - lo[3]};
+  double var[4] = {0, 0, 0, 0};
+  for (int g = 0; g < 2; ++g)
+    for (int k = 0; k < 4; ++k)
+      if (hi[g][k] >= lo[g][k]) var[k] = std::max(var[k], hi[g][k] - lo[g][k]);
+  return {var[0], var[1], var[2], var[3]};
 }
 
 // The first failing criterion (in the table's order) and the largest variation/limit.
@@ -117,14 +134,15 @@ inline GaitCheck judge(const WindowVariation& w, const PeriodicCriteria& c, doub
 
 }  // namespace detail
 
-// Searches `steps` for the periodic stretch after `settleTime`. The yaw criterion is on the
-// per-step yaw change when turningRate ≠ 0, on the yaw itself otherwise.
+// Searches `steps` for the periodic stretch after `settleTime`. turningRate ≠ 0 makes it a
+// turning gait (see the header comment): yaw criterion on the per-step yaw change, and
+// every variation taken per stance foot.
 inline PeriodicGait findPeriodicGait(const std::vector<StepRecord>& steps, double settleTime, double turningRate = 0.0,
                                      const PeriodicCriteria& c = {}) {
   PeriodicGait g;
   const int n = static_cast<int>(steps.size());
   const int w = std::max(1, c.window);
-  const bool yawPerStep = turningRate != 0.0;
+  const bool turning = turningRate != 0.0;
   // The first window step i needs its previous touchdown at or after the settle time.
   int start = 1;
   while (start < n && steps[static_cast<std::size_t>(start - 1)].time < settleTime) ++start;
@@ -132,7 +150,7 @@ inline PeriodicGait findPeriodicGait(const std::vector<StepRecord>& steps, doubl
   GaitCheck closestCheck = GaitCheck::TooFewSteps;
   for (int first = start; first + w <= n; ++first) {
     ++g.windows;
-    const WindowVariation v = detail::windowVariation(steps, first, w, yawPerStep);
+    const WindowVariation v = detail::windowVariation(steps, first, w, turning);
     double worst = 0.0;
     const GaitCheck k = detail::judge(v, c, worst);
     if (k == GaitCheck::Periodic) {
@@ -142,7 +160,7 @@ inline PeriodicGait findPeriodicGait(const std::vector<StepRecord>& steps, doubl
       g.last = first + w - 1;
       while (g.last + 1 < n) {
         double wo = 0.0;
-        if (detail::judge(detail::windowVariation(steps, g.last + 2 - w, w, yawPerStep), c, wo) != GaitCheck::Periodic) break;
+        if (detail::judge(detail::windowVariation(steps, g.last + 2 - w, w, turning), c, wo) != GaitCheck::Periodic) break;
         ++g.last;
       }
       break;

@@ -20,6 +20,10 @@ struct PlannerTask {
   double step_duration = 0.30;  // s, single-support duration of one step
   double com_height = 0.80;     // m, desired CoM height above the stance contact point
   double yaw_offset = 0.0;      // rad, extra heading change at the first touchdown (0 = none)
+  // rad: the pelvis turned by this much from the walking direction (the turned-pelvis task
+  // of the paper's §V-D). Only the pelvis-yaw regularization target moves; the ROM frame,
+  // the footsteps and the stride follow the walking direction (WalkingController).
+  double pelvis_yaw_offset = 0.0;
 };
 
 // What the planner is given each time it runs.

@@ -101,6 +101,9 @@ struct WalkingSettings {
   double loadRampTime = 0.05;
   double loadFactor = 2.0;
   bool unloadOverDoubleSupport = true;
+  // The turned-pelvis offset (PlannerTask::pelvis_yaw_offset) eases in over this time
+  // (smoothstep) instead of stepping the pelvis target at the start.
+  double pelvisYawOffsetRamp = 1.0;  // s
 };
 
 // What the controller reports of the last tick.
@@ -174,6 +177,11 @@ class WalkingController {
   const OrientationTracking<Model>& balanceTracking() const noexcept { return *balance_; }
   const WalkingSettings& settings() const noexcept { return settings_; }
   double incline() const noexcept { return incline_; }
+  // The pelvis yaw relative to the walking direction at time t (the task's
+  // pelvis_yaw_offset, eased in over WalkingSettings::pelvisYawOffsetRamp). The planner works
+  // in the walking-direction frame (pelvis yaw − this): plannerState() rotates its input
+  // into it and update() rotates the plan's ROM targets back into the pelvis-yaw frame.
+  double pelvisYawOffset(double t) const noexcept;
   // Mode (planner) stance and phase at time t, from the state machine alone.
   void modeAt(double t, Stance& stance, double& phase, GaitPhase& gait) const noexcept;
   double modeDuration() const noexcept { return settings_.timing.single_support + settings_.timing.double_support; }

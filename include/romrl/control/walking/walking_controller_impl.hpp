@@ -108,7 +108,30 @@ PlannerState WalkingController<Model>::plannerState(double t, typename Model::Da
   double phase;
   GaitPhase g;
   modeAt(t, stance, phase, g);
-  return pivotPlannerState(rom_->embedding(), data, ed_, t, stance, phase, g.stance == StanceFoot::kBoth);
+  PlannerState s = pivotPlannerState(rom_->embedding(), data, ed_, t, stance, phase, g.stance == StanceFoot::kBoth);
+  if (const double off = pelvisYawOffset(t); off != 0.0) {
+    // Into the walking-direction frame, yawed by −off from the pelvis: v_w = R_z(off)·v_p
+    // (y and ẏ are mirrored for right stance: unmirror, rotate, mirror).
+    const double sg = stanceSign(stance);
+    const Eigen::Matrix3d R = yawRotation(off);
+    for (Eigen::Vector3d* v : {&s.y, &s.ydot}) {
+      v->y() *= sg;
+      *v = R * *v;
+      v->y() *= sg;
+    }
+    s.pelvis_yaw -= off;
+  }
+  return s;
+}
+
+template <DynamicModel Model>
+double WalkingController<Model>::pelvisYawOffset(double t) const noexcept {
+  const double off = task_.pelvis_yaw_offset;
+  if (off == 0.0 || !std::isfinite(off)) return 0.0;
+  const double ramp = settings_.pelvisYawOffsetRamp;
+  if (!(ramp > 0.0)) return off;
+  const double x = std::clamp((t - t0_) / ramp, 0.0, 1.0);
+  return off * x * x * (3.0 - 2.0 * x);
 }
 
 template <DynamicModel Model>
@@ -207,21 +230,33 @@ QpStatus WalkingController<Model>::update(double t, typename Model::Data& data) 
   int mode = 0;
   tick_.planUsed = planModeFor(t, stance, mode);
   if (tick_.planUsed) {
-    const RomSample r = plan_.rom(t);
+    RomSample r = plan_.rom(t);
+    if (const double off = pelvisYawOffset(plan_.startTime()); off != 0.0) {
+      // The plan is in the walking-direction frame of its start: back to the pelvis-yaw frame.
+      const double sg = stanceSign(r.stance);
+      const Eigen::Matrix3d R = yawRotation(-off);
+      for (Eigen::Vector3d* v : {&r.y, &r.ydot, &r.yddot}) {
+        v->y() *= sg;
+        *v = R * *v;
+        v->y() *= sg;
+      }
+    }
     if (r.stance == stance) rom_->setDesired(r.y, r.ydot, r.yddot);
   } else if (!plan_.usable()) {
     rom_->setDesired(rom_->embedding().position(data, stance));
   }
   rom_->setRatio(single ? phaseRamp(g.phase, gains.romRampFrom, 1.0, gains.rampFraction) : 1.0);
 
-  // Pelvis: level, yaw following the turning rate (plus the task's yaw offset).
+  // Pelvis: level, yaw following the turning rate (plus the task's yaw offset and the
+  // turned-pelvis offset from the walking direction).
   const Eigen::Matrix3d Rp = model_.bodyRotation(data, pelvis_);
   const double yaw = yawOf(Rp);
   if (!headingSet_) {
     headingYaw0_ = yaw;
     headingSet_ = true;
   }
-  const double yawDes = headingYaw0_ + task_.turning_rate * (t - t0_) + task_.yaw_offset;
+  double yawDes = headingYaw0_ + task_.turning_rate * (t - t0_) + task_.yaw_offset;
+  if (const double off = pelvisYawOffset(t); off != 0.0) yawDes += off;  // untouched when 0 (bit for bit)
   const Eigen::Matrix3d Rd = yawRotation(yawDes);
   balance_->setDesiredRotation(Rd);
   heading_->setDesiredRotation(Rd);

@@ -1,0 +1,1 @@
+romrl_add_example(turned_pelvis SOURCES turned_pelvis.cpp LIBS romrl::sim)
