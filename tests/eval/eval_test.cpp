@@ -28,6 +28,7 @@ std::vector<StepRecord> steady(int n, double rate = 0.0) {
   for (int i = 0; i < n; ++i) {
     StepRecord& r = s[static_cast<std::size_t>(i)];
     r.index = i;
+    r.stance = i % 2 ? Stance::Right : Stance::Left;
     r.time = kStep * (i + 1);
     r.stride = 0.2;
     r.side_step = 0.25;
@@ -104,12 +105,23 @@ TEST_CASE("periodic: a turning gait is judged by the per-step yaw change", "[eva
   const PeriodicGait g = findPeriodicGait(s, 2.0, 0.9);
   REQUIRE(g.periodic());
   CHECK(g.yaw_rate == Approx(0.9));
-  // Per-step changes alternating by 0.12 rad fail it.
+  // Inner and outer strides of a turn differ: per stance foot they are steady, so it passes;
+  // judged as a straight gait (pooled) it fails on the stride.
+  std::vector<StepRecord> lr = s;
+  for (std::size_t i = 0; i < lr.size(); i += 2) lr[i].stride += 0.04;
+  CHECK(findPeriodicGait(lr, 2.0, 0.9).periodic());
+  for (auto& x : lr) x.yaw = 0.0;
+  CHECK(findPeriodicGait(lr, 2.0, 0.0).check == GaitCheck::Stride);
+  // A per-step yaw change that differs between two steps of the same foot by 0.12 rad fails it.
   std::vector<StepRecord> w = s;
-  for (std::size_t i = 0; i < w.size(); i += 2) w[i].yaw += 0.06;  // changes +0.06 / −0.06 around 0.405
+  for (std::size_t i = 0; i < w.size(); i += 4) w[i].yaw += 0.12;
   const PeriodicGait gw = findPeriodicGait(w, 2.0, 0.9);
   CHECK_FALSE(gw.periodic());
   CHECK(gw.check == GaitCheck::Yaw);
+  // So does a stride that differs between two steps of the same foot.
+  std::vector<StepRecord> ws = s;
+  for (std::size_t i = 0; i < ws.size(); i += 4) ws[i].stride += 0.021;
+  CHECK(findPeriodicGait(ws, 2.0, 0.9).check == GaitCheck::Stride);
 }
 
 TEST_CASE("periodic: only windows after the settle time count", "[eval]") {
@@ -353,4 +365,68 @@ TEST_CASE("landscape runner: resumes, runs nothing twice, recovers from a torn l
   const LandscapeRun second = runLandscape(other, d, o);
   CHECK(second.ran == 1);
   CHECK(readCellsCsv(d + "/cells.csv").cells.size() == 4);
+}
+
+TEST_CASE("judgeRollout on a real 6 s LIP walk: straight 0.1 m is periodic and viable, its cost is Σ uᵀu dt per second",
+          "[eval][rollout]") {
+  static const Cassie model;
+  static const CassieFixedSpring qpModel;
+  WalkOptions wo;
+  wo.duration = 6.0;
+  RomPlanner<LipMonomial2> planner(ReducedOrderModel<LipMonomial2>{}, walkingPlannerOptions(wo.controller));
+  WalkingLoop<RomPlanner<LipMonomial2>> loop(model, qpModel, planner, wo);
+  PlannerTask task;
+  task.stride_length = 0.1;
+  const WalkResult r = loop.run(task, ReducedOrderModel<LipMonomial2>::lipTheta());
+  REQUIRE(r.walked());
+  ViabilityCriteria c;
+  c.settle_time = 2.0;
+  const CellVerdict v = judgeRollout(r, task, c);
+  REQUIRE(v.gait.periodic());
+  CHECK(v.viable());
+  CHECK(v.gait.variation.stride < 0.02);
+  CHECK(std::abs(v.gait.stride - 0.1) < 0.05);
+  double cost = 0.0;
+  for (int i = v.gait.first; i <= v.gait.last; ++i) cost += r.steps[static_cast<std::size_t>(i)].torque_cost;
+  const double dt = r.steps[static_cast<std::size_t>(v.gait.last)].time - r.steps[static_cast<std::size_t>(v.gait.first - 1)].time;
+  CHECK(v.gait.cost == Approx(cost / dt));
+  CHECK(v.gait.cost > 1000.0);
+  // Demanding 0.2 m of it: off task (10 cm), not viable, still periodic.
+  PlannerTask other = task;
+  other.stride_length = 0.2;
+  const CellVerdict off = judgeRollout(r, other, c);
+  CHECK(off.gait.periodic());
+  CHECK_FALSE(off.stride_ok);
+  CHECK_FALSE(off.viable());
+}
+
+TEST_CASE("turned pelvis: the pelvis holds heading + offset while the walk goes on straight ahead", "[eval][rollout]") {
+  static const Cassie model;
+  static const CassieFixedSpring qpModel;
+  WalkOptions wo;
+  wo.duration = 5.0;
+  RomPlanner<LipMonomial2> planner(ReducedOrderModel<LipMonomial2>{}, walkingPlannerOptions(wo.controller));
+  WalkingLoop<RomPlanner<LipMonomial2>> loop(model, qpModel, planner, wo);
+  PlannerTask task;
+  task.stride_length = 0.2;
+  task.pelvis_yaw_offset = 0.4;
+  Eigen::Vector3d p0 = Eigen::Vector3d::Constant(NAN), p1 = p0;
+  double t0 = 0.0, t1 = 0.0;
+  auto obs = [&](double t, Cassie::Data& d, const control::WalkingController<CassieFixedSpring>&) {
+    if (t < 3.0) return;
+    const Eigen::Vector3d p = model.pointPosition(d, model.pelvisBody(), Eigen::Vector3d::Zero());
+    if (std::isnan(p0.x())) p0 = p, t0 = t;
+    p1 = p, t1 = t;
+  };
+  const WalkResult r = loop.run(task, ReducedOrderModel<LipMonomial2>::lipTheta(), nullptr, obs);
+  REQUIRE(r.walked());
+  REQUIRE(r.steps.size() > 4);
+  // The pelvis turned by the offset (StepRecord::yaw: the pelvis yaw at touchdown).
+  CHECK(std::abs(r.steps.back().yaw - 0.4) < 0.05);
+  // The walk keeps to the commanded heading 0: if the ROM frame followed the pelvis it
+  // would head 0.4 rad to the left (measured: 0.093 rad of drift over 3–5 s).
+  const Eigen::Vector3d dp = p1 - p0;
+  CHECK(std::abs(std::atan2(dp.y(), dp.x())) < 0.15);
+  const double stride = dp.x() / (t1 - t0) * (wo.controller.timing.single_support + wo.controller.timing.double_support);
+  CHECK(std::abs(stride - 0.2) < 0.03);
 }
