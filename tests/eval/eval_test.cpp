@@ -288,7 +288,7 @@ LandscapeOptions tinyGrid(double duration, std::size_t workers) {
   LandscapeOptions o;
   o.grid.stride = {0.1};
   o.grid.turning = {0.0, 0.45};
-  o.grid.incline = {0.7};
+  o.grid.incline = {0.75};  // beyond PlannerTask::kMaxIncline (0.7)
   o.walk.duration = duration;
   o.viability.settle_time = 1.0;
   o.workers = workers;
@@ -314,7 +314,7 @@ TEST_CASE("landscape runner: a tiny grid of real rollouts, deterministic across 
     CHECK(straight.cost > 0.0);
     CHECK(straight.window_steps >= 4);
   }
-  // |incline| 0.7 is beyond the walking loop's limit: recorded as diverged with its message.
+  // |incline| 0.75 is beyond the walking loop's limit: recorded as diverged with its message.
   const CellResult& steep = r1.cells[2];
   CHECK(steep.task.plane == Plane::StrideIncline);
   CHECK(steep.outcome == Outcome::Diverged);
