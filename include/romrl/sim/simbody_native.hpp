@@ -13,10 +13,22 @@
 //                    so a sphere's penetration equals its point's depth below the plane
 //   motor torques    Force::DiscreteForces, held for each control period (zero-order
 //                    hold: set, then Integrator::reinitialize, as Simbody requires)
-//   reflected motor  none: Simbody has no joint armature, so M is the rigid-body mass
-//   inertia          matrix, i.e. CassieModel's M minus diag(reflectedInertia())
-//                    (tested); joint limits are not modelled (standing stays far
-//                    from them).
+//   reflected motor  by default none: Simbody has no joint armature, so M is the
+//   inertia          rigid-body mass matrix, i.e. CassieModel's M minus
+//                    diag(reflectedInertia()) (tested); joint limits are not modelled.
+//
+// SimbodyNativeOptions::likeForLike(simulatorOptions) gives the physics of
+// romrl::Simulator instead, each piece tested against CassieModel (docs/sim.md, "The two
+// simulators, like for like"):
+//   reflected inertia  one rotor per motor, a Pin on Ground with inertia J·N² about its
+//                      axis, tied 1:1 to the motor joint by Constraint::CoordinateCoupler:
+//                      its kinetic energy is exactly ½·J·N²·q̇², i.e. diag(reflected
+//                      inertia) in M (a rotor riding on the parent link would add its
+//                      off-axis inertia, which CassieModel does not have). The rotors'
+//                      coordinates follow the model's, so q() and v() keep its layout.
+//   contact, limits    romrl::Simulator's Kelvin–Voigt point contact with regularized
+//                      Coulomb friction at the same four toe points, and its joint-limit
+//                      springs, as one Force::Custom (detail/simbody_project_forces.hpp)
 #include <Eigen/Core>
 #include <memory>
 #include <string>
@@ -46,6 +58,11 @@ struct SimbodyContactParams {
   double hertzSmoothing = 2000.0;      // Smooth model's tanh steepness (default 300 is too soft at this E)
 };
 
+enum class SimbodyContactModel {
+  SmoothSphere,  // SmoothSphereHalfSpaceForce (Hertz + Hunt–Crossley, Stribeck friction): `contact`
+  ProjectPoint   // romrl::Simulator's point law (ContactParams): `pointContact`
+};
+
 struct SimbodyNativeOptions {
   double incline = 0.0;           // rad, as SimulatorOptions::incline
   double controlPeriod = 1.0e-3;  // s (1 kHz zero-order hold)
@@ -54,11 +71,24 @@ struct SimbodyNativeOptions {
   double fixedStep = 5.0e-4;      // s, fixed-step integrators
   double minimumStep = 1.0e-8;    // s: a step-size collapse ends the rollout (Diverged), never a hang
   SimbodyContactParams contact{};
+  SimbodyContactModel contactModel = SimbodyContactModel::SmoothSphere;
+  ContactParams pointContact{};   // ProjectPoint: romrl::Simulator's contact law and defaults
+  bool contactEnabled = true;
+  bool reflectedInertia = false;  // rotor bodies coupled to the 10 motor joints
+  bool jointLimits = false;       // romrl::Simulator's penalty springs at the URDF limits
+  double limitStiffness = 5.0e3;  // N·m/rad
+  double limitDamping = 50.0;     // N·m·s/rad, only while moving further into the limit
+  bool gravity = true;
   bool jointDamping = true;
   bool saturate = true;           // clamp u to the joint-side motor limits
   double rodTolerance = 1.0e-3;   // m: rod error beyond this = diverged
   double fallHeight = 0.2;        // m: pelvis z − toe-origin z below this = fallen
   double maxSpeed = 1.0e3;        // |v|∞ beyond this = diverged
+
+  // The physics of romrl::Simulator under `sim`: reflected inertia, its contact law and
+  // friction, joint limits, damping, gravity, saturation and outcome bounds; only the
+  // integration differs (RungeKuttaMerson at `accuracy`).
+  static SimbodyNativeOptions likeForLike(const SimulatorOptions& sim = {}, double accuracy = 1.0e-3);
 };
 
 namespace detail {
@@ -99,8 +129,18 @@ class SimbodyNativeSimulator {
   long steps() const;                                   // integrator steps since setState
   long realizations() const;                            // integrator realizations since setState
   const SimbodyNativeOptions& options() const { return opt_; }
-  // Simbody's mass matrix (calcM) at configuration q: no reflected inertia.
+  // Simbody's mass matrix (calcM) at configuration q, reduced to the model's speeds
+  // (with rotors: Tᵀ M T for the coupling map T; without: the rigid-body M).
   void massMatrix(const Eigen::Ref<const Eigen::VectorXd>& q, Eigen::Ref<Eigen::MatrixXd> M);
+  // Simbody's forward dynamics at (q, v) with joint-side torques u (saturated as in
+  // stepTo): v̇ from every force element, the rods and the rotor couplers. Leaves the
+  // rollout's state alone. Returns false (vdot untouched) if Simbody throws.
+  bool acceleration(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& v,
+                    const Eigen::Ref<const Eigen::VectorXd>& u, Eigen::Ref<Eigen::VectorXd> vdot);
+  // World-frame contact forces at the current state (left front, left rear, right front,
+  // right rear), ProjectPoint model only (zero otherwise).
+  Eigen::Matrix<double, 3, 4> contactForces() const;
+  int rotors() const;  // rotor bodies (10 with reflectedInertia, else 0)
 
  private:
   Outcome fail(Outcome o, const std::string& why);

@@ -7,6 +7,7 @@
 
 #include "romrl/robot/detail/urdf_simbody.hpp"
 #include "romrl/sim/detail/control_tick.hpp"
+#include "romrl/sim/detail/simbody_project_forces.hpp"
 #include "romrl/sim/simbody_native.hpp"
 
 namespace romrl {
@@ -22,6 +23,28 @@ inline const char* toString(SimbodyIntegrator i) {
   return "?";
 }
 
+inline SimbodyNativeOptions SimbodyNativeOptions::likeForLike(const SimulatorOptions& sim, double accuracy) {
+  SimbodyNativeOptions o;
+  o.incline = sim.incline;
+  o.controlPeriod = sim.controlPeriod;
+  o.integrator = SimbodyIntegrator::RungeKuttaMerson;
+  o.accuracy = accuracy;
+  o.contactModel = SimbodyContactModel::ProjectPoint;
+  o.pointContact = sim.contact;
+  o.contactEnabled = sim.contactEnabled;
+  o.reflectedInertia = true;
+  o.jointLimits = sim.jointLimits;
+  o.limitStiffness = sim.limitStiffness;
+  o.limitDamping = sim.limitDamping;
+  o.gravity = sim.gravity;
+  o.jointDamping = sim.jointDamping;
+  o.saturate = sim.saturate;
+  o.rodTolerance = sim.rodTolerance;
+  o.fallHeight = sim.fallHeight;
+  o.maxSpeed = sim.maxSpeed;
+  return o;
+}
+
 namespace detail {
 
 struct SimbodyNativeSystem {
@@ -31,13 +54,18 @@ struct SimbodyNativeSystem {
   UrdfTree tree;
   SimTK::Force::DiscreteForces motors;
   SimTK::Constraint::Rod rods[2];
-  struct Point {
+  using Point = SimbodyStation;
+  Point contact[4], toeOrigin[2], pelvis;
+  const ProjectForceLaws* laws = nullptr;  // owned by its Force::Custom
+  struct Rotor {
     SimTK::MobilizedBody body;
-    SimTK::Vec3 p;  // in the body frame
-  } contact[4], toeOrigin[2], pelvis;
+    int jointQ, jointU, q, u;  // the motor joint's and the rotor's own indices
+  };
+  std::vector<Rotor> rotors;
   SimTK::Vec3 normal;
   std::unique_ptr<SimTK::Integrator> integ;
   SimTK::State state;       // setState's assembled state
+  SimTK::State scratch;     // acceleration() and massMatrix()
   SimTK::Vector mobForces;  // nv, motor torques by mobility
   SimTK::Matrix M;
   std::vector<int> motorU;  // v index per actuator
@@ -67,7 +95,7 @@ SimbodyNativeSimulator<V>::SimbodyNativeSimulator(const Model& model, const Simb
   s.tree = detail::buildUrdfTree(urdfPath, weld, s.matter);
   auto& tree = s.tree;
 
-  Force::Gravity(s.forces, s.matter, -ZAxis, 9.81);
+  if (opt_.gravity) Force::Gravity(s.forces, s.matter, -ZAxis, 9.81);
   s.motors = Force::DiscreteForces(s.forces, s.matter);
   for (const auto& j : tree.joints) {
     auto& mb = tree.mobods[static_cast<std::size_t>(j.mobod)];
@@ -97,7 +125,9 @@ SimbodyNativeSimulator<V>::SimbodyNativeSimulator(const Model& model, const Simb
   const double g = opt_.incline;
   s.normal = Vec3(std::sin(g), 0.0, std::cos(g));
   const auto& c = opt_.contact;
-  const double mu = c.friction >= 0 ? c.friction : (g != 0.0 ? cassie::kFrictionIncline : cassie::kFrictionFlat);
+  const bool sphere = opt_.contactModel == SimbodyContactModel::SmoothSphere;
+  const double muSet = sphere ? c.friction : opt_.pointContact.friction;
+  const double mu = muSet >= 0 ? muSet : (g != 0.0 ? cassie::kFrictionIncline : cassie::kFrictionFlat);
   const Transform X_GH(Rotation(Pi / 2 + g, YAxis), -c.radius * s.normal);
   const char* toe[] = {"toe_left", "toe_right"};
   for (int k = 0; k < 4; ++k) {
@@ -105,6 +135,7 @@ SimbodyNativeSimulator<V>::SimbodyNativeSimulator(const Model& model, const Simb
     auto& mb = detail::mobodOfLink(tree, toe[k / 2], &X);
     const auto& p = k % 2 == 0 ? cassie::kToeFront : cassie::kToeRear;
     s.contact[k] = {mb, X * Vec3(p[0], p[1], p[2])};
+    if (!sphere || !opt_.contactEnabled) continue;
     SmoothSphereHalfSpaceForce f(s.forces);
     f.setParameters(c.stiffness, c.dissipation, mu, mu, 0.0, c.transitionVelocity, c.constantContactForce,
                     c.hertzSmoothing, 50.0);
@@ -114,10 +145,48 @@ SimbodyNativeSimulator<V>::SimbodyNativeSimulator(const Model& model, const Simb
     f.setContactHalfSpaceBody(s.matter.Ground());
     f.setContactHalfSpaceFrame(X_GH);
   }
+  if (!sphere || opt_.jointLimits) {
+    auto* laws = new detail::ProjectForceLaws;
+    laws->contactEnabled = !sphere && opt_.contactEnabled;
+    laws->contact = opt_.pointContact;
+    laws->mu = mu;
+    laws->normal = s.normal;
+    for (int k = 0; k < 4; ++k) laws->points[static_cast<std::size_t>(k)] = s.contact[k];
+    if (opt_.jointLimits)
+      for (const auto& j : tree.joints)
+        if (j.hasLimits) laws->limits.push_back({model.positionIndex(j.name), model.velocityIndex(j.name), j.lower, j.upper});
+    laws->limitStiffness = opt_.limitStiffness;
+    laws->limitDamping = opt_.limitDamping;
+    s.laws = laws;
+    Force::Custom(s.forces, laws);  // takes ownership
+  }
   for (int k = 0; k < 2; ++k) {
     Transform X;
     auto& mb = detail::mobodOfLink(tree, toe[k], &X);
     s.toeOrigin[k] = {mb, X.p()};
+  }
+  if (opt_.reflectedInertia) {
+    // A rotor on a Ground pin spins only about its own axis: its kinetic energy is
+    // ½·a·q̇_rotor², and the 1:1 coupler makes that ½·a·q̇_joint², M's diagonal armature.
+    // Its mass sits on the fixed axis (no motion, no gravity effect on the robot); the
+    // off-axis inertia a/2 only satisfies Simbody's triangle inequality and never moves.
+    for (int i = 0; i < Model::kNu; ++i) {
+      const auto& m = cassie::kMotors[static_cast<std::size_t>(i)];
+      const double a = m.reflectedInertia;
+      MobilizedBody::Pin rotor(s.matter.Ground(), Transform(),
+                               Body::Rigid(MassProperties(1.0, Vec3(0), Inertia(0.5 * a, 0.5 * a, a))), Transform());
+      const int ji = tree.jointIndex(std::string(m.joint));
+      if (ji < 0) throw std::runtime_error("SimbodyNativeSimulator: URDF has no motor joint " + std::string(m.joint));
+      auto& joint = tree.mobods[static_cast<std::size_t>(tree.joints[static_cast<std::size_t>(ji)].mobod)];
+      Vector coef(3);
+      coef[0] = 1.0;
+      coef[1] = -1.0;
+      coef[2] = 0.0;
+      std::vector<MobilizedBodyIndex> bodies{rotor.getMobilizedBodyIndex(), joint.getMobilizedBodyIndex()};
+      std::vector<MobilizerQIndex> coords{MobilizerQIndex(0), MobilizerQIndex(0)};
+      Constraint::CoordinateCoupler(s.matter, new Function::Linear(coef), bodies, coords);
+      s.rotors.push_back({rotor, model.positionIndex(m.joint), model.velocityIndex(m.joint), -1, -1});
+    }
   }
   {
     Transform X;
@@ -126,7 +195,8 @@ SimbodyNativeSimulator<V>::SimbodyNativeSimulator(const Model& model, const Simb
   }
   s.system.realizeTopology();
   s.state = s.system.getDefaultState();
-  const int nq = s.state.getNQ(), nu = s.state.getNU();
+  const int nr = static_cast<int>(s.rotors.size());
+  const int nq = s.state.getNQ() - nr, nu = s.state.getNU() - nr;
   if (nq != Model::kNq || nu != Model::kNv)
     throw std::runtime_error("SimbodyNativeSimulator: the URDF gives nq=" + std::to_string(nq) + ", nv=" +
                              std::to_string(nu) + ", the model has " + std::to_string(Model::kNq) + "/" +
@@ -138,10 +208,17 @@ SimbodyNativeSimulator<V>::SimbodyNativeSimulator(const Model& model, const Simb
         mb.getFirstUIndex(s.state) != model.velocityIndex(j.name))
       throw std::runtime_error("SimbodyNativeSimulator: joint " + j.name + " has another q/v index than in the model");
   }
+  for (auto& r : s.rotors) {
+    r.q = r.body.getFirstQIndex(s.state);
+    r.u = r.body.getFirstUIndex(s.state);
+    if (r.q < Model::kNq || r.u < Model::kNv)
+      throw std::runtime_error("SimbodyNativeSimulator: a rotor coordinate lies inside the model's layout");
+  }
   for (int i = 0; i < Model::kNu; ++i) s.motorU.push_back(model.actuatorVelocityIndex(i));
-  s.mobForces.resize(nu);
+  s.mobForces.resize(nu + nr);
   s.mobForces = 0;
-  s.M.resize(nu, nu);
+  s.M.resize(nu + nr, nu + nr);
+  s.scratch = s.state;
   q_ = model.neutralConfiguration();
   v_ = Eigen::VectorXd::Zero(Model::kNv);
   u_ = uCmd_ = Eigen::VectorXd::Zero(Model::kNu);
@@ -182,6 +259,10 @@ Outcome SimbodyNativeSimulator<V>::setState(const Eigen::Ref<const Eigen::Vector
     s.state.setTime(time);
     for (int i = 0; i < Model::kNq; ++i) s.state.updQ()[i] = q[i];
     for (int i = 0; i < Model::kNv; ++i) s.state.updU()[i] = v[i];
+    for (const auto& r : s.rotors) {
+      s.state.updQ()[r.q] = q[r.jointQ];
+      s.state.updU()[r.u] = v[r.jointU];
+    }
     s.mobForces = 0;
     s.motors.setAllMobilityForces(s.state, s.mobForces);
     s.system.realize(s.state, Stage::Position);
@@ -305,12 +386,67 @@ Outcome SimbodyNativeSimulator<V>::stepTo(double tEnd, Controller&& controller) 
 template <class V>
 void SimbodyNativeSimulator<V>::massMatrix(const Eigen::Ref<const Eigen::VectorXd>& q, Eigen::Ref<Eigen::MatrixXd> M) {
   auto& s = *sys_;
-  SimTK::State st = s.system.getDefaultState();
+  SimTK::State& st = s.scratch;
   for (int i = 0; i < Model::kNq; ++i) st.updQ()[i] = q[i];
+  for (const auto& r : s.rotors) st.updQ()[r.q] = q[r.jointQ];
   s.system.realize(st, SimTK::Stage::Position);
   s.matter.calcM(st, s.M);
-  for (int i = 0; i < Model::kNv; ++i)
-    for (int j = 0; j < Model::kNv; ++j) M(i, j) = s.M(i, j);
+  // Tᵀ M T with T: model speeds → all speeds (identity, plus rotor u = joint u).
+  const int n = Model::kNv;
+  Eigen::MatrixXd full(s.M.nrow(), s.M.ncol());
+  for (int i = 0; i < s.M.nrow(); ++i)
+    for (int j = 0; j < s.M.ncol(); ++j) full(i, j) = s.M(i, j);
+  Eigen::MatrixXd T = Eigen::MatrixXd::Zero(full.rows(), n);
+  T.topRows(n).setIdentity();
+  for (const auto& r : s.rotors) T(r.u, r.jointU) = 1.0;
+  M = T.transpose() * full * T;
+}
+
+template <class V>
+bool SimbodyNativeSimulator<V>::acceleration(const Eigen::Ref<const Eigen::VectorXd>& q,
+                                             const Eigen::Ref<const Eigen::VectorXd>& v,
+                                             const Eigen::Ref<const Eigen::VectorXd>& u,
+                                             Eigen::Ref<Eigen::VectorXd> vdot) {
+  using namespace SimTK;
+  auto& s = *sys_;
+  try {
+    State& st = s.scratch;
+    for (int i = 0; i < Model::kNq; ++i) st.updQ()[i] = q[i];
+    for (int i = 0; i < Model::kNv; ++i) st.updU()[i] = v[i];
+    for (const auto& r : s.rotors) {
+      st.updQ()[r.q] = q[r.jointQ];
+      st.updU()[r.u] = v[r.jointU];
+    }
+    Eigen::VectorXd uu = u;
+    if (opt_.saturate) uu = uu.cwiseMax(-model_.torqueLimits()).cwiseMin(model_.torqueLimits());
+    Vector f(st.getNU(), 0.0);
+    for (int i = 0; i < Model::kNu; ++i) f[s.motorU[static_cast<std::size_t>(i)]] = std::isfinite(uu[i]) ? uu[i] : 0.0;
+    s.motors.setAllMobilityForces(st, f);
+    s.system.realize(st, Stage::Acceleration);
+    for (int i = 0; i < Model::kNv; ++i) vdot[i] = st.getUDot()[i];
+  } catch (const std::exception&) {
+    return false;
+  }
+  return true;
+}
+
+template <class V>
+Eigen::Matrix<double, 3, 4> SimbodyNativeSimulator<V>::contactForces() const {
+  Eigen::Matrix<double, 3, 4> F = Eigen::Matrix<double, 3, 4>::Zero();
+  const auto& s = *sys_;
+  if (!s.laws || !s.integ) return F;
+  const SimTK::State& st = s.integ->getState();
+  s.system.realize(st, SimTK::Stage::Velocity);
+  for (int i = 0; i < 4; ++i) {
+    const SimTK::Vec3 f = s.laws->contactForce(st, i);
+    F.col(i) << f[0], f[1], f[2];
+  }
+  return F;
+}
+
+template <class V>
+int SimbodyNativeSimulator<V>::rotors() const {
+  return static_cast<int>(sys_->rotors.size());
 }
 
 }  // namespace romrl
