@@ -31,6 +31,7 @@ struct NativeSetting {
   const char* name;
   SimbodyIntegrator integ;
   double accuracy, fixedStep, vt, incline, T;
+  bool likeForLike = false;  // SimbodyNativeOptions::likeForLike(): the project's physics, vt ignored
 };
 const NativeSetting kSettings[] = {
     {"RKM_acc1e-3_vt0.05", SimbodyIntegrator::RungeKuttaMerson, 1e-3, 0, 0.05, 0.0, 5.0},
@@ -46,6 +47,7 @@ const NativeSetting kSettings[] = {
     {"RKM_acc1e-3_vt0.05_incline0.1", SimbodyIntegrator::RungeKuttaMerson, 1e-3, 0, 0.05, 0.1, 5.0},
     {"RKM_acc1e-3_vt0.2_incline0.1", SimbodyIntegrator::RungeKuttaMerson, 1e-3, 0, 0.2, 0.1, 5.0},
     {"RKM_acc1e-3_vt1e-3_1s", SimbodyIntegrator::RungeKuttaMerson, 1e-3, 0, 1e-3, 0.0, 1.0},
+    {"RKM_acc1e-3_1s", SimbodyIntegrator::RungeKuttaMerson, 1e-3, 0, 0.0, 0.0, 1.0, true},
 };
 
 constexpr double kSettle = 0.5;  // s: creep is measured after the feet have settled into the contact
@@ -76,11 +78,13 @@ void report(benchmark::State& st, Sim& sim, Outcome o, double T, double cpu, dou
 
 void native(benchmark::State& st, const NativeSetting& c) {
   const auto& m = model();
-  SimbodyNativeOptions opt;
+  SimulatorOptions project;
+  project.incline = c.incline;
+  SimbodyNativeOptions opt = c.likeForLike ? SimbodyNativeOptions::likeForLike(project, c.accuracy) : SimbodyNativeOptions{};
   opt.integrator = c.integ;
   opt.accuracy = c.accuracy;
   opt.fixedStep = c.fixedStep;
-  opt.contact.transitionVelocity = c.vt;
+  if (!c.likeForLike) opt.contact.transitionVelocity = c.vt;
   opt.incline = c.incline;
   SimbodyNativeSimulator<> sim(m, opt);
   const StandingPose pose = standingPose(m, c.incline);
@@ -137,7 +141,7 @@ int main(int argc, char** argv) {
                                [](benchmark::State& st) { baseline(st, 0.1); })
       ->Unit(benchmark::kMillisecond)->Iterations(1);
   for (const auto& c : kSettings)
-    benchmark::RegisterBenchmark((std::string("Stand/simbody/Smooth_E1e7_") + c.name).c_str(),
+    benchmark::RegisterBenchmark((std::string(c.likeForLike ? "Stand/simbody/LikeForLike_" : "Stand/simbody/Smooth_E1e7_") + c.name).c_str(),
                                  [&c](benchmark::State& st) { native(st, c); })
         ->Unit(benchmark::kMillisecond)->Iterations(1);
   benchmark::Initialize(&argc, argv);

@@ -254,9 +254,11 @@ Outcome SimbodyNativeSimulator<V>::setState(const Eigen::Ref<const Eigen::Vector
   t_ = time;
   if (q.size() != Model::kNq || v.size() != Model::kNv || !q.allFinite() || !v.allFinite() || !std::isfinite(time))
     return fail(Outcome::Diverged, "setState: wrong size or not finite");
+  const bool fixed = opt_.integrator == SimbodyIntegrator::SemiExplicitEulerFixed ||
+                     opt_.integrator == SimbodyIntegrator::RungeKuttaMersonFixed;
   if (!(opt_.controlPeriod > opt_.minimumStep) || !std::isfinite(opt_.controlPeriod) || !(opt_.accuracy > 0.0) ||
-      !(opt_.fixedStep > 0.0))
-    return fail(Outcome::Diverged, "setState: controlPeriod must exceed minimumStep; accuracy and fixedStep must be > 0");
+      (fixed && !(opt_.fixedStep > 0.0)))
+    return fail(Outcome::Diverged, "setState: controlPeriod must exceed minimumStep; accuracy (and a fixed step) must be > 0");
   try {
     s.state = s.system.getDefaultState();
     s.state.setTime(time);
