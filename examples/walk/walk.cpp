@@ -38,7 +38,7 @@ struct Args {
   bool quiet = false;
   double trace = 0.0;  // s between trace lines (0 = none)
   bool tracePlan = false, traceFeet = false, traceQp = false;
-  std::string simulator = "project";  // project | simbody
+  std::string simulator = "project";  // project | simbody | simbody-like
   std::string replay;                 // HTML replay file
   PlannerWeights weights = walkingPlannerOptions().weights;
   SolverSettings solver = walkingPlannerOptions().solver;
@@ -139,8 +139,10 @@ int parse(int argc, char** argv, Args& a) {
   app.add_option("--steps", a.steps_file, "write the step table as CSV to this file")->type_name("FILE.csv");
   app.add_flag("--quiet", a.quiet, "no step table, only the summary");
   app.add_option("--simulator", a.simulator,
-                 "project (romrl::Simulator) or simbody (Simbody's integrator and force elements; docs/sim.md)")
-      ->check(CLI::IsMember({"project", "simbody"}));
+                 "project (romrl::Simulator), simbody (Simbody's integrator and force elements) or simbody-like "
+                 "(Simbody with the project's physics: rotors for the reflected inertia, its contact law and joint "
+                 "limits; about 2000x slower; docs/sim.md)")
+      ->check(CLI::IsMember({"project", "simbody", "simbody-like"}));
   app.add_option("--replay", a.replay, "write a self-contained HTML replay of the walk (docs/replay.md)")
       ->type_name("FILE.html");
 
@@ -349,5 +351,8 @@ int main(int argc, char** argv) {
               a.task.stride_length, a.task.turning_rate, a.task.ground_incline, a.task.yaw_offset, a.task.com_height,
               a.walk.duration, a.theta.path.empty() ? "LIP (theta0)" : a.theta.path.c_str());
   if (a.simulator == "simbody") return walkOn<SimbodyNativeSimulator<Springed>>(a, model, qpModel, theta, {});
+  if (a.simulator == "simbody-like")
+    return walkOn<SimbodyNativeSimulator<Springed>>(a, model, qpModel, theta,
+                                                    SimbodyNativeOptions::likeForLike(a.walk.sim));
   return walkOn<Simulator<Springed>>(a, model, qpModel, theta, a.walk.sim);
 }
