@@ -147,3 +147,4 @@ BENCHMARK(BM_RolloutsPerCore)->Iterations(1)->Unit(benchmark::kSecond)->UseRealT
 BENCHMARK(BM_Workers)->Arg(1)->Arg(2)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
 BENCHMARK(BM_Generation)->Arg(3)->Arg(17)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
 BENCHMARK(BM_ProjectedPaperExperiment)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
+BENCHMARK_MAIN();
