@@ -19,7 +19,7 @@
 //   construction   all ranks: Iallgather of {workers, sizeof(RolloutResult), sizeof(PlannerTask),
 //                  a double's bit pattern}; rank 0 refuses mismatched ranks (it shuts them down).
 //   Generation     0 → r, tag kTagGeneration: int32 n, λ, m; n·λ doubles θ (column-major);
-//                  m · 6 doubles, the tasks' fields in declaration order. Sent to every rank
+//                  m · 7 doubles, the tasks' fields in declaration order. Sent to every rank
 //                  r ≥ 1 at the start of evaluate().
 //   Job            0 → r, tag kTagJob: int32 job index j (candidate j / m, task j % m). Rank 0
 //                  keeps at most `workers_r` jobs in flight per rank r; the first ones go out

@@ -12,7 +12,7 @@ namespace romrl::learn {
 namespace detail {
 
 // The Generation message sends a task as its fields; a new field must be added there too.
-static_assert(sizeof(PlannerTask) == 6 * sizeof(double),
+static_assert(sizeof(PlannerTask) == 7 * sizeof(double),
               "PlannerTask changed: update the task encoding of the MPI Generation message (mpi_evaluator_impl.hpp)");
 
 inline void mpiCheck(int code, const char* what) {
@@ -222,7 +222,8 @@ void MpiEvaluator<F>::evaluate(const Eigen::MatrixXd& thetas, const std::vector<
     w.put(static_cast<std::int32_t>(nTasks));
     w.putBytes(reinterpret_cast<const char*>(thetas.data()), static_cast<std::size_t>(thetas.size()) * sizeof(double));
     for (const PlannerTask& t : tasks)
-      for (double v : {t.stride_length, t.turning_rate, t.ground_incline, t.step_duration, t.com_height, t.yaw_offset})
+      for (double v : {t.stride_length, t.turning_rate, t.ground_incline, t.step_duration, t.com_height, t.yaw_offset,
+                       t.pelvis_yaw_offset})
         w.put(v);
     const auto message = detail::messageOf(std::move(w));
     for (int r = 1; r < size_; ++r) sends_.post(comm_, r, kTagGeneration, message);
@@ -363,7 +364,7 @@ void MpiEvaluator<F>::serveGeneration(const std::vector<char>& message) {
   const int lambda = rd.get<std::int32_t>();
   const int nTasks = rd.get<std::int32_t>();
   if (n < 0 || lambda < 0 || nTasks < 0 ||
-      rd.remaining() != (static_cast<std::size_t>(n) * lambda + static_cast<std::size_t>(nTasks) * 6) * sizeof(double))
+      rd.remaining() != (static_cast<std::size_t>(n) * lambda + static_cast<std::size_t>(nTasks) * 7) * sizeof(double))
     throw std::runtime_error("malformed generation message");
   columns_.resize(static_cast<std::size_t>(lambda));
   for (auto& c : columns_) {
@@ -372,7 +373,8 @@ void MpiEvaluator<F>::serveGeneration(const std::vector<char>& message) {
   }
   tasks_.resize(static_cast<std::size_t>(nTasks));
   for (PlannerTask& t : tasks_)
-    for (double* v : {&t.stride_length, &t.turning_rate, &t.ground_incline, &t.step_duration, &t.com_height, &t.yaw_offset})
+    for (double* v : {&t.stride_length, &t.turning_rate, &t.ground_incline, &t.step_duration, &t.com_height, &t.yaw_offset,
+                        &t.pelvis_yaw_offset})
       *v = rd.get<double>();
   const int jobs = lambda * nTasks;
   results_.assign(static_cast<std::size_t>(jobs), RolloutResult{});
