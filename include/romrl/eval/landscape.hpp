@@ -50,6 +50,9 @@ struct LandscapeOptions {
   ViabilityCriteria viability{};     // settle 6 s, tolerances
   std::size_t workers = 0;           // 0 = all cores
   std::size_t maxCells = 0;          // 0 = the whole grid; else only the first N cells of it
+  // m, every cell's CoM-height task; 0 = the reference's (referenceComHeight: the standing
+  // pose with the pelvis at 0.85 m). Not part of a cell's key: use a new folder to change it.
+  double comHeight = 0.0;
   std::function<void(const LandscapeProgress&)> progress;  // called after each cell (under a lock)
 
   static WalkOptions defaultWalk() {
@@ -155,6 +158,7 @@ LandscapeRun runLandscape(const Eigen::VectorXd& theta, const std::string& dir, 
     prog.total = todo.size();
     prog.skipped = run.skipped;
     const auto t0 = std::chrono::steady_clock::now();
+    const double comHeight = opt.comHeight > 0.0 ? opt.comHeight : referenceComHeight(model);
     pool.parallelFor(todo.size(), [&](std::size_t k, std::size_t w) {
       if (!loops[w]) {
         planners[w] = std::make_unique<RomPlanner<Approx>>(ReducedOrderModel<Approx>{}, walkingPlannerOptions(walk.controller));
@@ -165,6 +169,7 @@ LandscapeRun runLandscape(const Eigen::VectorXd& theta, const std::string& dir, 
       task.stride_length = grid[i].stride;
       task.turning_rate = grid[i].turning;
       task.ground_incline = grid[i].incline;
+      task.com_height = comHeight;
       const WalkResult r = loops[w]->run(task, theta);
       CellResult c = makeCellResult(grid[i], hash, r, walk.duration, opt.viability);
       const std::string row = cellsCsvRow(c);
