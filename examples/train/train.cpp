@@ -185,7 +185,8 @@ int train(const Run& run, int ranks, bool useMpi) {
         }
         return t;
       }();
-      std::printf("warm-up study: LIP θ0, %zu initial tasks, T = %d scored steps\n", tasks.size(), cfg.episodeSteps);
+      std::printf("warm-up study: θ %s, %zu initial tasks, T = %d scored steps\n",
+                  cfg.theta0.empty() ? "= the LIP (θ0)" : cfg.theta0.c_str(), tasks.size(), cfg.episodeSteps);
       std::printf("%8s %12s %s\n", "warmup", "mean return", "per task");
       for (double w : {1.0, 2.0, 3.0, 5.0}) {
         for (int k = 0; k < workers.size(); ++k) {
