@@ -19,6 +19,10 @@ include(CMakePackageConfigHelpers)
 option(ROMRL_BUILD_TESTS "Build the test suite" ${PROJECT_IS_TOP_LEVEL})
 option(ROMRL_BUILD_EXAMPLES "Build the example programs" ${PROJECT_IS_TOP_LEVEL})
 option(ROMRL_BUILD_BENCHMARKS "Build the Google Benchmark microbenchmarks" ${PROJECT_IS_TOP_LEVEL})
+# Compile the standard configuration once for the project's own Simbody programs (see
+# romrl/core/explicit_instantiation.hpp); off = every program header-only, as consumers
+# use it by default. Results do not depend on it, only build time.
+option(ROMRL_EXPLICIT_INSTANTIATION "Build the project's own programs against romrl_instances" ON)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -39,9 +43,9 @@ target_include_directories(romrl INTERFACE
 target_link_libraries(romrl INTERFACE Eigen3::Eigen NLopt::nlopt Threads::Threads)
 # The Cassie description ships with the headers; code finds it through this define
 # (build tree) or relative to the installed package (see romrlConfig.cmake).
-target_compile_definitions(romrl INTERFACE
-  $<BUILD_INTERFACE:ROMRL_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data">
-  $<INSTALL_INTERFACE:ROMRL_DATA_DIR="${CMAKE_INSTALL_FULL_DATADIR}/romrl">)
+# The installed package sets it from its own location (romrlConfig.cmake), so an install
+# tree can move.
+target_compile_definitions(romrl INTERFACE $<BUILD_INTERFACE:ROMRL_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data">)
 
 add_library(romrl_sim INTERFACE)
 add_library(romrl::sim ALIAS romrl_sim)
@@ -75,17 +79,25 @@ endif()
 install(TARGETS romrl romrl_sim EXPORT romrlTargets)
 set(ROMRL_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/romrl)
 install(EXPORT romrlTargets NAMESPACE romrl:: DESTINATION ${ROMRL_CMAKE_DIR})
+set(ROMRL_INSTALL_DATA_DIR ${CMAKE_INSTALL_DATADIR}/romrl)
 configure_package_config_file(cmake/romrlConfig.cmake.in
-  "${CMAKE_CURRENT_BINARY_DIR}/romrlConfig.cmake" INSTALL_DESTINATION ${ROMRL_CMAKE_DIR})
+  "${CMAKE_CURRENT_BINARY_DIR}/romrlConfig.cmake" INSTALL_DESTINATION ${ROMRL_CMAKE_DIR}
+  PATH_VARS ROMRL_INSTALL_DATA_DIR)
 # Header-only: any architecture may consume it.
 write_basic_package_version_file("${CMAKE_CURRENT_BINARY_DIR}/romrlConfigVersion.cmake"
   COMPATIBILITY SameMinorVersion ARCH_INDEPENDENT)
 install(FILES "${CMAKE_CURRENT_BINARY_DIR}/romrlConfig.cmake"
               "${CMAKE_CURRENT_BINARY_DIR}/romrlConfigVersion.cmake"
               cmake/romrlDependencies.cmake
+              cmake/romrlInstances.cmake
         DESTINATION ${ROMRL_CMAKE_DIR})
 
 # --- tests, examples, benchmarks ---------------------------------------------
+include(romrlInstances)
+if(ROMRL_EXPLICIT_INSTANTIATION AND (ROMRL_BUILD_TESTS OR ROMRL_BUILD_EXAMPLES OR ROMRL_BUILD_BENCHMARKS))
+  romrl_add_instances(romrl_instances)
+  target_link_libraries(romrl_instances PRIVATE romrl_warnings)
+endif()
 include(romrlHelpers)
 if(ROMRL_BUILD_TESTS)
   enable_testing()

@@ -29,6 +29,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "romrl/core/explicit_instantiation.hpp"
 #include "romrl/control/walking/walking_controller.hpp"
 #include "romrl/env/environment.hpp"
 #include "romrl/env/observation.hpp"
@@ -137,6 +138,15 @@ class CassieWalkingEnv {
 };
 
 static_assert(Environment<CassieWalkingEnv<>>, "CassieWalkingEnv must model romrl::Environment");
+
+// The standard closed loop: springed Cassie simulated, fixed-spring OSC.
+ROMRL_EXTERN_TEMPLATE(class RomEmbedding<CassieModel<Springed>>)
+ROMRL_EXTERN_TEMPLATE(class RomEmbedding<CassieModel<FixedSpring>>)
+ROMRL_EXTERN_TEMPLATE(class control::OperationalSpaceController<CassieModel<FixedSpring>>)
+ROMRL_EXTERN_TEMPLATE(class control::WalkingController<CassieModel<FixedSpring>>)
+ROMRL_EXTERN_TEMPLATE(class CassieWalkingEnv<Simulator<Springed>, FixedSpring>)
+ROMRL_EXTERN_TEMPLATE(StepResult CassieWalkingEnv<romrl::Simulator<Springed>, FixedSpring>::step(
+    const Plan&, RolloutLog*, CassieWalkingEnv<romrl::Simulator<Springed>, FixedSpring>::NoObserver&&))
 
 }  // namespace romrl
 

@@ -23,6 +23,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "romrl/core/explicit_instantiation.hpp"
 #include "romrl/env/cassie_walking_env.hpp"
 #include "romrl/env/policies.hpp"
 #include "romrl/env/walk_options.hpp"
@@ -93,6 +94,11 @@ class WalkingLoop {
   Env env_;
   Planner& planner_;
 };
+
+ROMRL_EXTERN_TEMPLATE(class WalkingLoop<RomPlanner<LipMonomial2>>)
+ROMRL_EXTERN_TEMPLATE(WalkResult WalkingLoop<RomPlanner<LipMonomial2>>::run(
+    const PlannerTask&, const Eigen::Ref<const Eigen::VectorXd>&, RolloutLog*,
+    WalkingLoop<RomPlanner<LipMonomial2>>::NoObserver&&))
 
 }  // namespace romrl
 

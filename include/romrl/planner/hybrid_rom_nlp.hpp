@@ -21,6 +21,7 @@
 
 #include <vector>
 
+#include "romrl/core/explicit_instantiation.hpp"
 #include "romrl/planner/types.hpp"
 #include "romrl/rom/reduced_order_model.hpp"
 
@@ -142,6 +143,8 @@ class HybridRomNlp {
   int evaluations_ = 0;
   double callback_seconds_ = 0.0;
 };
+
+ROMRL_EXTERN_TEMPLATE(class HybridRomNlp<LipMonomial2>)
 
 }  // namespace romrl
 

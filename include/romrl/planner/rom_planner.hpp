@@ -10,6 +10,7 @@
 #include <memory>
 #include <vector>
 
+#include "romrl/core/explicit_instantiation.hpp"
 #include "romrl/planner/hybrid_rom_nlp.hpp"
 #include "romrl/planner/types.hpp"
 #include "romrl/rom/reduced_order_model.hpp"
@@ -83,6 +84,8 @@ class RomPlanner {
   Plan plan_, previous_;
   bool have_previous_ = false;
 };
+
+ROMRL_EXTERN_TEMPLATE(class RomPlanner<LipMonomial2>)
 
 }  // namespace romrl
 

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <utility>
 
+#include "romrl/core/explicit_instantiation.hpp"
 #include "romrl/rom/approximator.hpp"
 
 namespace romrl {
@@ -109,5 +110,7 @@ class ReducedOrderModel {
   A approx_;
   double max_abs_theta_;
 };
+
+ROMRL_EXTERN_TEMPLATE(class ReducedOrderModel<LipMonomial2>)
 
 }  // namespace romrl

@@ -19,6 +19,7 @@
 #include <limits>
 #include <string>
 
+#include "romrl/core/explicit_instantiation.hpp"
 #include "romrl/robot/cassie_model.hpp"
 #include "romrl/sim/rollout_log.hpp"
 
@@ -148,6 +149,8 @@ class Simulator {
   // RK4 stages.
   Eigen::VectorXd k1q_, k2q_, k3q_, k4q_, k1v_, k2v_, k3v_, k4v_, qs_, vs_, vSave_, gdv_;
 };
+
+ROMRL_EXTERN_TEMPLATE(class Simulator<Springed>)
 
 }  // namespace romrl
 
