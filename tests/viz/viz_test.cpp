@@ -148,6 +148,21 @@ TEST_CASE("recorder: a real walk at 100 frames per simulated second, with contac
   for (const auto& s : r.shapes) (s.kind == viz::Shape::Kind::Box ? boxes : capsules)++;
   CHECK(boxes == 3);      // the pelvis and both thighs (≥ 2 kg)
   CHECK(capsules >= 16);
+  // The achilles rods: thigh to heel spring on each leg, kept at the rod's length by the
+  // simulated closure, in every frame's poses.
+  REQUIRE(r.rods.size() == 2);
+  for (const viz::Rod& rod : r.rods) {
+    CHECK(r.bodyNames[std::size_t(rod.bodyA)].rfind("thigh_", 0) == 0);
+    CHECK(r.bodyNames[std::size_t(rod.bodyB)].rfind("heel_spring_", 0) == 0);
+    for (int f = 0; f < r.frames(); f += 7) {
+      auto world = [&](int b, const Eigen::Vector3f& p) {
+        const float* x = &r.pose[(std::size_t(f) * r.bodies() + std::size_t(b)) * 7];
+        const Eigen::Quaternionf q(x[3], x[4], x[5], x[6]);
+        return Eigen::Vector3f(Eigen::Vector3f(x[0], x[1], x[2]) + q * p);
+      };
+      CHECK((world(rod.bodyA, rod.a) - world(rod.bodyB, rod.b)).norm() == Approx(cassie::kAchillesLength).margin(2e-3));
+    }
+  }
   // The pelvis is up; a frame's poses are the model's kinematics.
   const int pelvis = r.followBody;
   for (int f = 0; f < r.frames(); ++f) CHECK(r.pose[(std::size_t(f) * r.bodies() + pelvis) * 7 + 2] > 0.8f);

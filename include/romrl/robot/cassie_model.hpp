@@ -31,6 +31,7 @@
 #include <string_view>
 #include <vector>
 
+#include "romrl/core/explicit_instantiation.hpp"
 #include "romrl/robot/cassie_constants.hpp"
 #include "romrl/robot/robot_model.hpp"
 #include "romrl/robot/urdf_error.hpp"
@@ -62,6 +63,16 @@ struct CassieWorkspace;  // a Simbody State plus per-state caches
 }  // namespace detail
 
 enum class Side { Left = 0, Right = 1 };
+
+// A closed kinematic loop's rod: a point of body A kept at `length` from a point of body B
+// (points in the bodies' frames; bodies as in pointPosition).
+struct RodAttachment {
+  int bodyA = -1;
+  Eigen::Vector3d pointA = Eigen::Vector3d::Zero();
+  int bodyB = -1;
+  Eigen::Vector3d pointB = Eigen::Vector3d::Zero();
+  double length = 0.0;
+};
 
 template <class Variant = Springed>
 class CassieModel {
@@ -116,6 +127,8 @@ class CassieModel {
   static Eigen::Vector3d toeFront() { return {cassie::kToeFront[0], cassie::kToeFront[1], cassie::kToeFront[2]}; }
   static Eigen::Vector3d toeRear() { return {cassie::kToeRear[0], cassie::kToeRear[1], cassie::kToeRear[2]}; }
   static Eigen::Vector3d toeMid() { return {cassie::kToeMid[0], cassie::kToeMid[1], cassie::kToeMid[2]}; }
+  // The leg's achilles rod (the four-bar closure): thigh point, heel-spring point, length.
+  const RodAttachment& achillesRod(Side s) const { return rods_[static_cast<int>(s)]; }
 
   // ---- constant properties (nv- or nu-sized) --------------------------------------
   double totalMass() const;
@@ -199,11 +212,16 @@ class CassieModel {
   std::shared_ptr<const detail::CassieSystem> sys_;
   int pelvis_ = -1;
   int toe_[2] = {-1, -1};
+  RodAttachment rods_[2];
   Eigen::VectorXd armature_, stiffness_, damping_, lower_, upper_, torqueLimit_, gear_;
   std::vector<int> actuatorV_;  // v index per actuator
 };
 
 using Cassie = CassieModel<Springed>;
 using CassieFixedSpring = CassieModel<FixedSpring>;
+
+// Compiled once in explicit-instantiation mode (romrl/core/explicit_instantiation.hpp).
+ROMRL_EXTERN_TEMPLATE(class CassieModel<Springed>)
+ROMRL_EXTERN_TEMPLATE(class CassieModel<FixedSpring>)
 
 }  // namespace romrl

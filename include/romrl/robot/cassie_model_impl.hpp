@@ -174,6 +174,8 @@ CassieModel<V>::CassieModel(const std::string& urdfPath) {
     const auto& pt = k == 0 ? cassie::kRodOnThighLeft : cassie::kRodOnThighRight;
     sys->rods[k].pThigh = {pt[0], pt[1], pt[2]};
     sys->rods[k].pHeel = {cassie::kRodOnHeelSpring[0], cassie::kRodOnHeelSpring[1], cassie::kRodOnHeelSpring[2]};
+    rods_[k] = {sys->rods[k].thighLink, sys->rods[k].pThigh, sys->rods[k].heelLink, sys->rods[k].pHeel,
+                cassie::kAchillesLength};
   }
   const double inf = std::numeric_limits<double>::infinity();
   armature_ = Eigen::VectorXd::Zero(kNv);

@@ -33,6 +33,15 @@ struct ContactPointDef {
   std::string name;
 };
 
+// A rod between two bodies (a four-bar's closure, e.g. Cassie's achilles rods): drawn as
+// a capsule from a point of body A to a point of body B, each in its body's frame.
+struct Rod {
+  int bodyA = 0, bodyB = 0;  // indices into Recording::bodyNames
+  Eigen::Vector3f a = Eigen::Vector3f::Zero(), b = Eigen::Vector3f::Zero();
+  float radius = 0.008f;
+  std::uint32_t colour = 0x5b6470;
+};
+
 // The controller's plan at one time: where the feet will land and the planned CoM path.
 struct PlanOverlay {
   double time = 0.0;                          // s: shown from this frame time on
@@ -44,6 +53,7 @@ struct Recording {
   std::vector<std::string> bodyNames;
   std::vector<Shape> shapes;
   std::vector<ContactPointDef> contacts;
+  std::vector<Rod> rods;
   int followBody = 0;                 // the body the camera follows (the pelvis)
   double incline = 0.0;               // rad: the ground plane, normal (sin i, 0, cos i) through the origin
   std::string title = "romrl replay";

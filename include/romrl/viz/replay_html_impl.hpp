@@ -101,6 +101,9 @@ inline std::string replayHtml(const Recording& r, const ReplayOptions& o) {
     if (s.body < 0 || s.body >= NB) throw std::invalid_argument("replayHtml: a shape's body index is out of range");
   for (const ContactPointDef& c : r.contacts)
     if (c.body < 0 || c.body >= NB) throw std::invalid_argument("replayHtml: a contact point's body index is out of range");
+  for (const Rod& d : r.rods)
+    if (d.bodyA < 0 || d.bodyA >= NB || d.bodyB < 0 || d.bodyB >= NB)
+      throw std::invalid_argument("replayHtml: a rod's body index is out of range");
 
   // Only the bodies something is drawn on travel.
   std::vector<int> slot(std::size_t(NB), -1), used;
@@ -109,6 +112,10 @@ inline std::string replayHtml(const Recording& r, const ReplayOptions& o) {
   };
   for (const Shape& s : r.shapes) use(s.body);
   for (const ContactPointDef& c : r.contacts) use(c.body);
+  for (const Rod& d : r.rods) {
+    use(d.bodyA);
+    use(d.bodyB);
+  }
   use(r.followBody);
   for (int b = 0; b < NB; ++b)
     if (slot[std::size_t(b)] >= 0) {
@@ -209,6 +216,19 @@ inline std::string replayHtml(const Recording& r, const ReplayOptions& o) {
     m += ",\"n\":";
     detail::jsonString(m, c.name);
     m += '}';
+  }
+  m += "],\"rods\":[";
+  for (std::size_t i = 0; i < r.rods.size(); ++i) {
+    const Rod& d = r.rods[i];
+    if (i) m += ',';
+    m += "{\"ba\":" + std::to_string(slot[std::size_t(d.bodyA)]) + ",\"bb\":" + std::to_string(slot[std::size_t(d.bodyB)]);
+    m += ",\"a\":";
+    detail::jsonVec(m, d.a, 3);
+    m += ",\"e\":";
+    detail::jsonVec(m, d.b, 3);
+    m += ",\"r\":";
+    detail::jsonNumber(m, d.radius);
+    m += ",\"c\":" + std::to_string(d.colour & 0xffffffu) + "}";
   }
   m += "],\"planCount\":" + std::to_string(r.plans.size());
   m += ",\"view\":{\"autoplay\":" + std::string(o.autoplay ? "true" : "false");

@@ -42,7 +42,7 @@ window.onerror = function (msg) {
 <label>speed <select id="speed"><option>0.1</option><option>0.25</option><option>0.5</option><option>1</option><option>2</option><option>4</option></select></label>
 <input id="scrub" type="range" min="0" max="0" value="0" step="1" title="scrub (arrow keys step a frame)">
 <span id="clock">t = 0.000 s</span>
-<label title="the camera follows the pelvis"><input id="follow" type="checkbox"> follow pelvis</label>
+<label title="the camera follows the pelvis and turns with its heading (mean of the last 0.5 s)"><input id="follow" type="checkbox"> follow pelvis</label>
 <label title="planned footsteps and CoM path"><input id="plan" type="checkbox"> plan</label>
 </div>
 <div id="status">loading</div>
@@ -114,6 +114,7 @@ function rgb(c, s, a) {
 var shapes = M.shapes.map(function (s) {
   return {box: s.k === 1, b: s.b, a: s.a, e: s.e, r: s.r, h: s.h, q: s.q, c: hex(s.c)};
 });
+var rods = (M.rods || []).map(function (d) { return {ba: d.ba, bb: d.bb, a: d.a, e: d.e, r: d.r, c: hex(d.c)}; });
 
 // ---- the pose at a time: frames interpolated (positions linear, quaternions nlerp) --------
 var pos = [], quat = [], touch = new Uint8Array(NC), com = [0, 0, 0], frame = 0;
@@ -141,6 +142,25 @@ function setPose(t) {
   com = [C[3 * frame], C[3 * frame + 1], C[3 * frame + 2]];
 }
 function world(b, p) { return add(pos[b], rot(quat[b], p)); }
+
+// The followed body's heading per frame (yaw of its x axis, unwrapped) and its running
+// sum: in follow mode the camera turns with the mean heading of the last 0.5 s, so it
+// follows a turn but not the pelvis's sway within a step.
+var HEADSUM = new Float64Array(F + 1);
+(function () {
+  var prev = 0;
+  for (var f = 0; f < F; f++) {
+    var k = (f * NB + M.follow) * 4, x = rot([Q[k], Q[k + 1], Q[k + 2], Q[k + 3]], [1, 0, 0]);
+    var h = Math.atan2(x[1], x[0]);
+    if (f > 0) { while (h - prev > Math.PI) h -= 2 * Math.PI; while (h - prev < -Math.PI) h += 2 * Math.PI; }
+    prev = h;
+    HEADSUM[f + 1] = HEADSUM[f] + h;
+  }
+})();
+function headingAt(f) {
+  var lo = frameAt(Math.max(0, T[f] - t0 - 0.5));
+  return (HEADSUM[f + 1] - HEADSUM[lo]) / (f + 1 - lo);
+}
 
 // ---- camera -------------------------------------------------------------------------
 var canvas = document.getElementById('view'), g = canvas.getContext('2d');
@@ -250,6 +270,20 @@ function line3(pts, style, width, dots) {
   g.stroke();
   if (dots) pts.forEach(function (p) { var q = proj(p); if (q) { g.fillStyle = style; g.beginPath(); g.arc(q[0], q[1], dots, 0, 7); g.fill(); } });
 }
+function capsule(items, A, B, r, c) {  // a shaded segment of radius r from A to B (world)
+  var a = proj(A), b = proj(B);
+  if (!a || !b) return;
+  var ax = norm(sub(B, A)), side = Math.sqrt(Math.max(0, 1 - Math.pow(dot(ax, light), 2)));
+  var lum = 0.55 + 0.5 * side, w = 2 * r * focal / (0.5 * (a[2] + b[2]));
+  items.push({z: 0.5 * (a[2] + b[2]), draw: function () {
+    g.lineCap = 'round';
+    g.beginPath(); g.moveTo(a[0], a[1]); g.lineTo(b[0], b[1]);
+    g.strokeStyle = rgb(c, 0.45); g.lineWidth = w + 2; g.stroke();
+    g.strokeStyle = rgb(c, lum); g.lineWidth = w; g.stroke();
+    g.beginPath(); g.moveTo(a[0] - 0.18 * w, a[1] - 0.18 * w); g.lineTo(b[0] - 0.18 * w, b[1] - 0.18 * w);
+    g.strokeStyle = rgb(c, lum * 1.25, 0.7); g.lineWidth = 0.3 * w; g.stroke();
+  }});
+}
 function drawRobot() {
   var items = [];
   shapes.forEach(function (s) {
@@ -270,20 +304,10 @@ function drawRobot() {
         }});
       });
     } else {
-      var A = world(s.b, s.a), B = world(s.b, s.e), a = proj(A), b = proj(B);
-      if (!a || !b) return;
-      var ax = norm(sub(B, A)), side = Math.sqrt(Math.max(0, 1 - Math.pow(dot(ax, light), 2)));
-      var lum = 0.55 + 0.5 * side, w = 2 * s.r * focal / (0.5 * (a[2] + b[2]));
-      items.push({z: 0.5 * (a[2] + b[2]), draw: function () {
-        g.lineCap = 'round';
-        g.beginPath(); g.moveTo(a[0], a[1]); g.lineTo(b[0], b[1]);
-        g.strokeStyle = rgb(s.c, 0.45); g.lineWidth = w + 2; g.stroke();
-        g.strokeStyle = rgb(s.c, lum); g.lineWidth = w; g.stroke();
-        g.beginPath(); g.moveTo(a[0] - 0.18 * w, a[1] - 0.18 * w); g.lineTo(b[0] - 0.18 * w, b[1] - 0.18 * w);
-        g.strokeStyle = rgb(s.c, lum * 1.25, 0.7); g.lineWidth = 0.3 * w; g.stroke();
-      }});
+      capsule(items, world(s.b, s.a), world(s.b, s.e), s.r, s.c);
     }
   });
+  rods.forEach(function (d) { capsule(items, world(d.ba, d.a), world(d.bb, d.e), d.r, d.c); });
   M.contacts.forEach(function (c, j) {
     var p = proj(world(c.b, c.p));
     if (!p) return;
@@ -331,6 +355,7 @@ function draw(t) {
   if (follow.checked) {
     var p = pos[M.follow];
     cam.target = [p[0], p[1], p[2] - 0.4];
+    cam.az = cam.azRel + headingAt(frame);
   }
   setCamera();
   var sky = g.createLinearGradient(0, 0, 0, H);
@@ -381,7 +406,8 @@ function redraw() { draw(cur); }
 function setPlaying(p) { playing = p; play.textContent = p ? 'Pause' : 'Play'; last = null; }
 play.onclick = function () { if (!playing && cur >= duration) cur = 0; setPlaying(!playing); };
 scrub.oninput = function () { cur = T[parseInt(scrub.value, 10)] - t0; redraw(); };
-follow.onchange = showPlan.onchange = redraw;
+showPlan.onchange = redraw;
+follow.onchange = function () { if (follow.checked) cam.azRel = cam.az - headingAt(frame); redraw(); };
 window.addEventListener('keydown', function (e) {
   if (e.key === ' ') { play.onclick(); e.preventDefault(); }
   if (e.key === 'ArrowRight' || e.key === 'ArrowLeft') {
@@ -405,7 +431,7 @@ canvas.addEventListener('pointermove', function (e) {
     var k = cam.dist * 0.0015;
     cam.target = add(cam.target, add(mul(right, -dx * k), mul(up, dy * k)));
   } else {
-    cam.az -= dx * 0.008;
+    if (follow.checked) cam.azRel -= dx * 0.008; else cam.az -= dx * 0.008;
     cam.el = Math.max(0.03, Math.min(1.55, cam.el + dy * 0.006));
   }
   redraw();
@@ -429,6 +455,7 @@ function tick(now) {
   }
   requestAnimationFrame(tick);
 }
+cam.azRel = cam.az - headingAt(frameAt(cur));  // the azimuth relative to the heading, when following
 if (!follow.checked) {  // a fixed camera looks at the start
   var p0 = [P[3 * M.follow], P[3 * M.follow + 1], P[3 * M.follow + 2]];
   cam.target = [p0[0], p0[1], p0[2] - 0.4];

@@ -97,6 +97,19 @@ class RolloutRecorder {
         rec_.shapes.push_back(f);
       }
     }
+    // The four-bar closures, where the model has them (CassieModel's achilles rods).
+    if constexpr (requires { { model.achillesRod(Side::Left) } -> std::convertible_to<const RodAttachment&>; }) {
+      for (Side s : {Side::Left, Side::Right}) {
+        const RodAttachment& r = model.achillesRod(s);
+        if (r.bodyA < 0 || r.bodyB < 0) continue;
+        Rod rod;
+        rod.bodyA = r.bodyA;
+        rod.bodyB = r.bodyB;
+        rod.a = r.pointA.template cast<float>();
+        rod.b = r.pointB.template cast<float>();
+        rec_.rods.push_back(rod);
+      }
+    }
   }
 
   // A contact point to mark (body index of the model, point in the body frame).
