@@ -3,17 +3,21 @@
 //
 //   evaluate --theta A.csv [--against B.csv] [--grid paper|coarse] [--plane stride-turning|stride-incline|both]
 //            [--workers N] --out DIR [--duration S] [--settle S] [--max-cells N] [--stride-values LIST] ...
+//   evaluate --theta A.csv --out DIR --replay-cell STRIDE,TURNING,INCLINE [--replay FILE.html]
 //
 // Writes DIR/cells.csv (A; B in DIR/against/cells.csv), DIR/summary.md, the single-model
 // landscapes DIR/landscape_<plane>.png (B: DIR/against/...), and with --against the ratio
 // maps DIR/compare_<plane>.png and DIR/comparison.csv. Resumable: rerun the same command
 // and only the cells missing from the CSV files run. docs/eval.md explains the outputs.
+// --replay-cell runs that one cell of A as the landscape does and writes its HTML replay
+// (default DIR/replay_<stride>_<turning>_<incline>.html) with the cell's verdict.
 // Exit status: 0 done, 1 an output could not be written, 2 bad arguments or θ file.
 #include <CLI/CLI.hpp>
 #include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -23,6 +27,7 @@
 
 #include "romrl/eval/compare.hpp"
 #include "romrl/eval/landscape.hpp"
+#include "romrl/viz/replay.hpp"
 
 using namespace romrl;
 using namespace romrl::eval;
@@ -66,7 +71,7 @@ int main(int argc, char** argv) {
   std::string thetaA, thetaB, grid = "paper", plane = "both", out;
   std::size_t workers = 0, maxCells = 0, progressEvery = 0;
   double duration = 10.0, settle = 6.0, strideTol = 0.05, turningTol = 0.10, turningFloor = 0.05;
-  std::string strideValues, turningValues, inclineValues, nameA, nameB;
+  std::string strideValues, turningValues, inclineValues, nameA, nameB, replayCell, replayFile;
   app.add_option("--theta", thetaA, "θ file of model A (90 values, LIP ⊕ monomials ≤ 2)")->required();
   app.add_option("--against", thetaB, "θ file of model B to compare A against (e.g. data/theta/theta0_lip_monomial2.csv)");
   app.add_option("--grid", grid, "task grid: paper (25 strides × 30 turning / 35 inclines) or coarse (the 176 training tasks)")
@@ -96,6 +101,9 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   app.add_option("--name-a", nameA, "label of A in figures and summary (default: file stem)");
   app.add_option("--name-b", nameB, "label of B (default: file stem)");
+  app.add_option("--replay-cell", replayCell,
+                 "run only this cell of A (STRIDE,TURNING,INCLINE: m, rad/s, rad) and write its HTML replay");
+  app.add_option("--replay", replayFile, "the replay file of --replay-cell (default DIR/replay_<cell>.html)");
   app.add_option("--progress-every", progressEvery, "progress line every N cells when not a terminal (0 = about 20 lines)")
       ->capture_default_str();
   try {
@@ -149,6 +157,68 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "evaluate: --against: %s\n", b.message.c_str());
       return 2;
     }
+  }
+  if (!replayFile.empty() && replayCell.empty()) {
+    std::fprintf(stderr, "evaluate: --replay needs --replay-cell (the cell to replay)\n");
+    return 2;
+  }
+  if (!replayCell.empty()) {
+    std::vector<double> v;
+    if (!parseList(replayCell, v, err) || v.size() != 3) {
+      std::fprintf(stderr, "evaluate: --replay-cell: %s\n",
+                   err.empty() ? "give STRIDE,TURNING,INCLINE (three numbers)" : err.c_str());
+      return 2;
+    }
+    CellTask cell;
+    cell.stride = v[0];
+    cell.turning = v[1];
+    cell.incline = v[2];
+    cell.plane = cell.incline != 0.0 ? Plane::StrideIncline : Plane::StrideTurning;
+    PlannerTask check = cellPlannerTask(cell, 0.8);
+    if (const std::string why = validateTask(check); !why.empty()) {
+      std::fprintf(stderr, "evaluate: --replay-cell: %s\n", why.c_str());
+      return 2;
+    }
+    if (replayFile.empty()) {
+      char name[128];
+      std::snprintf(name, sizeof name, "replay_%+.3f_%+.3f_%+.3f.html", cell.stride, cell.turning, cell.incline);
+      replayFile = (std::filesystem::path(out) / name).string();
+    }
+    std::error_code ec;
+    std::filesystem::create_directories(out, ec);
+    const Cassie model;
+    const CassieFixedSpring qpModel;
+    viz::RolloutRecorder<Cassie> rec(model);
+    rec.setTitle("Cassie, " + (nameA.empty() ? stemName(thetaA) : nameA) + ", one landscape cell");
+    rec.setTask(cellPlannerTask(cell, o.comHeight > 0.0 ? o.comHeight : referenceComHeight(model)));
+    WalkResult walk;
+    const CellResult c = runCell<Approx>(model, qpModel, a.values, cell, o, rec, &walk);
+    char verdict[256];
+    std::snprintf(verdict, sizeof verdict, "%s, %s%s, stride %.3f m, yaw rate %.3f rad/s", toString(c.outcome),
+                  c.periodic() ? "periodic" : "not periodic: ", c.periodic() ? "" : toString(c.check), c.stride,
+                  c.yaw_rate);
+    if (c.periodic()) {
+      const std::size_t n = std::strlen(verdict);
+      std::snprintf(verdict + n, sizeof verdict - n, ", cost %.0f N²m²/s", c.cost);
+    }
+    rec.setInfo("cell", std::string(c.viable ? "viable" : "not viable") + ", " +
+                            (c.periodic() ? std::string("periodic") : std::string("not periodic: ") + toString(c.check)));
+    char achieved[128];
+    std::snprintf(achieved, sizeof achieved, "stride %.3f m, %.3f rad/s", c.stride, c.yaw_rate);
+    rec.setInfo("achieved", achieved);
+    if (c.periodic()) rec.setInfo("cost", std::to_string(std::lround(c.cost)) + " N²m²/s");
+    try {
+      viz::writeReplayHtml(replayFile, rec.recording());
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "evaluate: %s\n", e.what());
+      return 1;
+    }
+    std::printf("cell stride %+.3f m, turning %+.3f rad/s, incline %+.3f rad: %s (%s)\n", cell.stride, cell.turning,
+                cell.incline, c.viable ? "viable" : "not viable", verdict);
+    if (!c.message.empty()) std::printf("  %s\n", c.message.c_str());
+    std::printf("replay: %s (%d frames over %.2f s)\n", replayFile.c_str(), rec.recording().frames(),
+                rec.recording().duration());
+    return 0;
   }
   if (nameA.empty()) nameA = stemName(thetaA);
   if (nameB.empty() && !thetaB.empty()) nameB = stemName(thetaB);

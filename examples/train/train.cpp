@@ -21,6 +21,7 @@
 #include <fstream>
 #include <memory>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <unistd.h>
@@ -32,6 +33,7 @@
 #include "romrl/learn/trainer.hpp"
 #include "romrl/optim.hpp"
 #include "romrl/rom.hpp"
+#include "romrl/viz/walk_replay.hpp"
 #ifdef ROMRL_WITH_MPI
 #include "romrl/learn/mpi/mpi_evaluator.hpp"
 #endif
@@ -136,7 +138,34 @@ struct Run {
   bool quiet = false;
   bool compare = true;
   bool warmupStudy = false;
+  int replayGeneration = -1;                    // ≥ 0: write that generation's replay and exit
+  std::vector<double> replayTask{0.1, 0.0, 0.0};  // stride, turning rate, incline
+  std::string replayFile;                       // default OUT/replay/gen_<g>.html
 };
+
+// The best θ of one generation (OUT/theta/gen_<g>.csv) walking one task for a training
+// episode, as a self-contained HTML replay (docs/replay.md).
+template <class A>
+int writeGenerationReplay(const Run& run, const WalkOptions& wo, PlannerTask task) {
+  const std::string g = std::to_string(run.replayGeneration);
+  const std::string thetaPath = run.out + "/theta/gen_" + g + ".csv";
+  const ThetaFile tf = readThetaCsv(thetaPath, {ReducedOrderModel<A>::kParameters});
+  if (!tf.ok()) {
+    std::fprintf(stderr, "train: --replay-generation: %s\n", tf.message.c_str());
+    return 2;
+  }
+  task.stride_length = run.replayTask[0];
+  task.turning_rate = run.replayTask[1];
+  task.ground_incline = run.replayTask[2];
+  const std::string path = run.replayFile.empty() ? run.out + "/replay/gen_" + g + ".html" : run.replayFile;
+  std::error_code ec;
+  if (const auto dir = std::filesystem::path(path).parent_path(); !dir.empty()) std::filesystem::create_directories(dir, ec);
+  const WalkResult r = viz::writeWalkReplay<A>(path, tf.values, task, wo, "Cassie, generation " + g + "'s best θ (" + run.out + ")");
+  std::printf("replay: %s (generation %s, stride %+.2f m, turning %+.2f rad/s, incline %+.2f rad, %.1f s: %s)\n",
+              path.c_str(), g.c_str(), task.stride_length, task.turning_rate, task.ground_incline, wo.duration,
+              r.walked() ? "walked" : r.message.c_str());
+  return 0;
+}
 
 template <class A>
 int train(const Run& run, int ranks, bool useMpi) {
@@ -154,6 +183,7 @@ int train(const Run& run, int ranks, bool useMpi) {
   WalkOptions wo;
   wo.warmup = cfg.warmup;
   wo.duration = cfg.warmup + cfg.episodeSteps * wo.plannerPeriod;
+  if (run.replayGeneration >= 0) return writeGenerationReplay<A>(run, wo, taskTemplate);
   const int nWorkers = run.workers > 0 ? run.workers : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   learn::RolloutWorkers<Env, Pol> workers(
       nWorkers, [&] { return std::make_unique<Env>(model, qpModel, wo); },
@@ -354,6 +384,12 @@ int main(int argc, char** argv) {
   app.add_flag("--quiet", run.quiet, "no per-generation lines");
   bool noCompare = false;
   app.add_flag("--no-compare", noCompare, "skip the final learned-vs-θ0 rollouts");
+  auto* rg = app.add_option("--replay-generation", run.replayGeneration,
+                             "with --resume DIR: write an HTML replay of generation G's best θ (DIR/theta/gen_G.csv) "
+                             "walking --replay-task for one episode, and exit");
+  std::string replayTask = "0.1,0,0";
+  app.add_option("--replay-task", replayTask, "the replay's task: STRIDE,TURNING,INCLINE (m, rad/s, rad)");
+  app.add_option("--replay", run.replayFile, "the replay file (default DIR/replay/gen_<G>.html)");
   app.add_flag("--warmup-study", run.warmupStudy, "print the LIP's returns on the initial tasks for warm-ups of 1, 2, 3, 5 s and exit");
   try {
     app.parse(argc, argv);
@@ -363,10 +399,35 @@ int main(int argc, char** argv) {
     return code == 0 ? 0 : 2;
   }
   run.compare = !noCompare;
+
   auto fail = [&](const std::string& msg) {
     if (rank == 0) std::fprintf(stderr, "train: %s\n", msg.c_str());
     return 2;
   };
+  if (rg->count()) {
+    if (resumeDir.empty()) return fail("--replay-generation needs --resume DIR (the run to replay)");
+    if (run.replayGeneration < 0) return fail("--replay-generation must be >= 0");
+    std::vector<double> v;
+    std::stringstream ss(replayTask);
+    std::string item;
+    while (std::getline(ss, item, ',')) {
+      char* end = nullptr;
+      const double x = std::strtod(item.c_str(), &end);
+      if (item.empty() || *end != '\0' || !std::isfinite(x)) v.clear(), v.push_back(NAN);
+      else v.push_back(x);
+    }
+    PlannerTask t;
+    if (v.size() == 3 && std::isfinite(v[0])) {
+      t.stride_length = v[0];
+      t.turning_rate = v[1];
+      t.ground_incline = v[2];
+    }
+    const std::string why = v.size() == 3 && std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2])
+                                ? validateTask(t)
+                                : "give STRIDE,TURNING,INCLINE (three numbers)";
+    if (!why.empty()) return fail("--replay-task '" + replayTask + "': " + why);
+    run.replayTask = v;
+  }
   // Settings: defaults ← --paper ← --config / the resumed run's config.json ← flags.
   const TrainConfig fromFlags = cfg;
   TrainConfig base;

@@ -334,6 +334,24 @@ TEST_CASE("landscape runner: a tiny grid of real rollouts, deterministic across 
   CHECK(back.cells[1].stride == Approx(r1.cells[1].stride).epsilon(1e-5));
 }
 
+TEST_CASE("runCell: one cell, with an observer attached, is the landscape's row for it", "[eval][rollout]") {
+  const Eigen::VectorXd theta = ReducedOrderModel<LipMonomial2>::lipTheta();
+  const std::string d = tempDir("cell");
+  LandscapeOptions o = tinyGrid(3.0, 1);
+  const LandscapeRun run = runLandscape(theta, d, o);
+  REQUIRE(run.ok());
+  const Cassie model;
+  const CassieFixedSpring qpModel;
+  int ticks = 0;
+  WalkResult walk;
+  const CellResult c = runCell(model, qpModel, theta, run.cells[1].task, o,
+                               [&](double, Cassie::Data&, const auto&) { ++ticks; }, &walk);
+  CHECK(ticks == walk.ticks);
+  CHECK(ticks >= 2900);
+  // Same row, byte for byte: the observer only reads.
+  CHECK(cellsCsvRow(c) == cellsCsvRow(run.cells[1]));
+}
+
 TEST_CASE("landscape runner: resumes, runs nothing twice, recovers from a torn last line", "[eval][rollout]") {
   const Eigen::VectorXd theta = ReducedOrderModel<LipMonomial2>::lipTheta();
   const std::string d = tempDir("resume");

@@ -22,6 +22,12 @@ if(TARGET train)
     set_tests_properties(train_cli_${_name} PROPERTIES TIMEOUT 120 LABELS train)
   endforeach()
 
+  # A generation's best θ as an HTML replay (one real 1 s episode).
+  add_test(NAME train_cli_replay_generation
+           COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:train> -DOUT=${CMAKE_CURRENT_BINARY_DIR}
+                   -DTHETA=${PROJECT_SOURCE_DIR}/data/theta/theta0_lip_monomial2.csv -P ${_here}/replay_generation.cmake)
+  set_tests_properties(train_cli_replay_generation PROPERTIES TIMEOUT 300 LABELS train)
+
   # 2 MPI ranks × 1 thread give the same run as 1 process × 2 threads (real rollouts,
   # 2 generations of 6 candidates, 1 s episodes).
   if(TARGET romrl_mpi AND MPIEXEC_EXECUTABLE)

@@ -25,6 +25,7 @@
 #include <mutex>
 #include <string>
 #include <unordered_map>
+#include <utility>
 #include <vector>
 
 #include "romrl/core/thread_pool.hpp"
@@ -101,6 +102,34 @@ inline CellResult makeCellResult(const CellTask& t, const std::string& hash, con
   return out;
 }
 
+// The planner task of a cell: its stride, turning rate and incline at the CoM height.
+inline PlannerTask cellPlannerTask(const CellTask& c, double comHeight) {
+  PlannerTask task;
+  task.stride_length = c.stride;
+  task.turning_rate = c.turning;
+  task.ground_incline = c.incline;
+  task.com_height = comHeight;
+  return task;
+}
+
+// One cell exactly as runLandscape runs it (same walk, task and verdict), with an observer
+// of the control ticks, observer(t, simData, controller): e.g. a viz::RolloutRecorder, to
+// watch a cell (evaluate --replay-cell). `walk` (optional) receives the raw rollout.
+template <class Approx = LipMonomial2, class Observer>
+CellResult runCell(const Cassie& model, const CassieFixedSpring& qpModel, const Eigen::VectorXd& theta,
+                   const CellTask& cell, const LandscapeOptions& opt, Observer&& observer,
+                   WalkResult* walk = nullptr) {
+  WalkOptions w = opt.walk;
+  w.settleTime = opt.viability.settle_time;
+  RomPlanner<Approx> planner(ReducedOrderModel<Approx>{}, walkingPlannerOptions(w.controller));
+  WalkingLoop<RomPlanner<Approx>> loop(model, qpModel, planner, w);
+  const double comHeight = opt.comHeight > 0.0 ? opt.comHeight : referenceComHeight(model);
+  const WalkResult r = loop.run(cellPlannerTask(cell, comHeight), theta, nullptr, std::forward<Observer>(observer));
+  CellResult c = makeCellResult(cell, thetaHash(theta), r, w.duration, opt.viability);
+  if (walk) *walk = r;
+  return c;
+}
+
 template <class Approx = LipMonomial2>
 LandscapeRun runLandscape(const Eigen::VectorXd& theta, const std::string& dir, const LandscapeOptions& opt) {
   namespace fs = std::filesystem;
@@ -165,12 +194,7 @@ LandscapeRun runLandscape(const Eigen::VectorXd& theta, const std::string& dir, 
         loops[w] = std::make_unique<Loop>(model, qpModel, *planners[w], walk);
       }
       const std::size_t i = todo[k];
-      PlannerTask task;
-      task.stride_length = grid[i].stride;
-      task.turning_rate = grid[i].turning;
-      task.ground_incline = grid[i].incline;
-      task.com_height = comHeight;
-      const WalkResult r = loops[w]->run(task, theta);
+      const WalkResult r = loops[w]->run(cellPlannerTask(grid[i], comHeight), theta);
       CellResult c = makeCellResult(grid[i], hash, r, walk.duration, opt.viability);
       const std::string row = cellsCsvRow(c);
       std::lock_guard<std::mutex> lock(mutex);
