@@ -1,4 +1,4 @@
-// Training throughput: rollouts per second per core for the default episode (2 s warm-up
+// Training throughput: rollouts per second per core for the default episode (1 s warm-up
 // + 100 scored steps of the LIP policy on the initial tasks), the parallel efficiency of
 // 1 and 2 worker threads, seconds per generation at N_γ = 3 and 17 (λ = 17), and the
 // projected wall time of the paper's experiment (1857 generations, curriculum grown to
@@ -41,8 +41,8 @@ double comHeight() {
 
 WalkOptions defaultEpisode() {
   WalkOptions o;
-  o.warmup = 2.0;
-  o.duration = 2.0 + 100 * o.plannerPeriod;
+  o.warmup = 1.0;  // train's default (docs/learning.md, the warm-up study)
+  o.duration = o.warmup + 100 * o.plannerPeriod;
   return o;
 }
 

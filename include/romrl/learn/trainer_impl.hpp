@@ -221,6 +221,7 @@ TrainResult Trainer<O, Env, Pol>::train(Evaluator& evaluator, Callbacks&&... cal
     const std::size_t lambda = static_cast<std::size_t>(thetas.cols()), nt = tasks.size();
     results.assign(lambda * nt, RolloutResult{});
     evaluator.evaluate(thetas, tasks, results, [&](std::size_t done, std::size_t total) {
+      (void)done, (void)total;  // unused without callbacks
       (detail::callOnRollout(callbacks, done, total), ...);
     });
     if (stop_ && stop_->load()) {
