@@ -243,8 +243,9 @@ class JointTracking : public TrackingObjective<Model> {
   int qi_, vi_;
 };
 
-// The ROM coordinates y = CoM − stance mid-contact (pelvis-yaw frame, mirrored for
-// right stance), through RomEmbedding: ÿ = J v̇ + J̇v exactly.
+// The ROM coordinates y = CoM − stance mid-contact (pelvis-yaw frame, or the walking
+// direction's with a frame yaw offset; mirrored for right stance), through RomEmbedding:
+// ÿ = J v̇ + J̇v exactly.
 template <KinematicModel Model>
 class RomTracking : public TrackingObjective<Model> {
  public:
@@ -253,19 +254,47 @@ class RomTracking : public TrackingObjective<Model> {
         ed_(embedding_.makeData()) {}
   void setStance(Stance s) { stance_ = s; }
   Stance stance() const { return stance_; }
+  // Tracks y in a frame yawed by −offset from the pelvis (the walking direction of a
+  // turned pelvis, PlannerTask::pelvis_yaw_offset): y_w = R_z(offset)·y_p, likewise ẏ, J
+  // and J̇v (exact for a constant offset). 0 = the pelvis-yaw frame (untouched, bit for bit).
+  void setFrameYawOffset(double offset) { frameYawOffset_ = offset; }
+  double frameYawOffset() const { return frameYawOffset_; }
+  // A pelvis-yaw-frame ROM vector (mirrored for the stance) in the tracking frame.
+  Eigen::Vector3d inTrackingFrame(Eigen::Vector3d v) const {
+    if (frameYawOffset_ != 0.0) rotate(v.x(), v.y());
+    return v;
+  }
   const RomEmbedding<Model>& embedding() const { return embedding_; }
   const EmbeddingData& embeddingData() const { return ed_; }
   void evaluate(const Model& /*model*/, typename Model::Data& data) override {
     embedding_.compute(data, stance_, ed_);
+    if (frameYawOffset_ != 0.0) toWalkingFrame();
     this->Jmut() = ed_.J;
     this->JdotVmut() = ed_.JdotV;
     this->setErrors(this->desiredValue() - ed_.y, this->desiredVelocity() - ed_.ydot);
   }
 
  private:
+  // (x, y) → R_z(offset)·(x, y) in unmirrored coordinates: unmirror (right stance),
+  // rotate, mirror.
+  void rotate(double& x, double& y) const {
+    const double sg = stance_ == Stance::Right ? -1.0 : 1.0;
+    const double c = std::cos(frameYawOffset_), s = std::sin(frameYawOffset_);
+    const double yu = sg * y;
+    const double xr = c * x - s * yu, yr = s * x + c * yu;
+    x = xr;
+    y = sg * yr;
+  }
+  void toWalkingFrame() {
+    rotate(ed_.y.x(), ed_.y.y());
+    rotate(ed_.ydot.x(), ed_.ydot.y());
+    rotate(ed_.JdotV.x(), ed_.JdotV.y());
+    for (Eigen::Index j = 0; j < ed_.J.cols(); ++j) rotate(ed_.J(0, j), ed_.J(1, j));
+  }
   RomEmbedding<Model> embedding_;
   EmbeddingData ed_;
   Stance stance_ = Stance::Left;
+  double frameYawOffset_ = 0.0;
 };
 
 }  // namespace romrl::control

@@ -225,25 +225,18 @@ QpStatus WalkingController<Model>::update(double t, typename Model::Data& data) 
   const bool single = g.stance != StanceFoot::kBoth;
   const WalkingGains& gains = settings_.gains;
 
-  // ROM: the plan's CoM trajectory in the mode's coordinates.
+  // ROM: the plan's CoM trajectory in the mode's coordinates. With a turned pelvis the
+  // plan is in the walking-direction frame, and so is the tracking: the OSC's lateral
+  // freedom (W_y = 0) is then lateral to the walk, as with the pelvis straight.
   rom_->setStance(stance);
+  rom_->setFrameYawOffset(pelvisYawOffset(t));
   int mode = 0;
   tick_.planUsed = planModeFor(t, stance, mode);
   if (tick_.planUsed) {
-    RomSample r = plan_.rom(t);
-    if (const double off = pelvisYawOffset(plan_.startTime()); off != 0.0) {
-      // The plan is in the walking-direction frame of its start: back to the pelvis-yaw frame.
-      const double sg = stanceSign(r.stance);
-      const Eigen::Matrix3d R = yawRotation(-off);
-      for (Eigen::Vector3d* v : {&r.y, &r.ydot, &r.yddot}) {
-        v->y() *= sg;
-        *v = R * *v;
-        v->y() *= sg;
-      }
-    }
+    const RomSample r = plan_.rom(t);
     if (r.stance == stance) rom_->setDesired(r.y, r.ydot, r.yddot);
   } else if (!plan_.usable()) {
-    rom_->setDesired(rom_->embedding().position(data, stance));
+    rom_->setDesired(rom_->inTrackingFrame(rom_->embedding().position(data, stance)));
   }
   rom_->setRatio(single ? phaseRamp(g.phase, gains.romRampFrom, 1.0, gains.rampFraction) : 1.0);
 
