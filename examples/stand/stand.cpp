@@ -81,7 +81,7 @@ int main(int argc, char** argv) {
   romrl::examples::useDefaults(app);
   app.add_option("--time", a.time, "simulated time, s")->check(romrl::examples::range(0.0, 3600.0));
   app.add_option("--incline", a.incline, "ground incline, rad (positive = downhill)")
-      ->check(romrl::examples::range(-0.6, 0.6));
+      ->check(romrl::examples::range(-romrl::PlannerTask::kMaxIncline, romrl::PlannerTask::kMaxIncline));
   app.add_option("--dt", a.dt, "simulator time step, s")->check(romrl::examples::range(1e-6, 0.01));
   app.add_option("--csv", a.csv, "rollout CSV file ('' = none)")->type_name("FILE");
   app.add_option("--rate", a.rate, "CSV rows per simulated second, Hz")->check(romrl::examples::range(0.1, 1e6));

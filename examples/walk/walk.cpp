@@ -9,7 +9,8 @@
 // --theta: a CSV of the 90 parameters of LIP ⊕ monomials ≤ 2 (default θ0 = the LIP).
 // Prints per step the achieved vs desired stride, the side step, pelvis height, pelvis
 // yaw vs desired, and the torque cost; then a summary and the time per stage.
-// Exit status: 0 walked the whole duration, 1 fell or diverged, 2 bad arguments.
+// Exit status: 0 walked the whole duration, 1 fell or diverged, 2 bad arguments, 3 an
+// output file could not be written.
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -28,7 +29,7 @@ namespace {
 
 using Approx = LipMonomial2;
 
-constexpr double kMaxIncline = 0.6;  // rad: the training grid's steepest slope
+constexpr double kMaxIncline = PlannerTask::kMaxIncline;  // rad: the one limit of the planner task
 
 struct Args {
   examples::ThetaArgument theta;
@@ -110,7 +111,7 @@ int parse(int argc, char** argv, Args& a) {
   a.walk.duration = 10.0;
   CLI::App app{"Cassie walks one task with the ROM planner in the closed loop (simulator <-> OSC at 1 kHz, planner at "
                "20 Hz) and reports every step.\nExit status: 0 walked the whole duration, 1 fell or diverged, 2 bad "
-               "arguments.",
+               "arguments, 3 an output file could not be written.",
                "walk"};
   examples::useDefaults(app);
   const auto finite = examples::finite();
@@ -284,6 +285,7 @@ int walkOn(const Args& a, const Cassie& model, const CassieFixedSpring& qpModel,
   };
   const bool observed = !a.replay.empty() || a.trace > 0.0 || tracePlans;
   const WalkResult r = observed ? loop.run(a.task, theta, logPtr, observe) : loop.run(a.task, theta, logPtr);
+  bool writeFailed = false;  // any output file that could not be written
   if (!a.replay.empty()) {
     rec.setInfo("outcome", r.walked() ? "walked" : r.message);
     rec.setInfo("simulator", a.simulator);
@@ -292,6 +294,7 @@ int walkOn(const Args& a, const Cassie& model, const CassieFixedSpring& qpModel,
       std::printf("replay: %s\n", a.replay.c_str());
     } catch (const std::exception& e) {
       std::fprintf(stderr, "walk: %s\n", e.what());
+      writeFailed = true;
     }
   }
 
@@ -329,17 +332,29 @@ int walkOn(const Args& a, const Cassie& model, const CassieFixedSpring& qpModel,
     std::printf("time: %.3f s, nothing simulated\n", st.total);
   if (!a.log_file.empty() && log.rows() == 0) std::fprintf(stderr, "walk: --log records rows of the project's simulator only\n");
   else if (!a.log_file.empty()) {
-    if (!log.writeCsv(a.log_file)) std::fprintf(stderr, "walk: cannot write %s\n", a.log_file.c_str());
-    else std::printf("log: %zu rows in %s\n", log.rows(), a.log_file.c_str());
+    if (!log.writeCsv(a.log_file)) {
+      std::fprintf(stderr, "walk: cannot write %s\n", a.log_file.c_str());
+      writeFailed = true;
+    } else std::printf("log: %zu rows in %s\n", log.rows(), a.log_file.c_str());
   }
-  if (!a.steps_file.empty() && !writeSteps(a.steps_file, r))
+  if (!a.steps_file.empty() && !writeSteps(a.steps_file, r)) {
     std::fprintf(stderr, "walk: cannot write %s\n", a.steps_file.c_str());
+    writeFailed = true;
+  }
+  if (writeFailed) return 3;
   return r.walked() ? 0 : 1;
 }
 
 int main(int argc, char** argv) {
   Args a;
   if (const int rc = parse(argc, argv, a); rc >= 0) return rc;
+  if (!a.replay.empty()) {  // fail before the walk, not after it
+    std::ofstream probe(a.replay, std::ios::app);
+    if (!probe) {
+      std::fprintf(stderr, "walk: --replay: cannot write '%s'\n", a.replay.c_str());
+      return 2;
+    }
+  }
   // A bad θ file has already stopped the parse with readThetaCsv's message.
   Eigen::VectorXd theta = ReducedOrderModel<Approx>::lipTheta();
   if (!a.theta.path.empty()) theta = a.theta.file.values;
