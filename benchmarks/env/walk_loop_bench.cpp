@@ -11,6 +11,7 @@
 
 #include "romrl/env.hpp"
 #include "romrl/rom.hpp"
+#include "support/cassie_models.hpp"
 
 using namespace romrl;
 
@@ -19,8 +20,8 @@ namespace {
 using Rom = LipMonomial2;
 
 void BM_WalkLoop(benchmark::State& state) {
-  static const Cassie simModel;
-  static const CassieFixedSpring qpModel;
+  const Cassie& simModel = romrl::testing::springed();
+  const CassieFixedSpring& qpModel = romrl::testing::fixedSpring();
   const double stride = static_cast<double>(state.range(0)) / 100.0;
   WalkOptions o;
   o.duration = 10.0;

@@ -115,9 +115,6 @@ void BM_Plan(benchmark::State& state) {
   opt.n_step = static_cast<int>(state.range(0));
   opt.knots_per_mode = static_cast<int>(state.range(1));
   opt.solver.time_limit = 1.0;  // measure the solve, not the cap
-  if (const char* e = std::getenv("ROMRL_OBJ_SCALE")) opt.solver.objective_scale = std::atof(e);
-  if (const char* e = std::getenv("ROMRL_FTOL")) opt.solver.ftol_rel = std::atof(e);
-  if (const char* e = std::getenv("ROMRL_XTOL")) opt.solver.xtol_rel = std::atof(e);
   const Eigen::VectorXd theta = benchTheta(state.range(2) != 0);
   const bool warm = state.range(3) != 0;
   RomPlanner<LipMonomial2> planner(ReducedOrderModel<LipMonomial2>{}, opt);

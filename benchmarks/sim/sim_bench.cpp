@@ -7,19 +7,14 @@
 
 #include "romrl/core/timer.hpp"
 #include "romrl/sim.hpp"
+#include "support/cassie_models.hpp"
 
 using namespace romrl;
 
 namespace {
 
-const Cassie& springed() {
-  static const Cassie m;
-  return m;
-}
-const CassieFixedSpring& fixedSpring() {
-  static const CassieFixedSpring m;
-  return m;
-}
+using romrl::testing::springed;
+using romrl::testing::fixedSpring;
 
 struct Choice {
   const char* name;

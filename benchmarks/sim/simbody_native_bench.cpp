@@ -11,15 +11,13 @@
 #include "romrl/core/timer.hpp"
 #include "romrl/sim.hpp"
 #include "romrl/sim/simbody_native.hpp"
+#include "support/cassie_models.hpp"
 
 using namespace romrl;
 
 namespace {
 
-const Cassie& model() {
-  static const Cassie m;
-  return m;
-}
+using romrl::testing::springed;
 
 double threadCpuSeconds() {
   timespec ts{};
@@ -77,7 +75,7 @@ void report(benchmark::State& st, Sim& sim, Outcome o, double T, double cpu, dou
 }
 
 void native(benchmark::State& st, const NativeSetting& c) {
-  const auto& m = model();
+  const auto& m = springed();
   SimulatorOptions project;
   project.incline = c.incline;
   SimbodyNativeOptions opt = c.likeForLike ? SimbodyNativeOptions::likeForLike(project, c.accuracy) : SimbodyNativeOptions{};
@@ -111,7 +109,7 @@ void native(benchmark::State& st, const NativeSetting& c) {
 // The project's default Simulator (linearly implicit Euler, 1 ms, Kelvin-Voigt,
 // v_t0 = 1 mm/s), as the baseline of the same binary and run.
 void baseline(benchmark::State& st, double incline) {
-  const auto& m = model();
+  const auto& m = springed();
   SimulatorOptions opt;
   opt.incline = incline;
   Simulator<> sim(m, opt);

@@ -17,27 +17,18 @@
 #include "romrl/learn/rollout_evaluator.hpp"
 #include "romrl/learn/rollout_workers.hpp"
 #include "romrl/rom.hpp"
+#include "support/cassie_models.hpp"
 
 using namespace romrl;
 
 namespace {
 
+using romrl::testing::springed;
+using romrl::testing::fixedSpring;
+
 using Env = CassieWalkingEnv<>;
 using Pol = RomPolicy<LipMonomial2>;
 using Rom = ReducedOrderModel<LipMonomial2>;
-
-const Cassie& springed() {
-  static const Cassie m;
-  return m;
-}
-const CassieFixedSpring& fixedSpring() {
-  static const CassieFixedSpring m;
-  return m;
-}
-double comHeight() {
-  static const double h = referenceComHeight(springed());
-  return h;
-}
 
 WalkOptions defaultEpisode() {
   WalkOptions o;
@@ -52,7 +43,7 @@ std::vector<PlannerTask> initialTasks(int n) {
   std::vector<PlannerTask> t(static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i) {
     t[static_cast<std::size_t>(i)].stride_length = strides[i % 4];
-    t[static_cast<std::size_t>(i)].com_height = comHeight();
+    t[static_cast<std::size_t>(i)].com_height = romrl::testing::referenceHeight();
   }
   return t;
 }

@@ -20,6 +20,7 @@
 
 #include "romrl/core/timer.hpp"
 #include "romrl/sim.hpp"
+#include "support/statistics.hpp"
 
 using namespace romrl;
 using namespace romrl::control;
@@ -73,11 +74,7 @@ OscFormulation formulationArg(const benchmark::State& state) {
   return state.range(0) != 0 ? OscFormulation::Reduced : OscFormulation::Full;
 }
 
-double percentile(std::vector<double> x, double p) {
-  if (x.empty()) return 0.0;
-  std::sort(x.begin(), x.end());
-  return x[static_cast<std::size_t>(p * static_cast<double>(x.size() - 1))];
-}
+using romrl::testing::percentile;
 
 void BM_OscStandTick(benchmark::State& state) {
   Stand s(formulationArg(state));

@@ -9,22 +9,17 @@
 #include "romrl/env.hpp"
 #include "romrl/rom.hpp"
 #include "support/alloc_counter.hpp"
+#include "support/cassie_models.hpp"
 
 using namespace romrl;
 
 namespace {
 
+using romrl::testing::springed;
+using romrl::testing::fixedSpring;
+
 using Rom = LipMonomial2;
 using Loop = WalkingLoop<RomPlanner<Rom>>;
-
-const Cassie& springed() {
-  static const Cassie m;
-  return m;
-}
-const CassieFixedSpring& fixedSpring() {
-  static const CassieFixedSpring m;
-  return m;
-}
 
 WalkResult walk(PlannerTask task, double duration, WalkOptions o = {}) {
   o.duration = duration;

@@ -13,6 +13,7 @@
 
 #include "romrl/eval/compare.hpp"
 #include "romrl/eval/landscape.hpp"
+#include "support/cassie_models.hpp"
 
 using namespace romrl;
 using namespace romrl::eval;
@@ -387,8 +388,8 @@ TEST_CASE("landscape runner: resumes, runs nothing twice, recovers from a torn l
 
 TEST_CASE("judgeRollout on a real 6 s LIP walk: straight 0.1 m is periodic and viable, its cost is Σ uᵀu dt per second",
           "[eval][rollout]") {
-  static const Cassie model;
-  static const CassieFixedSpring qpModel;
+  const Cassie& model = romrl::testing::springed();
+  const CassieFixedSpring& qpModel = romrl::testing::fixedSpring();
   WalkOptions wo;
   wo.duration = 6.0;
   RomPlanner<LipMonomial2> planner(ReducedOrderModel<LipMonomial2>{}, walkingPlannerOptions(wo.controller));
@@ -419,8 +420,8 @@ TEST_CASE("judgeRollout on a real 6 s LIP walk: straight 0.1 m is periodic and v
 }
 
 TEST_CASE("turned pelvis: the pelvis holds heading + offset while the walk goes on straight ahead", "[eval][rollout]") {
-  static const Cassie model;
-  static const CassieFixedSpring qpModel;
+  const Cassie& model = romrl::testing::springed();
+  const CassieFixedSpring& qpModel = romrl::testing::fixedSpring();
   WalkOptions wo;
   wo.duration = 5.0;
   RomPlanner<LipMonomial2> planner(ReducedOrderModel<LipMonomial2>{}, walkingPlannerOptions(wo.controller));

@@ -10,6 +10,7 @@
 
 #include "optim/functions.hpp"
 #include "romrl/optim.hpp"
+#include "support/statistics.hpp"
 #include "support/alloc_counter.hpp"
 
 using namespace romrl::optim;
@@ -34,10 +35,7 @@ std::uint64_t evalsToTarget(CmaEs<>& es, const F& f, double target = 1e-8) {
   return 0;
 }
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
-}
+using romrl::testing::median;
 
 // A deterministic function of x, used to inject failures reproducibly.
 std::uint64_t hashOf(const Eigen::VectorXd& x) {

@@ -7,15 +7,13 @@
 
 #include "romrl/sim.hpp"
 #include "support/alloc_counter.hpp"
+#include "support/cassie_models.hpp"
 
 using namespace romrl;
 
 namespace {
 
-const Cassie& model() {
-  static const Cassie m;
-  return m;
-}
+using romrl::testing::springed;
 
 // An independent reading of the URDF (plain text, no urdfdom): per link mass and CoM,
 // per joint parent, child and origin, for the forward kinematics of the zero pose.
@@ -55,7 +53,7 @@ Eigen::Matrix3d rpy(const Eigen::Vector3d& a) {
 }  // namespace
 
 TEST_CASE("mass and CoM of the zero pose match an independent sum over the URDF links", "[robot]") {
-  const auto& m = model();
+  const auto& m = springed();
   const RawUrdf raw = readRaw(Cassie::defaultUrdfPath());
   REQUIRE(raw.links.size() == 23);
   double mass = 0;
@@ -89,7 +87,7 @@ TEST_CASE("mass and CoM of the zero pose match an independent sum over the URDF 
 }
 
 TEST_CASE("names, sizes and both variants", "[robot]") {
-  const auto& m = model();
+  const auto& m = springed();
   STATIC_REQUIRE(DynamicModel<Cassie>);
   CHECK(m.nq() == 23);
   CHECK(m.nv() == 22);
@@ -142,7 +140,7 @@ Eigen::MatrixXd fdVelocity(const Cassie& m, const Eigen::VectorXd& q, const Eige
 }  // namespace
 
 TEST_CASE("Jacobians and JdotV match finite differences", "[robot]") {
-  const auto& m = model();
+  const auto& m = springed();
   auto d = m.makeData();
   auto d2 = m.makeData();
   Eigen::VectorXd q, v;
@@ -238,7 +236,7 @@ TEST_CASE("Jacobians and JdotV match finite differences", "[robot]") {
 }
 
 TEST_CASE("mass matrix: Simbody's plus exactly the reflected inertia, symmetric positive definite", "[robot]") {
-  const auto& m = model();
+  const auto& m = springed();
   auto d = m.makeData();
   Eigen::VectorXd q, v;
   randomState(m, q, v, 5);
@@ -260,7 +258,7 @@ TEST_CASE("mass matrix: Simbody's plus exactly the reflected inertia, symmetric 
 }
 
 TEST_CASE("bias forces: inverse dynamics consistency and passive parts", "[robot]") {
-  const auto& m = model();
+  const auto& m = springed();
   auto d = m.makeData();
   auto d2 = m.makeData();
   Eigen::VectorXd q, v;
@@ -364,7 +362,7 @@ TEST_CASE("setState's cache reading and setStateLazy give exactly the reference 
   // setStateReference reads Simbody's caches one accessor call per body and realizes both
   // stages at once; setState reads the cache arrays directly, setStateLazy defers the
   // velocity stage to the first query that needs it. All three must agree bit for bit.
-  const auto& m = model();
+  const auto& m = springed();
   auto dRef = m.makeData();
   auto dFast = m.makeData();
   auto dLazy = m.makeData();
@@ -392,7 +390,7 @@ TEST_CASE("setState's cache reading and setStateLazy give exactly the reference 
 }
 
 TEST_CASE("queries do not allocate after makeData", "[robot]") {
-  const auto& m = model();
+  const auto& m = springed();
   auto d = m.makeData();
   Eigen::VectorXd q, v;
   randomState(m, q, v, 9);

@@ -5,18 +5,16 @@
 
 #include "romrl/sim.hpp"
 #include "support/alloc_counter.hpp"
+#include "support/cassie_models.hpp"
 
 using namespace romrl;
 
 namespace {
-const Cassie& model() {
-  static const Cassie m;
-  return m;
-}
+using romrl::testing::springed;
 }  // namespace
 
 TEST_CASE("standing pose: IK, closed rods, static balance", "[sim]") {
-  const auto& m = model();
+  const auto& m = springed();
   for (double incline : {0.0, 0.1}) {
     INFO("incline " << incline);
     const StandingPose pose = standingPose(m, incline);
@@ -61,7 +59,7 @@ StandRun stand(const CassieModel<V>& m, double incline, double T, SimulatorOptio
 }  // namespace
 
 TEST_CASE("the stand controller keeps Cassie up 5 s on flat ground and on a 0.1 rad incline", "[sim]") {
-  const auto& m = model();
+  const auto& m = springed();
   for (double incline : {0.0, 0.1}) {
     INFO("incline " << incline);
     const StandRun r = stand(m, incline, 5.5);
@@ -77,7 +75,7 @@ TEST_CASE("the stand controller keeps Cassie up 5 s on flat ground and on a 0.1 
 }
 
 TEST_CASE("spring deflections under the robot's weight: sign and size", "[sim]") {
-  const auto& m = model();
+  const auto& m = springed();
   const StandingPose pose = standingPose(m, 0.0);
   const StandRun r = stand(m, 0.0, 1.5);
   REQUIRE(r.outcome == Outcome::Running);
@@ -96,7 +94,7 @@ TEST_CASE("spring deflections under the robot's weight: sign and size", "[sim]")
 }
 
 TEST_CASE("rods hold through a 2 s passive drop", "[sim]") {
-  const auto& m = model();
+  const auto& m = springed();
   SimulatorOptions opt;
   opt.stopOnFall = false;
   Simulator<> sim(m, opt);
@@ -111,7 +109,7 @@ TEST_CASE("rods hold through a 2 s passive drop", "[sim]") {
 }
 
 TEST_CASE("energy is conserved (< 1e-4 relative over 2 s) with damping, contact and limits off", "[sim]") {
-  const auto& m = model();
+  const auto& m = springed();
   SimulatorOptions opt;
   opt.integrator = Integrator::RungeKutta4;
   opt.timeStep = 2.5e-4;
@@ -141,7 +139,7 @@ TEST_CASE("energy is conserved (< 1e-4 relative over 2 s) with damping, contact 
 }
 
 TEST_CASE("on an incline the robot sticks or slides as mu predicts", "[sim]") {
-  const auto& m = model();
+  const auto& m = springed();
   const double gamma = 0.3;  // tan = 0.309
   for (double mu : {0.6, 0.15}) {
     INFO("mu " << mu);
@@ -172,7 +170,7 @@ TEST_CASE("on an incline the robot sticks or slides as mu predicts", "[sim]") {
 }
 
 TEST_CASE("simulator: no allocation per step, bad input gives a defined outcome", "[sim]") {
-  const auto& m = model();
+  const auto& m = springed();
   Simulator<> sim(m);
   const StandingPose pose = standingPose(m, 0.0);
   StandController<> ctrl(m, pose.q, pose.u);
@@ -208,7 +206,7 @@ TEST_CASE("simulator: no allocation per step, bad input gives a defined outcome"
 TEST_CASE("the simulator's deferred velocity stage gives the numbers of a full setState", "[sim]") {
   // step() sets the model state with setStateLazy (the rod projection reads positions
   // only); every query of sim.data() must equal one on a state set from scratch.
-  const auto& m = model();
+  const auto& m = springed();
   Simulator<> sim(m);
   const StandingPose pose = standingPose(m, 0.0);
   StandController<> ctrl(m, pose.q, pose.u);
@@ -236,7 +234,7 @@ TEST_CASE("the simulator's deferred velocity stage gives the numbers of a full s
 }
 
 TEST_CASE("rollout log writes a CSV with a header", "[sim]") {
-  const auto& m = model();
+  const auto& m = springed();
   Simulator<> sim(m);
   const StandingPose pose = standingPose(m, 0.0);
   StandController<> ctrl(m, pose.q, pose.u);

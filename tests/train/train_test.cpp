@@ -22,24 +22,19 @@
 #include "romrl/learn/trainer.hpp"
 #include "romrl/optim.hpp"
 #include "romrl/rom.hpp"
+#include "support/cassie_models.hpp"
 
 using namespace romrl;
 namespace fs = std::filesystem;
 
 namespace {
 
+using romrl::testing::springed;
+using romrl::testing::fixedSpring;
+
 using Env = CassieWalkingEnv<>;
 using Pol = RomPolicy<LipMonomial2>;
 using Rom = ReducedOrderModel<LipMonomial2>;
-
-const Cassie& springed() {
-  static const Cassie m;
-  return m;
-}
-const CassieFixedSpring& fixedSpring() {
-  static const CassieFixedSpring m;
-  return m;
-}
 
 WalkOptions shortEpisode() {
   WalkOptions o;

@@ -4,5 +4,4 @@
 find_package(ZLIB REQUIRED)
 romrl_add_test(test_viz SOURCES viz_test.cpp LIBS romrl::sim ZLIB::ZLIB LABELS viz TIMEOUT 300)
 add_test(NAME test_viz_browser COMMAND test_viz "[browser]")
-set_tests_properties(test_viz test_viz_browser PROPERTIES ENVIRONMENT "ROMRL_VIZ_OUT=${CMAKE_CURRENT_BINARY_DIR}")
 set_tests_properties(test_viz_browser PROPERTIES TIMEOUT 300 LABELS "viz;browser" SKIP_RETURN_CODE 77)

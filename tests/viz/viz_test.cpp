@@ -20,6 +20,7 @@
 #include "romrl/env.hpp"
 #include "romrl/rom.hpp"
 #include "romrl/viz/replay.hpp"
+#include "support/cassie_models.hpp"
 #include "viz/png_check.hpp"
 
 using namespace romrl;
@@ -27,17 +28,11 @@ namespace fs = std::filesystem;
 
 namespace {
 
+using romrl::testing::springed;
+using romrl::testing::fixedSpring;
+
 using Rom = LipMonomial2;
 using Loop = WalkingLoop<RomPlanner<Rom>>;
-
-const Cassie& springed() {
-  static const Cassie m;
-  return m;
-}
-const CassieFixedSpring& fixedSpring() {
-  static const CassieFixedSpring m;
-  return m;
-}
 
 PlannerTask walkTask() {
   PlannerTask t;
@@ -71,10 +66,9 @@ const Walked& walked() {
   return w;
 }
 
-fs::path outDir() {
-  const char* d = std::getenv("ROMRL_VIZ_OUT");
-  return d ? fs::path(d) : fs::current_path();
-}
+// ctest runs the test in its build folder (build/tests/viz), where the page and the
+// screenshot stay for a look.
+fs::path outDir() { return fs::current_path(); }
 
 std::string slurp(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);

@@ -35,18 +35,10 @@ std::vector<ContactPoint> toeContacts(const Model& m) {
           {m.toeBody(Side::Right), Model::toeRear()}};
 }
 
-// Stand gains; ROMRL_OSC_TUNE="comW comKp comKd pelW pelKp pelKd yawW yawKp yawKd wSoft wAccel wInput"
-// overrides them (for tuning without a rebuild; the tests use the defaults).
+// Stand gains.
 struct StandTune {
   double comW = 10, comKp = 60, comKd = 12, pelW = 2, pelKp = 200, pelKd = 10, yawW = 0.5, yawKp = 80, yawKd = 4;
   double wSoft = 80, wAccel = 1e-2, wInput = 1e-6;
-  static StandTune fromEnv() {
-    StandTune t;
-    if (const char* e = std::getenv("ROMRL_OSC_TUNE"))
-      std::sscanf(e, "%lf %lf %lf %lf %lf %lf %lf %lf %lf %lf %lf %lf", &t.comW, &t.comKp, &t.comKd, &t.pelW, &t.pelKp,
-                  &t.pelKd, &t.yawW, &t.yawKp, &t.yawKd, &t.wSoft, &t.wAccel, &t.wInput);
-    return t;
-  }
   OscSettings settings() const {
     OscSettings s;
     s.wSoftContact = wSoft;
@@ -252,33 +244,6 @@ TEST_CASE("OSC stand: the springed Cassie stays up 3 s in double support, flat a
 }
 
 // Hidden: prints a stand trace every 0.05 s with the gains of ROMRL_OSC_TUNE.
-TEST_CASE("OSC stand trace", "[.trace]") {
-  const Model& m = cassieModel();
-  const StandingPose pose = standingPose(m, 0.0);
-  Simulator<Springed> sim(m, {});
-  sim.setState(pose.q, pose.v);
-  auto d = m.makeData();
-  m.setState(d, sim.q(), sim.v());
-  const Eigen::Vector3d com0 = m.comPosition(d);
-  StandOsc s(m, com0, StandTune::fromEnv());
-  auto ctrl = [&](double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v, Eigen::Ref<Eigen::VectorXd> u) {
-    m.setState(d, q, v);
-    const QpStatus st = s.osc.solve(d);
-    u = s.osc.u();
-    if (std::fmod(t + 1e-9, 0.05) < 1e-3) {
-      const Eigen::Matrix3d R = m.bodyRotation(d, m.pelvisBody());
-      const Eigen::Vector3d e = m.comPosition(d) - com0;
-      std::printf("t %.3f %s it %d com %+.4f %+.4f %+.4f roll %+.4f pitch %+.4f |u| %.1f fz %.0f %.0f %.0f %.0f slack %.3f\n", t,
-                  toString(st), s.osc.qpInfo().iterations, e.x(), e.y(), e.z(), std::atan2(R(2, 1), R(2, 2)),
-                  std::asin(-R(2, 0)), u.cwiseAbs().maxCoeff(), sim.contactForces()(2, 0), sim.contactForces()(2, 1),
-                  sim.contactForces()(2, 2), sim.contactForces()(2, 3), s.osc.contactSlack().cwiseAbs().maxCoeff());
-    }
-  };
-  const double T = std::getenv("ROMRL_OSC_T") ? std::atof(std::getenv("ROMRL_OSC_T")) : 1.0;
-  const Outcome o = sim.stepTo(T, ctrl);
-  std::printf("outcome %s at %.3f\n", toString(o), sim.time());
-}
-
 TEST_CASE("tracking objectives: J and J̇v against finite differences; the walking set solves", "[osc]") {
   const Model& m = cassieModel();
   const StandingPose pose = standingPose(m, 0.0);
