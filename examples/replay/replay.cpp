@@ -1,7 +1,7 @@
 // replay: walks Cassie on one task (the closed loop of examples/walk) and writes the
 // rollout as a self-contained HTML replay (docs/replay.md): open it in any browser.
 //
-//   replay [--stride M] [--turn RAD_S] [--incline RAD] [--duration S] [--theta FILE.csv]
+//   replay [--stride M] [--turn RAD_S] [--incline RAD] [--height M] [--duration S] [--theta FILE.csv]
 //          [--fps N] [--out FILE.html]
 //
 // Exit status: 0 walked the whole duration, 1 fell or diverged (the replay is written
@@ -28,12 +28,15 @@ int main(int argc, char** argv) {
   viz::RecorderOptions ro;
 
   CLI::App app{"Walk Cassie on one task and write a self-contained HTML replay of the rollout"};
-  app.add_option("--stride", task.stride_length, "stride length, m")->capture_default_str()->check(CLI::Range(-0.5, 0.5));
-  app.add_option("--turn", task.turning_rate, "turning rate, rad/s")->capture_default_str()->check(CLI::Range(-1.0, 1.0));
+  task.com_height = 0.0;  // the reference's, computed from the model below
+  app.add_option("--stride", task.stride_length, "stride length, m")->capture_default_str()->check(CLI::Range(-1.0, 1.0));
+  app.add_option("--turn", task.turning_rate, "turning rate, rad/s")->capture_default_str()->check(CLI::Range(-3.0, 3.0));
   app.add_option("--incline", task.ground_incline, "ground incline, rad (positive: downhill)")
-      ->capture_default_str()->check(CLI::Range(-0.5, 0.5));
+      ->capture_default_str()->check(CLI::Range(-PlannerTask::kMaxIncline, PlannerTask::kMaxIncline));
+  app.add_option("--height", task.com_height, "CoM-height task, m (0 = the reference's, from the standing pose)")
+      ->capture_default_str()->check(CLI::Range(0.0, 1.1));
   app.add_option("--duration", walk.duration, "simulated seconds")->capture_default_str()->check(CLI::Range(0.0, 600.0));
-  app.add_option("--theta", thetaFile, "CSV of the 90 ROM parameters (default: the LIP, theta0)")->check(CLI::ExistingFile);
+  app.add_option("--theta", thetaFile, "CSV of the 90 ROM parameters (default: the LIP, theta0)");
   app.add_option("--fps", ro.fps, "frames per simulated second")->capture_default_str()->check(CLI::Range(1.0, 1000.0));
   app.add_option("--out", out, "the HTML file to write")->capture_default_str();
   try {
@@ -47,15 +50,16 @@ int main(int argc, char** argv) {
 
   Eigen::VectorXd theta = ReducedOrderModel<Approx>::lipTheta();
   if (!thetaFile.empty()) {
-    try {
-      theta = readThetaCsv(thetaFile, {ReducedOrderModel<Approx>::kParameters}).values;
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "replay: %s\n", e.what());
+    const ThetaFile tf = readThetaCsv(thetaFile, {ReducedOrderModel<Approx>::kParameters});
+    if (!tf.ok()) {
+      std::fprintf(stderr, "replay: --theta: %s\n", tf.message.c_str());
       return 2;
     }
+    theta = tf.values;
   }
   const Cassie model;
   const CassieFixedSpring qpModel;
+  if (task.com_height == 0.0) task.com_height = referenceComHeight(model);
   RomPlanner<Approx> planner(ReducedOrderModel<Approx>{}, walkingPlannerOptions(walk.controller));
   WalkingLoop<RomPlanner<Approx>> loop(model, qpModel, planner, walk);
 
