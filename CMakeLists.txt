@@ -70,6 +70,14 @@ endif()
 # Warnings apply to what this project builds, never to consumers of the targets.
 add_library(romrl_warnings INTERFACE)
 target_compile_options(romrl_warnings INTERFACE -Wall -Wextra -Wpedantic)
+# The host's vector units for the project's own programs (off: the binaries run on any
+# x86-64; the installed headers never carry it). FMA contraction changes rounding, so walks
+# differ at round-off from the portable build's. Measured in docs/benchmarks.md.
+option(ROMRL_NATIVE_ARCH "Build the project's own programs with -march=native" OFF)
+if(ROMRL_NATIVE_ARCH)
+  # GCC 12 warns falsely inside its AVX-512 intrinsics on Eigen expressions.
+  target_compile_options(romrl_warnings INTERFACE -march=native -Wno-maybe-uninitialized -Wno-array-bounds)
+endif()
 
 # --- install and package -----------------------------------------------------
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

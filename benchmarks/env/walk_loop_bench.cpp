@@ -12,6 +12,7 @@
 #include "romrl/env.hpp"
 #include "romrl/rom.hpp"
 #include "support/cassie_models.hpp"
+#include "support/statistics.hpp"
 
 using namespace romrl;
 
@@ -35,11 +36,7 @@ void BM_WalkLoop(benchmark::State& state) {
     r = loop.run(task, ReducedOrderModel<Rom>::lipTheta());
     benchmark::DoNotOptimize(r.torque_cost);
   }
-  std::vector<double> qp = r.qp_solve_seconds;
-  std::sort(qp.begin(), qp.end());
-  const auto pct = [&](double p) {
-    return qp.empty() ? 0.0 : 1e6 * qp[std::min(qp.size() - 1, static_cast<std::size_t>(p * static_cast<double>(qp.size())))];
-  };
+  const auto pct = [&](double p) { return r.qp_solve_seconds.empty() ? 0.0 : 1e6 * romrl::testing::percentile(r.qp_solve_seconds, p); };
   const StageTimes& t = r.times;
   state.counters["simulated_s"] = r.time;
   state.counters["walked"] = r.walked() ? 1.0 : 0.0;
