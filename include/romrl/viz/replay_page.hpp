@@ -333,8 +333,13 @@ function drawHud(t) {
   var lines = [M.title], y = 22;
   M.info.forEach(function (kv) { lines.push(kv[0] + ': ' + kv[1]); });
   lines.push('t = ' + (t0 + t).toFixed(3) + ' s   frame ' + (frame + 1) + ' / ' + F);
+  var wide = 280;  // the panel fits its longest line
+  lines.forEach(function (s, j) {
+    g.font = (j === 0 ? 'bold 14px' : '12px') + ' system-ui,sans-serif';
+    wide = Math.max(wide, g.measureText(s).width + 16);
+  });
   g.fillStyle = 'rgba(29,33,38,0.72)';
-  g.fillRect(8, 6, 280, 10 + 17 * lines.length);
+  g.fillRect(8, 6, Math.min(wide, W - 16), 10 + 17 * lines.length);
   lines.forEach(function (s, j) {
     g.font = (j === 0 ? 'bold 14px' : '12px') + ' system-ui,sans-serif';
     g.fillStyle = j === 0 ? '#ffffff' : '#d0d6dc';
