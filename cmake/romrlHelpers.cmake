@@ -36,6 +36,26 @@ function(romrl_add_benchmark name)
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
 endfunction()
 
+# romrl_add_cli_tests(<target> <label> "<name>|<arg>|...|<regex>" ...)
+# One ctest per case, <target>_cli_<name>: runs the example with the args and expects exit
+# status 2 and output matching the regex (tests/support/expect_exit.cmake): bad input is
+# one clear message, before anything is built or simulated.
+function(romrl_add_cli_tests target label)
+  foreach(case IN LISTS ARGN)
+    string(REPLACE "|" ";" _c "${case}")
+    list(GET _c 0 _name)
+    list(GET _c -1 _want)
+    list(LENGTH _c _n)
+    math(EXPR _nargs "${_n} - 2")
+    list(SUBLIST _c 1 ${_nargs} _args)
+    string(REPLACE ";" "|" _args "${_args}")
+    add_test(NAME ${target}_cli_${_name}
+             COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:${target}> "-DARGS=${_args}" -DEXPECT_RC=2
+                     "-DEXPECT_OUT=${_want}" -P ${PROJECT_SOURCE_DIR}/tests/support/expect_exit.cmake)
+    set_tests_properties(${target}_cli_${_name} PROPERTIES TIMEOUT 120 LABELS ${label})
+  endforeach()
+endfunction()
+
 # The project's own Simbody programs use the compiled instances (ROMRL_EXPLICIT_INSTANTIATION).
 function(_romrl_link_instances name libs)
   if(TARGET romrl_instances AND "romrl::sim" IN_LIST libs)

@@ -25,6 +25,7 @@
 #include <thread>
 #include <vector>
 
+#include "common/cli.hpp"
 #include "romrl/eval/compare.hpp"
 #include "romrl/eval/landscape.hpp"
 #include "romrl/viz/replay.hpp"
@@ -46,20 +47,9 @@ std::string clock(double s) {
 }
 
 bool parseList(const std::string& s, std::vector<double>& out, std::string& err) {
-  out.clear();
-  std::string item;
-  std::stringstream ss(s);
-  while (std::getline(ss, item, ',')) {
-    char* end = nullptr;
-    const double v = std::strtod(item.c_str(), &end);
-    if (item.empty() || *end != '\0' || !std::isfinite(v)) {
-      err = "not a number in the list: '" + item + "'";
-      return false;
-    }
-    out.push_back(v);
-  }
-  if (out.empty()) err = "empty list";
-  return !out.empty();
+  if (examples::parseNumberList(s, out)) return true;
+  err = "not a comma-separated list of finite numbers: '" + s + "'";
+  return false;
 }
 
 std::string stemName(const std::string& path) { return std::filesystem::path(path).stem().string(); }
@@ -174,8 +164,7 @@ int main(int argc, char** argv) {
     cell.turning = v[1];
     cell.incline = v[2];
     cell.plane = cell.incline != 0.0 ? Plane::StrideIncline : Plane::StrideTurning;
-    PlannerTask check = cellPlannerTask(cell, 0.8);
-    if (const std::string why = validateTask(check); !why.empty()) {
+    if (const std::string why = validateTask(cellPlannerTask(cell, o.comHeight)); !why.empty()) {
       std::fprintf(stderr, "evaluate: --replay-cell: %s\n", why.c_str());
       return 2;
     }
@@ -188,9 +177,10 @@ int main(int argc, char** argv) {
     std::filesystem::create_directories(out, ec);
     const Cassie model;
     const CassieFixedSpring qpModel;
+    if (!(o.comHeight > 0.0)) o.comHeight = referenceComHeight(model);  // once, for the page and the walk
     viz::RolloutRecorder<Cassie> rec(model);
     rec.setTitle("Cassie, " + (nameA.empty() ? stemName(thetaA) : nameA) + ", one landscape cell");
-    rec.setTask(cellPlannerTask(cell, o.comHeight > 0.0 ? o.comHeight : referenceComHeight(model)));
+    rec.setTask(cellPlannerTask(cell, o.comHeight));
     WalkResult walk;
     const CellResult c = runCell<Approx>(model, qpModel, a.values, cell, o, rec, &walk);
     char verdict[256];

@@ -21,11 +21,11 @@
 #include <fstream>
 #include <memory>
 #include <optional>
-#include <sstream>
 #include <string>
 #include <thread>
 #include <unistd.h>
 
+#include "common/cli.hpp"
 #include "romrl/env.hpp"
 #include "romrl/learn/learning_curve.hpp"
 #include "romrl/learn/rollout_evaluator.hpp"
@@ -408,24 +408,13 @@ int main(int argc, char** argv) {
     if (resumeDir.empty()) return fail("--replay-generation needs --resume DIR (the run to replay)");
     if (run.replayGeneration < 0) return fail("--replay-generation must be >= 0");
     std::vector<double> v;
-    std::stringstream ss(replayTask);
-    std::string item;
-    while (std::getline(ss, item, ',')) {
-      char* end = nullptr;
-      const double x = std::strtod(item.c_str(), &end);
-      if (item.empty() || *end != '\0' || !std::isfinite(x)) v.clear(), v.push_back(NAN);
-      else v.push_back(x);
-    }
+    if (!examples::parseNumberList(replayTask, v) || v.size() != 3)
+      return fail("--replay-task '" + replayTask + "': give STRIDE,TURNING,INCLINE (three numbers)");
     PlannerTask t;
-    if (v.size() == 3 && std::isfinite(v[0])) {
-      t.stride_length = v[0];
-      t.turning_rate = v[1];
-      t.ground_incline = v[2];
-    }
-    const std::string why = v.size() == 3 && std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2])
-                                ? validateTask(t)
-                                : "give STRIDE,TURNING,INCLINE (three numbers)";
-    if (!why.empty()) return fail("--replay-task '" + replayTask + "': " + why);
+    t.stride_length = v[0];
+    t.turning_rate = v[1];
+    t.ground_incline = v[2];
+    if (const std::string why = validateTask(t); !why.empty()) return fail("--replay-task '" + replayTask + "': " + why);
     run.replayTask = v;
   }
   // Settings: defaults ← --paper ← --config / the resumed run's config.json ← flags.

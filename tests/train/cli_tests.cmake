@@ -4,23 +4,13 @@
 set(_here ${PROJECT_SOURCE_DIR}/tests/train)
 if(TARGET train)
   set(_d ${_here}/data)
-  foreach(case IN ITEMS
+  romrl_add_cli_tests(train train
       "text_theta|--theta0|${_d}/theta_text.csv|not a number"
       "short_theta|--theta0|${_d}/theta_89.csv|89"
       "missing_theta|--theta0|${_d}/no_such_file.csv|cannot open"
       "bad_generations|--generations|many|generations"
       "bad_rom|--rom|rbf|rom"
       "resume_nothing|--resume|${CMAKE_CURRENT_BINARY_DIR}/no_such_run|config.json")
-    string(REPLACE "|" ";" _c "${case}")
-    list(GET _c 0 _name)
-    list(GET _c -1 _expect)
-    list(SUBLIST _c 1 2 _args)
-    string(REPLACE ";" "|" _args "${_args}")
-    add_test(NAME train_cli_${_name}
-             COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:train> "-DARGS=${_args}" -DEXPECT_RC=2
-                     "-DEXPECT_OUT=${_expect}" -P ${_here}/expect_exit.cmake)
-    set_tests_properties(train_cli_${_name} PROPERTIES TIMEOUT 120 LABELS train)
-  endforeach()
 
   # A generation's best θ as an HTML replay (one real 1 s episode).
   add_test(NAME train_cli_replay_generation
