@@ -3,6 +3,7 @@
 //
 //   evaluate --theta A.csv [--against B.csv] [--grid paper|coarse] [--plane stride-turning|stride-incline|both]
 //            [--workers N] --out DIR [--duration S] [--settle S] [--max-cells N] [--stride-values LIST] ...
+//            [--simulator project|simbody|simbody-like]
 //   evaluate --theta A.csv --out DIR --replay-cell STRIDE,TURNING,INCLINE [--replay FILE.html]
 //
 // Writes DIR/cells.csv (A; B in DIR/against/cells.csv), DIR/summary.md, the single-model
@@ -11,6 +12,10 @@
 // and only the cells missing from the CSV files run. docs/eval.md explains the outputs.
 // --replay-cell runs that one cell of A as the landscape does and writes its HTML replay
 // (default DIR/replay_<stride>_<turning>_<incline>.html) with the cell's verdict.
+// --simulator runs the rollouts on one of Simbody's simulators instead of the project's (a
+// second opinion on a few cells: the like-for-like one is about 2000x slower, docs/sim.md);
+// the simulator is part of each cell's key, so a rerun on another simulator never reuses
+// these cells (use another folder to keep both sets of figures).
 // Exit status: 0 done, 1 an output could not be written, 2 bad arguments or θ file.
 #include <CLI/CLI.hpp>
 #include <unistd.h>
@@ -61,7 +66,7 @@ int main(int argc, char** argv) {
   std::string thetaA, thetaB, grid = "paper", plane = "both", out;
   std::size_t workers = 0, maxCells = 0, progressEvery = 0;
   double duration = 10.0, settle = 6.0, strideTol = 0.05, turningTol = 0.10, turningFloor = 0.05;
-  std::string strideValues, turningValues, inclineValues, nameA, nameB, replayCell, replayFile;
+  std::string strideValues, turningValues, inclineValues, nameA, nameB, replayCell, replayFile, simulator = "project";
   app.add_option("--theta", thetaA, "θ file of model A (90 values, LIP ⊕ monomials ≤ 2)")->required();
   app.add_option("--against", thetaB, "θ file of model B to compare A against (e.g. data/theta/theta0_lip_monomial2.csv)");
   app.add_option("--grid", grid, "task grid: paper (25 strides × 30 turning / 35 inclines) or coarse (the 176 training tasks)")
@@ -94,6 +99,11 @@ int main(int argc, char** argv) {
   app.add_option("--replay-cell", replayCell,
                  "run only this cell of A (STRIDE,TURNING,INCLINE: m, rad/s, rad) and write its HTML replay");
   app.add_option("--replay", replayFile, "the replay file of --replay-cell (default DIR/replay_<cell>.html)");
+  app.add_option("--simulator", simulator,
+                 "project (romrl::Simulator), simbody (Simbody's integrator and force elements) or simbody-like "
+                 "(Simbody with the project's physics; about 2000x slower; docs/sim.md)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"project", "simbody", "simbody-like"}));
   app.add_option("--progress-every", progressEvery, "progress line every N cells when not a terminal (0 = about 20 lines)")
       ->capture_default_str();
   try {
@@ -133,6 +143,7 @@ int main(int argc, char** argv) {
   o.viability.turning_floor = turningFloor;
   o.workers = workers;
   o.maxCells = maxCells;
+  parseSimulatorKind(simulator, o.simulator);  // checked by the parse
 
   const int nTheta = ReducedOrderModel<Approx>::kParameters;
   const ThetaFile a = readThetaCsv(thetaA, {nTheta});
@@ -181,6 +192,7 @@ int main(int argc, char** argv) {
     viz::RolloutRecorder<Cassie> rec(model);
     rec.setTitle("Cassie, " + (nameA.empty() ? stemName(thetaA) : nameA) + ", one landscape cell");
     rec.setTask(cellPlannerTask(cell, o.comHeight));
+    rec.setInfo("simulator", simulator);
     WalkResult walk;
     const CellResult c = runCell<Approx>(model, qpModel, a.values, cell, o, rec, &walk);
     char verdict[256];
@@ -219,8 +231,9 @@ int main(int argc, char** argv) {
     std::size_t n = gridCells(o.grid, o.strideTurning, o.strideIncline).size();
     return maxCells > 0 ? std::min(n, maxCells) : n;
   }();
-  std::printf("evaluate: %zu cells per model (%s grid, %s), %.1f s rollouts, cost after %.1f s, %zu workers\n",
-              cellsPerModel, grid.c_str(), plane.c_str(), duration, settle,
+  std::printf("evaluate: %zu cells per model (%s grid, %s), %.1f s rollouts on the %s simulator, cost after %.1f s, %zu "
+              "workers\n",
+              cellsPerModel, grid.c_str(), plane.c_str(), duration, simulator.c_str(), settle,
               workers ? workers : static_cast<std::size_t>(std::max(1u, std::thread::hardware_concurrency())));
   std::fflush(stdout);
 
@@ -285,7 +298,7 @@ int main(int argc, char** argv) {
      << "A: `" << thetaA << "` (θ hash " << thetaHash(a.values) << ")";
   if (!thetaB.empty()) md << "; B: `" << thetaB << "` (θ hash " << thetaHash(b.values) << ")";
   md << "\n\nGrid: " << grid << ", planes: " << plane << ", " << cellsPerModel << " cells per model; " << duration
-     << " s rollouts, cost and periodic windows after " << settle << " s; viable: walked, periodic (4 steps: stride < 2 cm, "
+     << " s rollouts on the " << simulator << " simulator, cost and periodic windows after " << settle << " s; viable: walked, periodic (4 steps: stride < 2 cm, "
      << "side step < 3 cm, pelvis height < 3 cm, yaw < 0.1 rad), stride within " << strideTol << " m, turning rate within "
      << 100 * turningTol << " % (at least " << turningFloor << " rad/s).\n\n"
      << landscapeMarkdown(ra.cells, nameA) << "\n";

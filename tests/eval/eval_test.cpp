@@ -282,6 +282,29 @@ TEST_CASE("cells CSV: rows round-trip, a torn last line is reported, malformed r
   CHECK(readCellsCsv(dir + "/missing.csv").cells.empty());
 }
 
+TEST_CASE("cells CSV: the simulator is the last column and part of the key; rows without it are the project's",
+          "[eval]") {
+  CellResult c = cell(Plane::StrideTurning, 0.1, 0.45, true, 900.0);
+  c.simulator = SimulatorKind::SimbodyLike;
+  const std::string row = cellsCsvRow(c);
+  CHECK(row.size() > 14);
+  CHECK(row.substr(row.size() - 14) == ",simbody-like\n");
+  CellResult back;
+  REQUIRE(parseCellsCsvRow(row.substr(0, row.size() - 1), back));
+  CHECK(back.simulator == SimulatorKind::SimbodyLike);
+  CHECK(cellKey(back) == cellKey(c));
+  CellResult project = c;
+  project.simulator = SimulatorKind::Project;
+  CHECK(cellKey(project) != cellKey(c));
+  // A row of a file written before the column (25 fields): the project's simulator.
+  const std::string oldRow = row.substr(0, row.size() - 1 - std::string(",simbody-like").size());
+  REQUIRE(parseCellsCsvRow(oldRow, back));
+  CHECK(back.simulator == SimulatorKind::Project);
+  CHECK(cellKey(back) == cellKey(project));
+  // An unknown simulator name is a malformed row.
+  CHECK_FALSE(parseCellsCsvRow(oldRow + ",mujoco", back));
+}
+
 namespace {
 
 // Two straight cells, one turning cell, one beyond the library's incline limit.
@@ -384,6 +407,34 @@ TEST_CASE("landscape runner: resumes, runs nothing twice, recovers from a torn l
   const LandscapeRun second = runLandscape(other, d, o);
   CHECK(second.ran == 1);
   CHECK(readCellsCsv(d + "/cells.csv").cells.size() == 4);
+}
+
+TEST_CASE("landscape runner on Simbody's simulator: its own rows beside the project's in one file", "[eval][rollout]") {
+  const Eigen::VectorXd theta = ReducedOrderModel<LipMonomial2>::lipTheta();
+  const std::string d = tempDir("simbody");
+  LandscapeOptions o = tinyGrid(0.6, 1);
+  o.viability.settle_time = 0.2;
+  o.maxCells = 1;  // the straight 0.1 m cell
+  const LandscapeRun project = runLandscape(theta, d, o);
+  REQUIRE(project.ok());
+  o.simulator = SimulatorKind::Simbody;  // the default native model, RungeKuttaMerson 1e-3
+  const LandscapeRun native = runLandscape(theta, d, o);
+  REQUIRE(native.ok());
+  CHECK(native.ran == 1);  // not taken from the project's row
+  REQUIRE(native.cells.size() == 1);
+  const CellResult& n = native.cells[0];
+  CHECK(n.simulator == SimulatorKind::Simbody);
+  CHECK(n.outcome == Outcome::Running);  // 0.6 s of standing start and first step: upright
+  CHECK(n.time == Approx(0.6).margin(1e-6));
+  CHECK(cellKey(n) != cellKey(project.cells[0]));
+  const CellsFile f = readCellsCsv(d + "/cells.csv");
+  REQUIRE(f.cells.size() == 2);
+  CHECK(f.cells[0].simulator == SimulatorKind::Project);
+  CHECK(f.cells[1].simulator == SimulatorKind::Simbody);
+  // Rerun: both simulators' cells are found, nothing runs.
+  CHECK(runLandscape(theta, d, o).ran == 0);
+  o.simulator = SimulatorKind::Project;
+  CHECK(runLandscape(theta, d, o).ran == 0);
 }
 
 TEST_CASE("judgeRollout on a real 6 s LIP walk: straight 0.1 m is periodic and viable, its cost is Σ uᵀu dt per second",

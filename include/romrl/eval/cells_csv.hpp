@@ -2,8 +2,8 @@
 // Task grids of the evaluation and the per-cell CSV (one row per closed-loop rollout).
 //
 // Planes: stride × turning at incline 0, stride × incline at turning 0 (the paper's two
-// landscapes). A cell is keyed by its plane, task, the θ hash and the rollout's duration and
-// settle time; the values are written with 6 significant digits and compared in that form,
+// landscapes). A cell is keyed by its plane, task, the θ hash, the rollout's duration and
+// settle time and the simulator (the last column; files without it are the project's); the values are written with 6 significant digits and compared in that form,
 // so a key read back from the CSV equals the key of the grid cell it came from.
 #include <Eigen/Core>
 
@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "romrl/eval/periodic.hpp"
+#include "romrl/sim/simulator_kind.hpp"
 
 namespace romrl::eval {
 
@@ -106,20 +107,25 @@ struct CellResult {
   double cost = NAN;                    // H, N²m² per s (NaN when not periodic)
   bool task_ok = false, viable = false;
   std::string message;                  // why the rollout ended early (no commas)
+  SimulatorKind simulator = SimulatorKind::Project;
 };
 
-inline std::string cellKey(const CellTask& t, const std::string& hash, double duration, double settle) {
+inline std::string cellKey(const CellTask& t, const std::string& hash, double duration, double settle,
+                           SimulatorKind sim = SimulatorKind::Project) {
   return std::string(toString(t.plane)) + '|' + fmt6(t.stride) + '|' + fmt6(t.turning) + '|' + fmt6(t.incline) + '|' +
-         hash + '|' + fmt6(duration) + '|' + fmt6(settle);
+         hash + '|' + fmt6(duration) + '|' + fmt6(settle) + '|' + toString(sim);
 }
-inline std::string cellKey(const CellResult& c) { return cellKey(c.task, c.theta_hash, c.duration, c.settle); }
+inline std::string cellKey(const CellResult& c) {
+  return cellKey(c.task, c.theta_hash, c.duration, c.settle, c.simulator);
+}
 
 inline const char* cellsCsvHeader() {
   return "plane,stride,turning,incline,theta_hash,duration,settle,outcome,time,steps,periodic,failed,var_stride,var_side_step,"
          "var_pelvis_height,var_yaw,window_steps,"
-         "stride_achieved,side_step,pelvis_height,yaw_rate,cost,task_ok,viable,message";
+         "stride_achieved,side_step,pelvis_height,yaw_rate,cost,task_ok,viable,message,simulator";
 }
-constexpr int kCellsCsvColumns = 25;
+constexpr int kCellsCsvColumns = 26;
+constexpr int kCellsCsvColumnsWithoutSimulator = 25;  // files written before the column: the project's simulator
 
 inline bool parseOutcome(const std::string& s, Outcome& o) noexcept {
   for (Outcome c : {Outcome::Running, Outcome::Fallen, Outcome::Diverged})
@@ -142,7 +148,7 @@ inline std::string cellsCsvRow(const CellResult& c) {
                 c.pelvis_height, c.yaw_rate, c.cost, c.task_ok ? "yes" : "no", c.viable ? "yes" : "no");
   return std::string(toString(c.task.plane)) + ',' + fmt6(c.task.stride) + ',' + fmt6(c.task.turning) + ',' +
          fmt6(c.task.incline) + ',' + c.theta_hash + ',' + fmt6(c.duration) + ',' + fmt6(c.settle) + ',' +
-         toString(c.outcome) + ',' + num + msg + '\n';
+         toString(c.outcome) + ',' + num + msg + ',' + toString(c.simulator) + '\n';
 }
 
 // Parses one row (without its newline); false when it is malformed.
@@ -156,7 +162,8 @@ inline bool parseCellsCsvRow(const std::string& line, CellResult& c) {
     } else cur += ch;
   }
   f.push_back(cur);
-  if (static_cast<int>(f.size()) != kCellsCsvColumns) return false;
+  if (static_cast<int>(f.size()) != kCellsCsvColumns && static_cast<int>(f.size()) != kCellsCsvColumnsWithoutSimulator)
+    return false;
   auto num = [](const std::string& s, double& v) {
     if (s == "nan") {
       v = NAN;
@@ -187,6 +194,8 @@ inline bool parseCellsCsvRow(const std::string& line, CellResult& c) {
   if (periodic) c.check = GaitCheck::Periodic;
   else if (!parseGaitCheck(f[11], c.check) || c.check == GaitCheck::Periodic) return false;
   c.message = f[24];
+  c.simulator = SimulatorKind::Project;
+  if (f.size() == static_cast<std::size_t>(kCellsCsvColumns) && !parseSimulatorKind(f[25], c.simulator)) return false;
   return true;
 }
 

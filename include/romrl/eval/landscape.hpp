@@ -6,7 +6,9 @@
 //   o.workers = 2;
 //   const auto run = romrl::eval::runLandscape(theta, "out/eval", o);   // → out/eval/cells.csv
 //
-// Each cell is one WalkingLoop<RomPlanner<Approx>>::run(task, θ) judged by judgeRollout.
+// Each cell is one WalkingLoop<RomPlanner<Approx>>::run(task, θ) judged by judgeRollout, on
+// the simulator of LandscapeOptions::simulator (romrl::Simulator by default; the Simbody
+// simulators give a second opinion on a few cells, docs/sim.md).
 // Every finished cell is appended (and flushed) to DIR/cells.csv as it completes, so a
 // killed run loses only the cells in flight; a rerun reads the file back, skips the cells
 // already there (keyed by plane, task, θ hash, duration and settle time), drops a torn last
@@ -24,6 +26,7 @@
 #include <memory>
 #include <mutex>
 #include <string>
+#include <type_traits>
 #include <unordered_map>
 #include <utility>
 #include <vector>
@@ -33,6 +36,7 @@
 #include "romrl/eval/cells_csv.hpp"
 #include "romrl/eval/periodic.hpp"
 #include "romrl/rom.hpp"
+#include "romrl/sim/simulator_kind.hpp"
 
 namespace romrl::eval {
 
@@ -54,6 +58,10 @@ struct LandscapeOptions {
   // m, every cell's CoM-height task; 0 = the reference's (referenceComHeight: the standing
   // pose with the pelvis at 0.85 m). Not part of a cell's key: use a new folder to change it.
   double comHeight = 0.0;
+  // The simulated robot (part of a cell's key and the CSV's last column), and the
+  // RungeKuttaMerson accuracy of the Simbody simulators.
+  SimulatorKind simulator = SimulatorKind::Project;
+  double nativeAccuracy = 1.0e-3;
   std::function<void(const LandscapeProgress&)> progress;  // called after each cell (under a lock)
 
   static WalkOptions defaultWalk() {
@@ -74,9 +82,10 @@ struct LandscapeRun {
 
 // Judges one finished rollout into a CSV row.
 inline CellResult makeCellResult(const CellTask& t, const std::string& hash, const WalkResult& r, double duration,
-                                 const ViabilityCriteria& c) {
+                                 const ViabilityCriteria& c, SimulatorKind sim = SimulatorKind::Project) {
   CellResult out;
   out.task = t;
+  out.simulator = sim;
   out.theta_hash = hash;
   out.duration = duration;
   out.settle = c.settle_time;
@@ -121,11 +130,14 @@ CellResult runCell(const Cassie& model, const CassieFixedSpring& qpModel, const 
                    WalkResult* walk = nullptr) {
   WalkOptions w = opt.walk;
   w.settleTime = opt.viability.settle_time;
-  RomPlanner<Approx> planner(ReducedOrderModel<Approx>{}, walkingPlannerOptions(w.controller));
-  WalkingLoop<RomPlanner<Approx>> loop(model, qpModel, planner, w);
   const double comHeight = opt.comHeight > 0.0 ? opt.comHeight : referenceComHeight(model);
-  const WalkResult r = loop.run(cellPlannerTask(cell, comHeight), theta, nullptr, std::forward<Observer>(observer));
-  CellResult c = makeCellResult(cell, thetaHash(theta), r, w.duration, opt.viability);
+  const WalkResult r = withSimulator(opt.simulator, w.sim, opt.nativeAccuracy,
+                                     [&]<class Sim>(std::type_identity<Sim>, const typename Sim::Options& so) {
+    RomPlanner<Approx> planner(ReducedOrderModel<Approx>{}, walkingPlannerOptions(w.controller));
+    WalkingLoop<RomPlanner<Approx>, Springed, FixedSpring, Sim> loop(model, qpModel, planner, withSimulatorOptions(w, so));
+    return loop.run(cellPlannerTask(cell, comHeight), theta, nullptr, std::forward<Observer>(observer));
+  });
+  CellResult c = makeCellResult(cell, thetaHash(theta), r, w.duration, opt.viability, opt.simulator);
   if (walk) *walk = r;
   return c;
 }
@@ -158,7 +170,7 @@ LandscapeRun runLandscape(const Eigen::VectorXd& theta, const std::string& dir, 
   std::vector<CellResult> results(grid.size());
   std::vector<std::size_t> todo;
   for (std::size_t i = 0; i < grid.size(); ++i) {
-    const auto it = done.find(cellKey(grid[i], hash, walk.duration, walk.settleTime));
+    const auto it = done.find(cellKey(grid[i], hash, walk.duration, walk.settleTime, opt.simulator));
     if (it != done.end()) {
       results[i] = old.cells[it->second];
       ++run.skipped;
@@ -179,32 +191,36 @@ LandscapeRun runLandscape(const Eigen::VectorXd& theta, const std::string& dir, 
     const Cassie model;
     const CassieFixedSpring qpModel;
     ThreadPool pool(opt.workers);
-    using Loop = WalkingLoop<RomPlanner<Approx>>;
-    std::vector<std::unique_ptr<RomPlanner<Approx>>> planners(pool.size());
-    std::vector<std::unique_ptr<Loop>> loops(pool.size());
     std::mutex mutex;
     LandscapeProgress prog;
     prog.total = todo.size();
     prog.skipped = run.skipped;
     const auto t0 = std::chrono::steady_clock::now();
     const double comHeight = opt.comHeight > 0.0 ? opt.comHeight : referenceComHeight(model);
-    pool.parallelFor(todo.size(), [&](std::size_t k, std::size_t w) {
-      if (!loops[w]) {
-        planners[w] = std::make_unique<RomPlanner<Approx>>(ReducedOrderModel<Approx>{}, walkingPlannerOptions(walk.controller));
-        loops[w] = std::make_unique<Loop>(model, qpModel, *planners[w], walk);
-      }
-      const std::size_t i = todo[k];
-      const WalkResult r = loops[w]->run(cellPlannerTask(grid[i], comHeight), theta);
-      CellResult c = makeCellResult(grid[i], hash, r, walk.duration, opt.viability);
-      const std::string row = cellsCsvRow(c);
-      std::lock_guard<std::mutex> lock(mutex);
-      std::fputs(row.c_str(), out);
-      std::fflush(out);
-      results[i] = std::move(c);
-      ++prog.done;
-      prog.elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      prog.last = &results[i];
-      if (opt.progress) opt.progress(prog);
+    withSimulator(opt.simulator, walk.sim, opt.nativeAccuracy,
+                  [&]<class Sim>(std::type_identity<Sim>, const typename Sim::Options& so) {
+      const BasicWalkOptions<typename Sim::Options> simWalk = withSimulatorOptions(walk, so);
+      using Loop = WalkingLoop<RomPlanner<Approx>, Springed, FixedSpring, Sim>;
+      std::vector<std::unique_ptr<RomPlanner<Approx>>> planners(pool.size());
+      std::vector<std::unique_ptr<Loop>> loops(pool.size());
+      pool.parallelFor(todo.size(), [&](std::size_t k, std::size_t w) {
+        if (!loops[w]) {
+          planners[w] = std::make_unique<RomPlanner<Approx>>(ReducedOrderModel<Approx>{}, walkingPlannerOptions(walk.controller));
+          loops[w] = std::make_unique<Loop>(model, qpModel, *planners[w], simWalk);
+        }
+        const std::size_t i = todo[k];
+        const WalkResult r = loops[w]->run(cellPlannerTask(grid[i], comHeight), theta);
+        CellResult c = makeCellResult(grid[i], hash, r, walk.duration, opt.viability, opt.simulator);
+        const std::string row = cellsCsvRow(c);
+        std::lock_guard<std::mutex> lock(mutex);
+        std::fputs(row.c_str(), out);
+        std::fflush(out);
+        results[i] = std::move(c);
+        ++prog.done;
+        prog.elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        prog.last = &results[i];
+        if (opt.progress) opt.progress(prog);
+      });
     });
     run.ran = todo.size();
   }
