@@ -1,5 +1,9 @@
 #include <catch2/catch.hpp>
 
+#include <Eigen/Eigenvalues>
+
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 
@@ -231,6 +235,27 @@ TEST_CASE("the simulator's deferred velocity stage gives the numbers of a full s
     ++checked;
   }
   CHECK(checked == 100);
+}
+
+TEST_CASE("the leaf-spring modes are slow enough for the explicit spring step (ω·h < 2 at 1 ms)", "[sim]") {
+  // SimulatorOptions::springImplicitness = 0 takes the springs explicit (symplectic Euler),
+  // stable while ω·h < 2. The modes: K v = ω² M v on the rods' null space at the standing
+  // pose, the whole robot free (floating base, motors with their reflected inertia).
+  const Cassie& m = springed();
+  const StandingPose pose = standingPose(m, 0.0);
+  auto d = m.makeData();
+  m.setState(d, pose.q, Eigen::VectorXd::Zero(m.nv()));
+  const Eigen::MatrixXd M = m.massMatrix(d);
+  Eigen::MatrixXd G(2, m.nv());
+  m.loopConstraintJacobian(d, G);
+  const Eigen::MatrixXd N = Eigen::FullPivLU<Eigen::MatrixXd>(G).kernel();
+  const Eigen::MatrixXd K = m.jointStiffness().asDiagonal();
+  Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> modes(N.transpose() * K * N, N.transpose() * M * N);
+  REQUIRE(modes.info() == Eigen::Success);
+  const double omega = std::sqrt(std::max(0.0, modes.eigenvalues().maxCoeff()));
+  INFO("fastest spring mode " << omega << " rad/s");
+  CHECK(omega > 50.0);                       // the springs are there
+  CHECK(omega * SimulatorOptions{}.timeStep < 0.5);  // 241 rad/s: ω·h = 0.24, a margin of 8
 }
 
 TEST_CASE("rollout log writes a CSV with a header", "[sim]") {

@@ -269,3 +269,42 @@ TEST_CASE("Like for like: one 1 ms tick in the air agrees with the project's RK4
   CHECK((like.q() - ref.q()).cwiseAbs().maxCoeff() < 1e-8);
   CHECK((native.v() - ref.v()).cwiseAbs().maxCoeff() > 1.0);
 }
+
+TEST_CASE("Leaf springs: the 1 ms step follows the springs' oscillation; taken implicit (θ = 1) it damps them",
+          "[sim][simbody_native][like]") {
+  // docs/sim.md: an implicit spring is damped by k·h (1.5 N·m·s/rad at the knee, 15× the
+  // URDF's 0.1), which shortened the walk's strides by 2 cm. Falling freely with the motors
+  // off (gravity moves no joint then), the knee springs set ringing at 1 rad/s, 100 ms
+  // against RK4 at 10 µs: the default explicit springs (θ = 0) follow the oscillation;
+  // θ = 1 loses part of it.
+  const Cassie m;
+  Eigen::VectorXd q, v;
+  movingState(m, 1.0, q, v);
+  for (const char* j : {"knee_joint_left", "knee_joint_right"}) v[m.velocityIndex(j)] = 1.0;  // rad/s
+  auto off = [](double, const Eigen::VectorXd&, const Eigen::VectorXd&, Eigen::Ref<Eigen::VectorXd> uu) { uu.setZero(); };
+  auto run = [&](SimulatorOptions so) {
+    so.contactEnabled = false;
+    Simulator<> sim(m, so);
+    REQUIRE(sim.setState(q, v) == Outcome::Running);
+    Eigen::VectorXd knee(101);
+    const int k = m.velocityIndex("knee_joint_left");
+    knee[0] = sim.v()[k];
+    for (int i = 1; i <= 100; ++i) {
+      REQUIRE(sim.stepTo(1e-3 * i, off) == Outcome::Running);
+      knee[i] = sim.v()[k];
+    }
+    return knee;
+  };
+  SimulatorOptions ref;
+  ref.integrator = Integrator::RungeKutta4;
+  ref.timeStep = 1e-5;
+  SimulatorOptions implicit;
+  implicit.springImplicitness = 1.0;
+  const Eigen::VectorXd r = run(ref), e = run(SimulatorOptions{}), i = run(implicit);
+  const double errExplicit = (e - r).cwiseAbs().maxCoeff(), errImplicit = (i - r).cwiseAbs().maxCoeff();
+  INFO("knee-spring velocity error over 100 ms: explicit " << errExplicit << ", implicit " << errImplicit
+                                                           << " rad/s; reference peak " << r.cwiseAbs().maxCoeff());
+  CHECK(errExplicit < 0.5 * errImplicit);
+  // The oscillation's energy: the implicit step loses more of it than the reference.
+  CHECK(i.tail(50).squaredNorm() < r.tail(50).squaredNorm());
+}

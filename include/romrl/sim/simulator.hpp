@@ -60,6 +60,14 @@ struct SimulatorOptions {
   bool jointDamping = true;
   bool gravity = true;
   bool saturate = true;        // clamp u to the joint-side motor limits
+  // θ ∈ [0, 1] of the leaf springs' stiffness in the linearly implicit step (docs/sim.md,
+  // "The two simulators, like for like"). 0 (the default) takes them explicit: symplectic
+  // Euler, no numerical damping, stable while ω·h < 2 (the fastest spring mode has
+  // ω = 241 rad/s, ω·h = 0.24 at h = 1 ms; test_sim checks it). 1 takes them implicit like
+  // the contact, which adds a numerical damping k·h to each spring (1.5 N·m·s/rad at the
+  // knee at 1 ms, 15× its URDF damping) and shortened the 0.1 m strides by 2 cm against
+  // the converged physics; results before 2026-12-17 used 1.
+  double springImplicitness = 0.0;
   double limitStiffness = 5.0e3;  // N·m/rad
   double limitDamping = 50.0;     // N·m·s/rad
   double rodTolerance = 1.0e-3;   // m: rod error beyond this after projection = diverged

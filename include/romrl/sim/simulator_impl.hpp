@@ -196,7 +196,7 @@ Outcome Simulator<V>::step() {
       }
       A_ = M_;
       // Implicit joint springs and dampers (diagonal).
-      kJoint_ = model_.jointStiffness();
+      kJoint_ = opt_.springImplicitness * model_.jointStiffness();
       cJoint_ = opt_.jointDamping ? model_.jointDamping() : Eigen::VectorXd::Zero(kNv);
       if (opt_.jointLimits) {
         const auto& lo = model_.lowerLimits();

@@ -1,0 +1,62 @@
+// One short walk on both simulators, like for like (docs/sim.md, "The two simulators, like
+// for like"): the same controller, planner and standing start on romrl::Simulator and on
+// SimbodyNativeSimulator with the project's physics land the same first steps.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "romrl/env.hpp"
+#include "romrl/rom.hpp"
+#include "romrl/sim/simulator_kind.hpp"
+#include "support/cassie_models.hpp"
+
+using namespace romrl;
+
+namespace {
+
+using romrl::testing::fixedSpring;
+using romrl::testing::springed;
+
+// The stride-0.1 task at CoM height 0.80 m, 1.3 s: the standing start and three
+// touchdowns (0.4, 0.8, 1.2 s). Both sides take friction viscous below 5 cm/s instead of
+// 1 mm/s, which keeps Simbody's error-controlled steps affordable (about 20 s here instead
+// of 10 min); the 1 mm/s walks are docs/sim.md's table.
+template <class Sim>
+WalkResult shortWalk(const typename Sim::Options& simOptions) {
+  WalkOptions w;
+  w.duration = 1.3;
+  w.settleTime = 0.0;
+  RomPlanner<LipMonomial2> planner(ReducedOrderModel<LipMonomial2>{}, walkingPlannerOptions(w.controller));
+  WalkingLoop<RomPlanner<LipMonomial2>, Springed, FixedSpring, Sim> loop(springed(), fixedSpring(), planner,
+                                                                         withSimulatorOptions(w, simOptions));
+  PlannerTask task;
+  task.stride_length = 0.1;
+  task.com_height = 0.8;
+  return loop.run(task, ReducedOrderModel<LipMonomial2>::lipTheta());
+}
+
+}  // namespace
+
+TEST_CASE("like for like: the first three steps on romrl::Simulator and on Simbody agree within 2 cm",
+          "[like][walk][rollout]") {
+  SimulatorOptions project;
+  project.contact.transitionVelocity = 0.05;
+  const WalkResult a = shortWalk<Simulator<Springed>>(project);
+  const WalkResult b = shortWalk<SimbodyNativeSimulator<Springed>>(SimbodyNativeOptions::likeForLike(project));
+  REQUIRE(a.walked());
+  REQUIRE(b.walked());
+  REQUIRE(a.steps.size() == 3);
+  REQUIRE(b.steps.size() == 3);
+  for (std::size_t i = 0; i < 3; ++i) {
+    INFO("step " << i << ": stride " << a.steps[i].stride << " vs " << b.steps[i].stride << ", side step "
+                 << a.steps[i].side_step << " vs " << b.steps[i].side_step);
+    CHECK(a.steps[i].stance == b.steps[i].stance);
+    CHECK(std::abs(a.steps[i].time - b.steps[i].time) < 1e-9);  // the time-based FSM
+    CHECK(std::abs(a.steps[i].stride - b.steps[i].stride) < 0.02);
+    CHECK(std::abs(a.steps[i].side_step - b.steps[i].side_step) < 0.02);
+    CHECK(std::abs(a.steps[i].pelvis_height - b.steps[i].pelvis_height) < 0.01);
+    CHECK(a.steps[i].mean_torque_sq == Approx(b.steps[i].mean_torque_sq).epsilon(0.03));
+  }
+  // The walk moved forward: the first full step carries the stride (not a walk in place).
+  CHECK(b.steps[1].stride > 0.1);
+}
