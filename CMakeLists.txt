@@ -113,6 +113,7 @@ if(ROMRL_BUILD_TESTS)
 endif()
 if(ROMRL_BUILD_EXAMPLES)
   add_subdirectory(examples)
+  add_subdirectory(tools)  # developer tools; they share examples/common
 endif()
 if(ROMRL_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)

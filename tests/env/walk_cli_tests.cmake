@@ -9,5 +9,6 @@ if(TARGET walk)
       "bad_simulator|--simulator|mujoco|simulator"
       "bad_height|--height|2|height"
       "steep|--incline|0.75|incline"
+      "tuning_is_walk_lab|--set|wsoft=1|not expected"
       "replay_unwritable|--replay|${CMAKE_CURRENT_BINARY_DIR}/no_such_dir/walk.html|cannot write")
 endif()
