@@ -20,6 +20,7 @@
 
 #include "romrl/core/timer.hpp"
 #include "romrl/sim.hpp"
+#include "support/cassie_models.hpp"
 #include "support/statistics.hpp"
 
 using namespace romrl;
@@ -30,17 +31,8 @@ namespace {
 using Model = Cassie;
 using Osc = OperationalSpaceController<Model>;
 
-const Model& cassieModel() {
-  static const Model m;
-  return m;
-}
-
-std::vector<ContactPoint> toeContacts(const Model& m) {
-  return {{m.toeBody(Side::Left), Model::toeFront()},
-          {m.toeBody(Side::Left), Model::toeRear()},
-          {m.toeBody(Side::Right), Model::toeFront()},
-          {m.toeBody(Side::Right), Model::toeRear()}};
-}
+using romrl::testing::toeContacts;
+using romrl::testing::springed;
 
 OscSettings withFormulation(OscFormulation f) {
   OscSettings s;
@@ -58,7 +50,7 @@ void addStandObjectives(const Model& m, Model::Data& d, Osc& osc) {
 }
 
 struct Stand {
-  const Model& m = cassieModel();
+  const Model& m = springed();
   StandingPose pose = standingPose(m, 0.0);
   Simulator<Springed> sim{m, {}};
   Model::Data d = m.makeData();

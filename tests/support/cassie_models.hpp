@@ -2,6 +2,8 @@
 // The Cassie models a test or benchmark program shares: built once on first use (reading
 // the URDF and building the Simbody system), read-only afterwards, so every test case and
 // every worker thread of the program uses the same two models.
+#include <vector>
+
 #include "romrl/sim.hpp"
 
 namespace romrl::testing {
@@ -22,6 +24,16 @@ inline const CassieFixedSpring& fixedSpring() {
 inline double referenceHeight() {
   static const double h = referenceComHeight(springed());
   return h;
+}
+
+// The four toe contact points (left front, left rear, right front, right rear), as the
+// simulator and the walking controller order them.
+template <class Model>
+std::vector<control::ContactPoint> toeContacts(const Model& m) {
+  return {{m.toeBody(Side::Left), Model::toeFront()},
+          {m.toeBody(Side::Left), Model::toeRear()},
+          {m.toeBody(Side::Right), Model::toeFront()},
+          {m.toeBody(Side::Right), Model::toeRear()}};
 }
 
 }  // namespace romrl::testing

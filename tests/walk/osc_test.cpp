@@ -13,6 +13,7 @@
 #include <Eigen/QR>
 
 #include "romrl/sim.hpp"
+#include "support/cassie_models.hpp"
 #include "support/alloc_counter.hpp"
 
 using namespace romrl;
@@ -23,17 +24,8 @@ namespace {
 using Model = Cassie;
 using Osc = OperationalSpaceController<Model>;
 
-const Model& cassieModel() {
-  static const Model m;
-  return m;
-}
-
-std::vector<ContactPoint> toeContacts(const Model& m) {
-  return {{m.toeBody(Side::Left), Model::toeFront()},
-          {m.toeBody(Side::Left), Model::toeRear()},
-          {m.toeBody(Side::Right), Model::toeFront()},
-          {m.toeBody(Side::Right), Model::toeRear()}};
-}
+using romrl::testing::toeContacts;
+using romrl::testing::springed;
 
 // Stand gains.
 struct StandTune {
@@ -98,7 +90,7 @@ std::pair<double, double> residuals(const Model& m, Model::Data& d, const Osc& o
 }  // namespace
 
 TEST_CASE("OSC QP: the solution satisfies the dynamics, loop closures, friction and torque limits", "[osc]") {
-  const Model& m = cassieModel();
+  const Model& m = springed();
   const StandingPose pose = standingPose(m, 0.0);
   REQUIRE(pose.converged);
   auto d = m.makeData();
@@ -135,7 +127,7 @@ TEST_CASE("OSC QP: the solution satisfies the dynamics, loop closures, friction 
 }
 
 TEST_CASE("OSC QP: torque limits bind when the task asks for too much", "[osc]") {
-  const Model& m = cassieModel();
+  const Model& m = springed();
   const StandingPose pose = standingPose(m, 0.0);
   auto d = m.makeData();
   m.setState(d, pose.q, Eigen::VectorXd::Zero(m.nv()));
@@ -153,7 +145,7 @@ TEST_CASE("OSC QP: torque limits bind when the task asks for too much", "[osc]")
 }
 
 TEST_CASE("OSC QP: a normal-force limit moves the weight to the other foot, in both formulations", "[osc]") {
-  const Model& m = cassieModel();
+  const Model& m = springed();
   const StandingPose pose = standingPose(m, 0.0);
   auto d = m.makeData();
   m.setState(d, pose.q, Eigen::VectorXd::Zero(m.nv()));
@@ -185,7 +177,7 @@ TEST_CASE("OSC QP: a normal-force limit moves the weight to the other foot, in b
 }
 
 TEST_CASE("OSC: no heap allocation per tick; NaN state gives a status, not a crash", "[osc]") {
-  const Model& m = cassieModel();
+  const Model& m = springed();
   const StandingPose pose = standingPose(m, 0.0);
   auto d = m.makeData();
   m.setState(d, pose.q, pose.v);
@@ -211,7 +203,7 @@ TEST_CASE("OSC: no heap allocation per tick; NaN state gives a status, not a cra
 }
 
 TEST_CASE("OSC stand: the springed Cassie stays up 3 s in double support, flat and on a 0.1 rad incline", "[osc][sim]") {
-  const Model& m = cassieModel();
+  const Model& m = springed();
   for (double incline : {0.0, 0.1}) {
     INFO("incline " << incline);
     const StandingPose pose = standingPose(m, incline);
@@ -245,7 +237,7 @@ TEST_CASE("OSC stand: the springed Cassie stays up 3 s in double support, flat a
 
 // Hidden: prints a stand trace every 0.05 s with the gains of ROMRL_OSC_TUNE.
 TEST_CASE("tracking objectives: J and J̇v against finite differences; the walking set solves", "[osc]") {
-  const Model& m = cassieModel();
+  const Model& m = springed();
   const StandingPose pose = standingPose(m, 0.0);
   Eigen::VectorXd q = pose.q;
   for (const char* j : {"hip_roll_left", "hip_pitch_right", "knee_left", "toe_right"}) q[m.positionIndex(j)] += 0.05;
@@ -322,7 +314,7 @@ Eigen::VectorXd stackedForces(const Osc& osc) {
 }  // namespace
 
 TEST_CASE("OSC QP: the reduced formulation gives the full formulation's solution", "[osc]") {
-  const Model& m = cassieModel();
+  const Model& m = springed();
   const StandingPose pose = standingPose(m, 0.0);
   REQUIRE(pose.converged);
   auto d = m.makeData();
@@ -413,7 +405,7 @@ Conditioning reducedHessianConditioning(const Eigen::MatrixXd& H, const Eigen::M
 
 // Hidden: the spectrum of both formulations' reduced Hessians at the stand (docs/control.md).
 TEST_CASE("OSC QP conditioning of both formulations", "[.conditioning]") {
-  const Model& m = cassieModel();
+  const Model& m = springed();
   const StandingPose pose = standingPose(m, 0.0);
   auto d = m.makeData();
   m.setState(d, pose.q, pose.v);
@@ -487,7 +479,7 @@ TEST_CASE("OSC QP conditioning of both formulations", "[.conditioning]") {
 
 // Hidden: how much each formulation's solution moves when the state moves by one ulp.
 TEST_CASE("OSC QP sensitivity to rounding", "[.conditioning]") {
-  const Model& m = cassieModel();
+  const Model& m = springed();
   const StandingPose pose = standingPose(m, 0.0);
   auto d = m.makeData();
   Eigen::VectorXd v = 0.1 * Eigen::VectorXd::LinSpaced(m.nv(), -1.0, 1.0);
