@@ -34,6 +34,10 @@ int run(const Args& a) {
       opt.contact.stiffness = 2e6;
       opt.contact.damping = 20.0;
     }
+    if (const std::string why = opt.validate(); !why.empty()) {  // e.g. a --dt that does not divide 1 ms
+      std::fprintf(stderr, "stand: %s\n", why.c_str());
+      return 2;
+    }
     Simulator<Variant> sim(model, opt);
     const StandingPose pose = standingPose(model, a.incline);
     if (!pose.converged) std::printf("warning: standing pose did not converge (IK %.2e)\n", pose.ikResidual);
@@ -82,7 +86,8 @@ int main(int argc, char** argv) {
   app.add_option("--time", a.time, "simulated time, s")->check(romrl::examples::range(0.0, 3600.0));
   app.add_option("--incline", a.incline, "ground incline, rad (positive = downhill)")
       ->check(romrl::examples::range(-romrl::PlannerTask::kMaxIncline, romrl::PlannerTask::kMaxIncline));
-  app.add_option("--dt", a.dt, "simulator time step, s")->check(romrl::examples::range(1e-6, 0.01));
+  app.add_option("--dt", a.dt, "simulator time step, s (a divisor of the 1 ms control period)")
+      ->check(romrl::examples::range(1e-6, 1e-3));
   app.add_option("--csv", a.csv, "rollout CSV file ('' = none)")->type_name("FILE");
   app.add_option("--rate", a.rate, "CSV rows per simulated second, Hz")->check(romrl::examples::range(0.1, 1e6));
   app.add_option("--law", a.law, "contact law: kv (stiffness-velocity) or hc (Hunt-Crossley)")

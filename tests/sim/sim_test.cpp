@@ -190,6 +190,20 @@ TEST_CASE("simulator: no allocation per step, bad input gives a defined outcome"
   CHECK(sim.setState(q, pose.v) == Outcome::Diverged);
   CHECK(!sim.message().empty());
   CHECK(sim.step() == Outcome::Diverged);
+  // Options that cannot be simulated: Diverged at setState, with the reason.
+  for (auto bad : {+[](SimulatorOptions& o) { o.timeStep = 3e-4; }, +[](SimulatorOptions& o) { o.timeStep = -1e-3; },
+                   +[](SimulatorOptions& o) { o.springImplicitness = 2.0; },
+                   +[](SimulatorOptions& o) { o.contact.transitionVelocity = 0.0; },
+                   +[](SimulatorOptions& o) { o.contact.stiffness = std::nan(""); }}) {
+    SimulatorOptions o;
+    bad(o);
+    CHECK_FALSE(o.validate().empty());
+    Simulator<> badSim(m, o);
+    CHECK(badSim.setState(pose.q, pose.v) == Outcome::Diverged);
+    CHECK(badSim.message().rfind("invalid options: ", 0) == 0);
+    CHECK(badSim.step() == Outcome::Diverged);
+  }
+  CHECK(SimulatorOptions{}.validate().empty());
   // A wildly wrong configuration cannot be assembled or falls; never throws.
   q = pose.q;
   q[6] = 0.1;

@@ -238,9 +238,7 @@ int main(int argc, char** argv) {
       ->group(numerics);
   if (const int rc = parse(app, argc, argv); rc >= 0) return rc;
   a.walk.sim.integrator = integrator == "rk4" ? Integrator::RungeKutta4 : Integrator::LinearlyImplicitEuler;
-  const double ratio = a.walk.sim.controlPeriod / a.walk.sim.timeStep;
-  if (std::abs(ratio - std::round(ratio)) > 1e-9 * ratio)
-    return usageError(app, "--sim-step: " + std::to_string(a.walk.sim.timeStep) + " does not divide the 1 ms control period");
+  if (const std::string why = a.walk.sim.validate(); !why.empty()) return usageError(app, why);  // e.g. --sim-step
   try {
     const Cassie model(simUrdf.empty() ? Cassie::defaultUrdfPath() : simUrdf);  // simulated: the springed Cassie
     const CassieFixedSpring qpModel;  // the controller's QP model (springs welded)

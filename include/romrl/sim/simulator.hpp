@@ -75,6 +75,24 @@ struct SimulatorOptions {
   bool stopOnFall = true;         // false: keep simulating a fallen robot (tests)
   double fallHeight = 0.2;        // m: pelvis z − toe z below this = fallen
   double maxSpeed = 1.0e3;        // |v|∞ beyond this = diverged
+
+  // Why the options cannot be simulated, or empty (setState reports it as Diverged).
+  std::string validate() const {
+    auto finitePositive = [](double x) { return std::isfinite(x) && x > 0.0; };
+    if (!finitePositive(timeStep)) return "time step must be finite and > 0";
+    if (!finitePositive(controlPeriod) || controlPeriod < timeStep) return "control period must be finite and ≥ the time step";
+    const double n = controlPeriod / timeStep;
+    if (std::abs(n - std::round(n)) > 1e-9 * n) return "the time step must divide the control period";
+    if (!(springImplicitness >= 0.0 && springImplicitness <= 1.0)) return "spring implicitness must be in [0, 1]";
+    if (!std::isfinite(incline)) return "incline must be finite";
+    if (!(contact.stiffness >= 0.0 && std::isfinite(contact.stiffness)) ||
+        !(contact.damping >= 0.0 && std::isfinite(contact.damping)))
+      return "contact stiffness and damping must be finite and ≥ 0";
+    if (!finitePositive(contact.transitionVelocity)) return "friction transition velocity must be finite and > 0";
+    if (!(limitStiffness >= 0.0 && std::isfinite(limitStiffness)) || !(limitDamping >= 0.0 && std::isfinite(limitDamping)))
+      return "joint-limit stiffness and damping must be finite and ≥ 0";
+    return {};
+  }
 };
 
 template <class Variant = Springed>

@@ -60,6 +60,7 @@ Outcome Simulator<V>::setState(const Eigen::Ref<const Eigen::VectorXd>& q, const
   t_ = time;
   steps_ = 0;
   maxRodErr_ = maxPen_ = 0;
+  if (const std::string why = opt_.validate(); !why.empty()) return fail(Outcome::Diverged, "invalid options: " + why);
   if (q.size() != kNq || v.size() != kNv) return fail(Outcome::Diverged, "state has the wrong size");
   if (!q.allFinite() || !v.allFinite()) return fail(Outcome::Diverged, "state is not finite");
   q_ = q;
