@@ -97,7 +97,7 @@ void BM_QpOsc(benchmark::State& st) {
     benchmark::DoNotOptimize(info);
     us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
     iterations += info.iterations;
-    failures += info.status != QpStatus::kOptimal;
+    failures += info.status != QpStatus::Optimal;
     ++k;
   }
   st.counters["n"] = static_cast<double>(shape0.H.rows());
@@ -135,7 +135,7 @@ void BM_QpOscParts(benchmark::State& st) {
     benchmark::DoNotOptimize(info);
     us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
     iterations += info.iterations;
-    failures += info.status != QpStatus::kOptimal;
+    failures += info.status != QpStatus::Optimal;
   }
   exportSamples(st, us, cpu, iterations, failures);
 }

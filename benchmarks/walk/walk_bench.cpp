@@ -151,7 +151,7 @@ void BM_OscFormulations(benchmark::State& state) {
     const QpStatus sf = full.solve(s.d);
     const double tf = sw.seconds();
     state.PauseTiming();
-    if (sr != QpStatus::kOptimal || sf != QpStatus::kOptimal) ++notOptimal;
+    if (sr != QpStatus::Optimal || sf != QpStatus::Optimal) ++notOptimal;
     tickReduced.push_back(tr);
     tickFull.push_back(tf);
     qpReduced.push_back(s.osc.lastSolveSeconds());

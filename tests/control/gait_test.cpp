@@ -25,16 +25,16 @@ TEST_CASE("FSM: springed timing cycles L, DS, R, DS with phases and switch times
     long long step;
   };
   const Expect cases[] = {
-      {0.5, GaitState::kLeftSupport, 0.0, 1.0, StanceFoot::kLeft, 0},  // before t0: the initial state
-      {1.0, GaitState::kLeftSupport, 0.0, 1.0, StanceFoot::kLeft, 0},
-      {1.15, GaitState::kLeftSupport, 0.5, 1.0, StanceFoot::kLeft, 0},
-      {1.30, GaitState::kDoubleSupportLeftToRight, 0.0, 1.30, StanceFoot::kBoth, 1},
-      {1.35, GaitState::kDoubleSupportLeftToRight, 0.5, 1.30, StanceFoot::kBoth, 1},
-      {1.40, GaitState::kRightSupport, 0.0, 1.40, StanceFoot::kRight, 2},
-      {1.64, GaitState::kRightSupport, 0.8, 1.40, StanceFoot::kRight, 2},
-      {1.75, GaitState::kDoubleSupportRightToLeft, 0.5, 1.70, StanceFoot::kBoth, 3},
-      {1.85, GaitState::kLeftSupport, 1.0 / 6.0, 1.80, StanceFoot::kLeft, 4},
-      {1.0 + 10 * 0.8 + 0.45, GaitState::kRightSupport, 1.0 / 6.0, 1.0 + 10 * 0.8 + 0.4, StanceFoot::kRight, 42},
+      {0.5, GaitState::LeftSupport, 0.0, 1.0, StanceFoot::Left, 0},  // before t0: the initial state
+      {1.0, GaitState::LeftSupport, 0.0, 1.0, StanceFoot::Left, 0},
+      {1.15, GaitState::LeftSupport, 0.5, 1.0, StanceFoot::Left, 0},
+      {1.30, GaitState::DoubleSupportLeftToRight, 0.0, 1.30, StanceFoot::Both, 1},
+      {1.35, GaitState::DoubleSupportLeftToRight, 0.5, 1.30, StanceFoot::Both, 1},
+      {1.40, GaitState::RightSupport, 0.0, 1.40, StanceFoot::Right, 2},
+      {1.64, GaitState::RightSupport, 0.8, 1.40, StanceFoot::Right, 2},
+      {1.75, GaitState::DoubleSupportRightToLeft, 0.5, 1.70, StanceFoot::Both, 3},
+      {1.85, GaitState::LeftSupport, 1.0 / 6.0, 1.80, StanceFoot::Left, 4},
+      {1.0 + 10 * 0.8 + 0.45, GaitState::RightSupport, 1.0 / 6.0, 1.0 + 10 * 0.8 + 0.4, StanceFoot::Right, 42},
   };
   for (const auto& c : cases) {
     INFO("t = " << c.t);
@@ -47,31 +47,31 @@ TEST_CASE("FSM: springed timing cycles L, DS, R, DS with phases and switch times
     REQUIRE(p.phase >= 0.0);
     REQUIRE(p.phase < 1.0);
   }
-  REQUIRE(fsm.at(1.30).next_stance == StanceFoot::kRight);
-  REQUIRE(fsm.at(1.75).next_stance == StanceFoot::kLeft);
+  REQUIRE(fsm.at(1.30).next_stance == StanceFoot::Right);
+  REQUIRE(fsm.at(1.75).next_stance == StanceFoot::Left);
   REQUIRE(fsm.at(1.2).state_duration == Approx(0.30));
 }
 
 TEST_CASE("FSM: fixed-spring timing has no double support", "[control][fsm]") {
-  const GaitFsm fsm(GaitTiming::fixedSpring(), 0.0, GaitState::kRightSupport);
-  REQUIRE(fsm.at(0.1).state == GaitState::kRightSupport);
-  REQUIRE(fsm.at(0.35).state == GaitState::kLeftSupport);
+  const GaitFsm fsm(GaitTiming::fixedSpring(), 0.0, GaitState::RightSupport);
+  REQUIRE(fsm.at(0.1).state == GaitState::RightSupport);
+  REQUIRE(fsm.at(0.35).state == GaitState::LeftSupport);
   REQUIRE(fsm.at(0.35).last_switch_time == Approx(0.35));
-  REQUIRE(fsm.at(0.69).state == GaitState::kLeftSupport);
-  REQUIRE(fsm.at(0.70).state == GaitState::kRightSupport);
+  REQUIRE(fsm.at(0.69).state == GaitState::LeftSupport);
+  REQUIRE(fsm.at(0.70).state == GaitState::RightSupport);
   REQUIRE(fsm.at(0.70).step == 2);
   // Scanning at 1 kHz: states strictly alternate, each lasting 350 ticks.
   int switches = 0;
   GaitState prev = fsm.at(0.0).state;
   for (int k = 1; k <= 7000; ++k) {
     const auto p = fsm.at(k * 1e-3);
-    REQUIRE((p.state == GaitState::kLeftSupport || p.state == GaitState::kRightSupport));
+    REQUIRE((p.state == GaitState::LeftSupport || p.state == GaitState::RightSupport));
     if (p.state != prev) ++switches, prev = p.state;
   }
   REQUIRE(switches == 20);
   // A double-support initial state is mapped to the single support that follows it.
-  REQUIRE(GaitFsm(GaitTiming::fixedSpring(), 0.0, GaitState::kDoubleSupportLeftToRight).at(0.0).state ==
-          GaitState::kRightSupport);
+  REQUIRE(GaitFsm(GaitTiming::fixedSpring(), 0.0, GaitState::DoubleSupportLeftToRight).at(0.0).state ==
+          GaitState::RightSupport);
 }
 
 TEST_CASE("FSM: invalid timing is rejected, odd times give defined states", "[control][fsm]") {
@@ -80,7 +80,7 @@ TEST_CASE("FSM: invalid timing is rejected, odd times give defined states", "[co
   REQUIRE_THROWS_AS(GaitFsm(GaitTiming{std::nan(""), 0.1}), std::invalid_argument);
   const GaitFsm fsm;
   const auto p = fsm.at(std::nan(""));
-  REQUIRE(p.state == GaitState::kLeftSupport);
+  REQUIRE(p.state == GaitState::LeftSupport);
   REQUIRE(p.phase == 0.0);
   REQUIRE(fsm.at(1e6).phase < 1.0);
 }
@@ -91,7 +91,7 @@ CubicSpline3d<> swingSpline() {
   CubicSpline3d<> s;
   const std::array<double, 3> t{0.0, 0.15, 0.30};
   const std::array<Vector3d, 3> p{Vector3d(0.0, 0.1, 0.0), Vector3d(0.15, 0.12, 0.1), Vector3d(0.3, 0.14, 0.0)};
-  REQUIRE(s.fit(t, p, Vector3d::Zero(), Vector3d::Zero()) == SplineStatus::kOk);
+  REQUIRE(s.fit(t, p, Vector3d::Zero(), Vector3d::Zero()) == SplineStatus::Ok);
   return s;
 }
 }  // namespace
@@ -128,7 +128,7 @@ TEST_CASE("Spline: velocity and acceleration match finite differences", "[contro
     CubicSpline3d<8> s;
     const Vector3d v0(u(rng), u(rng), u(rng)), v1(u(rng), u(rng), u(rng));
     REQUIRE(s.fit(std::span<const double>(t.data(), k), std::span<const Vector3d>(p.data(), k), v0, v1) ==
-            SplineStatus::kOk);
+            SplineStatus::Ok);
     REQUIRE((s.evaluate(t[0]).velocity - v0).norm() < 1e-12);
     REQUIRE((s.evaluate(t[k - 1]).velocity - v1).norm() < 1e-12);
     const double h = 1e-6;
@@ -152,7 +152,7 @@ TEST_CASE("Spline: reproduces a straight constant-speed line exactly", "[control
   const Vector3d a(0.1, -0.2, 0.3), v(1.0, 2.0, -0.5);
   for (int i = 0; i < 4; ++i) p[i] = a + v * t[i];
   CubicSpline3d<4> s;
-  REQUIRE(s.fit(t, p, v, v) == SplineStatus::kOk);
+  REQUIRE(s.fit(t, p, v, v) == SplineStatus::Ok);
   for (double tt : {0.05, 0.17, 0.33}) {
     REQUIRE((s.evaluate(tt).position - (a + v * tt)).norm() < 1e-14);
     REQUIRE(s.evaluate(tt).acceleration.norm() < 1e-11);
@@ -163,17 +163,17 @@ TEST_CASE("Spline: invalid input is rejected and fitting allocates nothing", "[c
   CubicSpline3d<3> s;
   const std::array<double, 3> t{0.0, 0.2, 0.1};
   const std::array<Vector3d, 3> p{Vector3d::Zero(), Vector3d::Ones(), Vector3d::Zero()};
-  REQUIRE(s.fit(t, p, Vector3d::Zero(), Vector3d::Zero()) == SplineStatus::kInvalidInput);  // not increasing
+  REQUIRE(s.fit(t, p, Vector3d::Zero(), Vector3d::Zero()) == SplineStatus::InvalidInput);  // not increasing
   const std::array<double, 4> t4{0.0, 0.1, 0.2, 0.3};
   const std::array<Vector3d, 4> p4{};
-  REQUIRE(s.fit(t4, p4, Vector3d::Zero(), Vector3d::Zero()) == SplineStatus::kInvalidInput);  // over capacity
+  REQUIRE(s.fit(t4, p4, Vector3d::Zero(), Vector3d::Zero()) == SplineStatus::InvalidInput);  // over capacity
   const std::array<double, 1> t1{0.0};
   const std::array<Vector3d, 1> p1{};
-  REQUIRE(s.fit(t1, p1, Vector3d::Zero(), Vector3d::Zero()) == SplineStatus::kInvalidInput);
+  REQUIRE(s.fit(t1, p1, Vector3d::Zero(), Vector3d::Zero()) == SplineStatus::InvalidInput);
   std::array<Vector3d, 3> pn = p;
   pn[1].x() = std::nan("");
   const std::array<double, 3> tok{0.0, 0.1, 0.2};
-  REQUIRE(s.fit(tok, pn, Vector3d::Zero(), Vector3d::Zero()) == SplineStatus::kInvalidInput);
+  REQUIRE(s.fit(tok, pn, Vector3d::Zero(), Vector3d::Zero()) == SplineStatus::InvalidInput);
   REQUIRE(s.knots() == 0);  // nothing fitted yet: evaluate gives zeros
   REQUIRE(s.evaluate(0.1).position.norm() == 0.0);
 
@@ -181,6 +181,6 @@ TEST_CASE("Spline: invalid input is rejected and fitting allocates nothing", "[c
   const auto status = s.fit(tok, p, Vector3d::Zero(), Vector3d::Zero());
   const auto sample = s.evaluate(0.05);
   REQUIRE(scope.count() == 0);
-  REQUIRE(status == SplineStatus::kOk);
+  REQUIRE(status == SplineStatus::Ok);
   REQUIRE(sample.position.allFinite());
 }

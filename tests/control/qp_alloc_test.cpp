@@ -75,10 +75,10 @@ TEST_CASE("QP alloc: no heap allocation in solve() after setup", "[control][qp][
     const bool first_of_phase = tick % 10 == 0;
     const auto p = gen.problem();
     const auto info = solver.solve(p, {.warm_start = !first_of_phase});
-    optimal += info.status == QpStatus::kOptimal;
+    optimal += info.status == QpStatus::Optimal;
     // The same problem again: warm start with the factorization kept.
     const auto again = solver.solve(p, {.warm_start = true, .reuse_factorization = true});
-    optimal += again.status == QpStatus::kOptimal && again.factorization_reused && again.iterations == 0;
+    optimal += again.status == QpStatus::Optimal && again.factorization_reused && again.iterations == 0;
     (void)solver.x();
     (void)solver.activeSet();
   }
@@ -88,7 +88,7 @@ TEST_CASE("QP alloc: no heap allocation in solve() after setup", "[control][qp][
   REQUIRE(region.newCalls() == 0);
   REQUIRE(region.eigenMallocs() == 0);
   REQUIRE(optimal == 80);
-  REQUIRE(a.status == QpStatus::kInfeasible);
-  REQUIRE(b.status == QpStatus::kInvalidInput);
-  REQUIRE(c.status == QpStatus::kNotConvex);
+  REQUIRE(a.status == QpStatus::Infeasible);
+  REQUIRE(b.status == QpStatus::InvalidInput);
+  REQUIRE(c.status == QpStatus::NotConvex);
 }

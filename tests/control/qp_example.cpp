@@ -32,7 +32,7 @@ TEST_CASE("QP example from the documentation", "[control][qp][example]") {
   QpSolver solver(/*n_max=*/3, /*n_eq_max=*/1, /*n_ineq_max=*/1);  // allocates once
   const QpProblem problem{H, g, A, b, C, c_lower, c_upper, x_lower, x_upper};
   QpInfo info = solver.solve(problem);
-  if (info.status != QpStatus::kOptimal) {
+  if (info.status != QpStatus::Optimal) {
     // infeasible, not convex, invalid input, ...: never use x() then
   }
   // x = (1.25, 0.75, 1): the row and the upper bound on x2 are active.
@@ -43,7 +43,7 @@ TEST_CASE("QP example from the documentation", "[control][qp][example]") {
   info = solver.solve(problem, {.warm_start = true});
   // [example]
 
-  REQUIRE(info.status == QpStatus::kOptimal);
+  REQUIRE(info.status == QpStatus::Optimal);
   REQUIRE(info.iterations == 0);  // the previous active set was still the optimal one
   REQUIRE(solver.x()(0) == Approx(1.25));  // the same vertex, other multipliers
   REQUIRE(solver.x()(1) == Approx(0.75));

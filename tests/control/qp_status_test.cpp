@@ -46,7 +46,7 @@ TEST_CASE("QP degenerate: duplicate and redundant inequalities", "[control][qp]"
     cu << q.cu, q.cu, 2.0 * q.cu, VectorXd::Constant(1, kQpInf);
     q.C = C, q.cl = cl, q.cu = cu;
     const auto info = solver.solve(q.view());
-    REQUIRE(info.status == QpStatus::kOptimal);
+    REQUIRE(info.status == QpStatus::Optimal);
     REQUIRE(romrl::test::kktResiduals(q.view(), solver).ok(1e-8));
   }
 }
@@ -63,7 +63,7 @@ TEST_CASE("QP degenerate: linearly dependent and zero equality rows", "[control]
     b << q.b, q.b[1], q.b[0] - 2.0 * q.b[2], 0.0, -3.0 * q.b[3];
     q.A = A, q.b = b;
     const auto info = solver.solve(q.view());
-    REQUIRE(info.status == QpStatus::kOptimal);
+    REQUIRE(info.status == QpStatus::Optimal);
     REQUIRE(info.equality_rank == 4);
     REQUIRE(romrl::test::kktResiduals(q.view(), solver).ok(1e-8));
   }
@@ -79,7 +79,7 @@ TEST_CASE("QP degenerate: zero inequality rows and active-set degeneracy", "[con
   const VectorXd cl = vec({-kQpInf, -kQpInf, -kQpInf, -1}), cu = vec({1, 1, 2, 1});
   QpSolver solver(2, 0, 4);
   const QpProblem p{H, g, kNone, kEmpty, C, cl, cu, kEmpty, kEmpty};
-  REQUIRE(solver.solve(p).status == QpStatus::kOptimal);
+  REQUIRE(solver.solve(p).status == QpStatus::Optimal);
   REQUIRE((solver.x() - vec({1, 1})).norm() < 1e-12);
   REQUIRE(romrl::test::kktResiduals(p, solver).ok(1e-10));
   REQUIRE(solver.info().active_count >= 1);  // one or two of the three, never dependent ones
@@ -87,14 +87,14 @@ TEST_CASE("QP degenerate: zero inequality rows and active-set degeneracy", "[con
   // The same with the vertex constraints also given as bounds.
   const VectorXd lo = vec({-5, -5}), hi = vec({1, 1});
   const QpProblem pb{H, g, kNone, kEmpty, C, cl, cu, lo, hi};
-  REQUIRE(solver.solve(pb).status == QpStatus::kOptimal);
+  REQUIRE(solver.solve(pb).status == QpStatus::Optimal);
   REQUIRE((solver.x() - vec({1, 1})).norm() < 1e-12);
   REQUIRE(romrl::test::kktResiduals(pb, solver).ok(1e-10));
 
   // A zero row whose range excludes 0 can never hold.
   const VectorXd cl_bad = vec({-kQpInf, -kQpInf, -kQpInf, 0.5});
   const QpProblem pz{H, g, kNone, kEmpty, C, cl_bad, cu, kEmpty, kEmpty};
-  REQUIRE(solver.solve(pz).status == QpStatus::kInfeasible);
+  REQUIRE(solver.solve(pz).status == QpStatus::Infeasible);
 }
 
 TEST_CASE("QP degenerate: an equality given as a two-sided inequality, and fixed variables", "[control][qp]") {
@@ -104,7 +104,7 @@ TEST_CASE("QP degenerate: an equality given as a two-sided inequality, and fixed
     auto q = romrl::test::randomFeasibleQp(rng, 8, 2, 6, true);
     q.lo[0] = q.hi[0] = q.x_feasible[0];  // a fixed variable
     q.cl[0] = q.cu[0] = q.C.row(0).dot(q.x_feasible);
-    REQUIRE(solver.solve(q.view()).status == QpStatus::kOptimal);
+    REQUIRE(solver.solve(q.view()).status == QpStatus::Optimal);
     REQUIRE(romrl::test::kktResiduals(q.view(), solver).ok(1e-8));
     REQUIRE(solver.x()[0] == Approx(q.x_feasible[0]).margin(1e-9));
   }
@@ -119,31 +119,31 @@ TEST_CASE("QP infeasible: contradictions are reported by status", "[control][qp]
     const VectorXd lo = vec({1, -kQpInf}), hi = vec({kQpInf, kQpInf});
     const MatrixXd C = rows(1, 2, {1, 0});
     const VectorXd cl = vec({-kQpInf}), cu = vec({0});
-    REQUIRE(solver.solve({H, g, kNone, kEmpty, C, cl, cu, lo, hi}).status == QpStatus::kInfeasible);
+    REQUIRE(solver.solve({H, g, kNone, kEmpty, C, cl, cu, lo, hi}).status == QpStatus::Infeasible);
   }
   SECTION("inconsistent equalities") {
     const MatrixXd A = rows(2, 2, {1, 1, 2, 2});
     const VectorXd b = vec({1, 3});
-    REQUIRE(solver.solve({H, g, A, b, kNone, kEmpty, kEmpty, kEmpty, kEmpty}).status == QpStatus::kInfeasible);
+    REQUIRE(solver.solve({H, g, A, b, kNone, kEmpty, kEmpty, kEmpty, kEmpty}).status == QpStatus::Infeasible);
   }
   SECTION("equalities against inequalities") {
     const MatrixXd A = rows(1, 2, {1, 1});
     const VectorXd b = vec({1});
     const MatrixXd C = rows(2, 2, {1, 0, 0, 1});
     const VectorXd cl = vec({-kQpInf, -kQpInf}), cu = vec({0.2, 0.3});
-    REQUIRE(solver.solve({H, g, A, b, C, cl, cu, kEmpty, kEmpty}).status == QpStatus::kInfeasible);
+    REQUIRE(solver.solve({H, g, A, b, C, cl, cu, kEmpty, kEmpty}).status == QpStatus::Infeasible);
   }
   SECTION("equalities against bounds, the point fixed by the equalities") {
     const MatrixXd A = rows(2, 2, {1, 1, 1, -1});
     const VectorXd b = vec({1, 0});  // x = (0.5, 0.5)
     const VectorXd lo = vec({-1, 0.6}), hi = vec({1, 1});
-    REQUIRE(solver.solve({H, g, A, b, kNone, kEmpty, kEmpty, lo, hi}).status == QpStatus::kInfeasible);
+    REQUIRE(solver.solve({H, g, A, b, kNone, kEmpty, kEmpty, lo, hi}).status == QpStatus::Infeasible);
   }
   SECTION("a cycle of inequalities with an empty intersection") {
     // x1 ≥ 1, x2 ≥ 1, x1 + x2 ≤ 1.5
     const MatrixXd C = rows(3, 2, {1, 0, 0, 1, 1, 1});
     const VectorXd cl = vec({1, 1, -kQpInf}), cu = vec({kQpInf, kQpInf, 1.5});
-    REQUIRE(solver.solve({H, g, kNone, kEmpty, C, cl, cu, kEmpty, kEmpty}).status == QpStatus::kInfeasible);
+    REQUIRE(solver.solve({H, g, kNone, kEmpty, C, cl, cu, kEmpty, kEmpty}).status == QpStatus::Infeasible);
   }
 }
 
@@ -163,7 +163,7 @@ TEST_CASE("QP infeasible: random problems made infeasible are all detected", "[c
     cu << q.cu, q.cl[0] + q.cl[1] - 1.0;
     q.C = C, q.cl = cl, q.cu = cu;
     INFO("trial " << trial);
-    REQUIRE(solver.solve(q.view()).status == QpStatus::kInfeasible);
+    REQUIRE(solver.solve(q.view()).status == QpStatus::Infeasible);
   }
 }
 
@@ -172,22 +172,22 @@ TEST_CASE("QP not convex: indefinite or singular reduced Hessian", "[control][qp
   const VectorXd g = vec({1, 1, 1});
   const MatrixXd indefinite = vec({1, -1, 2}).asDiagonal();
   REQUIRE(solver.solve({indefinite, g, kNone, kEmpty, kNone, kEmpty, kEmpty, kEmpty, kEmpty}).status ==
-          QpStatus::kNotConvex);
+          QpStatus::NotConvex);
   // Semidefinite: x3 appears in no cost. Not convex alone, fine once the equality fixes x3
   // ... or once a regularization is added.
   const MatrixXd psd = vec({1, 2, 0}).asDiagonal();
   REQUIRE(solver.solve({psd, g, kNone, kEmpty, kNone, kEmpty, kEmpty, kEmpty, kEmpty}).status ==
-          QpStatus::kNotConvex);
+          QpStatus::NotConvex);
   const MatrixXd A = rows(1, 3, {0, 0, 1});
   const VectorXd b = vec({2});
-  REQUIRE(solver.solve({psd, g, A, b, kNone, kEmpty, kEmpty, kEmpty, kEmpty}).status == QpStatus::kOptimal);
+  REQUIRE(solver.solve({psd, g, A, b, kNone, kEmpty, kEmpty, kEmpty, kEmpty}).status == QpStatus::Optimal);
   REQUIRE((solver.x() - vec({-1, -0.5, 2})).norm() < 1e-12);
   // The regularized problem (δ = 1e-6) has x3 = −1/δ·1 clipped by its bound.
   QpSettings s;
   s.regularization = 1e-6;
   solver.setSettings(s);
   const VectorXd lo = vec({-10, -10, -10}), hi = vec({10, 10, 10});
-  REQUIRE(solver.solve({psd, g, kNone, kEmpty, kNone, kEmpty, kEmpty, lo, hi}).status == QpStatus::kOptimal);
+  REQUIRE(solver.solve({psd, g, kNone, kEmpty, kNone, kEmpty, kEmpty, lo, hi}).status == QpStatus::Optimal);
   REQUIRE(solver.x()[2] == Approx(-10.0));
   REQUIRE(romrl::test::kktResiduals({psd, g, kNone, kEmpty, kNone, kEmpty, kEmpty, lo, hi}, solver, 1e-6).ok(1e-10));
 }
@@ -196,10 +196,10 @@ TEST_CASE("QP invalid input: NaN, inf, sizes, capacity, crossed sides, asymmetry
   std::mt19937 rng(25);
   const auto base = romrl::test::randomFeasibleQp(rng, 6, 2, 5, true);
   QpSolver solver(6, 2, 5);
-  REQUIRE(solver.solve(base.view()).status == QpStatus::kOptimal);
+  REQUIRE(solver.solve(base.view()).status == QpStatus::Optimal);
   auto expect_invalid = [&](const romrl::test::RandomQp& q) {
     const auto info = solver.solve(q.view());
-    REQUIRE(info.status == QpStatus::kInvalidInput);
+    REQUIRE(info.status == QpStatus::InvalidInput);
     REQUIRE(solver.x().size() == 0);
   };
   { auto q = base; q.H(1, 1) = kNan; expect_invalid(q); }
@@ -221,30 +221,30 @@ TEST_CASE("QP invalid input: NaN, inf, sizes, capacity, crossed sides, asymmetry
   { auto q = base; q.A = MatrixXd::Ones(2, 5); expect_invalid(q); }
   // Over capacity.
   const auto big = romrl::test::randomFeasibleQp(rng, 7, 2, 5, true);
-  REQUIRE(solver.solve(big.view()).status == QpStatus::kInvalidInput);
+  REQUIRE(solver.solve(big.view()).status == QpStatus::InvalidInput);
   const auto many = romrl::test::randomFeasibleQp(rng, 6, 3, 5, true);
-  REQUIRE(solver.solve(many.view()).status == QpStatus::kInvalidInput);
+  REQUIRE(solver.solve(many.view()).status == QpStatus::InvalidInput);
   // A negative regularization is a settings error, reported the same way.
   QpSettings s;
   s.regularization = -1.0;
   solver.setSettings(s);
-  REQUIRE(solver.solve(base.view()).status == QpStatus::kInvalidInput);
+  REQUIRE(solver.solve(base.view()).status == QpStatus::InvalidInput);
   solver.setSettings({});
-  REQUIRE(solver.solve(base.view()).status == QpStatus::kOptimal);
+  REQUIRE(solver.solve(base.view()).status == QpStatus::Optimal);
 }
 
-TEST_CASE("QP iteration cap: stops with kMaxIterations, never hangs", "[control][qp]") {
+TEST_CASE("QP iteration cap: stops with MaxIterations, never hangs", "[control][qp]") {
   std::mt19937 rng(26);
   const auto q = romrl::test::randomFeasibleQp(rng, 30, 5, 60, true);
   QpSolver solver(30, 5, 60);
   const auto full = solver.solve(q.view());
-  REQUIRE(full.status == QpStatus::kOptimal);
+  REQUIRE(full.status == QpStatus::Optimal);
   REQUIRE(full.iterations > 3);
   QpSettings s;
   s.max_iterations = 2;
   solver.setSettings(s);
   const auto capped = solver.solve(q.view());
-  REQUIRE(capped.status == QpStatus::kMaxIterations);
+  REQUIRE(capped.status == QpStatus::MaxIterations);
   REQUIRE(capped.iterations <= 3);
   REQUIRE(capped.max_violation > 0.0);  // the iterate is not yet feasible
 }

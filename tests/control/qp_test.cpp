@@ -47,7 +47,7 @@ TEST_CASE("QP: KKT conditions hold on random feasible QPs", "[control][qp]") {
     const QpProblem p = q.view();
     const auto info = solver.solve(p);
     INFO("trial " << trial << " n " << n << " neq " << neq << " nin " << nin);
-    REQUIRE(info.status == QpStatus::kOptimal);
+    REQUIRE(info.status == QpStatus::Optimal);
     const auto k = romrl::test::kktResiduals(p, solver);
     INFO(describe(k));
     REQUIRE(k.ok(kKktTol));
@@ -73,7 +73,7 @@ TEST_CASE("QP: KKT conditions hold on OSC-shaped QPs (single and double support)
       const QpProblem p = gen.problem();
       const auto info = solver.solve(p);
       INFO("contacts " << contacts << " tick " << tick);
-      REQUIRE(info.status == QpStatus::kOptimal);
+      REQUIRE(info.status == QpStatus::Optimal);
       REQUIRE(info.equality_rank == shape.neq());
       const auto k = romrl::test::kktResiduals(p, solver);
       INFO(describe(k));
@@ -94,7 +94,7 @@ TEST_CASE("QP: bounds are enforced, with signed multipliers", "[control][qp]") {
   hi << 1, 1, 1, 5;
   QpSolver solver(4, 0, 0);
   const QpProblem p{H, g, kNone, kEmpty, kNone, kEmpty, kEmpty, lo, hi};
-  REQUIRE(solver.solve(p).status == QpStatus::kOptimal);
+  REQUIRE(solver.solve(p).status == QpStatus::Optimal);
   VectorXd expect(4);
   expect << 1.0, -1.0, 0.5, 5.0;
   REQUIRE((solver.x() - expect).norm() < 1e-12);
@@ -105,8 +105,8 @@ TEST_CASE("QP: bounds are enforced, with signed multipliers", "[control][qp]") {
   REQUIRE(solver.boundMultipliers()[3] == Approx(-5.0));
   REQUIRE(solver.info().active_count == 3);
   const auto active = solver.activeSet();
-  REQUIRE(std::count(active.begin(), active.end(), QpActiveConstraint{QpActiveConstraint::Kind::kBound, true, 0}) == 1);
-  REQUIRE(std::count(active.begin(), active.end(), QpActiveConstraint{QpActiveConstraint::Kind::kBound, false, 1}) == 1);
+  REQUIRE(std::count(active.begin(), active.end(), QpActiveConstraint{QpActiveConstraint::Kind::Bound, true, 0}) == 1);
+  REQUIRE(std::count(active.begin(), active.end(), QpActiveConstraint{QpActiveConstraint::Kind::Bound, false, 1}) == 1);
 }
 
 TEST_CASE("QP: warm start gives the same solution with fewer iterations", "[control][qp]") {
@@ -122,8 +122,8 @@ TEST_CASE("QP: warm start gives the same solution with fewer iterations", "[cont
       const QpProblem p = gen.problem();
       const auto ic = cold.solve(p);
       const auto iw = warm.solve(p, {.warm_start = true});
-      REQUIRE(ic.status == QpStatus::kOptimal);
-      REQUIRE(iw.status == QpStatus::kOptimal);
+      REQUIRE(ic.status == QpStatus::Optimal);
+      REQUIRE(iw.status == QpStatus::Optimal);
       REQUIRE(iw.warm_started == (tick > 0));
       const double scale = 1.0 + cold.x().cwiseAbs().maxCoeff();
       REQUIRE((cold.x() - warm.x()).cwiseAbs().maxCoeff() < 1e-8 * scale);
@@ -140,7 +140,7 @@ TEST_CASE("QP: reusing the factorization when H and A_eq are unchanged", "[contr
   std::mt19937 rng(5);
   auto q = romrl::test::randomFeasibleQp(rng, 20, 6, 30, true);
   QpSolver a(20, 6, 30), b(20, 6, 30);
-  REQUIRE(a.solve(q.view()).status == QpStatus::kOptimal);
+  REQUIRE(a.solve(q.view()).status == QpStatus::Optimal);
   for (int k = 0; k < 10; ++k) {
     q.g += 0.3 * romrl::test::randomMatrix(rng, 20, 1);
     q.b += 0.05 * romrl::test::randomMatrix(rng, 6, 1);
@@ -149,7 +149,7 @@ TEST_CASE("QP: reusing the factorization when H and A_eq are unchanged", "[contr
     REQUIRE(ia.factorization_reused);
     REQUIRE(!ib.factorization_reused);
     REQUIRE(ia.status == ib.status);
-    if (ia.status != QpStatus::kOptimal) continue;  // a random shift of b can make it infeasible
+    if (ia.status != QpStatus::Optimal) continue;  // a random shift of b can make it infeasible
     REQUIRE((a.x() - b.x()).norm() < 1e-9 * (1.0 + b.x().norm()));
     REQUIRE(romrl::test::kktResiduals(q.view(), a).ok(kKktTol));
   }
@@ -162,11 +162,11 @@ TEST_CASE("QP: a warm set from another problem, with stale or invalid entries, s
     const auto q = romrl::test::randomFeasibleQp(rng, 15, trial % 6, 40, true);
     std::vector<QpActiveConstraint> junk;
     for (int i = 0; i < 20; ++i)
-      junk.push_back({i % 2 ? QpActiveConstraint::Kind::kBound : QpActiveConstraint::Kind::kInequality, i % 3 == 0,
+      junk.push_back({i % 2 ? QpActiveConstraint::Kind::Bound : QpActiveConstraint::Kind::Inequality, i % 3 == 0,
                       (i * 7) % 50 - 3});
     solver.setActiveSet(junk);
     const auto info = solver.solve(q.view(), {.warm_start = true});
-    REQUIRE(info.status == QpStatus::kOptimal);
+    REQUIRE(info.status == QpStatus::Optimal);
     REQUIRE(romrl::test::kktResiduals(q.view(), solver).ok(kKktTol));
   }
 }
@@ -181,7 +181,7 @@ TEST_CASE("QP: agrees with NLopt SLSQP on random small QPs", "[control][qp][nlop
     const int n = 2 + trial % 7, neq = trial % 3, nin = 2 + trial % 9;
     const auto q = romrl::test::randomFeasibleQp(rng, n, neq, nin, trial % 2 == 0, 1.0);
     const auto info = solver.solve(q.view());
-    REQUIRE(info.status == QpStatus::kOptimal);
+    REQUIRE(info.status == QpStatus::Optimal);
     REQUIRE(romrl::test::kktResiduals(q.view(), solver).ok(kKktTol));
 
     nlopt::opt opt(nlopt::LD_SLSQP, static_cast<unsigned>(n));

@@ -89,8 +89,8 @@ TEST_CASE("walking controller: no heap allocation per control tick", "[walk]") {
   auto d = f.makeData();
   f.setState(d, qf, vf);
   ctrl.setPlan(planner.plan(ctrl.plannerState(0.0, d), PlannerTask{}, ReducedOrderModel<Rom>::lipTheta()));
-  REQUIRE(ctrl.update(0.0, d) == control::QpStatus::kOptimal);
-  REQUIRE(ctrl.update(0.15, d) == control::QpStatus::kOptimal);  // a single support: the swing spline is fitted
+  REQUIRE(ctrl.update(0.0, d) == control::QpStatus::Optimal);
+  REQUIRE(ctrl.update(0.15, d) == control::QpStatus::Optimal);  // a single support: the swing spline is fitted
   const Plan plan = planner.plan(ctrl.plannerState(0.15, d), PlannerTask{}, ReducedOrderModel<Rom>::lipTheta());
   ctrl.setPlan(plan);
   int optimal = 0;
@@ -99,13 +99,13 @@ TEST_CASE("walking controller: no heap allocation per control tick", "[walk]") {
     for (int k = 0; k < 50; ++k) {
       vf[3] = 0.001 * k;
       f.setState(d, qf, vf);
-      optimal += ctrl.update(0.1 + 0.004 * k, d) == control::QpStatus::kOptimal;  // double and single support
+      optimal += ctrl.update(0.1 + 0.004 * k, d) == control::QpStatus::Optimal;  // double and single support
       ctrl.setPlan(plan);  // same sizes: the copy reuses its storage
     }
     CHECK(scope.count() == 0);
   }
   CHECK(optimal == 50);
-  CHECK(ctrl.lastTick().gait.state == control::GaitState::kLeftSupport);
+  CHECK(ctrl.lastTick().gait.state == control::GaitState::LeftSupport);
 }
 
 TEST_CASE("walking loop: the LIP walks in place 4 s, deterministically", "[walk][sim]") {

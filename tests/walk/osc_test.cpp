@@ -103,7 +103,7 @@ TEST_CASE("OSC QP: the solution satisfies the dynamics, loop closures, friction 
     // support 0: both feet; 1: left foot only.
     s.osc.setContactActive(2, support == 0);
     s.osc.setContactActive(3, support == 0);
-    REQUIRE(s.osc.solve(d) == QpStatus::kOptimal);
+    REQUIRE(s.osc.solve(d) == QpStatus::Optimal);
     const auto [rd, rl] = residuals(m, d, s.osc);
     CHECK(rd < 1e-6);
     CHECK(rl < 1e-8);
@@ -136,7 +136,7 @@ TEST_CASE("OSC QP: torque limits bind when the task asks for too much", "[osc]")
   set.torqueLimits = Eigen::VectorXd::Constant(m.nu(), 5.0);
   Osc osc(m, toeContacts(m), set);
   osc.add<ComTracking<Model>>(m, TrackingGains{{10, 10, 10}, {60, 60, 100}, {12, 12, 15}}).setDesired(m.comPosition(d));
-  REQUIRE(osc.solve(d) == QpStatus::kOptimal);
+  REQUIRE(osc.solve(d) == QpStatus::Optimal);
   CHECK((osc.u().cwiseAbs().array() - 5.0).maxCoeff() <= 1e-9);
   CHECK((osc.u().cwiseAbs().array() - 5.0).maxCoeff() > -1e-9);  // at least one at its limit
   const auto [rd, rl] = residuals(m, d, osc);
@@ -154,13 +154,13 @@ TEST_CASE("OSC QP: a normal-force limit moves the weight to the other foot, in b
     OscSettings set = StandTune{}.settings();
     set.formulation = form;
     StandOsc s(m, m.comPosition(d), set, StandTune{});
-    REQUIRE(s.osc.solve(d) == QpStatus::kOptimal);
+    REQUIRE(s.osc.solve(d) == QpStatus::Optimal);
     const double leftFree = s.osc.contactForce(0).z() + s.osc.contactForce(1).z();
     REQUIRE(leftFree > 0.3 * weight);  // standing: the left foot carries a good share
     const double limit = 20.0;  // N per point
     s.osc.setNormalForceLimit(0, limit);
     s.osc.setNormalForceLimit(1, limit);
-    REQUIRE(s.osc.solve(d) == QpStatus::kOptimal);
+    REQUIRE(s.osc.solve(d) == QpStatus::Optimal);
     CHECK(s.osc.contactForce(0).z() <= limit + 1e-8);
     CHECK(s.osc.contactForce(1).z() <= limit + 1e-8);
     // The right foot takes more of the weight than it did.
@@ -171,7 +171,7 @@ TEST_CASE("OSC QP: a normal-force limit moves the weight to the other foot, in b
     // Lifting the limit restores the unconstrained solution.
     s.osc.setNormalForceLimit(0, std::numeric_limits<double>::infinity());
     s.osc.setNormalForceLimit(1, std::numeric_limits<double>::infinity());
-    REQUIRE(s.osc.solve(d) == QpStatus::kOptimal);
+    REQUIRE(s.osc.solve(d) == QpStatus::Optimal);
     CHECK(s.osc.contactForce(0).z() + s.osc.contactForce(1).z() == Approx(leftFree).epsilon(1e-6));
   }
 }
@@ -182,7 +182,7 @@ TEST_CASE("OSC: no heap allocation per tick; NaN state gives a status, not a cra
   auto d = m.makeData();
   m.setState(d, pose.q, pose.v);
   StandOsc s(m, m.comPosition(d));
-  REQUIRE(s.osc.solve(d) == QpStatus::kOptimal);
+  REQUIRE(s.osc.solve(d) == QpStatus::Optimal);
   Eigen::VectorXd v = Eigen::VectorXd::Zero(m.nv());
   {
     test::AllocationScope scope;
@@ -198,7 +198,7 @@ TEST_CASE("OSC: no heap allocation per tick; NaN state gives a status, not a cra
   const Eigen::VectorXd uGood = s.osc.u();
   v[0] = std::numeric_limits<double>::quiet_NaN();
   m.setState(d, pose.q, v);
-  CHECK(s.osc.solve(d) != QpStatus::kOptimal);
+  CHECK(s.osc.solve(d) != QpStatus::Optimal);
   CHECK(s.osc.u() == uGood);  // the last good torque is kept
 }
 
@@ -218,7 +218,7 @@ TEST_CASE("OSC stand: the springed Cassie stays up 3 s in double support, flat a
     int failures = 0;
     auto ctrl = [&](double, const Eigen::VectorXd& q, const Eigen::VectorXd& v, Eigen::Ref<Eigen::VectorXd> u) {
       m.setState(d, q, v);
-      if (s.osc.solve(d) != QpStatus::kOptimal) ++failures;
+      if (s.osc.solve(d) != QpStatus::Optimal) ++failures;
       u = s.osc.u();
     };
     const Outcome o = sim.stepTo(3.0, ctrl);
@@ -293,7 +293,7 @@ TEST_CASE("tracking objectives: J and J̇v against finite differences; the walki
   osc.setContactActive(3, false);
   rom.setStance(Stance::Left);
   rom.setDesired(rom.embedding().position(d, Stance::Left));
-  REQUIRE(osc.solve(d) == QpStatus::kOptimal);
+  REQUIRE(osc.solve(d) == QpStatus::Optimal);
   const auto [rd, rl] = residuals(m, d, osc);
   CHECK(rd < 1e-6);
   CHECK(rl < 1e-8);
@@ -349,8 +349,8 @@ TEST_CASE("OSC QP: the reduced formulation gives the full formulation's solution
       Eigen::VectorXd vt = v;
       vt[4] += 0.05 * tick;
       m.setState(d, pose.q, vt);
-      REQUIRE(full.osc.solve(d) == QpStatus::kOptimal);
-      REQUIRE(reduced.osc.solve(d) == QpStatus::kOptimal);
+      REQUIRE(full.osc.solve(d) == QpStatus::Optimal);
+      REQUIRE(reduced.osc.solve(d) == QpStatus::Optimal);
       CHECK(reduced.osc.qpInfo().warm_started == (tick == 1));
       const int nc = c.doubleSupport ? 4 : 2;
       CHECK(full.osc.nVariables() == m.nv() + m.nu() + 6 * nc + m.nLoop());
@@ -416,7 +416,7 @@ TEST_CASE("OSC QP conditioning of both formulations", "[.conditioning]") {
   for (int nc : {4, 2}) {
     s.osc.setContactActive(2, nc == 4);
     s.osc.setContactActive(3, nc == 4);
-    REQUIRE(s.osc.solve(d) == QpStatus::kOptimal);  // evaluates the objectives
+    REQUIRE(s.osc.solve(d) == QpStatus::Optimal);  // evaluates the objectives
     Eigen::MatrixXd M(nv, nv), B(nv, nu), Jh(nl, nv), Jc(3 * nc, nv), Jp(3, nv);
     m.massMatrix(d, M);
     m.actuationMatrix(B);
@@ -498,9 +498,9 @@ TEST_CASE("OSC QP sensitivity to rounding", "[.conditioning]") {
       if (lim > 0) set.torqueLimits = Eigen::VectorXd::Constant(m.nu(), lim);
       StandOsc a(m, target, set, tune), b(m, target, set, tune);
       m.setState(d, pose.q, v);
-      REQUIRE(a.osc.solve(d) == QpStatus::kOptimal);
+      REQUIRE(a.osc.solve(d) == QpStatus::Optimal);
       m.setState(d, q1, v1);
-      REQUIRE(b.osc.solve(d) == QpStatus::kOptimal);
+      REQUIRE(b.osc.solve(d) == QpStatus::Optimal);
       std::printf("limit %g %s: one-ulp state change moves u %.3g, forces %.3g, vdot %.3g (relative)\n", lim,
                   f == OscFormulation::Full ? "full" : "reduced", relativeDifference(b.osc.u(), a.osc.u()),
                   relativeDifference(stackedForces(b.osc), stackedForces(a.osc)),

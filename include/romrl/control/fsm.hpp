@@ -10,20 +10,20 @@
 namespace romrl::control {
 
 enum class GaitState : std::uint8_t {
-  kLeftSupport,              ///< left foot in stance, right foot swinging
-  kDoubleSupportLeftToRight,  ///< both feet down, weight moving to the right foot
-  kRightSupport,
-  kDoubleSupportRightToLeft,
+  LeftSupport,              ///< left foot in stance, right foot swinging
+  DoubleSupportLeftToRight,  ///< both feet down, weight moving to the right foot
+  RightSupport,
+  DoubleSupportRightToLeft,
 };
 
-enum class StanceFoot : std::uint8_t { kLeft, kRight, kBoth };
+enum class StanceFoot : std::uint8_t { Left, Right, Both };
 
 constexpr const char* toString(GaitState s) noexcept {
   switch (s) {
-    case GaitState::kLeftSupport: return "left_support";
-    case GaitState::kDoubleSupportLeftToRight: return "double_support_left_to_right";
-    case GaitState::kRightSupport: return "right_support";
-    case GaitState::kDoubleSupportRightToLeft: return "double_support_right_to_left";
+    case GaitState::LeftSupport: return "left_support";
+    case GaitState::DoubleSupportLeftToRight: return "double_support_left_to_right";
+    case GaitState::RightSupport: return "right_support";
+    case GaitState::DoubleSupportRightToLeft: return "double_support_right_to_left";
   }
   return "unknown";
 }
@@ -38,15 +38,15 @@ struct GaitTiming {
 };
 
 struct GaitPhase {
-  GaitState state = GaitState::kLeftSupport;
+  GaitState state = GaitState::LeftSupport;
   double phase = 0.0;             ///< progress through the state, in [0, 1)
   double time_in_state = 0.0;     ///< s since the last switch
   double last_switch_time = 0.0;  ///< s, absolute: when this state began
   double state_duration = 0.0;    ///< s
-  StanceFoot stance = StanceFoot::kLeft;
+  StanceFoot stance = StanceFoot::Left;
   /// The foot in stance in the next single-support state (for double support: the foot
   /// taking the weight; for single support: the swing foot).
-  StanceFoot next_stance = StanceFoot::kRight;
+  StanceFoot next_stance = StanceFoot::Right;
   long long step = 0;             ///< number of switches since the start
 };
 
@@ -56,13 +56,13 @@ class GaitFsm {
   /// non-positive single-support or a negative double-support duration, or a non-finite t0
   /// (construction happens once, outside the control loop).
   explicit GaitFsm(GaitTiming timing = GaitTiming::springed(), double t0 = 0.0,
-                   GaitState initial = GaitState::kLeftSupport)
+                   GaitState initial = GaitState::LeftSupport)
       : timing_(timing), t0_(t0), initial_(initial) {
     if (!(timing.single_support > 0.0) || !std::isfinite(timing.single_support) ||
         !(timing.double_support >= 0.0) || !std::isfinite(timing.double_support) || !std::isfinite(t0))
       throw std::invalid_argument("GaitFsm: durations must be finite, single support > 0, double support >= 0");
     if (timing.double_support == 0.0 && isDoubleSupport(initial))
-      initial_ = initial == GaitState::kDoubleSupportLeftToRight ? GaitState::kRightSupport : GaitState::kLeftSupport;
+      initial_ = initial == GaitState::DoubleSupportLeftToRight ? GaitState::RightSupport : GaitState::LeftSupport;
   }
 
   /// The state at time t. Before t0 (or for a non-finite t) the initial state at phase 0.
@@ -71,7 +71,7 @@ class GaitFsm {
     const int states = ds ? 4 : 2;
     const double tau = t - t0_;
     // Position of the initial state in the cycle L, DS(L→R), R, DS(R→L).
-    int index = ds ? static_cast<int>(initial_) : (initial_ == GaitState::kLeftSupport ? 0 : 1);
+    int index = ds ? static_cast<int>(initial_) : (initial_ == GaitState::LeftSupport ? 0 : 1);
     long long step = 0;
     double start = 0.0;  // relative to t0
     if (std::isfinite(tau) && tau > 0.0) {
@@ -99,10 +99,10 @@ class GaitFsm {
     out.phase = std::clamp(out.time_in_state / out.state_duration, 0.0, std::nextafter(1.0, 0.0));
     out.step = step;
     switch (out.state) {
-      case GaitState::kLeftSupport: out.stance = StanceFoot::kLeft, out.next_stance = StanceFoot::kRight; break;
-      case GaitState::kDoubleSupportLeftToRight: out.stance = StanceFoot::kBoth, out.next_stance = StanceFoot::kRight; break;
-      case GaitState::kRightSupport: out.stance = StanceFoot::kRight, out.next_stance = StanceFoot::kLeft; break;
-      case GaitState::kDoubleSupportRightToLeft: out.stance = StanceFoot::kBoth, out.next_stance = StanceFoot::kLeft; break;
+      case GaitState::LeftSupport: out.stance = StanceFoot::Left, out.next_stance = StanceFoot::Right; break;
+      case GaitState::DoubleSupportLeftToRight: out.stance = StanceFoot::Both, out.next_stance = StanceFoot::Right; break;
+      case GaitState::RightSupport: out.stance = StanceFoot::Right, out.next_stance = StanceFoot::Left; break;
+      case GaitState::DoubleSupportRightToLeft: out.stance = StanceFoot::Both, out.next_stance = StanceFoot::Left; break;
     }
     return out;
   }
@@ -114,11 +114,11 @@ class GaitFsm {
 
  private:
   static bool isDoubleSupport(GaitState s) noexcept {
-    return s == GaitState::kDoubleSupportLeftToRight || s == GaitState::kDoubleSupportRightToLeft;
+    return s == GaitState::DoubleSupportLeftToRight || s == GaitState::DoubleSupportRightToLeft;
   }
   static GaitState stateAt(int index, bool ds) noexcept {
     if (ds) return static_cast<GaitState>(index);
-    return index == 0 ? GaitState::kLeftSupport : GaitState::kRightSupport;
+    return index == 0 ? GaitState::LeftSupport : GaitState::RightSupport;
   }
   double duration(GaitState s) const noexcept {
     return isDoubleSupport(s) ? timing_.double_support : timing_.single_support;

@@ -14,8 +14,8 @@
 namespace romrl::control {
 
 enum class SplineStatus : std::uint8_t {
-  kOk,
-  kInvalidInput,  ///< fewer than 2 or more than MaxKnots waypoints, sizes differ, times not
+  Ok,
+  InvalidInput,  ///< fewer than 2 or more than MaxKnots waypoints, sizes differ, times not
                   ///< strictly increasing, or non-finite data
 };
 
@@ -31,16 +31,16 @@ class CubicSpline3d {
 
  public:
   /// Fits the spline through (times[i], points[i]) with velocity v_start at the first and
-  /// v_end at the last waypoint. On kInvalidInput the previous fit is kept.
+  /// v_end at the last waypoint. On InvalidInput the previous fit is kept.
   SplineStatus fit(std::span<const double> times, std::span<const Eigen::Vector3d> points,
                    const Eigen::Vector3d& v_start, const Eigen::Vector3d& v_end) noexcept {
     const auto n = times.size();
     if (n < 2 || n > static_cast<std::size_t>(MaxKnots) || points.size() != n || !v_start.allFinite() ||
         !v_end.allFinite())
-      return SplineStatus::kInvalidInput;
+      return SplineStatus::InvalidInput;
     for (std::size_t i = 0; i < n; ++i) {
-      if (!std::isfinite(times[i]) || !points[i].allFinite()) return SplineStatus::kInvalidInput;
-      if (i > 0 && !(times[i] > times[i - 1])) return SplineStatus::kInvalidInput;
+      if (!std::isfinite(times[i]) || !points[i].allFinite()) return SplineStatus::InvalidInput;
+      if (i > 0 && !(times[i] > times[i - 1])) return SplineStatus::InvalidInput;
     }
     const int k = static_cast<int>(n);
     for (int i = 0; i < k; ++i) t_[i] = times[i], p_[i] = points[i];
@@ -74,7 +74,7 @@ class CubicSpline3d {
       }
     }
     knots_ = k;
-    return SplineStatus::kOk;
+    return SplineStatus::Ok;
   }
 
   /// Position, velocity and acceleration at time t; t is clamped to the waypoint times.

@@ -111,7 +111,7 @@ void CassieWalkingEnv<Sim, CV>::observe() {
   controlModel_.setState(controlData_, qc_, vc_);
   control::GaitPhase gp;
   ctrl.modeAt(t, obs_.stance, obs_.phase, gp);
-  obs_.doubleSupport = gp.stance == control::StanceFoot::kBoth;
+  obs_.doubleSupport = gp.stance == control::StanceFoot::Both;
   // The ROM state in the coordinates the OSC tracks the plan in (the QP model's), or
   // from the simulated robot's kinematics (springs included).
   if (options_.plannerStateFromSimulatedModel) {
@@ -213,7 +213,7 @@ void CassieWalkingEnv<Sim, CV>::controlTick(double t, const Eigen::VectorXd& q, 
     pendingDue_ = -1;
   }
   const control::QpStatus st = ctrl.update(t, controlData_);
-  if (st != control::QpStatus::kOptimal) ++qpFailures_;
+  if (st != control::QpStatus::Optimal) ++qpFailures_;
   const double qpSec = ctrl.osc().lastSolveSeconds();
   times_.qp += qpSec;
   if (options_.recordQpTimes) qpSeconds_.push_back(qpSec);
@@ -222,9 +222,9 @@ void CassieWalkingEnv<Sim, CV>::controlTick(double t, const Eigen::VectorXd& q, 
   // Touchdown bookkeeping: the end of a single support.
   const control::GaitPhase& g = ctrl.lastTick().gait;
   const bool wasSingle =
-      lastState_ == control::GaitState::kLeftSupport || lastState_ == control::GaitState::kRightSupport;
+      lastState_ == control::GaitState::LeftSupport || lastState_ == control::GaitState::RightSupport;
   if (g.state != lastState_ && wasSingle && tick_ > 0)
-    recordTouchdown(t, simState(), lastState_ == control::GaitState::kLeftSupport ? Stance::Left : Stance::Right);
+    recordTouchdown(t, simState(), lastState_ == control::GaitState::LeftSupport ? Stance::Left : Stance::Right);
   lastState_ = g.state;
   if constexpr (!std::is_same_v<std::decay_t<Observer>, NoObserver>) observer(t, simState(), ctrl);
   // The torques the robot receives over this tick (what the simulator holds).

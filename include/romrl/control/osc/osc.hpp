@@ -99,7 +99,7 @@ class OperationalSpaceController {
   // Builds and solves the QP for the state already set in `data` (model.setState).
   QpStatus solve(typename Model::Data& data) noexcept;
 
-  // Results of the last optimal solve (meaningful when status() is kOptimal).
+  // Results of the last optimal solve (meaningful when status() is Optimal).
   const Eigen::VectorXd& u() const { return uOut_; }          // nu, last good torque
   const Eigen::VectorXd& vdot() const { return vdot_; }       // nv
   // Force of contact point i (zero when inactive), world frame.
@@ -157,7 +157,7 @@ class OperationalSpaceController {
   Eigen::Vector3d t1_, t2_, nrm_;
   std::vector<char> lastActive_;
   bool haveWarm_ = false;
-  QpStatus status_ = QpStatus::kInvalidInput;
+  QpStatus status_ = QpStatus::InvalidInput;
   double solveSeconds_ = 0.0;
 };
 

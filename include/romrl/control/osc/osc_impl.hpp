@@ -100,7 +100,7 @@ int OperationalSpaceController<Model>::nActiveContacts() const {
 
 template <DynamicModel Model>
 Eigen::Vector3d OperationalSpaceController<Model>::contactForce(int i) const {
-  if (activeIndex_[static_cast<std::size_t>(i)] < 0 || status_ != QpStatus::kOptimal) return Eigen::Vector3d::Zero();
+  if (activeIndex_[static_cast<std::size_t>(i)] < 0 || status_ != QpStatus::Optimal) return Eigen::Vector3d::Zero();
   return forces_.col(i);
 }
 
@@ -187,7 +187,7 @@ QpStatus OperationalSpaceController<Model>::solve(typename Model::Data& data) no
     poseFull();
   } else if (!poseReduced()) {
     // M is not positive definite (or not finite): no dynamics to eliminate through.
-    status_ = QpStatus::kNumericalFailure;
+    status_ = QpStatus::NumericalFailure;
     haveWarm_ = false;
     solver_.clearActiveSet();
     solveSeconds_ = 0.0;
@@ -203,7 +203,7 @@ QpStatus OperationalSpaceController<Model>::solve(typename Model::Data& data) no
   const QpInfo& info = solver_.solve(problem, options);
   solveSeconds_ = sw.seconds();
   status_ = info.status;
-  if (status_ == QpStatus::kOptimal) {
+  if (status_ == QpStatus::Optimal) {
     xSol_.head(n_) = solver_.x();
     if (!full) {
       // z = D z̃ (kept with w for v̇ = A z + a₀), then λc = T w.

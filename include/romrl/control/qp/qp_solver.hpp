@@ -31,23 +31,23 @@
 namespace romrl::control {
 
 enum class QpStatus : std::uint8_t {
-  kOptimal,           ///< KKT point found and verified against the data
-  kInfeasible,        ///< the constraints admit no point (primal infeasible)
-  kMaxIterations,     ///< QpSettings::max_iterations reached; the iterate is not feasible
-  kNotConvex,         ///< H is not positive definite on the null space of A_eq
-  kNumericalFailure,  ///< non-finite numbers appeared, or the result failed verification
-  kInvalidInput,      ///< NaN/inf data, sizes inconsistent or over capacity, lower > upper, H asymmetric
+  Optimal,           ///< KKT point found and verified against the data
+  Infeasible,        ///< the constraints admit no point (primal infeasible)
+  MaxIterations,     ///< QpSettings::max_iterations reached; the iterate is not feasible
+  NotConvex,         ///< H is not positive definite on the null space of A_eq
+  NumericalFailure,  ///< non-finite numbers appeared, or the result failed verification
+  InvalidInput,      ///< NaN/inf data, sizes inconsistent or over capacity, lower > upper, H asymmetric
 };
 
 /// Short name of a status, for logs.
 constexpr const char* toString(QpStatus s) noexcept {
   switch (s) {
-    case QpStatus::kOptimal: return "optimal";
-    case QpStatus::kInfeasible: return "infeasible";
-    case QpStatus::kMaxIterations: return "max_iterations";
-    case QpStatus::kNotConvex: return "not_convex";
-    case QpStatus::kNumericalFailure: return "numerical_failure";
-    case QpStatus::kInvalidInput: return "invalid_input";
+    case QpStatus::Optimal: return "optimal";
+    case QpStatus::Infeasible: return "infeasible";
+    case QpStatus::MaxIterations: return "max_iterations";
+    case QpStatus::NotConvex: return "not_convex";
+    case QpStatus::NumericalFailure: return "numerical_failure";
+    case QpStatus::InvalidInput: return "invalid_input";
   }
   return "unknown";
 }
@@ -81,8 +81,8 @@ struct QpProblem {
 /// One active one-sided constraint: row `index` of C, or bound on x[index], on its lower or
 /// upper side.
 struct QpActiveConstraint {
-  enum class Kind : std::uint8_t { kInequality, kBound };
-  Kind kind = Kind::kInequality;
+  enum class Kind : std::uint8_t { Inequality, Bound };
+  Kind kind = Kind::Inequality;
   bool upper = false;
   int index = 0;
   friend bool operator==(const QpActiveConstraint&, const QpActiveConstraint&) = default;
@@ -97,7 +97,7 @@ struct QpSolveOptions {
 };
 
 struct QpInfo {
-  QpStatus status = QpStatus::kInvalidInput;
+  QpStatus status = QpStatus::InvalidInput;
   int iterations = 0;            ///< active-set steps (plus warm-start drops)
   int active_count = 0;          ///< inequality and bound sides active at the solution
   int equality_rank = 0;         ///< numerical rank of A_eq
@@ -116,7 +116,7 @@ class QpSolver {
   QpInfo solve(const QpProblem& problem, const QpSolveOptions& options = {}) noexcept;
 
   // Results of the last solve (sized to that problem). Meaningful when status is optimal;
-  // after kMaxIterations they hold the last iterate.
+  // after MaxIterations they hold the last iterate.
   auto x() const noexcept { return x_.head(n_); }
   auto equalityMultipliers() const noexcept { return y_.head(neq_); }
   auto inequalityMultipliers() const noexcept { return zin_.head(nin_); }

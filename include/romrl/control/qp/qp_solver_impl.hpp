@@ -211,7 +211,7 @@ inline QpStatus QpSolver::factorize(const QpProblem& p) noexcept {
   const double dmax = nr > 0 ? L.diagonal().cwiseAbs().maxCoeff() : 0.0;
   for (int j = 0; j < nr; ++j) {
     const double dj = L(j, j) - L.row(j).head(j).squaredNorm();
-    if (!(dj > settings_.convexity_tolerance * dmax) || !std::isfinite(dj)) return QpStatus::kNotConvex;
+    if (!(dj > settings_.convexity_tolerance * dmax) || !std::isfinite(dj)) return QpStatus::NotConvex;
     const double ljj = std::sqrt(dj);
     L(j, j) = ljj;
     const int below = nr - j - 1;
@@ -224,9 +224,9 @@ inline QpStatus QpSolver::factorize(const QpProblem& p) noexcept {
   auto J0 = J0_.topLeftCorner(nr, nr);
   J0.setIdentity();
   L.triangularView<Eigen::Lower>().transpose().solveInPlace(J0);
-  if (!J0.allFinite()) return QpStatus::kNumericalFailure;
+  if (!J0.allFinite()) return QpStatus::NumericalFailure;
   factorization_valid_ = true;
-  return QpStatus::kOptimal;
+  return QpStatus::Optimal;
 }
 
 inline QpStatus QpSolver::particularSolution(const QpProblem& p) noexcept {
@@ -245,7 +245,7 @@ inline QpStatus QpSolver::particularSolution(const QpProblem& p) noexcept {
     const double xscale = xp.cwiseAbs().maxCoeff();
     for (int i = 0; i < m; ++i) {
       const double scale = 1.0 + std::abs(p.b_eq[i]) + p.A_eq.row(i).cwiseAbs().maxCoeff() * xscale;
-      if (!(std::abs(res[i]) <= 1e3 * settings_.feasibility_tolerance * scale)) return QpStatus::kInfeasible;
+      if (!(std::abs(res[i]) <= 1e3 * settings_.feasibility_tolerance * scale)) return QpStatus::Infeasible;
     }
   }
   if (identity_basis_) {
@@ -256,7 +256,7 @@ inline QpStatus QpSolver::particularSolution(const QpProblem& p) noexcept {
     t += p.g;
     gr_.head(nr).noalias() = Zt_.topLeftCorner(nr, n) * t;
   }
-  return QpStatus::kOptimal;
+  return QpStatus::Optimal;
 }
 
 inline void QpSolver::reduceConstraints(const QpProblem& p) noexcept {
@@ -278,7 +278,7 @@ inline void QpSolver::reduceConstraints(const QpProblem& p) noexcept {
 
 inline int QpSolver::idOf(const QpActiveConstraint& c) const noexcept {
   const int side = c.upper ? 1 : 0;
-  if (c.kind == QpActiveConstraint::Kind::kInequality) {
+  if (c.kind == QpActiveConstraint::Kind::Inequality) {
     if (c.index < 0 || c.index >= nin_) return -1;
     return 2 * c.index + side;
   }
@@ -290,10 +290,10 @@ inline QpActiveConstraint QpSolver::constraintOf(int id) const noexcept {
   QpActiveConstraint c;
   c.upper = (id & 1) != 0;
   if (id < 2 * nin_) {
-    c.kind = QpActiveConstraint::Kind::kInequality;
+    c.kind = QpActiveConstraint::Kind::Inequality;
     c.index = id / 2;
   } else {
-    c.kind = QpActiveConstraint::Kind::kBound;
+    c.kind = QpActiveConstraint::Kind::Bound;
     c.index = (id - 2 * nin_) / 2;
   }
   return c;
@@ -465,14 +465,14 @@ inline QpStatus QpSolver::activeSetLoop(const QpProblem& p, bool warm) noexcept 
     for (int a = 1; a < q_; ++a)
       if (u_[a] < u_[k]) k = a;
     if (!(u_[k] < 0.0)) break;
-    if (++iter > settings_.max_iterations) return QpStatus::kMaxIterations;
+    if (++iter > settings_.max_iterations) return QpStatus::MaxIterations;
     dropFromActiveSet(k);
     equalityConstrainedPoint();
   }
 
   while (true) {
     updateFullX();
-    if (!w_.head(nr).allFinite()) return QpStatus::kNumericalFailure;
+    if (!w_.head(nr).allFinite()) return QpStatus::NumericalFailure;
     // Most violated constraint, measured as distance in the reduced space.
     int p_id = -1;
     double worst = 0.0;
@@ -484,16 +484,16 @@ inline QpStatus QpSolver::activeSetLoop(const QpProblem& p, bool warm) noexcept 
       const double bound = id < 2 * nin_ ? ((id & 1) ? p.c_upper[i] : p.c_lower[i])
                                          : ((id & 1) ? p.x_upper[i] : p.x_lower[i]);
       if (!std::isfinite(bound) || s >= -tol * (1.0 + std::abs(bound))) continue;
-      if (!usable(id)) return QpStatus::kInfeasible;  // violated, and no point of A_eq x = b_eq moves it
+      if (!usable(id)) return QpStatus::Infeasible;  // violated, and no point of A_eq x = b_eq moves it
       const double dist = -s / normalNorm(id);
       if (dist > worst) worst = dist, p_id = id;
     }
-    if (p_id < 0) return QpStatus::kOptimal;
+    if (p_id < 0) return QpStatus::Optimal;
 
     double up = 0.0;  // multiplier of the constraint being added
     double sp = slackDirect(p_id);
     while (true) {
-      if (++iter > settings_.max_iterations) return QpStatus::kMaxIterations;
+      if (++iter > settings_.max_iterations) return QpStatus::MaxIterations;
       const int q = q_;
       normalTimesJ(p_id);
       auto d = d_.head(nr);
@@ -516,7 +516,7 @@ inline QpStatus QpSolver::activeSetLoop(const QpProblem& p, bool warm) noexcept 
       const double d2sq = d.tail(nr - q).squaredNorm();
       const bool independent = d2sq > std::pow(settings_.dependence_tolerance, 2) * d.squaredNorm();
       const double t2 = independent ? -sp / d2sq : qp_detail::kInf;
-      if (t1 == qp_detail::kInf && t2 == qp_detail::kInf) return QpStatus::kInfeasible;
+      if (t1 == qp_detail::kInf && t2 == qp_detail::kInf) return QpStatus::Infeasible;
       if (!independent) {
         // Dual step only: constraint p depends on the active set; release constraint k.
         u_.head(q) -= t1 * r_.head(q);
@@ -529,7 +529,7 @@ inline QpStatus QpSolver::activeSetLoop(const QpProblem& p, bool warm) noexcept 
       u_.head(q) -= t * r_.head(q);
       up += t;
       if (t2 <= t1) {
-        if (!addToActiveSet(p_id)) return QpStatus::kNumericalFailure;
+        if (!addToActiveSet(p_id)) return QpStatus::NumericalFailure;
         u_[q_ - 1] = up;
         break;
       }
@@ -591,8 +591,8 @@ inline void QpSolver::finish(const QpProblem& p) noexcept {
   }
   info_.max_violation = x.allFinite() ? worst : qp_detail::kInf;
   info_.active_count = q_;
-  if (info_.status == QpStatus::kOptimal && !verified) info_.status = QpStatus::kNumericalFailure;
-  if (info_.status == QpStatus::kOptimal || info_.status == QpStatus::kMaxIterations) {
+  if (info_.status == QpStatus::Optimal && !verified) info_.status = QpStatus::NumericalFailure;
+  if (info_.status == QpStatus::Optimal || info_.status == QpStatus::MaxIterations) {
     nwarm_ = q_;
     for (int a = 0; a < q_; ++a) warm_[a] = constraintOf(active_[a]);
   }
@@ -604,25 +604,25 @@ inline QpInfo QpSolver::solve(const QpProblem& p, const QpSolveOptions& options)
   if (!validate(p)) {
     n_ = neq_ = nin_ = nb_ = 0;
     factorization_valid_ = false;
-    info_.status = QpStatus::kInvalidInput;
+    info_.status = QpStatus::InvalidInput;
     return info_;
   }
   problem_ = &p;
   const bool reuse = options.reuse_factorization && factorization_valid_ && prev_n == n_ && prev_neq == neq_ &&
                      delta_ == settings_.regularization;
-  QpStatus status = QpStatus::kOptimal;
+  QpStatus status = QpStatus::Optimal;
   if (!reuse) status = factorize(p);
   info_.factorization_reused = reuse;
   info_.equality_rank = rank_;
-  if (status == QpStatus::kOptimal) status = particularSolution(p);
-  if (status == QpStatus::kOptimal) {
+  if (status == QpStatus::Optimal) status = particularSolution(p);
+  if (status == QpStatus::Optimal) {
     reduceConstraints(p);
     status = activeSetLoop(p, options.warm_start);
     info_.status = status;
     finish(p);
   } else {
     info_.status = status;
-    if (status == QpStatus::kInfeasible) x_.head(n_) = xp_.head(n_);
+    if (status == QpStatus::Infeasible) x_.head(n_) = xp_.head(n_);
   }
   problem_ = nullptr;
   return info_;

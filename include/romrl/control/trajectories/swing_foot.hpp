@@ -48,7 +48,7 @@ class SwingFootTrajectory {
     const std::array<double, 3> t{t0, t0 + 0.5 * duration, t0 + duration};
     std::array<Eigen::Vector3d, 3> p{liftOff, 0.5 * (liftOff + touchdown), touchdown};
     p[1].z() = std::max(liftOff.z(), touchdown.z()) + apex;
-    if (spline_.fit(t, p, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()) != SplineStatus::kOk) return false;
+    if (spline_.fit(t, p, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()) != SplineStatus::Ok) return false;
     t0_ = t0;
     T_ = duration;
     return true;

@@ -79,7 +79,7 @@ struct WalkingSettings {
   GaitTiming timing = GaitTiming::springed();
   // The gait starts in the double support that moves the weight onto the left foot, so
   // that a standing robot begins with a left single support.
-  GaitState initialState = GaitState::kDoubleSupportRightToLeft;
+  GaitState initialState = GaitState::DoubleSupportRightToLeft;
   WalkingGains gains{};
   OscSettings osc = walkingOscSettings();  // its groundNormal is set from the incline
   SwingFootSettings swing{};
@@ -111,7 +111,7 @@ struct WalkingTick {
   GaitPhase gait{};
   Stance modeStance = Stance::Left;
   double modePhase = 0.0;  // elapsed fraction of the planner mode (single + double support)
-  QpStatus qp = QpStatus::kInvalidInput;
+  QpStatus qp = QpStatus::InvalidInput;
   bool planUsed = false;   // the plan covered this tick with the right stance
 };
 

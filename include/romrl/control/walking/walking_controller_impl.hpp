@@ -94,10 +94,10 @@ void WalkingController<Model>::modeAt(double t, Stance& stance, double& phase, G
   const double Tss = settings_.timing.single_support;
   double elapsed = g.time_in_state;
   switch (g.state) {
-    case GaitState::kLeftSupport: stance = Stance::Left; break;
-    case GaitState::kDoubleSupportLeftToRight: stance = Stance::Left, elapsed += Tss; break;
-    case GaitState::kRightSupport: stance = Stance::Right; break;
-    case GaitState::kDoubleSupportRightToLeft: stance = Stance::Right, elapsed += Tss; break;
+    case GaitState::LeftSupport: stance = Stance::Left; break;
+    case GaitState::DoubleSupportLeftToRight: stance = Stance::Left, elapsed += Tss; break;
+    case GaitState::RightSupport: stance = Stance::Right; break;
+    case GaitState::DoubleSupportRightToLeft: stance = Stance::Right, elapsed += Tss; break;
   }
   phase = std::clamp(elapsed / modeDuration(), 0.0, 0.999);
 }
@@ -108,7 +108,7 @@ PlannerState WalkingController<Model>::plannerState(double t, typename Model::Da
   double phase;
   GaitPhase g;
   modeAt(t, stance, phase, g);
-  PlannerState s = pivotPlannerState(rom_->embedding(), data, ed_, t, stance, phase, g.stance == StanceFoot::kBoth);
+  PlannerState s = pivotPlannerState(rom_->embedding(), data, ed_, t, stance, phase, g.stance == StanceFoot::Both);
   if (const double off = pelvisYawOffset(t); off != 0.0) {
     // Into the walking-direction frame, yawed by −off from the pelvis: v_w = R_z(off)·v_p
     // (y and ẏ are mirrored for right stance: unmirror, rotate, mirror).
@@ -157,8 +157,8 @@ bool WalkingController<Model>::planModeFor(double t, Stance stance, int& mode) c
 
 template <DynamicModel Model>
 void WalkingController<Model>::configureContacts(const GaitPhase& g) noexcept {
-  const bool left = g.stance != StanceFoot::kRight;
-  const bool right = g.stance != StanceFoot::kLeft;
+  const bool left = g.stance != StanceFoot::Right;
+  const bool right = g.stance != StanceFoot::Left;
   osc_.setContactActive(0, left);
   osc_.setContactActive(1, left);
   osc_.setContactActive(2, right);
@@ -168,8 +168,8 @@ void WalkingController<Model>::configureContacts(const GaitPhase& g) noexcept {
   constexpr double kInf = std::numeric_limits<double>::infinity();
   double limitNew = kInf, limitOld = kInf;
   int newFoot = -1;
-  if (g.stance == StanceFoot::kBoth) {
-    newFoot = g.next_stance == StanceFoot::kLeft ? 0 : 1;
+  if (g.stance == StanceFoot::Both) {
+    newFoot = g.next_stance == StanceFoot::Left ? 0 : 1;
     const double perPoint = 0.5 * settings_.loadFactor * weight_;
     if (settings_.loadRampTime > 0.0) limitNew = perPoint * std::min(1.0, g.time_in_state / settings_.loadRampTime);
     if (settings_.unloadOverDoubleSupport) limitOld = perPoint * std::max(0.0, 1.0 - g.phase) + 1.0;
@@ -222,7 +222,7 @@ QpStatus WalkingController<Model>::update(double t, typename Model::Data& data) 
   tick_.modeStance = stance;
   tick_.modePhase = modePhase;
   configureContacts(g);
-  const bool single = g.stance != StanceFoot::kBoth;
+  const bool single = g.stance != StanceFoot::Both;
   const WalkingGains& gains = settings_.gains;
 
   // ROM: the plan's CoM trajectory in the mode's coordinates. With a turned pelvis the
