@@ -18,9 +18,9 @@
 #include <string>
 
 #include "common/cli.hpp"
+#include "common/simulator_option.hpp"
 #include "romrl/env.hpp"
 #include "romrl/rom.hpp"
-#include "romrl/sim/simulator_kind.hpp"
 #include "romrl/viz/replay.hpp"
 
 namespace romrl::examples {
@@ -34,8 +34,8 @@ struct WalkArgs {
   PlannerTask task;
   WalkOptions walk;
   bool quiet = false;
-  std::string simulator = "project";  // project | simbody | simbody-like
-  std::string replay;                 // HTML replay file
+  SimulatorKind simulator = SimulatorKind::Project;
+  std::string replay;  // HTML replay file
 };
 
 // What only a developer changes (walk_lab's flags): planner weights and solver, and the
@@ -45,9 +45,10 @@ struct WalkSettings {
   SolverSettings solver;
   double nativeAccuracy = 1.0e-3;  // RungeKuttaMerson accuracy of the simbody simulators
   static WalkSettings defaults() {
+    const PlannerOptions po = walkingPlannerOptions();
     WalkSettings s;
-    s.weights = walkingPlannerOptions().weights;
-    s.solver = walkingPlannerOptions().solver;
+    s.weights = po.weights;
+    s.solver = po.solver;
     return s;
   }
 };
@@ -89,11 +90,7 @@ inline void addWalkOptions(CLI::App& app, WalkArgs& a) {
   app.add_option("--log", a.logFile, "write the rollout (100 Hz, project simulator) as CSV to this file")->type_name("FILE.csv");
   app.add_option("--steps", a.stepsFile, "write the step table as CSV to this file")->type_name("FILE.csv");
   app.add_flag("--quiet", a.quiet, "no step table, only the summary");
-  app.add_option("--simulator", a.simulator,
-                 "project (romrl::Simulator), simbody (Simbody's integrator and force elements) or simbody-like "
-                 "(Simbody with the project's physics: rotors for the reflected inertia, its contact law and joint "
-                 "limits; about 2000x slower; docs/sim.md)")
-      ->check(CLI::IsMember({"project", "simbody", "simbody-like"}));
+  addSimulatorOption(app, a.simulator);
   app.add_option("--replay", a.replay, "write a self-contained HTML replay of the walk (docs/replay.md)")
       ->type_name("FILE.html");
 }
@@ -171,7 +168,7 @@ int walkOn(const char* program, const WalkArgs& a, const WalkSettings& s, const 
   bool writeFailed = false;  // any output file that could not be written
   if (!a.replay.empty()) {
     rec.setInfo("outcome", r.walked() ? "walked" : r.message);
-    rec.setInfo("simulator", a.simulator);
+    rec.setInfo("simulator", toString(a.simulator));
     try {
       viz::writeReplayHtml(a.replay, rec.recording());
       std::printf("replay: %s\n", a.replay.c_str());
@@ -216,9 +213,7 @@ int runWalk(const char* program, WalkArgs& a, const WalkSettings& s, const Cassi
               "theta %s\n",
               a.task.stride_length, a.task.turning_rate, a.task.ground_incline, a.task.yaw_offset, a.task.com_height,
               a.walk.duration, a.theta.path.empty() ? "LIP (theta0)" : a.theta.path.c_str());
-  SimulatorKind kind = SimulatorKind::Project;
-  parseSimulatorKind(a.simulator, kind);  // checked by the parse
-  return withSimulator(kind, a.walk.sim, s.nativeAccuracy, [&]<class Sim>(std::type_identity<Sim>, const auto& o) {
+  return withSimulator(a.simulator, a.walk.sim, s.nativeAccuracy, [&]<class Sim>(std::type_identity<Sim>, const auto& o) {
     return walkOn<Sim>(program, a, s, model, qpModel, theta, o, tracer);
   });
 }

@@ -31,6 +31,7 @@
 #include <vector>
 
 #include "common/cli.hpp"
+#include "common/simulator_option.hpp"
 #include "romrl/eval/compare.hpp"
 #include "romrl/eval/landscape.hpp"
 #include "romrl/viz/replay.hpp"
@@ -66,7 +67,7 @@ int main(int argc, char** argv) {
   std::string thetaA, thetaB, grid = "paper", plane = "both", out;
   std::size_t workers = 0, maxCells = 0, progressEvery = 0;
   double duration = 10.0, settle = 6.0, strideTol = 0.05, turningTol = 0.10, turningFloor = 0.05;
-  std::string strideValues, turningValues, inclineValues, nameA, nameB, replayCell, replayFile, simulator = "project";
+  std::string strideValues, turningValues, inclineValues, nameA, nameB, replayCell, replayFile;
   app.add_option("--theta", thetaA, "θ file of model A (90 values, LIP ⊕ monomials ≤ 2)")->required();
   app.add_option("--against", thetaB, "θ file of model B to compare A against (e.g. data/theta/theta0_lip_monomial2.csv)");
   app.add_option("--grid", grid, "task grid: paper (25 strides × 30 turning / 35 inclines) or coarse (the 176 training tasks)")
@@ -99,11 +100,8 @@ int main(int argc, char** argv) {
   app.add_option("--replay-cell", replayCell,
                  "run only this cell of A (STRIDE,TURNING,INCLINE: m, rad/s, rad) and write its HTML replay");
   app.add_option("--replay", replayFile, "the replay file of --replay-cell (default DIR/replay_<cell>.html)");
-  app.add_option("--simulator", simulator,
-                 "project (romrl::Simulator), simbody (Simbody's integrator and force elements) or simbody-like "
-                 "(Simbody with the project's physics; about 2000x slower; docs/sim.md)")
-      ->capture_default_str()
-      ->check(CLI::IsMember({"project", "simbody", "simbody-like"}));
+  LandscapeOptions o;
+  examples::addSimulatorOption(app, o.simulator);
   app.add_option("--progress-every", progressEvery, "progress line every N cells when not a terminal (0 = about 20 lines)")
       ->capture_default_str();
   try {
@@ -115,7 +113,6 @@ int main(int argc, char** argv) {
     return 2;
   }
 
-  LandscapeOptions o;
   o.grid = grid == "coarse" ? TaskGrid::coarse() : TaskGrid::paper();
   std::string err;
   if (!strideValues.empty() && !parseList(strideValues, o.grid.stride, err)) {
@@ -143,7 +140,6 @@ int main(int argc, char** argv) {
   o.viability.turning_floor = turningFloor;
   o.workers = workers;
   o.maxCells = maxCells;
-  parseSimulatorKind(simulator, o.simulator);  // checked by the parse
 
   const int nTheta = ReducedOrderModel<Approx>::kParameters;
   const ThetaFile a = readThetaCsv(thetaA, {nTheta});
@@ -192,7 +188,7 @@ int main(int argc, char** argv) {
     viz::RolloutRecorder<Cassie> rec(model);
     rec.setTitle("Cassie, " + (nameA.empty() ? stemName(thetaA) : nameA) + ", one landscape cell");
     rec.setTask(cellPlannerTask(cell, o.comHeight));
-    rec.setInfo("simulator", simulator);
+    rec.setInfo("simulator", toString(o.simulator));
     WalkResult walk;
     const CellResult c = runCell<Approx>(model, qpModel, a.values, cell, o, rec, &walk);
     char verdict[256];
@@ -233,7 +229,7 @@ int main(int argc, char** argv) {
   }();
   std::printf("evaluate: %zu cells per model (%s grid, %s), %.1f s rollouts on the %s simulator, cost after %.1f s, %zu "
               "workers\n",
-              cellsPerModel, grid.c_str(), plane.c_str(), duration, simulator.c_str(), settle,
+              cellsPerModel, grid.c_str(), plane.c_str(), duration, toString(o.simulator), settle,
               workers ? workers : static_cast<std::size_t>(std::max(1u, std::thread::hardware_concurrency())));
   std::fflush(stdout);
 
@@ -298,7 +294,7 @@ int main(int argc, char** argv) {
      << "A: `" << thetaA << "` (θ hash " << thetaHash(a.values) << ")";
   if (!thetaB.empty()) md << "; B: `" << thetaB << "` (θ hash " << thetaHash(b.values) << ")";
   md << "\n\nGrid: " << grid << ", planes: " << plane << ", " << cellsPerModel << " cells per model; " << duration
-     << " s rollouts on the " << simulator << " simulator, cost and periodic windows after " << settle << " s; viable: walked, periodic (4 steps: stride < 2 cm, "
+     << " s rollouts on the " << toString(o.simulator) << " simulator, cost and periodic windows after " << settle << " s; viable: walked, periodic (4 steps: stride < 2 cm, "
      << "side step < 3 cm, pelvis height < 3 cm, yaw < 0.1 rad), stride within " << strideTol << " m, turning rate within "
      << 100 * turningTol << " % (at least " << turningFloor << " rad/s).\n\n"
      << landscapeMarkdown(ra.cells, nameA) << "\n";

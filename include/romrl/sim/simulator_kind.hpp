@@ -26,8 +26,6 @@ constexpr const char* toString(SimulatorKind k) noexcept {
   return "?";
 }
 
-inline constexpr const char* kSimulatorKindNames = "project, simbody or simbody-like";
-
 inline bool parseSimulatorKind(std::string_view s, SimulatorKind& k) noexcept {
   for (SimulatorKind c : {SimulatorKind::Project, SimulatorKind::Simbody, SimulatorKind::SimbodyLike})
     if (s == toString(c)) {
