@@ -33,13 +33,13 @@ const std::vector<RandomQp>& tickSequence(int contacts) {
   auto& seq = cache[contacts];
   if (seq.empty()) {
     romrl::test::OscQpShape shape;
-    shape.contact_points = contacts;
+    shape.contactPoints = contacts;
     romrl::test::OscQpGenerator gen(shape, 2026u + static_cast<unsigned>(contacts));
     for (int t = 0; t < kTicks; ++t) {
       gen.step(0.005);
       RandomQp q;
-      q.H = gen.H, q.g = gen.g, q.A = gen.A_eq, q.b = gen.b_eq, q.C = gen.C;
-      q.cl = gen.c_lower, q.cu = gen.c_upper, q.lo = gen.x_lower, q.hi = gen.x_upper;
+      q.H = gen.H, q.g = gen.g, q.A = gen.Aeq, q.b = gen.beq, q.C = gen.C;
+      q.cl = gen.cLower, q.cu = gen.cUpper, q.lo = gen.xLower, q.hi = gen.xUpper;
       seq.push_back(std::move(q));
     }
   }
@@ -91,7 +91,7 @@ void BM_QpOsc(benchmark::State& st) {
     const auto view = q.view();
     const double c0 = threadCpuMicros();
     const auto t0 = Clock::now();
-    const auto info = solver.solve(view, {.warm_start = warm});
+    const auto info = solver.solve(view, {.warmStart = warm});
     const auto t1 = Clock::now();
     cpu.push_back(threadCpuMicros() - c0);
     benchmark::DoNotOptimize(info);
@@ -129,7 +129,7 @@ void BM_QpOscParts(benchmark::State& st) {
   for (auto _ : st) {
     const double c0 = threadCpuMicros();
     const auto t0 = Clock::now();
-    const auto info = solver.solve(view, {.warm_start = true, .reuse_factorization = part == 0});
+    const auto info = solver.solve(view, {.warmStart = true, .reuseFactorization = part == 0});
     const auto t1 = Clock::now();
     cpu.push_back(threadCpuMicros() - c0);
     benchmark::DoNotOptimize(info);
@@ -183,9 +183,9 @@ void BM_QpOscSlsqp(benchmark::State& st) {
   const auto& seq = tickSequence(contacts);
   QpSolver solver(static_cast<int>(seq[0].H.rows()), static_cast<int>(seq[0].A.rows()),
                   static_cast<int>(seq[0].C.rows()));
-  std::vector<double> slsqp_us, gi_us;
-  double objective_gap = 0;
-  int k = 0, slsqp_failures = 0;
+  std::vector<double> slsqpUs, giUs;
+  double objectiveGap = 0;
+  int k = 0, slsqpFailures = 0;
   for (auto _ : st) {
     const auto& q = seq[static_cast<std::size_t>(k++ * 97) % seq.size()];
     const int n = static_cast<int>(q.H.rows());
@@ -212,21 +212,21 @@ void BM_QpOscSlsqp(benchmark::State& st) {
     try {
       opt.optimize(x, f);
     } catch (const std::exception&) {
-      ++slsqp_failures;
+      ++slsqpFailures;
     }
     const auto t1 = Clock::now();
     const auto info = solver.solve(q.view());
     const auto t2 = Clock::now();
-    slsqp_us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
-    gi_us.push_back(std::chrono::duration<double, std::micro>(t2 - t1).count());
-    objective_gap = std::max(objective_gap, (f - info.objective) / (1.0 + std::abs(info.objective)));
+    slsqpUs.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
+    giUs.push_back(std::chrono::duration<double, std::micro>(t2 - t1).count());
+    objectiveGap = std::max(objectiveGap, (f - info.objective) / (1.0 + std::abs(info.objective)));
   }
-  const double slsqp_median = percentile(slsqp_us, 0.5), gi_median = percentile(gi_us, 0.5);
-  st.counters["slsqp_median_us"] = slsqp_median;
-  st.counters["gi_cold_median_us"] = gi_median;
-  st.counters["ratio_slsqp_over_gi"] = slsqp_median / gi_median;
-  st.counters["slsqp_rel_objective_gap"] = objective_gap;  // > 0: SLSQP's objective is worse
-  st.counters["slsqp_failures"] = slsqp_failures;
+  const double slsqpMedian = percentile(slsqpUs, 0.5), giMedian = percentile(giUs, 0.5);
+  st.counters["slsqp_median_us"] = slsqpMedian;
+  st.counters["gi_cold_median_us"] = giMedian;
+  st.counters["ratio_slsqp_over_gi"] = slsqpMedian / giMedian;
+  st.counters["slsqp_rel_objective_gap"] = objectiveGap;   // > 0: SLSQP's objective is worse
+  st.counters["slsqp_failures"] = slsqpFailures;
 }
 BENCHMARK(BM_QpOscSlsqp)->ArgName("contacts")->Arg(2)->Arg(4)->Iterations(5)->Unit(benchmark::kMillisecond);
 

@@ -30,13 +30,13 @@ void BM_WalkLoop(benchmark::State& state) {
   WalkingLoop<RomPlanner<Rom>> loop(simModel, qpModel, planner, o);
   loop.recordQpTimes = true;
   PlannerTask task;
-  task.stride_length = stride;
+  task.strideLength = stride;
   WalkResult r;
   for (auto _ : state) {
     r = loop.run(task, ReducedOrderModel<Rom>::lipTheta());
-    benchmark::DoNotOptimize(r.torque_cost);
+    benchmark::DoNotOptimize(r.torqueCost);
   }
-  const auto pct = [&](double p) { return r.qp_solve_seconds.empty() ? 0.0 : 1e6 * romrl::testing::percentile(r.qp_solve_seconds, p); };
+  const auto pct = [&](double p) { return r.qpSolveSeconds.empty() ? 0.0 : 1e6 * romrl::testing::percentile(r.qpSolveSeconds, p); };
   const StageTimes& t = r.times;
   state.counters["simulated_s"] = r.time;
   state.counters["walked"] = r.walked() ? 1.0 : 0.0;
@@ -47,7 +47,7 @@ void BM_WalkLoop(benchmark::State& state) {
   state.counters["planner_pct"] = 100.0 * t.planner / t.total;
   state.counters["qp_median_us"] = pct(0.5);
   state.counters["qp_p99_us"] = pct(0.99);
-  state.counters["planner_ms_per_call"] = r.planner_calls ? 1e3 * t.planner / r.planner_calls : 0.0;
+  state.counters["planner_ms_per_call"] = r.plannerCalls ? 1e3 * t.planner / r.plannerCalls : 0.0;
   state.counters["steps"] = static_cast<double>(r.steps.size());
 }
 

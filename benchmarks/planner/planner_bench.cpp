@@ -109,17 +109,17 @@ void report(benchmark::State& state, std::vector<double>& us, std::vector<double
   state.counters["maxrss_MB"] = ru.ru_maxrss / 1024.0;
 }
 
-// Arguments: n_step, knots_per_mode, perturbed θ (0/1), warm (0/1).
+// Arguments: nStep, knotsPerMode, perturbed θ (0/1), warm (0/1).
 void BM_Plan(benchmark::State& state) {
   PlannerOptions opt;
-  opt.n_step = static_cast<int>(state.range(0));
-  opt.knots_per_mode = static_cast<int>(state.range(1));
-  opt.solver.time_limit = 1.0;  // measure the solve, not the cap
+  opt.nStep = static_cast<int>(state.range(0));
+  opt.knotsPerMode = static_cast<int>(state.range(1));
+  opt.solver.timeLimit = 1.0;   // measure the solve, not the cap
   const Eigen::VectorXd theta = benchTheta(state.range(2) != 0);
   const bool warm = state.range(3) != 0;
   RomPlanner<LipMonomial2> planner(ReducedOrderModel<LipMonomial2>{}, opt);
   const PlannerTask task{0.2, 0.0, 0.0, 0.30, 0.8, 0.0};
-  const double T = task.step_duration + opt.double_support;
+  const double T = task.stepDuration + opt.doubleSupport;
   std::vector<double> us;
   us.reserve(state.max_iterations);
   std::vector<double> ev, cpu;
@@ -146,11 +146,11 @@ void BM_Plan(benchmark::State& state) {
     const double c0 = threadCpuSeconds();
     const Plan& p = planner.plan(in, task, theta);
     cpu.push_back((threadCpuSeconds() - c0) * 1e6);
-    us.push_back(p.stats.solve_seconds * 1e6);
+    us.push_back(p.stats.solveSeconds * 1e6);
     ev.push_back(p.stats.evaluations);
     kept += !p.fallback;
-    cb += p.stats.callback_seconds;
-    nl += p.stats.nlopt_seconds;
+    cb += p.stats.callbackSeconds;
+    nl += p.stats.nloptSeconds;
     solved += p.status == PlanStatus::Solved;
     if (warm) {
       s = stateAlongPlan(p, s.time + 0.05, T);

@@ -6,6 +6,7 @@
 #include <benchmark/benchmark.h>
 
 #include "romrl/core/timer.hpp"
+#include "romrl/robot/testing/cassie_reference.hpp"
 #include "romrl/sim.hpp"
 #include "support/cassie_models.hpp"
 
@@ -44,8 +45,8 @@ void standBench(benchmark::State& st, const CassieModel<V>& m, const Choice& c) 
   opt.contact.damping = c.damping;
   opt.contact.transitionVelocity = c.vt;
   Simulator<V> sim(m, opt);
-  const StandingPose pose = standingPose(m, c.incline);
-  StandController<V> ctrl(m, pose.q, pose.u);
+  romrl::testing::StandingStart<V> standing(m, c.incline);
+  auto& [pose, ctrl] = standing;
   auto d = m.makeData();
   const double T = c.integ == Integrator::RungeKutta4 ? 1.0 : 5.0;
   double simTime = 0, wall = 0, creep = 0, up = 1;
@@ -90,7 +91,7 @@ void oscInputs(benchmark::State& st, const CassieModel<V>& m) {
     acc = m.comJdotV(d) + m.comPosition(d) + m.comVelocity(d);
     for (int s = 0; s < 2; ++s)
       for (const Eigen::Vector3d& p : {CassieModel<V>::toeFront(), CassieModel<V>::toeRear()}) {
-        const int b = m.toeBody(s ? Side::Right : Side::Left);
+        const int b = m.toeBody(sideAt(s));
         m.pointJacobian(d, b, p, Jp);
         acc += m.pointJdotV(d, b, p);
       }
@@ -126,7 +127,7 @@ void setStateOnly(benchmark::State& st) {
 }
 void setStateReference(benchmark::State& st) {
   setStatePiece(
-      st, [](const auto& m, auto& d, const auto& q, const auto& v) { m.setStateReference(d, q, v); },
+      st, [](const auto& m, auto& d, const auto& q, const auto& v) { romrl::testing::CassieReference::setState(m, d, q, v); },
       [](const auto& m, auto& d) { return m.comPosition(d); });
 }
 void setStateLazyOnly(benchmark::State& st) {
@@ -151,7 +152,7 @@ void massMatrixSimbody(benchmark::State& st) {
   Eigen::MatrixXd M(m.nv(), m.nv());
   for (auto _ : st) {
     m.setState(d, pose.q, pose.v);
-    m.simbodyMassMatrix(d, M);
+    romrl::testing::CassieReference::massMatrix(m, d, M);
   }
 }
 void biasOwn(benchmark::State& st) {
@@ -171,7 +172,7 @@ void biasSimbody(benchmark::State& st) {
   Eigen::VectorXd h(m.nv()), v = 0.1 * Eigen::VectorXd::Random(m.nv());
   for (auto _ : st) {
     m.setState(d, pose.q, v);
-    m.simbodyBiasForces(d, h);
+    romrl::testing::CassieReference::biasForces(m, d, h);
   }
 }
 void simStep(benchmark::State& st) {

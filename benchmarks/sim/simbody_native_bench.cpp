@@ -85,8 +85,8 @@ void native(benchmark::State& st, const NativeSetting& c) {
   if (!c.likeForLike) opt.contact.transitionVelocity = c.vt;
   opt.incline = c.incline;
   SimbodyNativeSimulator<> sim(m, opt);
-  const StandingPose pose = standingPose(m, c.incline);
-  StandController<> ctrl(m, pose.q, pose.u);
+  romrl::testing::StandingStart<> standing(m, c.incline);
+  auto& [pose, ctrl] = standing;
   auto d = m.makeData();
   for (auto _ : st) {
     if (sim.setState(pose.q, pose.v) != Outcome::Running) {
@@ -113,8 +113,8 @@ void baseline(benchmark::State& st, double incline) {
   SimulatorOptions opt;
   opt.incline = incline;
   Simulator<> sim(m, opt);
-  const StandingPose pose = standingPose(m, incline);
-  StandController<> ctrl(m, pose.q, pose.u);
+  romrl::testing::StandingStart<> standing(m, incline);
+  auto& [pose, ctrl] = standing;
   auto d = m.makeData();
   for (auto _ : st) {
     sim.setState(pose.q, pose.v);

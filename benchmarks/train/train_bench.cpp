@@ -42,8 +42,8 @@ std::vector<PlannerTask> initialTasks(int n) {
   const double strides[] = {-0.1, 0.0, 0.1, 0.2};
   std::vector<PlannerTask> t(static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i) {
-    t[static_cast<std::size_t>(i)].stride_length = strides[i % 4];
-    t[static_cast<std::size_t>(i)].com_height = romrl::testing::referenceHeight();
+    t[static_cast<std::size_t>(i)].strideLength = strides[i % 4];
+    t[static_cast<std::size_t>(i)].comHeight = romrl::testing::referenceHeight();
   }
   return t;
 }

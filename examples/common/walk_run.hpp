@@ -59,21 +59,21 @@ struct NoTracer {
   void operator()(double, Cassie::Data&, const control::WalkingController<CassieFixedSpring>&) const {}
 };
 
-// The user's flags; a.task.com_height 0 means the reference's (set in runWalk).
+// The user's flags; a.task.comHeight 0 means the reference's (set in runWalk).
 inline void addWalkOptions(CLI::App& app, WalkArgs& a) {
-  a.task.stride_length = 0.1;
-  a.task.com_height = 0.0;
+  a.task.strideLength = 0.1;
+  a.task.comHeight = 0.0;
   a.walk.duration = 10.0;
   useDefaults(app);
   const auto isFinite = finite();
   addThetaOption(app, a.theta, {ReducedOrderModel<WalkApprox>::kParameters},
                  "CSV of the 90 parameters of LIP + monomials <= 2 (default: theta0 = the LIP)");
-  app.add_option("--stride", a.task.stride_length, "stride length, m per step")->check(isFinite);
-  app.add_option("--turn", a.task.turning_rate, "turning rate, rad/s (positive = left)")->check(isFinite);
-  app.add_option("--incline", a.task.ground_incline, "ground incline, rad (positive = downhill)")
+  app.add_option("--stride", a.task.strideLength, "stride length, m per step")->check(isFinite);
+  app.add_option("--turn", a.task.turningRate, "turning rate, rad/s (positive = left)")->check(isFinite);
+  app.add_option("--incline", a.task.groundIncline, "ground incline, rad (positive = downhill)")
       ->check(range(-PlannerTask::kMaxIncline, PlannerTask::kMaxIncline));
-  app.add_option("--yaw-offset", a.task.yaw_offset, "extra heading change at the first touchdown, rad")->check(isFinite);
-  app.add_option("--height", a.task.com_height,
+  app.add_option("--yaw-offset", a.task.yawOffset, "extra heading change at the first touchdown, rad")->check(isFinite);
+  app.add_option("--height", a.task.comHeight,
                  "desired CoM height above the stance contact point, m (0 = the reference's: the standing pose with "
                  "the pelvis at 0.85 m, 0.7311 m)")
       ->check(CLI::Validator(
@@ -100,9 +100,9 @@ inline bool writeStepsCsv(const std::string& path, const WalkResult& r) {
   if (!out) return false;
   out << "index,time,stance,stride,stride_desired,stride_planned,side_step,pelvis_height,yaw,yaw_desired,torque_cost,mean_torque_sq\n";
   for (const StepRecord& s : r.steps)
-    out << s.index << ',' << s.time << ',' << (s.stance == Stance::Left ? "left" : "right") << ',' << s.stride << ','
-        << s.stride_desired << ',' << s.stride_planned << ',' << s.side_step << ',' << s.pelvis_height << ',' << s.yaw
-        << ',' << s.yaw_desired << ',' << s.torque_cost << ',' << s.mean_torque_sq << '\n';
+    out << s.index << ',' << s.time << ',' << toString(s.stance) << ',' << s.stride << ','
+        << s.strideDesired << ',' << s.stridePlanned << ',' << s.sideStep << ',' << s.pelvisHeight << ',' << s.yaw
+        << ',' << s.yawDesired << ',' << s.torqueCost << ',' << s.meanTorqueSq << '\n';
   return static_cast<bool>(out);
 }
 
@@ -114,8 +114,8 @@ inline void printWalkReport(const WalkResult& r, double settleTime, bool quiet) 
                 "side", "pelvis", "yaw", "yaw_des", "torque²");
     for (const StepRecord& s : r.steps)
       std::printf("%5d %7.3f %5s %+8.3f %+8.3f %+8.3f %7.3f %7.3f %+8.3f %+8.3f %10.0f\n", s.index, s.time,
-                  s.stance == Stance::Left ? "L" : "R", s.stride, s.stride_desired, s.stride_planned, s.side_step,
-                  s.pelvis_height, s.yaw, s.yaw_desired, s.mean_torque_sq);
+                  s.stance == Side::Left ? "L" : "R", s.stride, s.strideDesired, s.stridePlanned, s.sideStep,
+                  s.pelvisHeight, s.yaw, s.yawDesired, s.meanTorqueSq);
   }
   const WalkSummary& m = r.summary;
   std::printf("outcome: %s at t = %.3f s%s%s\n", r.walked() ? "walked" : toString(r.outcome), r.time,
@@ -123,17 +123,17 @@ inline void printWalkReport(const WalkResult& r, double settleTime, bool quiet) 
   if (m.steps > 0)
     std::printf("after %.1f s: %d steps, stride %.3f m (max error %.3f), side step %.3f m, pelvis %.3f m, yaw rate %+.3f "
                 "rad/s, torque cost %.0f N²m² per s\n",
-                settleTime, m.steps, m.stride_mean, m.stride_max_error, m.side_step_mean, m.pelvis_height_mean,
-                m.yaw_rate, m.torque_cost_per_second);
+                settleTime, m.steps, m.strideMean, m.strideMaxError, m.sideStepMean, m.pelvisHeightMean,
+                m.yawRate, m.torqueCostPerSecond);
   else
     std::printf("after %.1f s: no steps to summarize\n", settleTime);
   int fallbacks = 0;
-  for (std::size_t i = 0; i < r.planner_status.size(); ++i)
+  for (std::size_t i = 0; i < r.plannerStatus.size(); ++i)
     if (i != static_cast<std::size_t>(PlanStatus::Solved) && i != static_cast<std::size_t>(PlanStatus::RoundoffLimited))
-      fallbacks += r.planner_status[i];
+      fallbacks += r.plannerStatus[i];
   const StageTimes& st = r.times;
-  std::printf("planner: %d calls, %d not solved; QP failures: %ld of %ld ticks\n", r.planner_calls, fallbacks,
-              r.qp_failures, r.ticks);
+  std::printf("planner: %d calls, %d not solved; QP failures: %ld of %ld ticks\n", r.plannerCalls, fallbacks,
+              r.qpFailures, r.ticks);
   if (r.ticks > 0 && st.total > 0.0)  // shares of nothing would print nan
     std::printf("time: %.3f s for %.3f s simulated (real-time factor %.2f): simulation %.1f%%, model+OSC setup %.1f%%, "
                 "QP %.1f%%, planner %.1f%%\n",
@@ -208,10 +208,10 @@ int runWalk(const char* program, WalkArgs& a, const WalkSettings& s, const Cassi
   }
   Eigen::VectorXd theta = ReducedOrderModel<WalkApprox>::lipTheta();
   if (!a.theta.path.empty()) theta = a.theta.file.values;
-  if (a.task.com_height == 0.0) a.task.com_height = referenceComHeight(model);
+  if (a.task.comHeight == 0.0) a.task.comHeight = referenceComHeight(model);
   std::printf("task: stride %.3f m, turning %.3f rad/s, incline %.3f rad, yaw offset %.3f rad, CoM height %.4f m, %.1f s; "
               "theta %s\n",
-              a.task.stride_length, a.task.turning_rate, a.task.ground_incline, a.task.yaw_offset, a.task.com_height,
+              a.task.strideLength, a.task.turningRate, a.task.groundIncline, a.task.yawOffset, a.task.comHeight,
               a.walk.duration, a.theta.path.empty() ? "LIP (theta0)" : a.theta.path.c_str());
   return withSimulator(a.simulator, a.walk.sim, s.nativeAccuracy, [&]<class Sim>(std::type_identity<Sim>, const auto& o) {
     return walkOn<Sim>(program, a, s, model, qpModel, theta, o, tracer);

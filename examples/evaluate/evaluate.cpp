@@ -134,10 +134,10 @@ int main(int argc, char** argv) {
   o.strideTurning = plane != "stride-incline";
   o.strideIncline = plane != "stride-turning";
   o.walk.duration = duration;
-  o.viability.settle_time = settle;
-  o.viability.stride_tolerance = strideTol;
-  o.viability.turning_tolerance = turningTol;
-  o.viability.turning_floor = turningFloor;
+  o.viability.settleTime = settle;
+  o.viability.strideTolerance = strideTol;
+  o.viability.turningTolerance = turningTol;
+  o.viability.turningFloor = turningFloor;
   o.workers = workers;
   o.maxCells = maxCells;
 
@@ -194,7 +194,7 @@ int main(int argc, char** argv) {
     char verdict[256];
     std::snprintf(verdict, sizeof verdict, "%s, %s%s, stride %.3f m, yaw rate %.3f rad/s", toString(c.outcome),
                   c.periodic() ? "periodic" : "not periodic: ", c.periodic() ? "" : toString(c.check), c.stride,
-                  c.yaw_rate);
+                  c.yawRate);
     if (c.periodic()) {
       const std::size_t n = std::strlen(verdict);
       std::snprintf(verdict + n, sizeof verdict - n, ", cost %.0f N²m²/s", c.cost);
@@ -202,7 +202,7 @@ int main(int argc, char** argv) {
     rec.setInfo("cell", std::string(c.viable ? "viable" : "not viable") + ", " +
                             (c.periodic() ? std::string("periodic") : std::string("not periodic: ") + toString(c.check)));
     char achieved[128];
-    std::snprintf(achieved, sizeof achieved, "stride %.3f m, %.3f rad/s", c.stride, c.yaw_rate);
+    std::snprintf(achieved, sizeof achieved, "stride %.3f m, %.3f rad/s", c.stride, c.yawRate);
     rec.setInfo("achieved", achieved);
     if (c.periodic()) rec.setInfo("cost", std::to_string(std::lround(c.cost)) + " N²m²/s");
     try {

@@ -53,15 +53,15 @@ int parse(int argc, char** argv, Args& a) {
       ->check(examples::range(0.0, 1.0, true));
   std::string stance = "left";
   app.add_option("--stance", stance, "stance foot")->check(CLI::IsMember({"left", "right"}));
-  app.add_option("--stride", a.task.stride_length, "stride length, m per step")->check(finite);
-  app.add_option("--turn", a.task.turning_rate, "turning rate, rad/s (positive = left)")->check(finite);
-  app.add_option("--incline", a.task.ground_incline, "ground incline, rad (positive = downhill)")->check(finite);
-  double duration = a.task.step_duration;
+  app.add_option("--stride", a.task.strideLength, "stride length, m per step")->check(finite);
+  app.add_option("--turn", a.task.turningRate, "turning rate, rad/s (positive = left)")->check(finite);
+  app.add_option("--incline", a.task.groundIncline, "ground incline, rad (positive = downhill)")->check(finite);
+  double duration = a.task.stepDuration;
   auto* durationOpt = app.add_option("--duration", duration, "single-support duration of a step, s (0.35 with --fixed-spring)")
                           ->check(examples::range(0.05, 2.0));
-  app.add_option("--height", a.task.com_height, "desired CoM height, m")->check(examples::range(0.5, 1.1));
-  app.add_option("--n-step", a.options.n_step, "modes (steps) in the horizon")->check(examples::range(1, 10));
-  app.add_option("--knots", a.options.knots_per_mode, "knots per full mode")->check(examples::range(2, 40));
+  app.add_option("--height", a.task.comHeight, "desired CoM height, m")->check(examples::range(0.5, 1.1));
+  app.add_option("--n-step", a.options.nStep, "modes (steps) in the horizon")->check(examples::range(1, 10));
+  app.add_option("--knots", a.options.knotsPerMode, "knots per full mode")->check(examples::range(2, 40));
   bool fixedSpring = false;
   app.add_flag("--fixed-spring", fixedSpring, "the reference's fixed-spring timing (0.35 s steps, no double support) and weights");
   app.add_option("--repeat", a.repeat, "solve R more times, warm-started along the plan at 20 Hz, and report the timing")
@@ -71,14 +71,14 @@ int parse(int argc, char** argv, Args& a) {
 
   a.state.y = Eigen::Vector3d(state[0], state[1], state[2]);
   a.state.ydot = Eigen::Vector3d(state[3], state[4], state[5]);
-  a.state.stance = stance == "right" ? Stance::Right : Stance::Left;
-  a.task.step_duration = duration;
+  a.state.stance = stance == "right" ? Side::Right : Side::Left;
+  a.task.stepDuration = duration;
   if (fixedSpring) {
     const auto keep = a.options;
     a.options = PlannerOptions::fixedSpring();
-    a.options.n_step = keep.n_step;
-    a.options.knots_per_mode = keep.knots_per_mode;
-    if (durationOpt->count() == 0) a.task.step_duration = 0.35;
+    a.options.nStep = keep.nStep;
+    a.options.knotsPerMode = keep.knotsPerMode;
+    if (durationOpt->count() == 0) a.task.stepDuration = 0.35;
   }
   return -1;
 }
@@ -87,21 +87,21 @@ void print(const Plan& p) {
   std::printf("status %s%s, %d evaluations, %d variables, %d equalities, %d inequalities\n", toString(p.status),
               p.fallback ? " (fallback plan)" : "", p.stats.evaluations, p.stats.variables, p.stats.equalities,
               p.stats.inequalities);
-  std::printf("cost %.6g, max constraint violation %.2e\n", p.stats.cost, p.stats.max_violation);
-  std::printf("time: plan() %.1f us, of which NLopt %.1f us (romrl callbacks %.1f us)\n", p.stats.solve_seconds * 1e6,
-              p.stats.nlopt_seconds * 1e6, p.stats.callback_seconds * 1e6);
-  for (int i = 0; i < p.n_modes; ++i) {
+  std::printf("cost %.6g, max constraint violation %.2e\n", p.stats.cost, p.stats.maxViolation);
+  std::printf("time: plan() %.1f us, of which NLopt %.1f us (romrl callbacks %.1f us)\n", p.stats.solveSeconds * 1e6,
+              p.stats.nloptSeconds * 1e6, p.stats.callbackSeconds * 1e6);
+  for (int i = 0; i < p.nModes; ++i) {
     const PlanMode& m = p.modes[i];
     std::printf("mode %d: %s stance, t = [%.3f, %.3f] s, %d knots, foot (%.3f, %.3f, %.3f), yaw %.3f\n", i,
-                m.stance == Stance::Left ? "left" : "right", m.t0, m.tEnd(), m.knots, m.foot_world.x(),
-                m.foot_world.y(), m.foot_world.z(), m.yaw);
+                toString(m.stance), m.t0, m.tEnd(), m.knots, m.footWorld.x(),
+                m.footWorld.y(), m.footWorld.z(), m.yaw);
     for (int j = 0; j < m.knots; ++j)
       std::printf("   knot %d  y = (%+.4f %+.4f %+.4f)  ydot = (%+.4f %+.4f %+.4f)  yddot = (%+.3f %+.3f %+.3f)\n", j,
                   m.z[j][0], m.z[j][1], m.z[j][2], m.z[j][3], m.z[j][4], m.z[j][5], m.ydd[j].x(), m.ydd[j].y(),
                   m.ydd[j].z());
-    std::printf("   touchdown: local (%+.4f, %+.4f), world (%.4f, %.4f, %.4f)\n", p.footsteps_local[i].x(),
-                p.footsteps_local[i].y(), p.footsteps_world[i].x(), p.footsteps_world[i].y(),
-                p.footsteps_world[i].z());
+    std::printf("   touchdown: local (%+.4f, %+.4f), world (%.4f, %.4f, %.4f)\n", p.footstepsLocal[i].x(),
+                p.footstepsLocal[i].y(), p.footstepsWorld[i].x(), p.footstepsWorld[i].y(),
+                p.footstepsWorld[i].z());
   }
   std::printf("world CoM every 50 ms:\n");
   for (double t = p.startTime(); t <= p.endTime() + 1e-9; t += 0.05) {
@@ -116,19 +116,19 @@ int run(const Args& a, const Eigen::VectorXd& theta) {
   RomPlanner<A> planner(ReducedOrderModel<A>{}, a.options);
   const Plan& p = planner.plan(a.state, a.task, theta);
   print(p);
-  const bool first_fallback = p.fallback;
+  const bool firstFallback = p.fallback;
   if (a.repeat > 0) {
     std::vector<double> us;
     std::vector<int> evals;
-    int not_solved = 0;
+    int notSolved = 0;
     PlannerState s = a.state;
-    const double T = a.task.step_duration + a.options.double_support;
+    const double T = a.task.stepDuration + a.options.doubleSupport;
     for (int r = 0; r < a.repeat; ++r) {
       s = stateAlongPlan(planner.lastPlan(), s.time + 0.05, T);
       const Plan& q = planner.plan(s, a.task, theta);
-      us.push_back(q.stats.solve_seconds * 1e6);
+      us.push_back(q.stats.solveSeconds * 1e6);
       evals.push_back(q.stats.evaluations);
-      not_solved += q.status != PlanStatus::Solved;
+      notSolved += q.status != PlanStatus::Solved;
       if (q.fallback) {
         s = a.state;
         planner.reset();
@@ -140,9 +140,9 @@ int run(const Args& a, const Eigen::VectorXd& theta) {
     std::printf("warm replay at 20 Hz, %zu solves: median %.1f us, p99 %.1f us, max %.1f us; evaluations median %d, "
                 "%d not 'solved'\n",
                 n, us[n / 2], us[std::min(n - 1, static_cast<std::size_t>(0.99 * n))], us.back(), evals[n / 2],
-                not_solved);
+                notSolved);
   }
-  return first_fallback ? 1 : 0;
+  return firstFallback ? 1 : 0;
 }
 
 }  // namespace

@@ -21,19 +21,19 @@ using namespace romrl;
 int main(int argc, char** argv) {
   using Approx = LipMonomial2;
   PlannerTask task;
-  task.stride_length = 0.2;
+  task.strideLength = 0.2;
   WalkOptions walk;
   walk.duration = 10.0;
   std::string thetaFile, out = "replay.html";
   viz::RecorderOptions ro;
 
   CLI::App app{"Walk Cassie on one task and write a self-contained HTML replay of the rollout"};
-  task.com_height = 0.0;  // the reference's, computed from the model below
-  app.add_option("--stride", task.stride_length, "stride length, m")->capture_default_str()->check(CLI::Range(-1.0, 1.0));
-  app.add_option("--turn", task.turning_rate, "turning rate, rad/s")->capture_default_str()->check(CLI::Range(-3.0, 3.0));
-  app.add_option("--incline", task.ground_incline, "ground incline, rad (positive: downhill)")
+  task.comHeight = 0.0;   // the reference's, computed from the model below
+  app.add_option("--stride", task.strideLength, "stride length, m")->capture_default_str()->check(CLI::Range(-1.0, 1.0));
+  app.add_option("--turn", task.turningRate, "turning rate, rad/s")->capture_default_str()->check(CLI::Range(-3.0, 3.0));
+  app.add_option("--incline", task.groundIncline, "ground incline, rad (positive: downhill)")
       ->capture_default_str()->check(CLI::Range(-PlannerTask::kMaxIncline, PlannerTask::kMaxIncline));
-  app.add_option("--height", task.com_height, "CoM-height task, m (0 = the reference's, from the standing pose)")
+  app.add_option("--height", task.comHeight, "CoM-height task, m (0 = the reference's, from the standing pose)")
       ->capture_default_str()->check(CLI::Range(0.0, 1.1));
   app.add_option("--duration", walk.duration, "simulated seconds")->capture_default_str()->check(CLI::Range(0.0, 600.0));
   app.add_option("--theta", thetaFile, "CSV of the 90 ROM parameters (default: the LIP, theta0)");
@@ -59,7 +59,7 @@ int main(int argc, char** argv) {
   }
   const Cassie model;
   const CassieFixedSpring qpModel;
-  if (task.com_height == 0.0) task.com_height = referenceComHeight(model);
+  if (task.comHeight == 0.0) task.comHeight = referenceComHeight(model);
   RomPlanner<Approx> planner(ReducedOrderModel<Approx>{}, walkingPlannerOptions(walk.controller));
   WalkingLoop<RomPlanner<Approx>> loop(model, qpModel, planner, walk);
 

@@ -46,7 +46,7 @@ int run(const Args& a) {
     auto d = model.makeData();
     model.setState(d, sim.q(), sim.v());
     Eigen::Vector3d toe0[2];
-    for (int s = 0; s < 2; ++s) toe0[s] = model.pointPosition(d, model.toeBody(s ? Side::Right : Side::Left), Eigen::Vector3d::Zero());
+    for (int s = 0; s < 2; ++s) toe0[s] = model.pointPosition(d, model.toeBody(sideAt(s)), Eigen::Vector3d::Zero());
     RolloutLog log(a.rate);
     Stopwatch sw;
     const Outcome o = sim.stepTo(a.time, ctrl, &log);
@@ -54,7 +54,7 @@ int run(const Args& a) {
     model.setState(d, sim.q(), sim.v());
     double creep = 0;
     for (int s = 0; s < 2; ++s)
-      creep = std::max(creep, (model.pointPosition(d, model.toeBody(s ? Side::Right : Side::Left), Eigen::Vector3d::Zero()) - toe0[s]).norm());
+      creep = std::max(creep, (model.pointPosition(d, model.toeBody(sideAt(s)), Eigen::Vector3d::Zero()) - toe0[s]).norm());
     std::printf("model %s, incline %.3f rad, dt %.4g s, contact %s vt %.3g\n", Variant::kName, a.incline, a.dt,
                 a.law.c_str(), a.vt);
     std::printf("outcome %s%s%s at t = %.3f s after %ld steps\n", toString(o), sim.message().empty() ? "" : ": ",

@@ -154,15 +154,15 @@ int writeGenerationReplay(const Run& run, const WalkOptions& wo, PlannerTask tas
     std::fprintf(stderr, "train: --replay-generation: %s\n", tf.message.c_str());
     return 2;
   }
-  task.stride_length = run.replayTask[0];
-  task.turning_rate = run.replayTask[1];
-  task.ground_incline = run.replayTask[2];
+  task.strideLength = run.replayTask[0];
+  task.turningRate = run.replayTask[1];
+  task.groundIncline = run.replayTask[2];
   const std::string path = run.replayFile.empty() ? run.out + "/replay/gen_" + g + ".html" : run.replayFile;
   std::error_code ec;
   if (const auto dir = std::filesystem::path(path).parent_path(); !dir.empty()) std::filesystem::create_directories(dir, ec);
   const WalkResult r = viz::writeWalkReplay<A>(path, tf.values, task, wo, "Cassie, generation " + g + "'s best θ (" + run.out + ")");
   std::printf("replay: %s (generation %s, stride %+.2f m, turning %+.2f rad/s, incline %+.2f rad, %.1f s: %s)\n",
-              path.c_str(), g.c_str(), task.stride_length, task.turning_rate, task.ground_incline, wo.duration,
+              path.c_str(), g.c_str(), task.strideLength, task.turningRate, task.groundIncline, wo.duration,
               r.walked() ? "walked" : r.message.c_str());
   return 0;
 }
@@ -175,8 +175,8 @@ int train(const Run& run, int ranks, bool useMpi) {
   const Cassie model;
   const CassieFixedSpring qpModel;
   PlannerTask taskTemplate;
-  taskTemplate.com_height = cfg.comHeight > 0.0 ? cfg.comHeight : referenceComHeight(model);
-  if (!std::isfinite(taskTemplate.com_height)) {
+  taskTemplate.comHeight = cfg.comHeight > 0.0 ? cfg.comHeight : referenceComHeight(model);
+  if (!std::isfinite(taskTemplate.comHeight)) {
     std::fprintf(stderr, "train: no standing pose for the reference CoM height\n");
     return 1;
   }
@@ -208,9 +208,9 @@ int train(const Run& run, int ranks, bool useMpi) {
         for (int id : uniqueTasks(curriculum.grid(), curriculum.active())) {
           PlannerTask k = taskTemplate;
           const PlannerTask g = curriculum.grid().task(id);
-          k.stride_length = g.stride_length;
-          k.turning_rate = g.turning_rate;
-          k.ground_incline = g.ground_incline;
+          k.strideLength = g.strideLength;
+          k.turningRate = g.turningRate;
+          k.groundIncline = g.groundIncline;
           t.push_back(k);
         }
         return t;
@@ -231,7 +231,7 @@ int train(const Run& run, int ranks, bool useMpi) {
         for (const auto& r : res) s += r.ret;
         std::printf("%7.1fs %12.4f", w, s / static_cast<double>(tasks.size()));
         for (std::size_t i = 0; i < tasks.size(); ++i)
-          std::printf("  %+.1f m: %.3f (%s)", tasks[i].stride_length, res[i].ret,
+          std::printf("  %+.1f m: %.3f (%s)", tasks[i].strideLength, res[i].ret,
                       toString(static_cast<learn::EpisodeOutcome>(res[i].outcome)));
         std::printf("\n");
       }
@@ -264,7 +264,7 @@ int train(const Run& run, int ranks, bool useMpi) {
                 cfg.sigmaNormalized ? " (box-normalized)" : "", static_cast<unsigned long long>(cfg.seed), nWorkers,
                 nWorkers == 1 ? "" : "s", ranks > 1 ? (" × " + std::to_string(ranks) + " MPI ranks").c_str() : "");
     std::printf("episode: %.1f s warm-up + %d scored steps at 20 Hz; CoM height task %.4f m; output %s\n", cfg.warmup,
-                cfg.episodeSteps, taskTemplate.com_height, run.out.c_str());
+                cfg.episodeSteps, taskTemplate.comHeight, run.out.c_str());
     std::fflush(stdout);
 
     Progress progress;
@@ -304,10 +304,10 @@ int train(const Run& run, int ranks, bool useMpi) {
       for (std::size_t i = 0; i < nt; ++i) {
         const auto& a = r[i];
         const auto& b = r[nt + i];
-        std::printf("%+8.2f %+8.2f %+8.2f %14.4f %14.4f%s\n", tasks[i].stride_length, tasks[i].turning_rate,
-                    tasks[i].ground_incline, a.ret, b.ret,
+        std::printf("%+8.2f %+8.2f %+8.2f %14.4f %14.4f%s\n", tasks[i].strideLength, tasks[i].turningRate,
+                    tasks[i].groundIncline, a.ret, b.ret,
                     b.outcome != 0 || a.outcome != 0 ? "  (a fall cut an episode short)" : "");
-        csv << tasks[i].stride_length << ',' << tasks[i].turning_rate << ',' << tasks[i].ground_incline << ',' << a.ret
+        csv << tasks[i].strideLength << ',' << tasks[i].turningRate << ',' << tasks[i].groundIncline << ',' << a.ret
             << ',' << toString(static_cast<learn::EpisodeOutcome>(a.outcome)) << ',' << b.ret << ','
             << toString(static_cast<learn::EpisodeOutcome>(b.outcome)) << '\n';
       }
@@ -411,9 +411,9 @@ int main(int argc, char** argv) {
     if (!examples::parseNumberList(replayTask, v) || v.size() != 3)
       return fail("--replay-task '" + replayTask + "': give STRIDE,TURNING,INCLINE (three numbers)");
     PlannerTask t;
-    t.stride_length = v[0];
-    t.turning_rate = v[1];
-    t.ground_incline = v[2];
+    t.strideLength = v[0];
+    t.turningRate = v[1];
+    t.groundIncline = v[2];
     if (const std::string why = validateTask(t); !why.empty()) return fail("--replay-task '" + replayTask + "': " + why);
     run.replayTask = v;
   }

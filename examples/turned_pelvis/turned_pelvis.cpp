@@ -3,7 +3,7 @@
 //
 //   turned_pelvis [--theta FILE] [--offset RAD] [--stride M] [--duration S] [--settle S] [--csv FILE]
 //
-// The task sets PlannerTask::pelvis_yaw_offset: the pelvis-yaw regularization target is the
+// The task sets PlannerTask::pelvisYawOffset: the pelvis-yaw regularization target is the
 // heading + offset, while the ROM frame, the footsteps and the stride follow the walking
 // direction. Reported per model, over the walk after the settle time: the achieved heading
 // (direction of the pelvis displacement) against the commanded 0, the pelvis-yaw error
@@ -60,21 +60,21 @@ Report walkTurned(const std::string& name, const Eigen::VectorXd& theta, const P
     const Eigen::Vector3d dp = b.p - a.p;
     const double dt = b.t - a.t;
     r.heading = std::atan2(dp.y(), dp.x());
-    // The commanded heading is the start's (yaw 0 on the standing pose) + yaw_offset.
-    const double h = task.yaw_offset;
+    // The commanded heading is the start's (yaw 0 on the standing pose) + yawOffset.
+    const double h = task.yawOffset;
     r.speedAlong = (std::cos(h) * dp.x() + std::sin(h) * dp.y()) / dt;
     r.speedLateral = (-std::sin(h) * dp.x() + std::cos(h) * dp.y()) / dt;
-    r.stride = r.speedAlong * (wo.controller.timing.single_support + wo.controller.timing.double_support);
+    r.stride = r.speedAlong * (wo.controller.timing.singleSupport + wo.controller.timing.doubleSupport);
     double sum = 0.0, mx = 0.0;
     for (const Sample& s : samples) {
-      const double e = std::abs(std::remainder(s.yaw - (h + task.pelvis_yaw_offset), 2.0 * M_PI));
+      const double e = std::abs(std::remainder(s.yaw - (h + task.pelvisYawOffset), 2.0 * M_PI));
       sum += e;
       mx = std::max(mx, e);
     }
     r.yawErrorMean = sum / samples.size();
     r.yawErrorMax = mx;
   }
-  r.cost = r.walk.summary.torque_cost_per_second;
+  r.cost = r.walk.summary.torqueCostPerSecond;
   return r;
 }
 
@@ -116,8 +116,8 @@ int main(int argc, char** argv) {
   models.emplace_back("LIP (theta0)", ReducedOrderModel<Approx>::lipTheta());
 
   PlannerTask task;
-  task.stride_length = stride;
-  task.pelvis_yaw_offset = offset;
+  task.strideLength = stride;
+  task.pelvisYawOffset = offset;
   WalkOptions wo;
   wo.duration = duration;
   wo.settleTime = settle;

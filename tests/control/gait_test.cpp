@@ -6,13 +6,14 @@
 
 #include "romrl/control.hpp"
 #include "support/alloc_counter.hpp"
+#include "support/finite_differences.hpp"
 
 using romrl::control::CubicSpline3d;
 using romrl::control::GaitFsm;
 using romrl::control::GaitState;
 using romrl::control::GaitTiming;
 using romrl::control::SplineStatus;
-using romrl::control::StanceFoot;
+using romrl::Side;
 using Eigen::Vector3d;
 
 TEST_CASE("FSM: springed timing cycles L, DS, R, DS with phases and switch times", "[control][fsm]") {
@@ -20,43 +21,48 @@ TEST_CASE("FSM: springed timing cycles L, DS, R, DS with phases and switch times
   struct Expect {
     double t;
     GaitState s;
-    double phase, last_switch;
-    StanceFoot stance;
+    double phase, lastSwitch;
+    Side stance;
+    bool doubleSupport;
     long long step;
   };
   const Expect cases[] = {
-      {0.5, GaitState::LeftSupport, 0.0, 1.0, StanceFoot::Left, 0},  // before t0: the initial state
-      {1.0, GaitState::LeftSupport, 0.0, 1.0, StanceFoot::Left, 0},
-      {1.15, GaitState::LeftSupport, 0.5, 1.0, StanceFoot::Left, 0},
-      {1.30, GaitState::DoubleSupportLeftToRight, 0.0, 1.30, StanceFoot::Both, 1},
-      {1.35, GaitState::DoubleSupportLeftToRight, 0.5, 1.30, StanceFoot::Both, 1},
-      {1.40, GaitState::RightSupport, 0.0, 1.40, StanceFoot::Right, 2},
-      {1.64, GaitState::RightSupport, 0.8, 1.40, StanceFoot::Right, 2},
-      {1.75, GaitState::DoubleSupportRightToLeft, 0.5, 1.70, StanceFoot::Both, 3},
-      {1.85, GaitState::LeftSupport, 1.0 / 6.0, 1.80, StanceFoot::Left, 4},
-      {1.0 + 10 * 0.8 + 0.45, GaitState::RightSupport, 1.0 / 6.0, 1.0 + 10 * 0.8 + 0.4, StanceFoot::Right, 42},
+      {0.5, GaitState::LeftSupport, 0.0, 1.0, Side::Left, false, 0}, // before t0: the initial state
+      {1.0, GaitState::LeftSupport, 0.0, 1.0, Side::Left, false, 0},
+      {1.15, GaitState::LeftSupport, 0.5, 1.0, Side::Left, false, 0},
+      {1.30, GaitState::DoubleSupportLeftToRight, 0.0, 1.30, Side::Left, true, 1},
+      {1.35, GaitState::DoubleSupportLeftToRight, 0.5, 1.30, Side::Left, true, 1},
+      {1.40, GaitState::RightSupport, 0.0, 1.40, Side::Right, false, 2},
+      {1.64, GaitState::RightSupport, 0.8, 1.40, Side::Right, false, 2},
+      {1.75, GaitState::DoubleSupportRightToLeft, 0.5, 1.70, Side::Right, true, 3},
+      {1.85, GaitState::LeftSupport, 1.0 / 6.0, 1.80, Side::Left, false, 4},
+      {1.0 + 10 * 0.8 + 0.45, GaitState::RightSupport, 1.0 / 6.0, 1.0 + 10 * 0.8 + 0.4, Side::Right, false, 42},
   };
   for (const auto& c : cases) {
     INFO("t = " << c.t);
     const auto p = fsm.at(c.t);
     REQUIRE(p.state == c.s);
     REQUIRE(p.phase == Approx(c.phase).margin(1e-9));
-    REQUIRE(p.last_switch_time == Approx(c.last_switch).margin(1e-9));
+    REQUIRE(p.lastSwitchTime == Approx(c.lastSwitch).margin(1e-9));
     REQUIRE(p.stance == c.stance);
+    REQUIRE(p.doubleSupport == c.doubleSupport);
+    REQUIRE(p.inContact(Side::Left) == (c.doubleSupport || c.stance == Side::Left));
+    REQUIRE(p.inContact(Side::Right) == (c.doubleSupport || c.stance == Side::Right));
     REQUIRE(p.step == c.step);
     REQUIRE(p.phase >= 0.0);
     REQUIRE(p.phase < 1.0);
   }
-  REQUIRE(fsm.at(1.30).next_stance == StanceFoot::Right);
-  REQUIRE(fsm.at(1.75).next_stance == StanceFoot::Left);
-  REQUIRE(fsm.at(1.2).state_duration == Approx(0.30));
+  REQUIRE(fsm.at(1.30).nextStance == Side::Right);
+  REQUIRE(fsm.at(1.15).nextStance == Side::Right);  // single support: the swing foot
+  REQUIRE(fsm.at(1.75).nextStance == Side::Left);
+  REQUIRE(fsm.at(1.2).stateDuration == Approx(0.30));
 }
 
 TEST_CASE("FSM: fixed-spring timing has no double support", "[control][fsm]") {
   const GaitFsm fsm(GaitTiming::fixedSpring(), 0.0, GaitState::RightSupport);
   REQUIRE(fsm.at(0.1).state == GaitState::RightSupport);
   REQUIRE(fsm.at(0.35).state == GaitState::LeftSupport);
-  REQUIRE(fsm.at(0.35).last_switch_time == Approx(0.35));
+  REQUIRE(fsm.at(0.35).lastSwitchTime == Approx(0.35));
   REQUIRE(fsm.at(0.69).state == GaitState::LeftSupport);
   REQUIRE(fsm.at(0.70).state == GaitState::RightSupport);
   REQUIRE(fsm.at(0.70).step == 2);
@@ -135,10 +141,10 @@ TEST_CASE("Spline: velocity and acceleration match finite differences", "[contro
     for (int j = 0; j < 50; ++j) {
       const double tt = t[0] + (t[k - 1] - t[0]) * (0.01 + 0.98 * j / 49.0);
       const auto a = s.evaluate(tt), plus = s.evaluate(tt + h), minus = s.evaluate(tt - h);
-      const Vector3d fd_v = (plus.position - minus.position) / (2 * h);
-      const Vector3d fd_a = (plus.velocity - minus.velocity) / (2 * h);
-      REQUIRE((fd_v - a.velocity).norm() < 1e-6 * (1.0 + a.velocity.norm()));
-      REQUIRE((fd_a - a.acceleration).norm() < 1e-4 * (1.0 + a.acceleration.norm()));
+      const Vector3d fdV = romrl::testing::centralDifference(plus.position, minus.position, h);
+      const Vector3d fdA = romrl::testing::centralDifference(plus.velocity, minus.velocity, h);
+      REQUIRE((fdV - a.velocity).norm() < 1e-6 * (1.0 + a.velocity.norm()));
+      REQUIRE((fdA - a.acceleration).norm() < 1e-4 * (1.0 + a.acceleration.norm()));
     }
     // Second derivative continuous at every interior knot.
     for (int i = 1; i < k - 1; ++i)

@@ -19,17 +19,17 @@ namespace romrl::test {
 struct OscQpShape {
   int nv = 22;
   int nu = 10;
-  int contact_points = 4;  // 2: single support (one foot), 4: double support
+  int contactPoints = 4;   // 2: single support (one foot), 4: double support
   int nl = 2;
-  int n() const { return nv + nu + 3 * contact_points + nl + 3 * contact_points; }
-  int neq() const { return nv + nl + 3 * contact_points; }
-  int nin() const { return 4 * contact_points; }
+  int n() const { return nv + nu + 3 * contactPoints + nl + 3 * contactPoints; }
+  int neq() const { return nv + nl + 3 * contactPoints; }
+  int nin() const { return 4 * contactPoints; }
 };
 
 class OscQpGenerator {
  public:
   OscQpGenerator(OscQpShape shape, unsigned seed) : s_(shape), rng_(seed) {
-    const int nv = s_.nv, nc3 = 3 * s_.contact_points;
+    const int nv = s_.nv, nc3 = 3 * s_.contactPoints;
     // Mass matrix: a well-scaled SPD core plus a spread of diagonal inertias
     // (33 kg of floating base down to the small link inertias of the feet).
     Eigen::MatrixXd A = 0.3 * randn(nv, nv);
@@ -39,30 +39,30 @@ class OscQpGenerator {
     h0_ = 5.0 * randn(nv, 1);
     h0_[2] = 33.0 * 9.81;  // gravity on the vertical base coordinate
     B_ = Eigen::MatrixXd::Zero(nv, s_.nu);
-    const int motor_rows[10] = {6, 7, 8, 9, 12, 13, 14, 15, 16, 19};
-    for (int k = 0; k < s_.nu; ++k) B_(motor_rows[k % 10] % nv, k) = 1.0;
+    const int motorRows[10] = {6, 7, 8, 9, 12, 13, 14, 15, 16, 19};
+    for (int k = 0; k < s_.nu; ++k) B_(motorRows[k % 10] % nv, k) = 1.0;
     Jc0_ = 0.5 * randn(nc3, nv);
-    for (int p = 0; p < s_.contact_points; ++p) Jc0_.block(3 * p, 3, 3, 3) += Eigen::Matrix3d::Identity();
+    for (int p = 0; p < s_.contactPoints; ++p) Jc0_.block(3 * p, 3, 3, 3) += Eigen::Matrix3d::Identity();
     Jh0_ = 0.5 * randn(s_.nl, nv);
     // Tracking tasks (dimension, weights): CoM/ROM, swing foot (single support only),
     // pelvis roll/pitch, pelvis yaw, swing hip yaw, swing toe.
     addTask({0.01, 0.0, 1.0});
-    if (s_.contact_points == 2) addTask({4.0, 4.0, 4.0});
+    if (s_.contactPoints == 2) addTask({4.0, 4.0, 4.0});
     addTask({2.0, 4.0});
     addTask({0.02});
-    if (s_.contact_points == 2) addTask({0.5});
-    if (s_.contact_points == 2) addTask({1.0});
+    if (s_.contactPoints == 2) addTask({0.5});
+    if (s_.contactPoints == 2) addTask({1.0});
     jcdot0_ = randn(nc3, 1);
     jhdot0_ = randn(s_.nl, 1);
     H.resize(s_.n(), s_.n());
     g.resize(s_.n());
-    A_eq.resize(s_.neq(), s_.n());
-    b_eq.resize(s_.neq());
+    Aeq.resize(s_.neq(), s_.n());
+    beq.resize(s_.neq());
     C.resize(s_.nin(), s_.n());
-    c_lower.resize(s_.nin());
-    c_upper.resize(s_.nin());
-    x_lower.resize(s_.n());
-    x_upper.resize(s_.n());
+    cLower.resize(s_.nin());
+    cUpper.resize(s_.nin());
+    xLower.resize(s_.n());
+    xUpper.resize(s_.n());
     phase_.setZero(nv);
     build();
   }
@@ -76,10 +76,10 @@ class OscQpGenerator {
   }
 
   const OscQpShape& shape() const { return s_; }
-  control::QpProblem problem() const { return {H, g, A_eq, b_eq, C, c_lower, c_upper, x_lower, x_upper}; }
+  control::QpProblem problem() const { return {H, g, Aeq, beq, C, cLower, cUpper, xLower, xUpper}; }
 
-  Eigen::MatrixXd H, A_eq, C;
-  Eigen::VectorXd g, b_eq, c_lower, c_upper, x_lower, x_upper;
+  Eigen::MatrixXd H, Aeq, C;
+  Eigen::VectorXd g, beq, cLower, cUpper, xLower, xUpper;
   double regularization = 1e-6;  // the OSC's small input/force/acceleration regularization
 
  private:
@@ -106,7 +106,7 @@ class OscQpGenerator {
   }
 
   void build() {
-    const int nv = s_.nv, nu = s_.nu, nc3 = 3 * s_.contact_points, nl = s_.nl;
+    const int nv = s_.nv, nu = s_.nu, nc3 = 3 * s_.contactPoints, nl = s_.nl;
     const int iu = nv, ic = nv + nu, il = ic + nc3, ie = il + nl, n = s_.n();
     Eigen::MatrixXd Mv = vary(M0_);
     const Eigen::MatrixXd M = 0.5 * (Mv + Mv.transpose());
@@ -120,36 +120,36 @@ class OscQpGenerator {
     }
     H.block(ie, ie, nc3, nc3).diagonal().setConstant(80.0);  // w_soft_constraint
     H.diagonal().array() += regularization;
-    A_eq.setZero();
-    A_eq.block(0, 0, nv, nv) = M;
-    A_eq.block(0, iu, nv, nu) = -B_;
-    A_eq.block(0, ic, nv, nc3) = -Jc.transpose();
-    A_eq.block(0, il, nv, nl) = -Jh.transpose();
-    b_eq.head(nv) = -h0_;
-    A_eq.block(nv, 0, nl, nv) = Jh;
-    b_eq.segment(nv, nl) = -jhdot0_;
-    A_eq.block(nv + nl, 0, nc3, nv) = Jc;
-    A_eq.block(nv + nl, ie, nc3, nc3) = -Eigen::MatrixXd::Identity(nc3, nc3);
-    b_eq.tail(nc3) = -jcdot0_;
+    Aeq.setZero();
+    Aeq.block(0, 0, nv, nv) = M;
+    Aeq.block(0, iu, nv, nu) = -B_;
+    Aeq.block(0, ic, nv, nc3) = -Jc.transpose();
+    Aeq.block(0, il, nv, nl) = -Jh.transpose();
+    beq.head(nv) = -h0_;
+    Aeq.block(nv, 0, nl, nv) = Jh;
+    beq.segment(nv, nl) = -jhdot0_;
+    Aeq.block(nv + nl, 0, nc3, nv) = Jc;
+    Aeq.block(nv + nl, ie, nc3, nc3) = -Eigen::MatrixXd::Identity(nc3, nc3);
+    beq.tail(nc3) = -jcdot0_;
     const double mu = 0.8;
     C.setZero();
-    for (int p = 0; p < s_.contact_points; ++p) {
+    for (int p = 0; p < s_.contactPoints; ++p) {
       for (int a = 0; a < 2; ++a) {  // −μ fz ≤ f_a ≤ μ fz as two one-sided rows
         C(4 * p + 2 * a, ic + 3 * p + a) = 1.0;
         C(4 * p + 2 * a, ic + 3 * p + 2) = -mu;
-        c_lower[4 * p + 2 * a] = -kInf;
-        c_upper[4 * p + 2 * a] = 0.0;
+        cLower[4 * p + 2 * a] = -kInf;
+        cUpper[4 * p + 2 * a] = 0.0;
         C(4 * p + 2 * a + 1, ic + 3 * p + a) = 1.0;
         C(4 * p + 2 * a + 1, ic + 3 * p + 2) = mu;
-        c_lower[4 * p + 2 * a + 1] = 0.0;
-        c_upper[4 * p + 2 * a + 1] = kInf;
+        cLower[4 * p + 2 * a + 1] = 0.0;
+        cUpper[4 * p + 2 * a + 1] = kInf;
       }
     }
-    x_lower.setConstant(-kInf);
-    x_upper.setConstant(kInf);
+    xLower.setConstant(-kInf);
+    xUpper.setConstant(kInf);
     const double umax[5] = {112.5, 112.5, 195.2, 195.2, 45.0};
-    for (int k = 0; k < nu; ++k) x_lower[iu + k] = -umax[k % 5], x_upper[iu + k] = umax[k % 5];
-    for (int p = 0; p < s_.contact_points; ++p) x_lower[ic + 3 * p + 2] = 0.0;
+    for (int k = 0; k < nu; ++k) xLower[iu + k] = -umax[k % 5], xUpper[iu + k] = umax[k % 5];
+    for (int p = 0; p < s_.contactPoints; ++p) xLower[ic + 3 * p + 2] = 0.0;
     (void)n;
   }
 

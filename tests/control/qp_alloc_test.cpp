@@ -2,11 +2,11 @@
 // operator-new counter, and Eigen's own malloc guard (Eigen allocates with std::malloc,
 // which operator new never sees), with its assertion turned into a counter here.
 namespace {
-int g_eigen_assert_failures = 0;
+int gEigenAssertFailures = 0;
 }
 #define eigen_assert(x)                       \
   do {                                        \
-    if (!(x)) ++g_eigen_assert_failures;      \
+    if (!(x)) ++gEigenAssertFailures;      \
   } while (false)
 #define EIGEN_RUNTIME_NO_MALLOC
 
@@ -26,14 +26,14 @@ namespace {
 // Counts heap allocations of both kinds over a region.
 class NoMallocRegion {
  public:
-  NoMallocRegion() : eigen_before_(g_eigen_assert_failures) { Eigen::internal::set_is_malloc_allowed(false); }
+  NoMallocRegion() : eigenBefore_(gEigenAssertFailures) { Eigen::internal::set_is_malloc_allowed(false); }
   ~NoMallocRegion() { Eigen::internal::set_is_malloc_allowed(true); }
   std::size_t newCalls() const { return scope_.count(); }
-  int eigenMallocs() const { return g_eigen_assert_failures - eigen_before_; }
+  int eigenMallocs() const { return gEigenAssertFailures - eigenBefore_; }
 
  private:
   romrl::test::AllocationScope scope_;
-  int eigen_before_;
+  int eigenBefore_;
 };
 }  // namespace
 
@@ -49,8 +49,8 @@ TEST_CASE("QP alloc: the guards see Eigen and operator-new allocations", "[contr
 
 TEST_CASE("QP alloc: no heap allocation in solve() after setup", "[control][qp][alloc]") {
   romrl::test::OscQpShape single, dual;
-  single.contact_points = 2;
-  dual.contact_points = 4;
+  single.contactPoints = 2;
+  dual.contactPoints = 4;
   romrl::test::OscQpGenerator gs(single, 1u), gd(dual, 2u);
   std::mt19937 rng(3);
   const auto infeasible = [&] {
@@ -63,8 +63,8 @@ TEST_CASE("QP alloc: no heap allocation in solve() after setup", "[control][qp][
   }();
   auto invalid = romrl::test::randomFeasibleQp(rng, 20, 3, 30, true);
   invalid.g[4] = std::numeric_limits<double>::quiet_NaN();
-  auto not_convex = romrl::test::randomFeasibleQp(rng, 20, 3, 30, true);
-  not_convex.H(0, 0) = -5.0;
+  auto notConvex = romrl::test::randomFeasibleQp(rng, 20, 3, 30, true);
+  notConvex.H(0, 0) = -5.0;
   // One solver for all shapes: the contact set changes between single and double support.
   QpSolver solver(dual.n(), dual.neq(), std::max(dual.nin(), 30));
 
@@ -72,19 +72,19 @@ TEST_CASE("QP alloc: no heap allocation in solve() after setup", "[control][qp][
   NoMallocRegion region;
   for (int tick = 0; tick < 40; ++tick) {
     auto& gen = (tick / 10) % 2 == 0 ? gs : gd;
-    const bool first_of_phase = tick % 10 == 0;
+    const bool firstOfPhase = tick % 10 == 0;
     const auto p = gen.problem();
-    const auto info = solver.solve(p, {.warm_start = !first_of_phase});
+    const auto info = solver.solve(p, {.warmStart = !firstOfPhase});
     optimal += info.status == QpStatus::Optimal;
     // The same problem again: warm start with the factorization kept.
-    const auto again = solver.solve(p, {.warm_start = true, .reuse_factorization = true});
-    optimal += again.status == QpStatus::Optimal && again.factorization_reused && again.iterations == 0;
+    const auto again = solver.solve(p, {.warmStart = true, .reuseFactorization = true});
+    optimal += again.status == QpStatus::Optimal && again.factorizationReused && again.iterations == 0;
     (void)solver.x();
     (void)solver.activeSet();
   }
   const auto a = solver.solve(infeasible.view());
   const auto b = solver.solve(invalid.view());
-  const auto c = solver.solve(not_convex.view());
+  const auto c = solver.solve(notConvex.view());
   REQUIRE(region.newCalls() == 0);
   REQUIRE(region.eigenMallocs() == 0);
   REQUIRE(optimal == 80);

@@ -22,15 +22,15 @@ TEST_CASE("QP example from the documentation", "[control][qp][example]") {
   b << 3;
   Eigen::MatrixXd C(1, 3);
   C << 1, -1, 0;
-  Eigen::VectorXd c_lower(1), c_upper(1);
-  c_lower << 0.5;
-  c_upper << inf;
-  Eigen::VectorXd x_lower(3), x_upper(3);
-  x_lower << -inf, -inf, -1;
-  x_upper << inf, inf, 1;
+  Eigen::VectorXd cLower(1), cUpper(1);
+  cLower << 0.5;
+  cUpper << inf;
+  Eigen::VectorXd xLower(3), xUpper(3);
+  xLower << -inf, -inf, -1;
+  xUpper << inf, inf, 1;
 
-  QpSolver solver(/*n_max=*/3, /*n_eq_max=*/1, /*n_ineq_max=*/1);  // allocates once
-  const QpProblem problem{H, g, A, b, C, c_lower, c_upper, x_lower, x_upper};
+  QpSolver solver(/*nMax=*/3, /*nEqMax=*/1, /*nIneqMax=*/1);       // allocates once
+  const QpProblem problem{H, g, A, b, C, cLower, cUpper, xLower, xUpper};
   QpInfo info = solver.solve(problem);
   if (info.status != QpStatus::Optimal) {
     // infeasible, not convex, invalid input, ...: never use x() then
@@ -40,7 +40,7 @@ TEST_CASE("QP example from the documentation", "[control][qp][example]") {
 
   // Next control tick: the data change a little; start from the last active set.
   g(0) = -1.1;
-  info = solver.solve(problem, {.warm_start = true});
+  info = solver.solve(problem, {.warmStart = true});
   // [example]
 
   REQUIRE(info.status == QpStatus::Optimal);

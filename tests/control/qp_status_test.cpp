@@ -64,7 +64,7 @@ TEST_CASE("QP degenerate: linearly dependent and zero equality rows", "[control]
     q.A = A, q.b = b;
     const auto info = solver.solve(q.view());
     REQUIRE(info.status == QpStatus::Optimal);
-    REQUIRE(info.equality_rank == 4);
+    REQUIRE(info.equalityRank == 4);
     REQUIRE(romrl::test::kktResiduals(q.view(), solver).ok(1e-8));
   }
 }
@@ -82,7 +82,7 @@ TEST_CASE("QP degenerate: zero inequality rows and active-set degeneracy", "[con
   REQUIRE(solver.solve(p).status == QpStatus::Optimal);
   REQUIRE((solver.x() - vec({1, 1})).norm() < 1e-12);
   REQUIRE(romrl::test::kktResiduals(p, solver).ok(1e-10));
-  REQUIRE(solver.info().active_count >= 1);  // one or two of the three, never dependent ones
+  REQUIRE(solver.info().activeCount >= 1);   // one or two of the three, never dependent ones
 
   // The same with the vertex constraints also given as bounds.
   const VectorXd lo = vec({-5, -5}), hi = vec({1, 1});
@@ -92,8 +92,8 @@ TEST_CASE("QP degenerate: zero inequality rows and active-set degeneracy", "[con
   REQUIRE(romrl::test::kktResiduals(pb, solver).ok(1e-10));
 
   // A zero row whose range excludes 0 can never hold.
-  const VectorXd cl_bad = vec({-kQpInf, -kQpInf, -kQpInf, 0.5});
-  const QpProblem pz{H, g, kNone, kEmpty, C, cl_bad, cu, kEmpty, kEmpty};
+  const VectorXd clBad = vec({-kQpInf, -kQpInf, -kQpInf, 0.5});
+  const QpProblem pz{H, g, kNone, kEmpty, C, clBad, cu, kEmpty, kEmpty};
   REQUIRE(solver.solve(pz).status == QpStatus::Infeasible);
 }
 
@@ -102,11 +102,11 @@ TEST_CASE("QP degenerate: an equality given as a two-sided inequality, and fixed
   QpSolver solver(8, 8, 10);
   for (int trial = 0; trial < 20; ++trial) {
     auto q = romrl::test::randomFeasibleQp(rng, 8, 2, 6, true);
-    q.lo[0] = q.hi[0] = q.x_feasible[0];  // a fixed variable
-    q.cl[0] = q.cu[0] = q.C.row(0).dot(q.x_feasible);
+    q.lo[0] = q.hi[0] = q.xFeasible[0];   // a fixed variable
+    q.cl[0] = q.cu[0] = q.C.row(0).dot(q.xFeasible);
     REQUIRE(solver.solve(q.view()).status == QpStatus::Optimal);
     REQUIRE(romrl::test::kktResiduals(q.view(), solver).ok(1e-8));
-    REQUIRE(solver.x()[0] == Approx(q.x_feasible[0]).margin(1e-9));
+    REQUIRE(solver.x()[0] == Approx(q.xFeasible[0]).margin(1e-9));
   }
 }
 
@@ -197,28 +197,28 @@ TEST_CASE("QP invalid input: NaN, inf, sizes, capacity, crossed sides, asymmetry
   const auto base = romrl::test::randomFeasibleQp(rng, 6, 2, 5, true);
   QpSolver solver(6, 2, 5);
   REQUIRE(solver.solve(base.view()).status == QpStatus::Optimal);
-  auto expect_invalid = [&](const romrl::test::RandomQp& q) {
+  auto expectInvalid = [&](const romrl::test::RandomQp& q) {
     const auto info = solver.solve(q.view());
     REQUIRE(info.status == QpStatus::InvalidInput);
     REQUIRE(solver.x().size() == 0);
   };
-  { auto q = base; q.H(1, 1) = kNan; expect_invalid(q); }
-  { auto q = base; q.g[2] = kNan; expect_invalid(q); }
-  { auto q = base; q.g[2] = kQpInf; expect_invalid(q); }
-  { auto q = base; q.A(0, 3) = kNan; expect_invalid(q); }
-  { auto q = base; q.b[1] = -kQpInf; expect_invalid(q); }
-  { auto q = base; q.C(4, 0) = kNan; expect_invalid(q); }
-  { auto q = base; q.cl[0] = kNan; expect_invalid(q); }
-  { auto q = base; q.cl[0] = kQpInf; expect_invalid(q); }     // lower side +inf
-  { auto q = base; q.hi[3] = -kQpInf; expect_invalid(q); }    // upper side −inf
-  { auto q = base; q.cl[1] = 1.0, q.cu[1] = 0.0; expect_invalid(q); }  // lower > upper
-  { auto q = base; q.lo[1] = 1.0, q.hi[1] = 0.0; expect_invalid(q); }
-  { auto q = base; q.H(0, 1) += 1.0; expect_invalid(q); }    // asymmetric
-  { auto q = base; q.g.resize(5); expect_invalid(q); }
-  { auto q = base; q.b.resize(1); expect_invalid(q); }
-  { auto q = base; q.cu.resize(4); expect_invalid(q); }
-  { auto q = base; q.lo.resize(3); expect_invalid(q); }
-  { auto q = base; q.A = MatrixXd::Ones(2, 5); expect_invalid(q); }
+  { auto q = base; q.H(1, 1) = kNan; expectInvalid(q); }
+  { auto q = base; q.g[2] = kNan; expectInvalid(q); }
+  { auto q = base; q.g[2] = kQpInf; expectInvalid(q); }
+  { auto q = base; q.A(0, 3) = kNan; expectInvalid(q); }
+  { auto q = base; q.b[1] = -kQpInf; expectInvalid(q); }
+  { auto q = base; q.C(4, 0) = kNan; expectInvalid(q); }
+  { auto q = base; q.cl[0] = kNan; expectInvalid(q); }
+  { auto q = base; q.cl[0] = kQpInf; expectInvalid(q); }      // lower side +inf
+  { auto q = base; q.hi[3] = -kQpInf; expectInvalid(q); }     // upper side −inf
+  { auto q = base; q.cl[1] = 1.0, q.cu[1] = 0.0; expectInvalid(q); }   // lower > upper
+  { auto q = base; q.lo[1] = 1.0, q.hi[1] = 0.0; expectInvalid(q); }
+  { auto q = base; q.H(0, 1) += 1.0; expectInvalid(q); }     // asymmetric
+  { auto q = base; q.g.resize(5); expectInvalid(q); }
+  { auto q = base; q.b.resize(1); expectInvalid(q); }
+  { auto q = base; q.cu.resize(4); expectInvalid(q); }
+  { auto q = base; q.lo.resize(3); expectInvalid(q); }
+  { auto q = base; q.A = MatrixXd::Ones(2, 5); expectInvalid(q); }
   // Over capacity.
   const auto big = romrl::test::randomFeasibleQp(rng, 7, 2, 5, true);
   REQUIRE(solver.solve(big.view()).status == QpStatus::InvalidInput);
@@ -241,10 +241,10 @@ TEST_CASE("QP iteration cap: stops with MaxIterations, never hangs", "[control][
   REQUIRE(full.status == QpStatus::Optimal);
   REQUIRE(full.iterations > 3);
   QpSettings s;
-  s.max_iterations = 2;
+  s.maxIterations = 2;
   solver.setSettings(s);
   const auto capped = solver.solve(q.view());
   REQUIRE(capped.status == QpStatus::MaxIterations);
   REQUIRE(capped.iterations <= 3);
-  REQUIRE(capped.max_violation > 0.0);  // the iterate is not yet feasible
+  REQUIRE(capped.maxViolation > 0.0);   // the iterate is not yet feasible
 }

@@ -37,7 +37,7 @@ TEST_CASE("QP: KKT conditions hold on random feasible QPs", "[control][qp]") {
   std::mt19937 rng(11);
   std::uniform_int_distribution<int> dn(1, 40);
   QpSolver solver(40, 20, 80);
-  int total_active = 0;
+  int totalActive = 0;
   for (int trial = 0; trial < 300; ++trial) {
     const int n = dn(rng);
     const int neq = std::uniform_int_distribution<int>(0, n / 2)(rng);
@@ -51,36 +51,36 @@ TEST_CASE("QP: KKT conditions hold on random feasible QPs", "[control][qp]") {
     const auto k = romrl::test::kktResiduals(p, solver);
     INFO(describe(k));
     REQUIRE(k.ok(kKktTol));
-    REQUIRE(info.equality_rank == neq);
-    REQUIRE(info.max_violation < 1e-8);
+    REQUIRE(info.equalityRank == neq);
+    REQUIRE(info.maxViolation < 1e-8);
     const VectorXd x = solver.x();
     REQUIRE(info.objective == Approx(0.5 * x.dot(q.H * x) + q.g.dot(x)).epsilon(1e-12));
-    REQUIRE(static_cast<int>(solver.activeSet().size()) == info.active_count);
-    total_active += info.active_count;
+    REQUIRE(static_cast<int>(solver.activeSet().size()) == info.activeCount);
+    totalActive += info.activeCount;
   }
-  REQUIRE(total_active > 300);  // the generator really exercises the active-set logic
+  REQUIRE(totalActive > 300);   // the generator really exercises the active-set logic
 }
 
 TEST_CASE("QP: KKT conditions hold on OSC-shaped QPs (single and double support)", "[control][qp]") {
   for (int contacts : {2, 4}) {
     romrl::test::OscQpShape shape;
-    shape.contact_points = contacts;
+    shape.contactPoints = contacts;
     romrl::test::OscQpGenerator gen(shape, 100u + static_cast<unsigned>(contacts));
     QpSolver solver(shape.n(), shape.neq(), shape.nin());
-    int with_active = 0;
+    int withActive = 0;
     for (int tick = 0; tick < 60; ++tick) {
       gen.step(0.2);
       const QpProblem p = gen.problem();
       const auto info = solver.solve(p);
       INFO("contacts " << contacts << " tick " << tick);
       REQUIRE(info.status == QpStatus::Optimal);
-      REQUIRE(info.equality_rank == shape.neq());
+      REQUIRE(info.equalityRank == shape.neq());
       const auto k = romrl::test::kktResiduals(p, solver);
       INFO(describe(k));
       REQUIRE(k.ok(kKktTol));
-      with_active += info.active_count > 0;
+      withActive += info.activeCount > 0;
     }
-    REQUIRE(with_active > 10);
+    REQUIRE(withActive > 10);
   }
 }
 
@@ -103,7 +103,7 @@ TEST_CASE("QP: bounds are enforced, with signed multipliers", "[control][qp]") {
   REQUIRE(solver.boundMultipliers()[1] == Approx(2.0));
   REQUIRE(solver.boundMultipliers()[2] == 0.0);
   REQUIRE(solver.boundMultipliers()[3] == Approx(-5.0));
-  REQUIRE(solver.info().active_count == 3);
+  REQUIRE(solver.info().activeCount == 3);
   const auto active = solver.activeSet();
   REQUIRE(std::count(active.begin(), active.end(), QpActiveConstraint{QpActiveConstraint::Kind::Bound, true, 0}) == 1);
   REQUIRE(std::count(active.begin(), active.end(), QpActiveConstraint{QpActiveConstraint::Kind::Bound, false, 1}) == 1);
@@ -112,27 +112,27 @@ TEST_CASE("QP: bounds are enforced, with signed multipliers", "[control][qp]") {
 TEST_CASE("QP: warm start gives the same solution with fewer iterations", "[control][qp]") {
   for (int contacts : {2, 4}) {
     romrl::test::OscQpShape shape;
-    shape.contact_points = contacts;
+    shape.contactPoints = contacts;
     romrl::test::OscQpGenerator gen(shape, 7u);
     QpSolver cold(shape.n(), shape.neq(), shape.nin());
     QpSolver warm(shape.n(), shape.neq(), shape.nin());
-    int cold_iterations = 0, warm_iterations = 0;
+    int coldIterations = 0, warmIterations = 0;
     for (int tick = 0; tick < 100; ++tick) {
       gen.step(0.01);
       const QpProblem p = gen.problem();
       const auto ic = cold.solve(p);
-      const auto iw = warm.solve(p, {.warm_start = true});
+      const auto iw = warm.solve(p, {.warmStart = true});
       REQUIRE(ic.status == QpStatus::Optimal);
       REQUIRE(iw.status == QpStatus::Optimal);
-      REQUIRE(iw.warm_started == (tick > 0));
+      REQUIRE(iw.warmStarted == (tick > 0));
       const double scale = 1.0 + cold.x().cwiseAbs().maxCoeff();
       REQUIRE((cold.x() - warm.x()).cwiseAbs().maxCoeff() < 1e-8 * scale);
       REQUIRE(iw.objective == Approx(ic.objective).epsilon(1e-10));
-      if (tick > 0) cold_iterations += ic.iterations, warm_iterations += iw.iterations;
+      if (tick > 0) coldIterations += ic.iterations, warmIterations += iw.iterations;
     }
-    INFO("contacts " << contacts << " cold " << cold_iterations << " warm " << warm_iterations);
-    REQUIRE(cold_iterations > 0);
-    REQUIRE(warm_iterations < cold_iterations / 2);
+    INFO("contacts " << contacts << " cold " << coldIterations << " warm " << warmIterations);
+    REQUIRE(coldIterations > 0);
+    REQUIRE(warmIterations < coldIterations / 2);
   }
 }
 
@@ -144,10 +144,10 @@ TEST_CASE("QP: reusing the factorization when H and A_eq are unchanged", "[contr
   for (int k = 0; k < 10; ++k) {
     q.g += 0.3 * romrl::test::randomMatrix(rng, 20, 1);
     q.b += 0.05 * romrl::test::randomMatrix(rng, 6, 1);
-    const auto ia = a.solve(q.view(), {.warm_start = true, .reuse_factorization = true});
+    const auto ia = a.solve(q.view(), {.warmStart = true, .reuseFactorization = true});
     const auto ib = b.solve(q.view());
-    REQUIRE(ia.factorization_reused);
-    REQUIRE(!ib.factorization_reused);
+    REQUIRE(ia.factorizationReused);
+    REQUIRE(!ib.factorizationReused);
     REQUIRE(ia.status == ib.status);
     if (ia.status != QpStatus::Optimal) continue;  // a random shift of b can make it infeasible
     REQUIRE((a.x() - b.x()).norm() < 1e-9 * (1.0 + b.x().norm()));
@@ -165,7 +165,7 @@ TEST_CASE("QP: a warm set from another problem, with stale or invalid entries, s
       junk.push_back({i % 2 ? QpActiveConstraint::Kind::Bound : QpActiveConstraint::Kind::Inequality, i % 3 == 0,
                       (i * 7) % 50 - 3});
     solver.setActiveSet(junk);
-    const auto info = solver.solve(q.view(), {.warm_start = true});
+    const auto info = solver.solve(q.view(), {.warmStart = true});
     REQUIRE(info.status == QpStatus::Optimal);
     REQUIRE(romrl::test::kktResiduals(q.view(), solver).ok(kKktTol));
   }
@@ -214,22 +214,22 @@ TEST_CASE("QP: agrees with NLopt SLSQP on random small QPs", "[control][qp][nlop
     // SLSQP gets a row with cl = cu as an equality: two opposite inequalities at the same
     // value make its subproblems degenerate and stall it.
     romrl::test::RandomQp eqs = q;
-    std::vector<int> eq_rows;
+    std::vector<int> eqRows;
     for (int i = 0; i < naug; ++i) {
       if (aug.cl[i] == aug.cu[i]) {
-        eq_rows.push_back(i);
+        eqRows.push_back(i);
         continue;
       }
       if (std::isfinite(aug.cl[i])) rows.row.push_back(i), rows.sign.push_back(-1.0);  // cl − Cx ≤ 0
       if (std::isfinite(aug.cu[i])) rows.row.push_back(i), rows.sign.push_back(1.0);   // Cx − cu ≤ 0
     }
-    eqs.A.resize(neq + static_cast<int>(eq_rows.size()), n);
+    eqs.A.resize(neq + static_cast<int>(eqRows.size()), n);
     eqs.b.resize(eqs.A.rows());
     eqs.A.topRows(neq) = q.A;
     eqs.b.head(neq) = q.b;
-    for (std::size_t k = 0; k < eq_rows.size(); ++k) {
-      eqs.A.row(neq + static_cast<int>(k)) = aug.C.row(eq_rows[k]);
-      eqs.b[neq + static_cast<int>(k)] = aug.cl[eq_rows[k]];
+    for (std::size_t k = 0; k < eqRows.size(); ++k) {
+      eqs.A.row(neq + static_cast<int>(k)) = aug.C.row(eqRows[k]);
+      eqs.b[neq + static_cast<int>(k)] = aug.cl[eqRows[k]];
     }
     auto ineq = [](unsigned m, double* result, unsigned nn, const double* x, double* grad, void* data) {
       const auto& r = *static_cast<const Rows*>(data);
@@ -260,7 +260,7 @@ TEST_CASE("QP: agrees with NLopt SLSQP on random small QPs", "[control][qp][nlop
     // stops it here, and it restarts from its own result a few times.
     opt.set_ftol_rel(1e-15);
     opt.set_maxeval(3000);
-    std::vector<double> xs(q.x_feasible.data(), q.x_feasible.data() + n);  // a feasible start
+    std::vector<double> xs(q.xFeasible.data(), q.xFeasible.data() + n);    // a feasible start
     double fs = 0;
     std::string how = "ok";
     for (int restart = 0; restart < 10; ++restart) {
@@ -275,14 +275,14 @@ TEST_CASE("QP: agrees with NLopt SLSQP on random small QPs", "[control][qp][nlop
       if (restart > 0 && std::abs(before - fs) <= 1e-14 * (1.0 + std::abs(fs))) break;
     }
     Eigen::Map<const VectorXd> xsv(xs.data(), n);
-    double slsqp_violation = 0.0;
+    double slsqpViolation = 0.0;
     {
       const VectorXd cx = aug.C * xsv;
       for (int i = 0; i < naug; ++i)
-        slsqp_violation = std::max({slsqp_violation, aug.cl[i] - cx[i], cx[i] - aug.cu[i]});
-      if (neq > 0) slsqp_violation = std::max(slsqp_violation, (q.A * xsv - q.b).cwiseAbs().maxCoeff());
+        slsqpViolation = std::max({slsqpViolation, aug.cl[i] - cx[i], cx[i] - aug.cu[i]});
+      if (neq > 0) slsqpViolation = std::max(slsqpViolation, (q.A * xsv - q.b).cwiseAbs().maxCoeff());
     }
-    INFO("slsqp violation " << slsqp_violation);
+    INFO("slsqp violation " << slsqpViolation);
     INFO("trial " << trial << " n " << n << " slsqp exit " << how << " f " << fs << " gi f " << info.objective
                    << " evals " << opt.get_numevals() << " gi " << solver.x().transpose() << " slsqp " << xsv.transpose());
     // SLSQP's own round-off limits the agreement on a few ill-conditioned cases; the
@@ -293,7 +293,7 @@ TEST_CASE("QP: agrees with NLopt SLSQP on random small QPs", "[control][qp][nlop
       REQUIRE(df < 1e-8);
     } else {
       // SLSQP (a quasi-Newton SQP) stalled: its point must be feasible and worse.
-      REQUIRE(slsqp_violation < 1e-9);
+      REQUIRE(slsqpViolation < 1e-9);
       REQUIRE(fs > info.objective);
       ++stalled;
     }

@@ -15,7 +15,7 @@ inline constexpr double kQpInf = std::numeric_limits<double>::infinity();
 
 struct RandomQp {
   Eigen::MatrixXd H, A, C;
-  Eigen::VectorXd g, b, cl, cu, lo, hi, x_feasible;
+  Eigen::VectorXd g, b, cl, cu, lo, hi, xFeasible;
   control::QpProblem view() const { return {H, g, A, b, C, cl, cu, lo, hi}; }
 };
 
@@ -44,11 +44,11 @@ inline RandomQp randomFeasibleQp(std::mt19937& rng, int n, int neq, int nin, boo
   RandomQp q;
   q.H = randomSpd(rng, n, lg);
   q.g = 10.0 * randomMatrix(rng, n, 1);
-  q.x_feasible = randomMatrix(rng, n, 1);
+  q.xFeasible = randomMatrix(rng, n, 1);
   q.A = randomMatrix(rng, neq, n);
-  q.b = q.A * q.x_feasible;
+  q.b = q.A * q.xFeasible;
   q.C = randomMatrix(rng, nin, n);
-  const Eigen::VectorXd cx = q.C * q.x_feasible;
+  const Eigen::VectorXd cx = q.C * q.xFeasible;
   q.cl.resize(nin);
   q.cu.resize(nin);
   for (int i = 0; i < nin; ++i) {
@@ -61,8 +61,8 @@ inline RandomQp randomFeasibleQp(std::mt19937& rng, int n, int neq, int nin, boo
     q.lo.resize(n);
     q.hi.resize(n);
     for (int j = 0; j < n; ++j) {
-      q.lo[j] = u01(rng) < 0.8 ? q.x_feasible[j] - u01(rng) : -kQpInf;
-      q.hi[j] = u01(rng) < 0.8 ? q.x_feasible[j] + u01(rng) : kQpInf;
+      q.lo[j] = u01(rng) < 0.8 ? q.xFeasible[j] - u01(rng) : -kQpInf;
+      q.hi[j] = u01(rng) < 0.8 ? q.xFeasible[j] + u01(rng) : kQpInf;
     }
   } else {
     q.lo.resize(0);
@@ -82,9 +82,9 @@ inline KktReport kktResiduals(const control::QpProblem& p, const control::QpSolv
   const Eigen::VectorXd x = s.x();
   const Eigen::Index n = x.size(), nin = p.C.rows();
   Eigen::VectorXd r = p.H * x + delta * x + p.g;
-  if (p.A_eq.rows() > 0) r -= p.A_eq.transpose() * s.equalityMultipliers();
+  if (p.Aeq.rows() > 0) r -= p.Aeq.transpose() * s.equalityMultipliers();
   if (nin > 0) r -= p.C.transpose() * s.inequalityMultipliers();
-  if (p.x_lower.size() > 0) r -= s.boundMultipliers();
+  if (p.xLower.size() > 0) r -= s.boundMultipliers();
   const double scale = 1.0 + p.g.cwiseAbs().maxCoeff() + (p.H * x).cwiseAbs().maxCoeff();
   k.stationarity = r.cwiseAbs().maxCoeff() / scale;
   auto side = [&](double value, double lo, double hi, double z) {
@@ -96,15 +96,15 @@ inline KktReport kktResiduals(const control::QpProblem& p, const control::QpSolv
     if (z > 0 && std::isfinite(lo)) k.complementarity = std::max(k.complementarity, z * (value - lo) / (1.0 + std::abs(lo)));
     if (z < 0 && std::isfinite(hi)) k.complementarity = std::max(k.complementarity, -z * (hi - value) / (1.0 + std::abs(hi)));
   };
-  if (p.A_eq.rows() > 0) {
-    const Eigen::VectorXd res = p.A_eq * x - p.b_eq;
+  if (p.Aeq.rows() > 0) {
+    const Eigen::VectorXd res = p.Aeq * x - p.beq;
     for (Eigen::Index i = 0; i < res.size(); ++i)
-      k.primal = std::max(k.primal, std::abs(res[i]) / (1.0 + std::abs(p.b_eq[i])));
+      k.primal = std::max(k.primal, std::abs(res[i]) / (1.0 + std::abs(p.beq[i])));
   }
   const Eigen::VectorXd cx = nin > 0 ? Eigen::VectorXd(p.C * x) : Eigen::VectorXd(0);
-  for (Eigen::Index i = 0; i < nin; ++i) side(cx[i], p.c_lower[i], p.c_upper[i], s.inequalityMultipliers()[i]);
-  if (p.x_lower.size() > 0)
-    for (Eigen::Index j = 0; j < n; ++j) side(x[j], p.x_lower[j], p.x_upper[j], s.boundMultipliers()[j]);
+  for (Eigen::Index i = 0; i < nin; ++i) side(cx[i], p.cLower[i], p.cUpper[i], s.inequalityMultipliers()[i]);
+  if (p.xLower.size() > 0)
+    for (Eigen::Index j = 0; j < n; ++j) side(x[j], p.xLower[j], p.xUpper[j], s.boundMultipliers()[j]);
   k.primal = std::max(k.primal, 0.0);
   return k;
 }

@@ -7,6 +7,8 @@
 #include "romrl.hpp"
 #include "support/alloc_counter.hpp"
 
+#include "romrl/core/assert.hpp"
+
 TEST_CASE("version macros and constants agree", "[core]") {
   REQUIRE(romrl::kVersionMajor == ROMRL_VERSION_MAJOR);
   REQUIRE(romrl::kVersionMinor == ROMRL_VERSION_MINOR);
@@ -39,4 +41,14 @@ TEST_CASE("stopwatch is monotonic", "[core]") {
   const double b = sw.seconds();
   REQUIRE(a >= 0.0);
   REQUIRE(b >= a);
+}
+
+TEST_CASE("ROMRL_ASSERT evaluates its condition only in checked builds", "[core]") {
+  int evaluated = 0;
+  ROMRL_ASSERT((++evaluated, true), "never fails");
+#if defined(NDEBUG) && !defined(ROMRL_ENABLE_CHECKS)
+  CHECK(evaluated == 0);  // Release: the check is gone, its condition is not evaluated
+#else
+  CHECK(evaluated == 1);
+#endif
 }

@@ -30,8 +30,8 @@ WalkResult shortWalk(const typename Sim::Options& simOptions) {
   WalkingLoop<RomPlanner<LipMonomial2>, Springed, FixedSpring, Sim> loop(springed(), fixedSpring(), planner,
                                                                          withSimulatorOptions(w, simOptions));
   PlannerTask task;
-  task.stride_length = 0.1;
-  task.com_height = 0.8;
+  task.strideLength = 0.1;
+  task.comHeight = 0.8;
   return loop.run(task, ReducedOrderModel<LipMonomial2>::lipTheta());
 }
 
@@ -49,13 +49,13 @@ TEST_CASE("like for like: the first three steps on romrl::Simulator and on Simbo
   REQUIRE(b.steps.size() == 3);
   for (std::size_t i = 0; i < 3; ++i) {
     INFO("step " << i << ": stride " << a.steps[i].stride << " vs " << b.steps[i].stride << ", side step "
-                 << a.steps[i].side_step << " vs " << b.steps[i].side_step);
+                 << a.steps[i].sideStep << " vs " << b.steps[i].sideStep);
     CHECK(a.steps[i].stance == b.steps[i].stance);
     CHECK(std::abs(a.steps[i].time - b.steps[i].time) < 1e-9);  // the time-based FSM
     CHECK(std::abs(a.steps[i].stride - b.steps[i].stride) < 0.02);
-    CHECK(std::abs(a.steps[i].side_step - b.steps[i].side_step) < 0.02);
-    CHECK(std::abs(a.steps[i].pelvis_height - b.steps[i].pelvis_height) < 0.01);
-    CHECK(a.steps[i].mean_torque_sq == Approx(b.steps[i].mean_torque_sq).epsilon(0.03));
+    CHECK(std::abs(a.steps[i].sideStep - b.steps[i].sideStep) < 0.02);
+    CHECK(std::abs(a.steps[i].pelvisHeight - b.steps[i].pelvisHeight) < 0.01);
+    CHECK(a.steps[i].meanTorqueSq == Approx(b.steps[i].meanTorqueSq).epsilon(0.03));
   }
   // The walk moved forward: the first full step carries the stride (not a walk in place).
   CHECK(b.steps[1].stride > 0.1);

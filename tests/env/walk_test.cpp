@@ -30,21 +30,21 @@ WalkResult walk(PlannerTask task, double duration, WalkOptions o = {}) {
 
 WalkResult walk(double stride, double duration, WalkOptions o = {}) {
   PlannerTask task;
-  task.stride_length = stride;
+  task.strideLength = stride;
   return walk(task, duration, o);
 }
 
 PlannerTask task(double stride, double turn = 0.0, double incline = 0.0) {
   PlannerTask t;
-  t.stride_length = stride;
-  t.turning_rate = turn;
-  t.ground_incline = incline;
+  t.strideLength = stride;
+  t.turningRate = turn;
+  t.groundIncline = incline;
   return t;
 }
 
 int solvedPlans(const WalkResult& r) {
-  return r.planner_status[static_cast<std::size_t>(PlanStatus::Solved)] +
-         r.planner_status[static_cast<std::size_t>(PlanStatus::RoundoffLimited)];
+  return r.plannerStatus[static_cast<std::size_t>(PlanStatus::Solved)] +
+         r.plannerStatus[static_cast<std::size_t>(PlanStatus::RoundoffLimited)];
 }
 
 }  // namespace
@@ -113,24 +113,24 @@ TEST_CASE("walking loop: the LIP walks in place 4 s, deterministically", "[walk]
   INFO(r.message);
   REQUIRE(r.walked());
   CHECK(r.time == Approx(4.0));
-  CHECK(r.qp_failures == 0);
-  CHECK(r.planner_calls == 80);
+  CHECK(r.qpFailures == 0);
+  CHECK(r.plannerCalls == 80);
   // Touchdowns every 0.4 s, alternating feet, with the feet apart and the pelvis up.
   REQUIRE(r.steps.size() == 9);
   for (std::size_t i = 0; i < r.steps.size(); ++i) {
     CHECK(r.steps[i].time == Approx(0.4 * static_cast<double>(i + 1)).margin(1e-6));
-    CHECK(r.steps[i].stance == (i % 2 == 0 ? Stance::Left : Stance::Right));
-    CHECK(r.steps[i].pelvis_height > 0.8);
-    CHECK(r.steps[i].side_step > 0.01);
+    CHECK(r.steps[i].stance == sideAt(i % 2));
+    CHECK(r.steps[i].pelvisHeight > 0.8);
+    CHECK(r.steps[i].sideStep > 0.01);
     CHECK(std::abs(r.steps[i].stride) < 0.45);
   }
   CHECK(solvedPlans(r) >= 70);
-  CHECK(r.torque_cost > 0.0);
+  CHECK(r.torqueCost > 0.0);
   CHECK(r.times.total > 0.0);
   // The same task and θ give the same rollout.
   const WalkResult again = walk(0.0, 4.0);
   REQUIRE(again.steps.size() == r.steps.size());
-  CHECK(again.torque_cost == r.torque_cost);
+  CHECK(again.torqueCost == r.torqueCost);
   for (std::size_t i = 0; i < r.steps.size(); ++i) CHECK(again.steps[i].stride == r.steps[i].stride);
 }
 
@@ -140,10 +140,10 @@ TEST_CASE("walking loop: a fixed planner delay", "[walk][sim]") {
   const WalkResult delayed = walk(0.1, 3.0, o);
   INFO(delayed.message);
   CHECK(delayed.walked());
-  CHECK(delayed.planner_calls == 60);
+  CHECK(delayed.plannerCalls == 60);
   const WalkResult immediate = walk(0.1, 3.0);
   CHECK(immediate.walked());
-  CHECK(delayed.torque_cost != immediate.torque_cost);  // the delay changes the rollout
+  CHECK(delayed.torqueCost != immediate.torqueCost);    // the delay changes the rollout
   // A delay of a whole period or more is refused with a message.
   o.plannerDelay = 0.05;
   const WalkResult bad = walk(0.1, 1.0, o);
@@ -160,19 +160,19 @@ TEST_CASE("walking loop: the acceptance tasks, 5 s each: no fall, periodic, on t
   WalkOptions o;
   o.settleTime = 1.0;
   for (const PlannerTask& t : tasks) {
-    INFO("stride " << t.stride_length << " turn " << t.turning_rate << " incline " << t.ground_incline);
+    INFO("stride " << t.strideLength << " turn " << t.turningRate << " incline " << t.groundIncline);
     const WalkResult r = walk(t, 5.0, o);
     INFO(r.message);
     CHECK(r.walked());
-    CHECK(r.qp_failures == 0);
-    CHECK(solvedPlans(r) >= r.planner_calls - 8);
+    CHECK(r.qpFailures == 0);
+    CHECK(solvedPlans(r) >= r.plannerCalls - 8);
     CHECK(r.steps.size() == 12);
-    for (const StepRecord& st : r.steps) CHECK(st.pelvis_height > 0.8);
+    for (const StepRecord& st : r.steps) CHECK(st.pelvisHeight > 0.8);
     // The pelvis turns at the task's rate (yaw measured continuously over the turn).
-    CHECK(std::abs(r.summary.yaw_rate - t.turning_rate) < 0.1);
-    if (t.turning_rate == 0.0 && t.ground_incline == 0.0) {
-      if (t.stride_length < 0.0) strideBack = r.summary.stride_mean;
-      if (t.stride_length > 0.15) strideFore = r.summary.stride_mean;
+    CHECK(std::abs(r.summary.yawRate - t.turningRate) < 0.1);
+    if (t.turningRate == 0.0 && t.groundIncline == 0.0) {
+      if (t.strideLength < 0.0) strideBack = r.summary.strideMean;
+      if (t.strideLength > 0.15) strideFore = r.summary.strideMean;
     }
     // After 3 s a straight gait is periodic by the paper's criteria (variation over the
     // steps of one foot: stride < 2 cm, side step < 3 cm, pelvis height < 3 cm; a turn
@@ -185,18 +185,18 @@ TEST_CASE("walking loop: the acceptance tasks, 5 s each: no fall, periodic, on t
     for (const StepRecord& st : r.steps) {
       if (st.time <= 3.0) continue;
       ++late;
-      const int f = st.stance == Stance::Left ? 0 : 1;
-      const double v[3] = {st.stride, st.side_step, st.pelvis_height};
+      const int f = st.stance == Side::Left ? 0 : 1;
+      const double v[3] = {st.stride, st.sideStep, st.pelvisHeight};
       for (int k = 0; k < 3; ++k) lo[f][k] = std::min(lo[f][k], v[k]), hi[f][k] = std::max(hi[f][k], v[k]);
-      worst = std::max(worst, std::abs(st.stride - t.stride_length));
+      worst = std::max(worst, std::abs(st.stride - t.strideLength));
     }
     REQUIRE(late >= 4);
-    for (int f = 0; f < 2 && t.turning_rate == 0.0; ++f) {
+    for (int f = 0; f < 2 && t.turningRate == 0.0; ++f) {
       CHECK(hi[f][0] - lo[f][0] < 0.02);
       CHECK(hi[f][1] - lo[f][1] < 0.03);
       CHECK(hi[f][2] - lo[f][2] < 0.03);
     }
-    if (t.turning_rate == 0.0 && t.ground_incline == 0.0) CHECK(worst < 0.03);
+    if (t.turningRate == 0.0 && t.groundIncline == 0.0) CHECK(worst < 0.03);
   }
   // The achieved stride follows the task.
   CHECK(strideFore > strideBack + 0.2);
@@ -227,14 +227,14 @@ TEST_CASE("walking loop: a task the robot cannot do ends as a fall, bad input as
     Eigen::VectorXd theta = ReducedOrderModel<Rom>::lipTheta();
     theta[3] = std::numeric_limits<double>::quiet_NaN();
     const WalkResult r = loop.run(PlannerTask{}, theta);
-    CHECK(r.planner_status[static_cast<std::size_t>(PlanStatus::InvalidTheta)] == r.planner_calls);
+    CHECK(r.plannerStatus[static_cast<std::size_t>(PlanStatus::InvalidTheta)] == r.plannerCalls);
     CHECK(r.time > 0.0);
   }
   SECTION("an incline out of range") {
     RomPlanner<Rom> planner(ReducedOrderModel<Rom>{}, walkingPlannerOptions());
     Loop loop(springed(), fixedSpring(), planner, {});
     PlannerTask t;
-    t.ground_incline = 0.9;
+    t.groundIncline = 0.9;
     CHECK(loop.run(t, ReducedOrderModel<Rom>::lipTheta()).outcome == Outcome::Diverged);
   }
 }

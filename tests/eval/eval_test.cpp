@@ -29,13 +29,13 @@ std::vector<StepRecord> steady(int n, double rate = 0.0) {
   for (int i = 0; i < n; ++i) {
     StepRecord& r = s[static_cast<std::size_t>(i)];
     r.index = i;
-    r.stance = i % 2 ? Stance::Right : Stance::Left;
+    r.stance = sideAt(i % 2);
     r.time = kStep * (i + 1);
     r.stride = 0.2;
-    r.side_step = 0.25;
-    r.pelvis_height = 0.85;
+    r.sideStep = 0.25;
+    r.pelvisHeight = 0.85;
     r.yaw = rate * r.time;
-    r.torque_cost = 100.0 * kStep;
+    r.torqueCost = 100.0 * kStep;
   }
   return s;
 }
@@ -65,9 +65,9 @@ TEST_CASE("periodic: a steady gait passes; the stretch, achieved task and cost a
   CHECK(s[static_cast<std::size_t>(g.first - 2)].time < 6.0);
   CHECK(g.last == 19);
   CHECK(g.stride == Approx(0.2));
-  CHECK(g.side_step == Approx(0.25));
-  CHECK(g.pelvis_height == Approx(0.85));
-  CHECK(g.yaw_rate == Approx(0.0).margin(1e-12));
+  CHECK(g.sideStep == Approx(0.25));
+  CHECK(g.pelvisHeight == Approx(0.85));
+  CHECK(g.yawRate == Approx(0.0).margin(1e-12));
   CHECK(g.cost == Approx(100.0));
   CHECK(g.duration == Approx(kStep * (g.last - g.first + 1)));
   CHECK(g.variation.stride == 0.0);
@@ -81,8 +81,8 @@ TEST_CASE("periodic: each criterion alone fails it, and says which", "[eval]") {
   };
   // Alternating values: the variation over every window is the jump.
   const Case cases[] = {{&StepRecord::stride, 0.021, GaitCheck::Stride},
-                        {&StepRecord::side_step, 0.031, GaitCheck::SideStep},
-                        {&StepRecord::pelvis_height, 0.031, GaitCheck::PelvisHeight},
+                        {&StepRecord::sideStep, 0.031, GaitCheck::SideStep},
+                        {&StepRecord::pelvisHeight, 0.031, GaitCheck::PelvisHeight},
                         {&StepRecord::yaw, 0.101, GaitCheck::Yaw}};
   for (const Case& c : cases) {
     std::vector<StepRecord> s = steady(20);
@@ -105,7 +105,7 @@ TEST_CASE("periodic: a turning gait is judged by the per-step yaw change", "[eva
   CHECK_FALSE(findPeriodicGait(s, 2.0, 0.0).periodic());  // as straight walking: the yaw grows
   const PeriodicGait g = findPeriodicGait(s, 2.0, 0.9);
   REQUIRE(g.periodic());
-  CHECK(g.yaw_rate == Approx(0.9));
+  CHECK(g.yawRate == Approx(0.9));
   // Inner and outer strides of a turn differ: per stance foot they are steady, so it passes;
   // judged as a straight gait (pooled) it fails on the stride.
   std::vector<StepRecord> lr = s;
@@ -154,25 +154,25 @@ TEST_CASE("viability: walked, periodic and on task within the tolerances", "[eva
   r.outcome = Outcome::Running;
   r.steps = steady(24);
   PlannerTask t;
-  t.stride_length = 0.2;
+  t.strideLength = 0.2;
   CHECK(judgeRollout(r, t).viable());
-  t.stride_length = 0.26;  // achieved 0.2: 6 cm off
+  t.strideLength = 0.26;   // achieved 0.2: 6 cm off
   CHECK_FALSE(judgeRollout(r, t).viable());
-  CHECK_FALSE(judgeRollout(r, t).stride_ok);
-  t.stride_length = 0.24;
+  CHECK_FALSE(judgeRollout(r, t).strideOk);
+  t.strideLength = 0.24;
   CHECK(judgeRollout(r, t).viable());
   ViabilityCriteria tight;
-  tight.stride_tolerance = 0.03;
+  tight.strideTolerance = 0.03;
   CHECK_FALSE(judgeRollout(r, t, tight).viable());
   // Turning 10 %: commanded 1.0, achieved 0.9 is in, 0.85 is out.
   r.steps = steady(24, 0.9);
-  t.stride_length = 0.2;
-  t.turning_rate = 0.99;
+  t.strideLength = 0.2;
+  t.turningRate = 0.99;
   CHECK(judgeRollout(r, t).viable());
-  t.turning_rate = 1.06;
-  CHECK_FALSE(judgeRollout(r, t).turning_ok);
+  t.turningRate = 1.06;
+  CHECK_FALSE(judgeRollout(r, t).turningOk);
   r.outcome = Outcome::Fallen;
-  t.turning_rate = 0.9;
+  t.turningRate = 0.9;
   CHECK_FALSE(judgeRollout(r, t).viable());
 }
 
@@ -181,7 +181,7 @@ namespace {
 CellResult cell(Plane p, double stride, double y, bool viable, double cost) {
   CellResult c;
   c.task = {p, stride, p == Plane::StrideTurning ? y : 0.0, p == Plane::StrideIncline ? y : 0.0};
-  c.theta_hash.assign(1, 'h');
+  c.thetaHash.assign(1, 'h');
   c.viable = viable;
   c.check = viable ? GaitCheck::Periodic : GaitCheck::Stride;
   c.cost = viable ? cost : NAN;
@@ -252,7 +252,7 @@ TEST_CASE("cells CSV: rows round-trip, a torn last line is reported, malformed r
   c.duration = 10;
   c.settle = 6;
   c.steps = 21;
-  c.window_steps = 9;
+  c.windowSteps = 9;
   c.message = "a, b\nc";
   const std::string row = cellsCsvRow(c);
   CHECK(std::count(row.begin(), row.end(), ',') == kCellsCsvColumns - 1);
@@ -261,7 +261,7 @@ TEST_CASE("cells CSV: rows round-trip, a torn last line is reported, malformed r
   CHECK(cellKey(back) == cellKey(c));
   CHECK(back.cost == Approx(1234.5));
   CHECK(back.viable);
-  CHECK(back.window_steps == 9);
+  CHECK(back.windowSteps == 9);
   CellResult nv = cell(Plane::StrideTurning, 0.1, 0.45, false, 0);
   nv.check = GaitCheck::Yaw;
   REQUIRE(parseCellsCsvRow(cellsCsvRow(nv).substr(0, cellsCsvRow(nv).size() - 1), back));
@@ -314,7 +314,7 @@ LandscapeOptions tinyGrid(double duration, std::size_t workers) {
   o.grid.turning = {0.0, 0.45};
   o.grid.incline = {0.75};  // beyond PlannerTask::kMaxIncline (0.7)
   o.walk.duration = duration;
-  o.viability.settle_time = 1.0;
+  o.viability.settleTime = 1.0;
   o.workers = workers;
   return o;
 }
@@ -336,7 +336,7 @@ TEST_CASE("landscape runner: a tiny grid of real rollouts, deterministic across 
   CHECK(std::abs(straight.stride - 0.1) < 0.05);
   if (straight.periodic()) {
     CHECK(straight.cost > 0.0);
-    CHECK(straight.window_steps >= 4);
+    CHECK(straight.windowSteps >= 4);
   }
   // |incline| 0.75 is beyond the walking loop's limit: recorded as diverged with its message.
   const CellResult& steep = r1.cells[2];
@@ -413,7 +413,7 @@ TEST_CASE("landscape runner on Simbody's simulator: its own rows beside the proj
   const Eigen::VectorXd theta = ReducedOrderModel<LipMonomial2>::lipTheta();
   const std::string d = tempDir("simbody");
   LandscapeOptions o = tinyGrid(0.6, 1);
-  o.viability.settle_time = 0.2;
+  o.viability.settleTime = 0.2;
   o.maxCells = 1;  // the straight 0.1 m cell
   const LandscapeRun project = runLandscape(theta, d, o);
   REQUIRE(project.ok());
@@ -446,27 +446,27 @@ TEST_CASE("judgeRollout on a real 6 s LIP walk: straight 0.1 m is periodic and v
   RomPlanner<LipMonomial2> planner(ReducedOrderModel<LipMonomial2>{}, walkingPlannerOptions(wo.controller));
   WalkingLoop<RomPlanner<LipMonomial2>> loop(model, qpModel, planner, wo);
   PlannerTask task;
-  task.stride_length = 0.1;
+  task.strideLength = 0.1;
   const WalkResult r = loop.run(task, ReducedOrderModel<LipMonomial2>::lipTheta());
   REQUIRE(r.walked());
   ViabilityCriteria c;
-  c.settle_time = 2.0;
+  c.settleTime = 2.0;
   const CellVerdict v = judgeRollout(r, task, c);
   REQUIRE(v.gait.periodic());
   CHECK(v.viable());
   CHECK(v.gait.variation.stride < 0.02);
   CHECK(std::abs(v.gait.stride - 0.1) < 0.05);
   double cost = 0.0;
-  for (int i = v.gait.first; i <= v.gait.last; ++i) cost += r.steps[static_cast<std::size_t>(i)].torque_cost;
+  for (int i = v.gait.first; i <= v.gait.last; ++i) cost += r.steps[static_cast<std::size_t>(i)].torqueCost;
   const double dt = r.steps[static_cast<std::size_t>(v.gait.last)].time - r.steps[static_cast<std::size_t>(v.gait.first - 1)].time;
   CHECK(v.gait.cost == Approx(cost / dt));
   CHECK(v.gait.cost > 1000.0);
   // Demanding 0.2 m of it: off task (10 cm), not viable, still periodic.
   PlannerTask other = task;
-  other.stride_length = 0.2;
+  other.strideLength = 0.2;
   const CellVerdict off = judgeRollout(r, other, c);
   CHECK(off.gait.periodic());
-  CHECK_FALSE(off.stride_ok);
+  CHECK_FALSE(off.strideOk);
   CHECK_FALSE(off.viable());
 }
 
@@ -478,8 +478,8 @@ TEST_CASE("turned pelvis: the pelvis holds heading + offset while the walk goes 
   RomPlanner<LipMonomial2> planner(ReducedOrderModel<LipMonomial2>{}, walkingPlannerOptions(wo.controller));
   WalkingLoop<RomPlanner<LipMonomial2>> loop(model, qpModel, planner, wo);
   PlannerTask task;
-  task.stride_length = 0.2;
-  task.pelvis_yaw_offset = 0.4;
+  task.strideLength = 0.2;
+  task.pelvisYawOffset = 0.4;
   Eigen::Vector3d p0 = Eigen::Vector3d::Constant(NAN), p1 = p0;
   double t0 = 0.0, t1 = 0.0;
   auto obs = [&](double t, Cassie::Data& d, const control::WalkingController<CassieFixedSpring>&) {
@@ -497,6 +497,6 @@ TEST_CASE("turned pelvis: the pelvis holds heading + offset while the walk goes 
   // would head 0.4 rad to the left (measured: 0.093 rad of drift over 3–5 s).
   const Eigen::Vector3d dp = p1 - p0;
   CHECK(std::abs(std::atan2(dp.y(), dp.x())) < 0.15);
-  const double stride = dp.x() / (t1 - t0) * (wo.controller.timing.single_support + wo.controller.timing.double_support);
+  const double stride = dp.x() / (t1 - t0) * (wo.controller.timing.singleSupport + wo.controller.timing.doubleSupport);
   CHECK(std::abs(stride - 0.2) < 0.03);
 }

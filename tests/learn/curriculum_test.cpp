@@ -88,11 +88,11 @@ TEST_CASE("TaskGrid: the paper's grid has 176 ids, 72 + 104, in the documented o
   CHECK(g.find(TaskPlane::StrideTurning, 8, 6, 4) == -1);
 
   const PlannerTask p = g.task(136 + 3);
-  CHECK(p.stride_length == Approx(0.2));
-  CHECK(p.ground_incline == Approx(0.2));
-  CHECK(p.turning_rate == 0.0);
-  CHECK(p.com_height == PlannerTask{}.com_height);
-  CHECK(p.step_duration == PlannerTask{}.step_duration);
+  CHECK(p.strideLength == Approx(0.2));
+  CHECK(p.groundIncline == Approx(0.2));
+  CHECK(p.turningRate == 0.0);
+  CHECK(p.comHeight == PlannerTask{}.comHeight);
+  CHECK(p.stepDuration == PlannerTask{}.stepDuration);
   CHECK_THROWS_AS(g.at(176), std::out_of_range);
   CHECK_THROWS_AS(g.at(-1), std::out_of_range);
 }

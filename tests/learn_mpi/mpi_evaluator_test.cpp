@@ -32,9 +32,9 @@ void check(bool ok, const std::string& what) {
   }
 }
 
-constexpr double kThrowOnRank1 = 0.123;  // a task com_height that makes f throw on rank 1
+constexpr double kThrowOnRank1 = 0.123;  // a task comHeight that makes f throw on rank 1
 constexpr double kThrowOnRank0 = 0.789;  // … and on rank 0, as a std::domain_error
-constexpr double kSleep = 0.456;         // a task com_height that makes f sleep 10 ms (a slow rollout)
+constexpr double kSleep = 0.456;         // a task comHeight that makes f sleep 10 ms (a slow rollout)
 
 double cpuSeconds() {
   rusage u{};
@@ -82,10 +82,10 @@ int main(int argc, char** argv) {
     return 1;
   }
   auto f = [rank](int worker, const Eigen::VectorXd& theta, const PlannerTask& task) {
-    if (rank == 1 && task.com_height == kThrowOnRank1)
+    if (rank == 1 && task.comHeight == kThrowOnRank1)
       throw std::runtime_error("synthetic failure on rank 1, worker " + std::to_string(worker));
-    if (rank == 0 && task.com_height == kThrowOnRank0) throw std::domain_error("synthetic failure on rank 0");
-    if (task.com_height == kSleep) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    if (rank == 0 && task.comHeight == kThrowOnRank0) throw std::domain_error("synthetic failure on rank 0");
+    if (task.comHeight == kSleep) std::this_thread::sleep_for(std::chrono::milliseconds(10));
     return syntheticRollout(theta, task);
   };
 
@@ -111,7 +111,7 @@ int main(int argc, char** argv) {
     // f throws on rank 1: rank 0 gets a clear error after the generation, and nobody hangs.
     const Eigen::MatrixXd thetas = syntheticThetas(5, 4, 7);
     auto tasks = syntheticTasks(3, 7);
-    for (auto& t : tasks) t.com_height = kThrowOnRank1;
+    for (auto& t : tasks) t.comHeight = kThrowOnRank1;
     std::vector<RolloutResult> out;
     std::string message;
     const auto start = std::chrono::steady_clock::now();
@@ -133,7 +133,7 @@ int main(int argc, char** argv) {
     compareGeneration(eval, reference, 1, setup + ", after the failure");
 
     // f throws on rank 0: its own exception comes back unchanged.
-    for (auto& t : tasks) t.com_height = kThrowOnRank0;
+    for (auto& t : tasks) t.comHeight = kThrowOnRank0;
     bool domainError = false;
     try {
       eval.evaluate(thetas, tasks, out);
@@ -144,7 +144,7 @@ int main(int argc, char** argv) {
     check(domainError, setup + ": an exception thrown on rank 0 is rethrown as it was");
 
     // Slow rollouts (10 ms) are shared about evenly between the ranks.
-    for (auto& t : tasks) t.com_height = kSleep;
+    for (auto& t : tasks) t.comHeight = kSleep;
     Eigen::MatrixXd many = syntheticThetas(5, 10, 3);  // 40 rollouts
     tasks.push_back(tasks.front());
     eval.evaluate(many, tasks, out);

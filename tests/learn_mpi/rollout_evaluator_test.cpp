@@ -85,7 +85,7 @@ TEST_CASE("dynamic scheduling: while one worker is stuck in a long job the other
   std::atomic<bool> timedOut{false};
   std::vector<int> workerOf(kJobs, -1);
   auto f = [&](int worker, const Eigen::VectorXd& theta, const PlannerTask& task) {
-    const int job = static_cast<int>(theta(0)) * 5 + static_cast<int>(task.stride_length);
+    const int job = static_cast<int>(theta(0)) * 5 + static_cast<int>(task.strideLength);
     workerOf[static_cast<std::size_t>(job)] = worker;
     if (job == 0) {
       const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
@@ -104,7 +104,7 @@ TEST_CASE("dynamic scheduling: while one worker is stuck in a long job the other
   Eigen::MatrixXd thetas(1, 4);
   thetas << 0, 1, 2, 3;
   std::vector<PlannerTask> tasks(5);
-  for (int i = 0; i < 5; ++i) tasks[static_cast<std::size_t>(i)].stride_length = i;
+  for (int i = 0; i < 5; ++i) tasks[static_cast<std::size_t>(i)].strideLength = i;
 
   ThreadedEvaluator eval(2, f);
   std::vector<RolloutResult> out;
@@ -129,8 +129,8 @@ TEST_CASE("a throwing rollout: every job still runs, then the lowest failing job
       ++calls;
       const RolloutResult r = syntheticRollout(theta, task);
       // jobs 7 (candidate 2, task 1) and 3 (candidate 1, task 0) fail; 7 is cheap, 3 may finish later
-      if (theta(0) == thetas(0, 2) && task.stride_length == tasks[1].stride_length) throw std::runtime_error("job 7");
-      if (theta(0) == thetas(0, 1) && task.stride_length == tasks[0].stride_length) throw std::domain_error("job 3");
+      if (theta(0) == thetas(0, 2) && task.strideLength == tasks[1].strideLength) throw std::runtime_error("job 7");
+      if (theta(0) == thetas(0, 1) && task.strideLength == tasks[0].strideLength) throw std::domain_error("job 3");
       return r;
     };
     ThreadedEvaluator eval(workers, f);

@@ -16,12 +16,12 @@ namespace romrl::learn::testing {
 enum SyntheticOutcome { kCompleted = 0, kFell = 1 };
 
 inline RolloutResult syntheticRollout(const Eigen::VectorXd& theta, const PlannerTask& task) {
-  const int horizon = 200 + static_cast<int>(std::abs(std::sin(7.0 * theta(0) + 13.0 * task.turning_rate)) * 20000.0);
-  double x = 0.1 * theta.sum() + task.stride_length;
+  const int horizon = 200 + static_cast<int>(std::abs(std::sin(7.0 * theta(0) + 13.0 * task.turningRate)) * 20000.0);
+  double x = 0.1 * theta.sum() + task.strideLength;
   RolloutResult r;
   r.outcome = kCompleted;
   for (r.steps = 0; r.steps < horizon;) {
-    x = std::sin(3.7 * x + theta(r.steps % theta.size())) + 0.5 * task.ground_incline;
+    x = std::sin(3.7 * x + theta(r.steps % theta.size())) + 0.5 * task.groundIncline;
     r.ret += 1.0 - x * x;
     ++r.steps;
     if (x > 0.9995) {
@@ -44,9 +44,9 @@ inline Eigen::MatrixXd syntheticThetas(int n, int lambda, int generation) {
 inline std::vector<PlannerTask> syntheticTasks(int m, int generation) {
   std::vector<PlannerTask> tasks(static_cast<std::size_t>(m));
   for (int i = 0; i < m; ++i) {
-    tasks[static_cast<std::size_t>(i)].stride_length = 0.05 * i - 0.1;
-    tasks[static_cast<std::size_t>(i)].turning_rate = 0.1 * i + 0.03 * generation;
-    tasks[static_cast<std::size_t>(i)].ground_incline = 0.02 * (i % 3) - 0.02;
+    tasks[static_cast<std::size_t>(i)].strideLength = 0.05 * i - 0.1;
+    tasks[static_cast<std::size_t>(i)].turningRate = 0.1 * i + 0.03 * generation;
+    tasks[static_cast<std::size_t>(i)].groundIncline = 0.02 * (i % 3) - 0.02;
   }
   return tasks;
 }

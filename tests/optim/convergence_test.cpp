@@ -8,6 +8,7 @@
 
 #include "optim/functions.hpp"
 #include "romrl/optim.hpp"
+#include "support/statistics.hpp"
 
 using romrl::optim::CmaEs;
 using romrl::optim::CmaEsOptions;
@@ -71,9 +72,7 @@ void checkBand(Fn fn, int n, int seeds, int minSuccesses) {
   }
   INFO(romrl::test::fnName(fn) << " n = " << n << ": " << evals.size() << "/" << seeds << " reached 1e-8");
   REQUIRE(static_cast<int>(evals.size()) >= minSuccesses);
-  std::sort(evals.begin(), evals.end());
-  const double median = evals.size() % 2 ? evals[evals.size() / 2]
-                                         : 0.5 * (evals[evals.size() / 2 - 1] + evals[evals.size() / 2]);
+  const double median = romrl::testing::median(evals);
   const double reference = pycmaFigure(fn, n);
   std::printf("convergence %-7s n=%-3d median evals %9.0f  pycma %9.0f  ratio %.3f  (%zu/%d)\n", romrl::test::fnName(fn), n,
               median, reference, median / reference, evals.size(), seeds);

@@ -5,12 +5,13 @@
 
 #include "romrl/planner/hybrid_rom_nlp.hpp"
 #include "support/alloc_counter.hpp"
+#include "support/finite_differences.hpp"
 
 using namespace romrl;
 
 namespace {
 
-PlannerState sampleState(double phase, Stance stance) {
+PlannerState sampleState(double phase, Side stance) {
   PlannerState s;
   s.phase = phase;
   s.stance = stance;
@@ -27,30 +28,28 @@ void checkGradients(HybridRomNlp<A>& nlp, std::vector<double> x) {
   nlp.objective(x.data(), g.data());
   nlp.equalities(ce.data(), x.data(), Je.data());
   nlp.inequalities(ci.data(), x.data(), Ji.data());
-  std::vector<double> cp(std::max(me, mi)), cm(std::max(me, mi));
-  const double h = 1e-6;
+  using romrl::testing::centralPartial;
+  auto constraints = [&](int kind) {
+    return [&nlp, kind, m = kind == 0 ? me : mi](const std::vector<double>& xs) {
+      Eigen::VectorXd c(m);
+      kind == 0 ? nlp.equalities(c.data(), xs.data(), nullptr) : nlp.inequalities(c.data(), xs.data(), nullptr);
+      return c;
+    };
+  };
   for (int j = 0; j < n; ++j) {
     INFO("variable " << j);
-    const double xj = x[j];
-    x[j] = xj + h;
-    const double fp = nlp.objective(x.data(), nullptr);
-    x[j] = xj - h;
-    const double fm = nlp.objective(x.data(), nullptr);
-    REQUIRE(std::abs((fp - fm) / (2 * h) - g[j]) <= 1e-6 * (1 + std::abs(g[j])));
+    const double fd = centralPartial([&](const std::vector<double>& xs) { return nlp.objective(xs.data(), nullptr); }, x, j);
+    REQUIRE(std::abs(fd - g[j]) <= 1e-6 * (1 + std::abs(g[j])));
     for (int kind = 0; kind < 2; ++kind) {
       const int m = kind == 0 ? me : mi;
       const std::vector<double>& J = kind == 0 ? Je : Ji;
-      x[j] = xj + h;
-      kind == 0 ? nlp.equalities(cp.data(), x.data(), nullptr) : nlp.inequalities(cp.data(), x.data(), nullptr);
-      x[j] = xj - h;
-      kind == 0 ? nlp.equalities(cm.data(), x.data(), nullptr) : nlp.inequalities(cm.data(), x.data(), nullptr);
+      const Eigen::VectorXd fdc = centralPartial(constraints(kind), x, j);
       for (int r = 0; r < m; ++r) {
-        const double fd = (cp[r] - cm[r]) / (2 * h), an = J[static_cast<std::size_t>(r) * n + j];
-        INFO((kind == 0 ? "equality " : "inequality ") << r << " analytic " << an << " fd " << fd);
-        REQUIRE(std::abs(fd - an) <= 2e-6 * (1 + std::abs(an)));
+        const double an = J[static_cast<std::size_t>(r) * n + j];
+        INFO((kind == 0 ? "equality " : "inequality ") << r << " analytic " << an << " fd " << fdc[r]);
+        REQUIRE(std::abs(fdc[r] - an) <= 2e-6 * (1 + std::abs(an)));
       }
     }
-    x[j] = xj;
   }
 }
 
@@ -71,18 +70,18 @@ TEST_CASE("NLP layout: variables, constraints and eliminated knots", "[planner][
   const Rom rom;
   PlannerOptions opt;
   HybridRomNlp<LipMonomial2> nlp(rom, opt);
-  REQUIRE(nlp.configure(sampleState(0.0, Stance::Left), PlannerTask{}, rom.lipTheta()));
+  REQUIRE(nlp.configure(sampleState(0.0, Side::Left), PlannerTask{}, rom.lipTheta()));
   // 2 × 4: ż0 + 6 free knots × 6 + 2 footsteps × 2
   REQUIRE(nlp.numVariables() == 1 + 36 + 4);
   REQUIRE(nlp.numEqualities() == 6 * 6);
   REQUIRE(nlp.numInequalities() == 4 * 2);
   // phase 0.5 → the first mode keeps 4 − ⌊1.5⌋ = 3 knots
-  REQUIRE(nlp.configure(sampleState(0.5, Stance::Left), PlannerTask{}, rom.lipTheta()));
+  REQUIRE(nlp.configure(sampleState(0.5, Side::Left), PlannerTask{}, rom.lipTheta()));
   REQUIRE(nlp.modeKnots(0) == 3);
   REQUIRE(nlp.modeKnots(1) == 4);
   REQUIRE(nlp.modeDt(0) == Approx(0.4 * 0.5 / 2));
   REQUIRE(nlp.modeDt(1) == Approx(0.4 / 3));
-  REQUIRE(nlp.configure(sampleState(0.99, Stance::Left), PlannerTask{}, rom.lipTheta()));
+  REQUIRE(nlp.configure(sampleState(0.99, Side::Left), PlannerTask{}, rom.lipTheta()));
   REQUIRE(nlp.modeKnots(0) == 2);
   // Double-support knots: only the last knot of a full mode (τ = 0.4 ≥ 0.3).
   REQUIRE(nlp.knot(nlp.modeFirstKnot(1) + 3).scale == 0.1);
@@ -90,13 +89,13 @@ TEST_CASE("NLP layout: variables, constraints and eliminated knots", "[planner][
   // Reset with no turning is the reference's x⁺ = x⁻ − p_x, y⁺ = p_y − y⁻.
   REQUIRE((nlp.resetMatrix(0) - Eigen::Vector3d(1, -1, 1).asDiagonal().toDenseMatrix()).norm() < 1e-15);
   // Invalid inputs are refused.
-  auto bad = sampleState(0.2, Stance::Left);
+  auto bad = sampleState(0.2, Side::Left);
   bad.y.x() = std::numeric_limits<double>::quiet_NaN();
   REQUIRE_FALSE(nlp.configure(bad, PlannerTask{}, rom.lipTheta()));
   PlannerTask t;
-  t.com_height = 3.0;
-  REQUIRE_FALSE(nlp.configure(sampleState(0.2, Stance::Left), t, rom.lipTheta()));
-  REQUIRE_FALSE(nlp.configure(sampleState(1.0, Stance::Left), PlannerTask{}, rom.lipTheta()));
+  t.comHeight = 3.0;
+  REQUIRE_FALSE(nlp.configure(sampleState(0.2, Side::Left), t, rom.lipTheta()));
+  REQUIRE_FALSE(nlp.configure(sampleState(1.0, Side::Left), PlannerTask{}, rom.lipTheta()));
 }
 
 TEST_CASE("NLP gradients of every cost and constraint match finite differences", "[planner][nlp]") {
@@ -107,14 +106,14 @@ TEST_CASE("NLP gradients of every cost and constraint match finite differences",
   Rom::Theta theta = rom.lipTheta();
   for (int j = 0; j < theta.size(); ++j) theta[j] += 0.05 * u(rng);
   PlannerTask task;
-  task.stride_length = 0.2;
-  task.turning_rate = 0.6;  // non-trivial reset rotation
-  for (Stance st : {Stance::Left, Stance::Right}) {
+  task.strideLength = 0.2;
+  task.turningRate = 0.6;   // non-trivial reset rotation
+  for (Side st : {Side::Left, Side::Right}) {
     for (double phase : {0.0, 0.4, 0.8}) {
-      for (int n_step : {2, 3}) {
-        INFO("stance " << int(st) << " phase " << phase << " n_step " << n_step);
+      for (int nStep : {2, 3}) {
+        INFO("stance " << int(st) << " phase " << phase << " n_step " << nStep);
         PlannerOptions opt;
-        opt.n_step = n_step;
+        opt.nStep = nStep;
         HybridRomNlp<LipMonomial2> nlp(rom, opt);
         REQUIRE(nlp.configure(sampleState(phase, st), task, theta));
         checkGradients(nlp, perturbedGuess(nlp, 17));
@@ -123,12 +122,12 @@ TEST_CASE("NLP gradients of every cost and constraint match finite differences",
   }
   SECTION("fixed-spring timing, degree-1 and RBF models") {
     PlannerOptions opt = PlannerOptions::fixedSpring();
-    task.step_duration = 0.35;
+    task.stepDuration = 0.35;
     const ReducedOrderModel<FixedLipMonomial1> rom27;
     HybridRomNlp<FixedLipMonomial1> nlp27(rom27, opt);
     auto t27 = rom27.lipTheta();
     for (int j = 0; j < t27.size(); ++j) t27[j] += 0.05 * u(rng);
-    REQUIRE(nlp27.configure(sampleState(0.3, Stance::Left), task, t27));
+    REQUIRE(nlp27.configure(sampleState(0.3, Side::Left), task, t27));
     checkGradients(nlp27, perturbedGuess(nlp27, 3));
 
     GaussianRbf<4>::Centres c = GaussianRbf<4>::Centres::Random() * 0.2;
@@ -138,7 +137,7 @@ TEST_CASE("NLP gradients of every cost and constraint match finite differences",
     HybridRomNlp<LipRbf<4>> nlpr(romr, PlannerOptions{});
     auto tr = romr.lipTheta();
     for (int j = 0; j < tr.size(); ++j) tr[j] += 0.1 * u(rng);
-    REQUIRE(nlpr.configure(sampleState(0.1, Stance::Right), task, tr));
+    REQUIRE(nlpr.configure(sampleState(0.1, Side::Right), task, tr));
     checkGradients(nlpr, perturbedGuess(nlpr, 4));
   }
 }
@@ -147,7 +146,7 @@ TEST_CASE("NLP callbacks do not allocate", "[planner][nlp]") {
   using Rom = ReducedOrderModel<LipMonomial2>;
   const Rom rom;
   HybridRomNlp<LipMonomial2> nlp(rom, PlannerOptions{});
-  REQUIRE(nlp.configure(sampleState(0.2, Stance::Left), PlannerTask{}, rom.lipTheta()));
+  REQUIRE(nlp.configure(sampleState(0.2, Side::Left), PlannerTask{}, rom.lipTheta()));
   const int n = nlp.numVariables();
   std::vector<double> x(n), g(n), ce(nlp.numEqualities()), ci(nlp.numInequalities()),
       Je(ce.size() * n), Ji(ci.size() * n);
@@ -161,7 +160,7 @@ TEST_CASE("NLP callbacks do not allocate", "[planner][nlp]") {
     (void)nlp.maxViolation(x.data());
   }
   // configure() for a new state and phase reuses the preallocated buffers too.
-  REQUIRE(nlp.configure(sampleState(0.7, Stance::Right), PlannerTask{}, rom.lipTheta()));
+  REQUIRE(nlp.configure(sampleState(0.7, Side::Right), PlannerTask{}, rom.lipTheta()));
   nlp.heuristicGuess(x.data());
   REQUIRE(scope.count() == 0);
 }

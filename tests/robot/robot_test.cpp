@@ -6,8 +6,10 @@
 #include <sstream>
 
 #include "romrl/sim.hpp"
+#include "romrl/robot/testing/cassie_reference.hpp"
 #include "support/alloc_counter.hpp"
 #include "support/cassie_models.hpp"
+#include "support/finite_differences.hpp"
 
 using namespace romrl;
 
@@ -129,12 +131,14 @@ void randomState(const Cassie& m, Eigen::VectorXd& q, Eigen::VectorXd& v, unsign
 
 template <class F>
 Eigen::MatrixXd fdVelocity(const Cassie& m, const Eigen::VectorXd& q, const Eigen::VectorXd& dir, F f) {
-  // d/dε f(q ⊕ ε·dir) by central differences.
-  const double eps = 1e-6;
-  Eigen::VectorXd qp(m.nq()), qm(m.nq());
-  m.integrate(q, dir, eps, qp);
-  m.integrate(q, dir, -eps, qm);
-  return (f(qp) - f(qm)) / (2 * eps);
+  // d/dε f(q ⊕ ε·dir) at ε = 0 by central differences.
+  Eigen::VectorXd qe(m.nq());
+  return romrl::testing::centralDerivative(
+      [&](double e) -> Eigen::MatrixXd {
+        m.integrate(q, dir, e, qe);
+        return f(qe);
+      },
+      0.0);
 }
 
 }  // namespace
@@ -243,7 +247,7 @@ TEST_CASE("mass matrix: Simbody's plus exactly the reflected inertia, symmetric 
   m.setState(d, q, v);
   Eigen::MatrixXd M(m.nv(), m.nv()), Ms(m.nv(), m.nv());
   m.massMatrix(d, M);
-  m.simbodyMassMatrix(d, Ms);
+  romrl::testing::CassieReference::massMatrix(m, d, Ms);
   const Eigen::MatrixXd diff = M - Ms;
   // The difference is diagonal and equals the reflected inertia at the 10 motor joints.
   CHECK((Eigen::MatrixXd(diff.diagonal().asDiagonal()) - diff).norm() < 1e-10);
@@ -269,7 +273,7 @@ TEST_CASE("bias forces: inverse dynamics consistency and passive parts", "[robot
   m.gravityForces(d, g);
   m.passiveForces(d, f);
   Eigen::VectorXd hsim(m.nv());
-  m.simbodyBiasForces(d, hsim);
+  romrl::testing::CassieReference::biasForces(m, d, hsim);
   CHECK((h - hsim).norm() < 1e-9 * (1 + hsim.norm()));
   // g(q) = ∂V_gravity/∂q along each speed (FD of the potential without springs).
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(m.nv());
@@ -370,7 +374,7 @@ TEST_CASE("setState's cache reading and setStateLazy give exactly the reference 
   for (unsigned seed : {3u, 11u, 29u}) {
     randomState(m, q, v, seed);
     randomState(m, q2, v2, seed + 100);
-    m.setStateReference(dRef, q, v);
+    romrl::testing::CassieReference::setState(m, dRef, q, v);
     const Eigen::VectorXd ref = allQueries(m, dRef, true);
     m.setState(dFast, q, v);
     CHECK((allQueries(m, dFast, true).array() == ref.array()).all());
@@ -382,7 +386,7 @@ TEST_CASE("setState's cache reading and setStateLazy give exactly the reference 
     CHECK((allQueries(m, dLazy, true).array() == ref.array()).all());
     m.setStateLazy(dLazy, q, v);
     const Eigen::VectorXd velFirst = allQueries(m, dLazy, false);
-    m.setStateReference(dRef, q, v);
+    romrl::testing::CassieReference::setState(m, dRef, q, v);
     CHECK((velFirst.array() == allQueries(m, dRef, false).array()).all());
     CHECK(m.q(dLazy) == q);
     CHECK(m.v(dLazy) == v);
@@ -409,7 +413,7 @@ TEST_CASE("queries do not allocate after makeData", "[robot]") {
     m.setStateLazy(d, q, v);
     m.loopConstraintJacobian(d, G);
     m.biasForces(d, h);
-    m.setStateReference(d, q, v);
+    romrl::testing::CassieReference::setState(m, d, q, v);
     CHECK(s1.count() == 0);
   }
   romrl::test::AllocationScope scope;
@@ -422,7 +426,7 @@ TEST_CASE("queries do not allocate after makeData", "[robot]") {
     Eigen::Vector3d a = m.comJdotV(d) + m.comPosition(d) + m.comVelocity(d);
     for (int s = 0; s < 2; ++s)
       for (const Eigen::Vector3d& p : {Cassie::toeFront(), Cassie::toeRear()}) {
-        const int b = m.toeBody(s == 0 ? Side::Left : Side::Right);
+        const int b = m.toeBody(sideAt(s));
         m.pointJacobian(d, b, p, Jp);
         a += m.pointJdotV(d, b, p) + m.pointPosition(d, b, p);
       }

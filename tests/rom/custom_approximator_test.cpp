@@ -17,13 +17,13 @@ struct ForwardVelocityFourier {
     phi << std::sin(yd.x() / v0), std::cos(yd.x() / v0);
   }
   void evaluateWithJacobians(const romrl::RomVector& y, const romrl::RomVector& yd,
-                             romrl::FeatureVector<2>& phi, romrl::FeatureJacobian<2>& dphi_dy,
-                             romrl::FeatureJacobian<2>& dphi_dyd) const noexcept {
+                             romrl::FeatureVector<2>& phi, romrl::FeatureJacobian<2>& dphiDy,
+                             romrl::FeatureJacobian<2>& dphiDyd) const noexcept {
     evaluate(y, yd, phi);
-    dphi_dy.setZero();
-    dphi_dyd.setZero();
-    dphi_dyd(0, 0) = std::cos(yd.x() / v0) / v0;
-    dphi_dyd(1, 0) = -std::sin(yd.x() / v0) / v0;
+    dphiDy.setZero();
+    dphiDyd.setZero();
+    dphiDyd(0, 0) = std::cos(yd.x() / v0) / v0;
+    dphiDyd(1, 0) = -std::sin(yd.x() / v0) / v0;
   }
 };
 static_assert(romrl::Approximator<ForwardVelocityFourier>);
@@ -36,7 +36,7 @@ inline const romrl::Plan& planWithMyModel(romrl::RomPlanner<MyModel>& planner) {
   state.y = {0.0, -0.1, 0.8};
   state.ydot = {0.4, 0.15, 0.0};
   romrl::PlannerTask task;             // stride, turning rate, incline, timing, height
-  task.stride_length = 0.2;
+  task.strideLength = 0.2;
   Eigen::VectorXd theta = romrl::ReducedOrderModel<MyModel>::lipTheta();
   theta[9] = 0.05;                     // a little sin(ẋ) in ẍ
   return planner.plan(state, task, theta);

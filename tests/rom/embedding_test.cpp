@@ -6,11 +6,13 @@
 #include "romrl/rom.hpp"
 #include "support/alloc_counter.hpp"
 #include "support/point_mass_robot.hpp"
+#include "support/finite_differences.hpp"
 
 using namespace romrl;
 using Robot = romrl::test::PointMassBiped;
 
 static_assert(KinematicModel<Robot>, "the test robot must satisfy romrl::KinematicModel");
+static_assert(!DynamicModel<Robot> && !WalkingModel<Robot>, "the test robot has no dynamics, so no walking controller");
 
 namespace {
 
@@ -34,10 +36,10 @@ Trajectory makeTrajectory(int nv) {
 }
 
 // In YawFrame::Frozen, the reference quantity is d expressed in the frame frozen at t0.
-Eigen::Vector3d frozenPosition(const Robot& robot, Robot::Data& data, const RomEmbedding<Robot>& emb, Stance s,
-                               double frozen_yaw) {
+Eigen::Vector3d frozenPosition(const Robot& robot, Robot::Data& data, const RomEmbedding<Robot>& emb, Side s,
+                               double frozenYaw) {
   const Eigen::Vector3d d = robot.comPosition(data) - robot.pointPosition(data, emb.footBody(s), emb.contactPoint(s));
-  const Eigen::Matrix3d R = Eigen::AngleAxisd(frozen_yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(frozenYaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   return RomEmbedding<Robot>::mirror(R.transpose() * d, s);
 }
 
@@ -57,8 +59,8 @@ TEST_CASE("the test robot's own Jacobians and JdotV match finite differences", "
   robot.bodyAngularJacobian(data, robot.bodyIndex("pelvis"), Jw);
   const Eigen::Vector3d vpt = robot.pointVelocity(data, toe, c), vcom = robot.comVelocity(data);
   const Eigen::VectorXd v = tr.v(t0), vdot = tr.a;
-  const Eigen::Vector3d acc_pt = J * vdot + robot.pointJdotV(data, toe, c);
-  const Eigen::Vector3d acc_com = Jc * vdot + robot.comJdotV(data);
+  const Eigen::Vector3d accPt = J * vdot + robot.pointJdotV(data, toe, c);
+  const Eigen::Vector3d accCom = Jc * vdot + robot.comJdotV(data);
   const Eigen::Vector3d wdot = Jw * vdot + robot.bodyAngularJdotV(data, robot.bodyIndex("pelvis"));
   REQUIRE((J * v - vpt).norm() < 1e-12);
   REQUIRE((Jc * v - vcom).norm() < 1e-12);
@@ -71,11 +73,12 @@ TEST_CASE("the test robot's own Jacobians and JdotV match finite differences", "
   };
   const auto [pp, vp, cp, cvp, wp] = at(t0 + h);
   const auto [pm, vm, cm, cvm, wm] = at(t0 - h);
-  REQUIRE(((pp - pm) / (2 * h) - vpt).norm() < 1e-8);
-  REQUIRE(((cp - cm) / (2 * h) - vcom).norm() < 1e-8);
-  REQUIRE(((vp - vm) / (2 * h) - acc_pt).norm() < 1e-7);
-  REQUIRE(((cvp - cvm) / (2 * h) - acc_com).norm() < 1e-7);
-  REQUIRE(((wp - wm) / (2 * h) - wdot).norm() < 1e-7);
+  using romrl::testing::centralDifference;
+  REQUIRE((centralDifference(pp, pm, h) - vpt).norm() < 1e-8);
+  REQUIRE((centralDifference(cp, cm, h) - vcom).norm() < 1e-8);
+  REQUIRE((centralDifference(vp, vm, h) - accPt).norm() < 1e-7);
+  REQUIRE((centralDifference(cvp, cvm, h) - accCom).norm() < 1e-7);
+  REQUIRE((centralDifference(wp, wm, h) - wdot).norm() < 1e-7);
 }
 
 TEST_CASE("embedding y, ydot, J and JdotV match finite differences along a trajectory", "[rom][embedding]") {
@@ -85,11 +88,11 @@ TEST_CASE("embedding y, ydot, J and JdotV match finite differences along a traje
   const double h = 1e-5;
   for (YawFrame mode : {YawFrame::Differentiated, YawFrame::Frozen}) {
     EmbeddingConfig cfg;
-    cfg.yaw_frame = mode;
+    cfg.yawFrame = mode;
     const RomEmbedding<Robot> emb(robot, cfg);
     REQUIRE(emb.status() == EmbeddingStatus::Ok);
     auto ed = emb.makeData();
-    for (Stance s : {Stance::Left, Stance::Right}) {
+    for (Side s : {Side::Left, Side::Right}) {
       for (double t0 : {0.0, 0.25}) {
         INFO("mode " << int(mode) << " stance " << int(s) << " t0 " << t0);
         robot.setState(data, tr.q(t0), tr.v(t0));
@@ -117,8 +120,8 @@ TEST_CASE("embedding y, ydot, J and JdotV match finite differences along a traje
         };
         const auto [yp, vp] = sample(t0 + h);
         const auto [ym, vm] = sample(t0 - h);
-        REQUIRE(((yp - ym) / (2 * h) - yd0).norm() < 1e-8);
-        REQUIRE(((vp - vm) / (2 * h) - ydd).norm() < 1e-6);
+        REQUIRE((romrl::testing::centralDifference(yp, ym, h) - yd0).norm() < 1e-8);
+        REQUIRE((romrl::testing::centralDifference(vp, vm, h) - ydd).norm() < 1e-6);
 
         // Jacobian columns against perturbations of q (q = v here).
         if (mode == YawFrame::Differentiated) {
@@ -151,9 +154,9 @@ TEST_CASE("right stance is the mirror image of left stance", "[rom][embedding]")
   q << 0, 0, 0.9, 0.4, 0, 0, 0.1, 0.2, 0.3, -0.1, 0.2, 0.3;
   v << 0.3, 0.1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0;
   robot.setState(data, q, v);
-  emb.compute(data, Stance::Right, ed);
+  emb.compute(data, Side::Right, ed);
   const Eigen::Vector3d d = robot.comPosition(data) -
-                            robot.pointPosition(data, emb.footBody(Stance::Right), emb.contactPoint(Stance::Right));
+                            robot.pointPosition(data, emb.footBody(Side::Right), emb.contactPoint(Side::Right));
   const Eigen::Vector3d local = Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitZ()).toRotationMatrix().transpose() * d;
   REQUIRE(ed.y.x() == Approx(local.x()));
   REQUIRE(ed.y.y() == Approx(-local.y()));
@@ -170,11 +173,11 @@ TEST_CASE("embedding queries do not allocate and missing bodies are reported", "
   robot.setState(data, tr.q(0.1), tr.v(0.1));
   {
     romrl::test::AllocationScope scope;
-    emb.compute(data, Stance::Left, ed);
-    emb.compute(data, Stance::Right, ed);
+    emb.compute(data, Side::Left, ed);
+    emb.compute(data, Side::Right, ed);
     REQUIRE(scope.count() == 0);
   }
   EmbeddingConfig cfg;
-  cfg.left_foot_body = "no_such_body";
+  cfg.leftFootBody = "no_such_body";
   REQUIRE(RomEmbedding<Robot>(robot, cfg).status() == EmbeddingStatus::MissingBody);
 }

@@ -9,6 +9,7 @@
 
 #include "romrl/rom.hpp"
 #include "support/alloc_counter.hpp"
+#include "support/finite_differences.hpp"
 
 using namespace romrl;
 
@@ -35,7 +36,7 @@ void checkFeatureJacobians(const A& a, const RomVector& y, const RomVector& yd, 
     }
     a.evaluate(yp, ydp, pp);
     a.evaluate(ym, ydm, pm);
-    const FeatureVector<N> fd = (pp - pm) / (2 * h);
+    const FeatureVector<N> fd = romrl::testing::centralDifference(pp, pm, h);
     const FeatureVector<N> an = j < 3 ? FeatureVector<N>(dy.col(j)) : FeatureVector<N>(dyd.col(j - 3));
     INFO("variable " << j);
     for (int k = 0; k < N; ++k) {
@@ -188,26 +189,19 @@ TEST_CASE("ROM dynamics Jacobians wrt state and theta match finite differences",
   Eigen::Matrix3d Jy, Jyd;
   rom.accelerationWithJacobians(theta, y, yd, a, Jy, Jyd);
   REQUIRE((a - rom.acceleration(theta, y, yd)).norm() < 1e-15);
-  const double h = 1e-6;
+  using romrl::testing::centralPartial;
   for (int j = 0; j < 3; ++j) {
-    RomVector yp = y, ym = y;
-    yp[j] += h;
-    ym[j] -= h;
-    const RomVector fd = (rom.acceleration(theta, yp, yd) - rom.acceleration(theta, ym, yd)) / (2 * h);
+    RomVector yv = y, ydv = yd;
+    const RomVector fd = centralPartial([&](const RomVector& p) -> RomVector { return rom.acceleration(theta, p, yd); }, yv, j);
     REQUIRE((fd - Jy.col(j)).norm() < 1e-6 * (1 + fd.norm()));
-    RomVector dp = yd, dm = yd;
-    dp[j] += h;
-    dm[j] -= h;
-    const RomVector fdd = (rom.acceleration(theta, y, dp) - rom.acceleration(theta, y, dm)) / (2 * h);
+    const RomVector fdd = centralPartial([&](const RomVector& p) -> RomVector { return rom.acceleration(theta, y, p); }, ydv, j);
     REQUIRE((fdd - Jyd.col(j)).norm() < 1e-6 * (1 + fdd.norm()));
   }
   Rom::ThetaJacobian Jt;
   rom.accelerationThetaJacobian(y, yd, Jt);
+  Rom::Theta tv = theta;
   for (int j = 0; j < theta.size(); ++j) {
-    Rom::Theta tp = theta, tm = theta;
-    tp[j] += h;
-    tm[j] -= h;
-    const RomVector fd = (rom.acceleration(tp, y, yd) - rom.acceleration(tm, y, yd)) / (2 * h);
+    const RomVector fd = centralPartial([&](const Rom::Theta& p) -> RomVector { return rom.acceleration(p, y, yd); }, tv, j);
     REQUIRE((fd - Jt.col(j)).norm() < 1e-7);
   }
 }

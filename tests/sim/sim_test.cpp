@@ -8,6 +8,7 @@
 #include <fstream>
 
 #include "romrl/sim.hpp"
+#include "romrl/robot/testing/cassie_reference.hpp"
 #include "support/alloc_counter.hpp"
 #include "support/cassie_models.hpp"
 
@@ -15,6 +16,7 @@ using namespace romrl;
 
 namespace {
 using romrl::testing::springed;
+using romrl::testing::StandingStart;
 }  // namespace
 
 TEST_CASE("standing pose: IK, closed rods, static balance", "[sim]") {
@@ -45,14 +47,14 @@ template <class V = Springed>
 StandRun stand(const CassieModel<V>& m, double incline, double T, SimulatorOptions opt = {}) {
   opt.incline = incline;
   Simulator<V> sim(m, opt);
-  const StandingPose pose = standingPose(m, incline);
-  StandController<V> ctrl(m, pose.q, pose.u);
-  REQUIRE(sim.setState(pose.q, pose.v) == Outcome::Running);
+  StandingStart<V> standing(m, incline);
+  auto& [pose, ctrl] = standing;
+  REQUIRE(standing.start(sim) == Outcome::Running);
   auto d = m.makeData();
   auto toes = [&] {
     m.setState(d, sim.q(), sim.v());
     Eigen::Matrix<double, 3, 2> p;
-    for (int s = 0; s < 2; ++s) p.col(s) = m.pointPosition(d, m.toeBody(s ? Side::Right : Side::Left), Cassie::toeMid());
+    for (int s = 0; s < 2; ++s) p.col(s) = m.pointPosition(d, m.toeBody(sideAt(s)), Cassie::toeMid());
     return p;
   };
   sim.stepTo(0.5, ctrl);  // settle onto the contact compliance
@@ -151,9 +153,9 @@ TEST_CASE("on an incline the robot sticks or slides as mu predicts", "[sim]") {
     opt.incline = gamma;
     opt.contact.friction = mu;
     Simulator<> sim(m, opt);
-    const StandingPose pose = standingPose(m, gamma);
-    StandController<> ctrl(m, pose.q, pose.u);
-    REQUIRE(sim.setState(pose.q, pose.v) == Outcome::Running);
+    StandingStart<> standing(m, gamma);
+    auto& [pose, ctrl] = standing;
+    REQUIRE(standing.start(sim) == Outcome::Running);
     const Eigen::Vector3d n(std::sin(gamma), 0, std::cos(gamma)), down(std::cos(gamma), 0, -std::sin(gamma));
     auto d = m.makeData();
     for (double t : {0.05, 0.1}) {
@@ -176,9 +178,9 @@ TEST_CASE("on an incline the robot sticks or slides as mu predicts", "[sim]") {
 TEST_CASE("simulator: no allocation per step, bad input gives a defined outcome", "[sim]") {
   const auto& m = springed();
   Simulator<> sim(m);
-  const StandingPose pose = standingPose(m, 0.0);
-  StandController<> ctrl(m, pose.q, pose.u);
-  REQUIRE(sim.setState(pose.q, pose.v) == Outcome::Running);
+  StandingStart<> standing(m, 0.0);
+  auto& [pose, ctrl] = standing;
+  REQUIRE(standing.start(sim) == Outcome::Running);
   sim.stepTo(0.05, ctrl);
   {
     romrl::test::AllocationScope scope;
@@ -226,15 +228,15 @@ TEST_CASE("the simulator's deferred velocity stage gives the numbers of a full s
   // only); every query of sim.data() must equal one on a state set from scratch.
   const auto& m = springed();
   Simulator<> sim(m);
-  const StandingPose pose = standingPose(m, 0.0);
-  StandController<> ctrl(m, pose.q, pose.u);
-  REQUIRE(sim.setState(pose.q, pose.v) == Outcome::Running);
+  StandingStart<> standing(m, 0.0);
+  auto& [pose, ctrl] = standing;
+  REQUIRE(standing.start(sim) == Outcome::Running);
   auto ref = m.makeData();
   Eigen::VectorXd h(m.nv()), hRef(m.nv()), gdv(2), gdvRef(2);
   int checked = 0;
   for (int k = 0; k < 100; ++k) {
     REQUIRE(sim.stepTo(sim.time() + 1e-3, ctrl) == Outcome::Running);
-    m.setStateReference(ref, sim.q(), sim.v());
+    romrl::testing::CassieReference::setState(m, ref, sim.q(), sim.v());
     auto& d = sim.data();
     m.biasForces(d, h);
     m.biasForces(ref, hRef);
@@ -275,9 +277,9 @@ TEST_CASE("the leaf-spring modes are slow enough for the explicit spring step (Ï
 TEST_CASE("rollout log writes a CSV with a header", "[sim]") {
   const auto& m = springed();
   Simulator<> sim(m);
-  const StandingPose pose = standingPose(m, 0.0);
-  StandController<> ctrl(m, pose.q, pose.u);
-  REQUIRE(sim.setState(pose.q, pose.v) == Outcome::Running);
+  StandingStart<> standing(m, 0.0);
+  auto& [pose, ctrl] = standing;
+  REQUIRE(standing.start(sim) == Outcome::Running);
   RolloutLog log(100.0);
   sim.stepTo(0.2, ctrl, &log);
   CHECK(log.rows() == 21);

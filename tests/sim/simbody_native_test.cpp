@@ -3,11 +3,14 @@
 
 #include "romrl/sim.hpp"
 #include "romrl/sim/simbody_native.hpp"
+#include "support/cassie_models.hpp"
 
 using namespace romrl;
+using romrl::testing::springed;
+using romrl::testing::StandingStart;
 
 TEST_CASE("Simbody-native Cassie: mass matrix is CassieModel's without reflected inertia", "[sim][simbody_native]") {
-  const Cassie m;
+  const Cassie& m = springed();
   SimbodyNativeSimulator<> sim(m);
   const StandingPose pose = standingPose(m, 0.0);
   auto d = m.makeData();
@@ -22,15 +25,15 @@ TEST_CASE("Simbody-native Cassie: mass matrix is CassieModel's without reflected
 }
 
 TEST_CASE("Simbody-native Cassie stands 1 s on flat ground with RungeKuttaMerson", "[sim][simbody_native]") {
-  const Cassie m;
+  const Cassie& m = springed();
   SimbodyNativeOptions opt;
   opt.integrator = SimbodyIntegrator::RungeKuttaMerson;
   opt.accuracy = 1e-3;
   opt.contact.transitionVelocity = 0.2;  // the fast setting: keeps the test short
   SimbodyNativeSimulator<> sim(m, opt);
-  const StandingPose pose = standingPose(m, 0.0);
-  StandController<> ctrl(m, pose.q, pose.u);
-  REQUIRE(sim.setState(pose.q, pose.v) == Outcome::Running);
+  StandingStart<> standing(m, 0.0);
+  auto& [pose, ctrl] = standing;
+  REQUIRE(standing.start(sim) == Outcome::Running);
   const Outcome o = sim.stepTo(1.0, ctrl);
   INFO(sim.message());
   CHECK(o == Outcome::Running);
@@ -44,7 +47,7 @@ TEST_CASE("Simbody-native Cassie stands 1 s on flat ground with RungeKuttaMerson
 }
 
 TEST_CASE("Simbody-native Cassie: bad input and a throwing controller give defined outcomes", "[sim][simbody_native]") {
-  const Cassie m;
+  const Cassie& m = springed();
   SimbodyNativeSimulator<> sim(m);
   const StandingPose pose = standingPose(m, 0.0);
   Eigen::VectorXd q = pose.q;
@@ -120,7 +123,7 @@ void movingState(const Cassie& m, double lift, Eigen::VectorXd& q, Eigen::Vector
 }  // namespace
 
 TEST_CASE("Like for like: M with rotors equals CassieModel's M with reflected inertia", "[sim][simbody_native][like]") {
-  const Cassie m;
+  const Cassie& m = springed();
   SimbodyNativeSimulator<> sim(m, SimbodyNativeOptions::likeForLike());
   CHECK(sim.rotors() == 10);
   Eigen::VectorXd q, v;
@@ -143,7 +146,7 @@ TEST_CASE("Like for like: accelerations in the air are the model's (gravity, spr
   // The open-loop difference between the two simulators, reduced to one term: the default
   // native model is CassieModel's dynamics without the reflected inertia, to round-off,
   // and with the rotors it is CassieModel's dynamics.
-  const Cassie m;
+  const Cassie& m = springed();
   auto d = m.makeData();
   Eigen::VectorXd q, v;
   movingState(m, 1.0, q, v);
@@ -180,7 +183,7 @@ TEST_CASE("Like for like: accelerations in the air are the model's (gravity, spr
 }
 
 TEST_CASE("Like for like: contact forces and joint limits are romrl::Simulator's", "[sim][simbody_native][like]") {
-  const Cassie m;
+  const Cassie& m = springed();
   auto d = m.makeData();
   Eigen::VectorXd q, v;
   movingState(m, -0.002, q, v);  // 2 mm into the ground, feet sliding
@@ -209,7 +212,7 @@ TEST_CASE("Like for like: contact forces and joint limits are romrl::Simulator's
   Eigen::MatrixXd J(3, m.nv());
   m.setState(d, q, v);
   for (int i = 0; i < 4; ++i) {
-    m.pointJacobian(d, m.toeBody(i < 2 ? Side::Left : Side::Right), i % 2 == 0 ? Cassie::toeFront() : Cassie::toeRear(), J);
+    m.pointJacobian(d, m.toeBody(sideAt(i / 2)), i % 2 == 0 ? Cassie::toeFront() : Cassie::toeRear(), J);
     f += J.transpose() * fp.col(i);
   }
   const Eigen::VectorXd u = Eigen::VectorXd::Zero(m.nu());
@@ -242,7 +245,7 @@ TEST_CASE("Like for like: one 1 ms tick in the air agrees with the project's RK4
           "[sim][simbody_native][like]") {
   // The issue's open-loop check: same state, same torques, one tick. The default native
   // model differs by several rad/s (the reflected inertia); like for like, by its error.
-  const Cassie m;
+  const Cassie& m = springed();
   const StandingPose pose = standingPose(m, 0.0);
   Eigen::VectorXd q, v;
   movingState(m, 1.0, q, v);
@@ -277,7 +280,7 @@ TEST_CASE("Leaf springs: the 1 ms step follows the springs' oscillation; taken i
   // off (gravity moves no joint then), the knee springs set ringing at 1 rad/s, 100 ms
   // against RK4 at 10 µs: the default explicit springs (θ = 0) follow the oscillation;
   // θ = 1 loses part of it.
-  const Cassie m;
+  const Cassie& m = springed();
   Eigen::VectorXd q, v;
   movingState(m, 1.0, q, v);
   for (const char* j : {"knee_joint_left", "knee_joint_right"}) v[m.velocityIndex(j)] = 1.0;  // rad/s

@@ -4,10 +4,10 @@
 #include <new>
 
 namespace {
-thread_local std::size_t g_allocations = 0;
+thread_local std::size_t gAllocations = 0;
 
 void* countedAlloc(std::size_t size, std::size_t align) {
-  ++g_allocations;
+  ++gAllocations;
   if (size == 0) size = 1;
   void* p = align > alignof(std::max_align_t) ? std::aligned_alloc(align, (size + align - 1) / align * align)
                                               : std::malloc(size);
@@ -16,7 +16,7 @@ void* countedAlloc(std::size_t size, std::size_t align) {
 }
 }  // namespace
 
-std::size_t romrl::test::allocationCount() noexcept { return g_allocations; }
+std::size_t romrl::test::allocationCount() noexcept { return gAllocations; }
 
 void* operator new(std::size_t n) { return countedAlloc(n, alignof(std::max_align_t)); }
 void* operator new[](std::size_t n) { return countedAlloc(n, alignof(std::max_align_t)); }

@@ -36,4 +36,19 @@ std::vector<control::ContactPoint> toeContacts(const Model& m) {
           {m.toeBody(Side::Right), Model::toeRear()}};
 }
 
+// A Cassie standing still at `incline`: the standing pose and the stand controller that
+// holds it (the start of most simulator tests and benchmarks). start(sim) sets a simulator
+// (made with the same incline) to the pose.
+template <class V = Springed>
+struct StandingStart {
+  StandingPose pose;
+  StandController<V> ctrl;
+  explicit StandingStart(const CassieModel<V>& m, double incline = 0.0)
+      : pose(standingPose(m, incline)), ctrl(m, pose.q, pose.u) {}
+  template <class Sim>
+  Outcome start(Sim& sim) const {
+    return sim.setState(pose.q, pose.v);
+  }
+};
+
 }  // namespace romrl::testing

@@ -81,7 +81,7 @@ learn::Trainer<optim::CmaEs<>, Env, Pol> makeTrainer(const RunSpec& s) {
   ts.outDir = s.dir;
   ts.generations = s.generations;
   ts.seed = 7;
-  ts.taskTemplate.com_height = 0.8;
+  ts.taskTemplate.comHeight = 0.8;
   return learn::Trainer<optim::CmaEs<>, Env, Pol>(std::move(es), learn::Curriculum(learn::TaskGrid{}, {}), ts);
 }
 
@@ -142,8 +142,8 @@ TEST_CASE("concepts: the walking environment and its policies", "[train]") {
 TEST_CASE("environment: a scored episode, the observation and a policy that is not a planner", "[train][sim]") {
   Env env(springed(), fixedSpring(), shortEpisode());
   PlannerTask task;
-  task.stride_length = 0.1;
-  task.com_height = 0.8;
+  task.strideLength = 0.1;
+  task.comHeight = 0.8;
   SECTION("RomPolicy with θ0") {
     Pol pol(walkingPlannerOptions());
     const learn::EpisodeResult e = learn::runEpisode(env, pol, task, [](const Env& en) { return learn::terminationOf(en); });
@@ -170,7 +170,7 @@ TEST_CASE("environment: a scored episode, the observation and a policy that is n
   }
   SECTION("an invalid task ends the episode at reset with a message") {
     PlannerTask bad = task;
-    bad.ground_incline = 0.9;
+    bad.groundIncline = 0.9;
     env.reset(bad);
     CHECK(env.done());
     CHECK(env.outcome() == Outcome::Diverged);
@@ -178,7 +178,7 @@ TEST_CASE("environment: a scored episode, the observation and a policy that is n
   }
   SECTION("every grid incline is accepted (±0.6 rad)") {
     PlannerTask steep = task;
-    steep.ground_incline = -0.6;
+    steep.groundIncline = -0.6;
     env.reset(steep);
     CHECK_FALSE(env.done());
   }
@@ -204,8 +204,8 @@ TEST_CASE("rollouts: 200 random, NaN and huge θ end in a defined outcome", "[tr
     th.col(k) = t;
   }
   std::vector<PlannerTask> tasks(1);
-  tasks[0].stride_length = 0.2;
-  tasks[0].com_height = 0.8;
+  tasks[0].strideLength = 0.2;
+  tasks[0].comHeight = 0.8;
   std::vector<learn::RolloutResult> res(200);
   const auto t0 = std::chrono::steady_clock::now();
   evaluator.evaluate(th, tasks, res);

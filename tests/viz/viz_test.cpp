@@ -36,9 +36,9 @@ using Loop = WalkingLoop<RomPlanner<Rom>>;
 
 PlannerTask walkTask() {
   PlannerTask t;
-  t.stride_length = 0.15;
-  t.turning_rate = 0.2;
-  t.ground_incline = 0.05;
+  t.strideLength = 0.15;
+  t.turningRate = 0.2;
+  t.groundIncline = 0.05;
   return t;
 }
 
@@ -136,7 +136,7 @@ TEST_CASE("recorder: a real walk at 100 frames per simulated second, with contac
   REQUIRE(r.bodies() == springed().nBodies());
   CHECK(r.pose.size() == std::size_t(r.frames()) * r.bodies() * 7);
   CHECK(r.bodyNames[std::size_t(r.followBody)] == "pelvis");
-  CHECK(r.incline == walkTask().ground_incline);
+  CHECK(r.incline == walkTask().groundIncline);
   // Shapes from the URDF: capsules along both legs, inertia boxes, the two feet.
   int boxes = 0, capsules = 0;
   for (const auto& s : r.shapes) (s.kind == viz::Shape::Kind::Box ? boxes : capsules)++;

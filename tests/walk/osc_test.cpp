@@ -15,6 +15,7 @@
 #include "romrl/sim.hpp"
 #include "support/cassie_models.hpp"
 #include "support/alloc_counter.hpp"
+#include "support/finite_differences.hpp"
 
 using namespace romrl;
 using namespace romrl::control;
@@ -274,8 +275,8 @@ TEST_CASE("tracking objectives: J and J̇v against finite differences; the walki
     o->evaluate(m, d);
     const int k = o->dim();
     const Eigen::VectorXd Jv = o->J() * v;
-    const Eigen::Vector3d de = (ep - em) / (2 * eps);
-    const Eigen::VectorXd dJv = (Jvp - Jvm) / (2 * eps);
+    const Eigen::Vector3d de = romrl::testing::centralDifference(ep, em, eps);
+    const Eigen::VectorXd dJv = romrl::testing::centralDifference(Jvp, Jvm, eps);
     double errRate = 0, errRateModel = 0, errJdot = 0;
     for (int i = 0; i < k; ++i) {
       // e = y_d ⊖ y with y_d fixed: ė = −J v; the error rate (ẏ_d = 0) is −J v too.
@@ -291,8 +292,8 @@ TEST_CASE("tracking objectives: J and J̇v against finite differences; the walki
   // Left single support with the walking objectives: an optimal, consistent QP.
   osc.setContactActive(2, false);
   osc.setContactActive(3, false);
-  rom.setStance(Stance::Left);
-  rom.setDesired(rom.embedding().position(d, Stance::Left));
+  rom.setStance(Side::Left);
+  rom.setDesired(rom.embedding().position(d, Side::Left));
   REQUIRE(osc.solve(d) == QpStatus::Optimal);
   const auto [rd, rl] = residuals(m, d, osc);
   CHECK(rd < 1e-6);
@@ -351,7 +352,7 @@ TEST_CASE("OSC QP: the reduced formulation gives the full formulation's solution
       m.setState(d, pose.q, vt);
       REQUIRE(full.osc.solve(d) == QpStatus::Optimal);
       REQUIRE(reduced.osc.solve(d) == QpStatus::Optimal);
-      CHECK(reduced.osc.qpInfo().warm_started == (tick == 1));
+      CHECK(reduced.osc.qpInfo().warmStarted == (tick == 1));
       const int nc = c.doubleSupport ? 4 : 2;
       CHECK(full.osc.nVariables() == m.nv() + m.nu() + 6 * nc + m.nLoop());
       CHECK(reduced.osc.nVariables() == m.nu() + 3 * nc + m.nLoop());
@@ -369,7 +370,7 @@ TEST_CASE("OSC QP: the reduced formulation gives the full formulation's solution
       CHECK(ds < 1e-6);
       CHECK(reduced.osc.contactSlack().size() == 3 * nc);
       // The objectives differ by the eliminated constant; the active sets must match.
-      CHECK(reduced.osc.qpInfo().active_count == full.osc.qpInfo().active_count);
+      CHECK(reduced.osc.qpInfo().activeCount == full.osc.qpInfo().activeCount);
       const auto [rd, rl] = residuals(m, d, reduced.osc);
       CHECK(rd < 1e-6);
       CHECK(rl < 1e-8);

@@ -7,6 +7,7 @@
 #include "romrl/control/trajectories/regularization.hpp"
 #include "romrl/control/trajectories/swing_foot.hpp"
 #include "support/alloc_counter.hpp"
+#include "support/finite_differences.hpp"
 
 using namespace romrl::control;
 
@@ -23,13 +24,12 @@ TEST_CASE("swing foot: through lift-off, apex and touchdown, at rest at both end
   // Clamped outside the step.
   CHECK((sw.sample(5.0).position - b).norm() < 1e-12);
   // Velocity and acceleration are the derivatives of the position (central differences).
+  using romrl::testing::centralDerivative;
   for (double t : {1.03, 1.1, 1.2, 1.27}) {
-    const double h = 1e-6;
-    const Eigen::Vector3d vfd = (sw.sample(t + h).position - sw.sample(t - h).position) / (2 * h);
+    const Eigen::Vector3d vfd = centralDerivative([&](double s) { return sw.sample(s).position; }, t);
     CHECK((vfd - sw.sample(t).velocity).norm() < 1e-6);
   }
-  const double h = 1e-6;
-  const Eigen::Vector3d afd = (sw.sample(1.1 + h).velocity - sw.sample(1.1 - h).velocity) / (2 * h);
+  const Eigen::Vector3d afd = centralDerivative([&](double s) { return sw.sample(s).velocity; }, 1.1);
   CHECK((afd - sw.sample(1.1).acceleration).norm() < 1e-4);
   // Feed-forward z acceleration dropped after 3T/4; z gain 1 → 1 → 0.3.
   CHECK(sw.sample(1.25).acceleration.z() == 0.0);

@@ -69,13 +69,13 @@ void setOption(control::WalkingSettings& s, PlannerWeights& w, SolverSettings& s
   else if (key == "balanceramp") s.gains.balanceRampFrom = v;
   else if (key == "plan_pos") w.position = v;
   else if (key == "plan_vel") w.velocity = v;
-  else if (key == "plan_pred") w.predicted_velocity = v;
-  else if (key == "plan_ipred") w.intermediate_predicted_velocity = v;
-  else if (key == "plan_yvel") w.lateral_velocity_offset = v;
+  else if (key == "plan_pred") w.predictedVelocity = v;
+  else if (key == "plan_ipred") w.intermediatePredictedVelocity = v;
+  else if (key == "plan_yvel") w.lateralVelocityOffset = v;
   else if (key == "plan_reg") w.regularization = v;
-  else if (key == "plan_xtol") so.xtol_rel = v;
-  else if (key == "plan_ftol") so.ftol_rel = v;
-  else if (key == "plan_maxeval") so.max_evaluations = static_cast<int>(v);
+  else if (key == "plan_xtol") so.xtolRel = v;
+  else if (key == "plan_ftol") so.ftolRel = v;
+  else if (key == "plan_maxeval") so.maxEvaluations = static_cast<int>(v);
   else throw CLI::ValidationError("--set", "unknown key '" + key + "'");
 }
 
@@ -97,15 +97,15 @@ struct Tracer {
       const Plan& p = c.plan();
       const Vector6d& z0 = p.modes[0].z[0];
       std::printf("plan t %.3f %s %-5s knots %d y %+.3f %+.3f %.3f yd %+.3f %+.3f | steps", t, toString(p.status),
-                  p.modes[0].stance == Stance::Left ? "left" : "right", p.modes[0].knots, z0[0], z0[1], z0[2], z0[3],
+                  toString(p.modes[0].stance), p.modes[0].knots, z0[0], z0[1], z0[2], z0[3],
                   z0[4]);
-      for (int i = 0; i < p.n_modes; ++i)
-        std::printf(" (%+.3f %+.3f)", p.footsteps_local[static_cast<std::size_t>(i)].x(), p.footsteps_local[static_cast<std::size_t>(i)].y());
-      for (int i = 1; i < p.n_modes; ++i) {
+      for (int i = 0; i < p.nModes; ++i)
+        std::printf(" (%+.3f %+.3f)", p.footstepsLocal[static_cast<std::size_t>(i)].x(), p.footstepsLocal[static_cast<std::size_t>(i)].y());
+      for (int i = 1; i < p.nModes; ++i) {
         const Vector6d& zi = p.modes[static_cast<std::size_t>(i)].z[0];
         std::printf(" | m%d start %+.3f %+.3f v %+.3f %+.3f", i, zi[0], zi[1], zi[3], zi[4]);
       }
-      std::printf(" | end v %+.3f %+.3f\n", p.final_state[3], p.final_state[4]);
+      std::printf(" | end v %+.3f %+.3f\n", p.finalState[3], p.finalState[4]);
     }
     // --trace-feet with --trace S: every tick from S on, the simulated toe-front and
     // toe-rear heights of both feet (does a foot land flat, roll, lift?).
@@ -126,7 +126,7 @@ struct Tracer {
     const Eigen::Matrix3d R = model.bodyRotation(d, model.pelvisBody());
     const auto& rom = c.romTracking();
     const auto& sw = c.swingFootTracking();
-    const Eigen::Vector3d sv = model.pointVelocity(d, model.toeBody(k.modeStance == Stance::Left ? Side::Left : Side::Right),
+    const Eigen::Vector3d sv = model.pointVelocity(d, model.toeBody(k.modeStance == Side::Left ? Side::Left : Side::Right),
                                                    Cassie::toeMid());
     const Eigen::VectorXd& u = c.u();
     if (qp) {

@@ -7,6 +7,8 @@
 #include <cstdint>
 #include <stdexcept>
 
+#include "romrl/core/side.hpp"
+
 namespace romrl::control {
 
 enum class GaitState : std::uint8_t {
@@ -15,8 +17,6 @@ enum class GaitState : std::uint8_t {
   RightSupport,
   DoubleSupportRightToLeft,
 };
-
-enum class StanceFoot : std::uint8_t { Left, Right, Both };
 
 constexpr const char* toString(GaitState s) noexcept {
   switch (s) {
@@ -29,8 +29,8 @@ constexpr const char* toString(GaitState s) noexcept {
 }
 
 struct GaitTiming {
-  double single_support = 0.30;  ///< s
-  double double_support = 0.10;  ///< s; 0 skips the double-support states
+  double singleSupport = 0.30;   ///< s
+  double doubleSupport = 0.10;   ///< s; 0 skips the double-support states
   /// The springed Cassie's timing (reference configuration).
   static constexpr GaitTiming springed() noexcept { return {0.30, 0.10}; }
   /// The fixed-spring Cassie's timing: no double support.
@@ -40,14 +40,19 @@ struct GaitTiming {
 struct GaitPhase {
   GaitState state = GaitState::LeftSupport;
   double phase = 0.0;             ///< progress through the state, in [0, 1)
-  double time_in_state = 0.0;     ///< s since the last switch
-  double last_switch_time = 0.0;  ///< s, absolute: when this state began
-  double state_duration = 0.0;    ///< s
-  StanceFoot stance = StanceFoot::Left;
+  double timeInState = 0.0;     ///< s since the last switch
+  double lastSwitchTime = 0.0;  ///< s, absolute: when this state began
+  double stateDuration = 0.0;    ///< s
+  /// Both feet are in contact (a double-support state).
+  bool doubleSupport = false;
+  /// The foot in stance; in double support, the foot whose single support just ended.
+  Side stance = Side::Left;
   /// The foot in stance in the next single-support state (for double support: the foot
   /// taking the weight; for single support: the swing foot).
-  StanceFoot next_stance = StanceFoot::Right;
+  Side nextStance = Side::Right;
   long long step = 0;             ///< number of switches since the start
+  /// Whether the foot on `side` is in contact in this state.
+  constexpr bool inContact(Side side) const noexcept { return doubleSupport || stance == side; }
 };
 
 class GaitFsm {
@@ -58,16 +63,16 @@ class GaitFsm {
   explicit GaitFsm(GaitTiming timing = GaitTiming::springed(), double t0 = 0.0,
                    GaitState initial = GaitState::LeftSupport)
       : timing_(timing), t0_(t0), initial_(initial) {
-    if (!(timing.single_support > 0.0) || !std::isfinite(timing.single_support) ||
-        !(timing.double_support >= 0.0) || !std::isfinite(timing.double_support) || !std::isfinite(t0))
+    if (!(timing.singleSupport > 0.0) || !std::isfinite(timing.singleSupport) ||
+        !(timing.doubleSupport >= 0.0) || !std::isfinite(timing.doubleSupport) || !std::isfinite(t0))
       throw std::invalid_argument("GaitFsm: durations must be finite, single support > 0, double support >= 0");
-    if (timing.double_support == 0.0 && isDoubleSupport(initial))
+    if (timing.doubleSupport == 0.0 && isDoubleSupport(initial))
       initial_ = initial == GaitState::DoubleSupportLeftToRight ? GaitState::RightSupport : GaitState::LeftSupport;
   }
 
   /// The state at time t. Before t0 (or for a non-finite t) the initial state at phase 0.
   GaitPhase at(double t) const noexcept {
-    const bool ds = timing_.double_support > 0.0;
+    const bool ds = timing_.doubleSupport > 0.0;
     const int states = ds ? 4 : 2;
     const double tau = t - t0_;
     // Position of the initial state in the cycle L, DS(L→R), R, DS(R→L).
@@ -75,7 +80,7 @@ class GaitFsm {
     long long step = 0;
     double start = 0.0;  // relative to t0
     if (std::isfinite(tau) && tau > 0.0) {
-      const double period = ds ? 2.0 * (timing_.single_support + timing_.double_support) : 2.0 * timing_.single_support;
+      const double period = ds ? 2.0 * (timing_.singleSupport + timing_.doubleSupport) : 2.0 * timing_.singleSupport;
       // Times within kSwitchSlack before a switch count as after it: t = k·dt sampled by
       // a fixed-step loop is off by rounding (1.4 − 1.0 = 0.39999999999999991).
       const double cycles = std::floor((tau + kSwitchSlack) / period);
@@ -93,17 +98,18 @@ class GaitFsm {
     }
     GaitPhase out;
     out.state = stateAt(index, ds);
-    out.state_duration = duration(out.state);
-    out.last_switch_time = t0_ + start;
-    out.time_in_state = std::isfinite(tau) && tau > 0.0 ? std::max(tau - start, 0.0) : 0.0;
-    out.phase = std::clamp(out.time_in_state / out.state_duration, 0.0, std::nextafter(1.0, 0.0));
+    out.stateDuration = duration(out.state);
+    out.lastSwitchTime = t0_ + start;
+    out.timeInState = std::isfinite(tau) && tau > 0.0 ? std::max(tau - start, 0.0) : 0.0;
+    out.phase = std::clamp(out.timeInState / out.stateDuration, 0.0, std::nextafter(1.0, 0.0));
     out.step = step;
     switch (out.state) {
-      case GaitState::LeftSupport: out.stance = StanceFoot::Left, out.next_stance = StanceFoot::Right; break;
-      case GaitState::DoubleSupportLeftToRight: out.stance = StanceFoot::Both, out.next_stance = StanceFoot::Right; break;
-      case GaitState::RightSupport: out.stance = StanceFoot::Right, out.next_stance = StanceFoot::Left; break;
-      case GaitState::DoubleSupportRightToLeft: out.stance = StanceFoot::Both, out.next_stance = StanceFoot::Left; break;
+      case GaitState::LeftSupport: out.stance = Side::Left; break;
+      case GaitState::DoubleSupportLeftToRight: out.stance = Side::Left, out.doubleSupport = true; break;
+      case GaitState::RightSupport: out.stance = Side::Right; break;
+      case GaitState::DoubleSupportRightToLeft: out.stance = Side::Right, out.doubleSupport = true; break;
     }
+    out.nextStance = opposite(out.stance);
     return out;
   }
 
@@ -121,7 +127,7 @@ class GaitFsm {
     return index == 0 ? GaitState::LeftSupport : GaitState::RightSupport;
   }
   double duration(GaitState s) const noexcept {
-    return isDoubleSupport(s) ? timing_.double_support : timing_.single_support;
+    return isDoubleSupport(s) ? timing_.doubleSupport : timing_.singleSupport;
   }
 
   GaitTiming timing_;

@@ -30,13 +30,13 @@ class CubicSpline3d {
   static_assert(MaxKnots >= 2, "CubicSpline3d needs room for at least two waypoints");
 
  public:
-  /// Fits the spline through (times[i], points[i]) with velocity v_start at the first and
-  /// v_end at the last waypoint. On InvalidInput the previous fit is kept.
+  /// Fits the spline through (times[i], points[i]) with velocity vStart at the first and
+  /// vEnd at the last waypoint. On InvalidInput the previous fit is kept.
   SplineStatus fit(std::span<const double> times, std::span<const Eigen::Vector3d> points,
-                   const Eigen::Vector3d& v_start, const Eigen::Vector3d& v_end) noexcept {
+                   const Eigen::Vector3d& vStart, const Eigen::Vector3d& vEnd) noexcept {
     const auto n = times.size();
-    if (n < 2 || n > static_cast<std::size_t>(MaxKnots) || points.size() != n || !v_start.allFinite() ||
-        !v_end.allFinite())
+    if (n < 2 || n > static_cast<std::size_t>(MaxKnots) || points.size() != n || !vStart.allFinite() ||
+        !vEnd.allFinite())
       return SplineStatus::InvalidInput;
     for (std::size_t i = 0; i < n; ++i) {
       if (!std::isfinite(times[i]) || !points[i].allFinite()) return SplineStatus::InvalidInput;
@@ -47,8 +47,8 @@ class CubicSpline3d {
     // Knot slopes m_i: m_0, m_{k−1} given; C² continuity at the interior knots gives the
     // tridiagonal system  h_i m_{i−1} + 2(h_{i−1} + h_i) m_i + h_{i−1} m_{i+1}
     //                     = 3 (h_i δ_{i−1} + h_{i−1} δ_i),  δ_i = (p_{i+1} − p_i)/h_i.
-    m_[0] = v_start;
-    m_[k - 1] = v_end;
+    m_[0] = vStart;
+    m_[k - 1] = vEnd;
     if (k > 2) {
       std::array<double, MaxKnots> diag{}, upper{};
       std::array<Eigen::Vector3d, MaxKnots> rhs{};

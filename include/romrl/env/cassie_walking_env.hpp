@@ -104,7 +104,7 @@ class CassieWalkingEnv {
   template <class Observer>
   void controlTick(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v, Eigen::Ref<Eigen::VectorXd> u,
                    Observer& observer);
-  void recordTouchdown(double t, typename SimModel::Data& sd, Stance stance);
+  void recordTouchdown(double t, typename SimModel::Data& sd, Side stance);
 
   const SimModel& simModel_;
   const ControlModel& controlModel_;

@@ -48,7 +48,7 @@ const typename CassieWalkingEnv<Sim, CV>::Observation& CassieWalkingEnv<Sim, CV>
   lastReward_ = RewardTerms{};
   lastState_ = o.controller.initialState;
   task_ = taskIn;
-  task_.step_duration = o.controller.timing.single_support;
+  task_.stepDuration = o.controller.timing.singleSupport;
   obs_.time = 0.0;
   obs_.task = task_;
   obs_.u.setZero();
@@ -64,9 +64,9 @@ const typename CassieWalkingEnv<Sim, CV>::Observation& CassieWalkingEnv<Sim, CV>
   }
   try {
     typename Sim::Options so = o.sim;
-    so.incline = task_.ground_incline;
+    so.incline = task_.groundIncline;
     sim_.emplace(simModel_, so);
-    StandingPose pose = standingPose(simModel_, task_.ground_incline);
+    StandingPose pose = standingPose(simModel_, task_.groundIncline);
     if (o.standAtTaskHeight && pose.converged) {
       // Start at the planner's CoM height: one correction of the pelvis height by the CoM
       // error (the CoM moves with the pelvis nearly one to one when the legs extend).
@@ -74,14 +74,14 @@ const typename CassieWalkingEnv<Sim, CV>::Observation& CassieWalkingEnv<Sim, CV>
       const double h = simModel_.comPosition(simData_).z() -
                        simModel_.pointPosition(simData_, simModel_.toeBody(Side::Left), SimModel::toeMid()).z();
       const StandingPose p2 =
-          standingPose(simModel_, task_.ground_incline, cassie::kNominalPelvisHeight + task_.com_height - h);
+          standingPose(simModel_, task_.groundIncline, cassie::kNominalPelvisHeight + task_.comHeight - h);
       if (p2.converged) pose = p2;
     }
     if (!pose.converged || sim_->setState(pose.q, pose.v, 0.0) != Outcome::Running) {
       end(Outcome::Diverged, "no standing initial state: " + sim_->message());
       return obs_;
     }
-    ctrl_.emplace(controlModel_, o.controller, task_.ground_incline);
+    ctrl_.emplace(controlModel_, o.controller, task_.groundIncline);
     ctrl_->setTask(task_);
   } catch (const std::exception& e) {
     end(Outcome::Diverged, std::string("cannot set up the episode: ") + e.what());
@@ -89,7 +89,7 @@ const typename CassieWalkingEnv<Sim, CV>::Observation& CassieWalkingEnv<Sim, CV>
   }
   plannerEvery_ = std::max(1L, std::lround(o.plannerPeriod / o.sim.controlPeriod));
   delayTicks_ = std::lround(o.plannerDelay / o.sim.controlPeriod);
-  steps_.reserve(static_cast<std::size_t>(o.duration / o.controller.timing.single_support) + 4);
+  steps_.reserve(static_cast<std::size_t>(o.duration / o.controller.timing.singleSupport) + 4);
   if (o.recordQpTimes) qpSeconds_.reserve(static_cast<std::size_t>(o.duration / o.sim.controlPeriod) + 4);
   observe();
   if (!(o.duration > 0.0)) {
@@ -111,7 +111,7 @@ void CassieWalkingEnv<Sim, CV>::observe() {
   controlModel_.setState(controlData_, qc_, vc_);
   control::GaitPhase gp;
   ctrl.modeAt(t, obs_.stance, obs_.phase, gp);
-  obs_.doubleSupport = gp.stance == control::StanceFoot::Both;
+  obs_.doubleSupport = gp.doubleSupport;
   // The ROM state in the coordinates the OSC tracks the plan in (the QP model's), or
   // from the simulated robot's kinematics (springs included).
   if (options_.plannerStateFromSimulatedModel) {
@@ -121,9 +121,9 @@ void CassieWalkingEnv<Sim, CV>::observe() {
   } else {
     obs_.planner = ctrl.plannerState(t, controlData_);
   }
-  const double period = options_.controller.timing.single_support + options_.controller.timing.double_support;
+  const double period = options_.controller.timing.singleSupport + options_.controller.timing.doubleSupport;
   const RewardWeights& w = options_.reward;
-  obs_.desiredVelocity = period > 0.0 ? std::clamp(task_.stride_length, -w.maxStride, w.maxStride) / period : 0.0;
+  obs_.desiredVelocity = period > 0.0 ? std::clamp(task_.strideLength, -w.maxStride, w.maxStride) / period : 0.0;
 }
 
 template <RobotSimulator Sim, class CV>
@@ -172,9 +172,9 @@ StepResult CassieWalkingEnv<Sim, CV>::step(const Action& action, RolloutLog* log
   }
   observe();
   // The reward of the state reached: torques, CoM velocity and height in the planner's frame.
-  lastReward_ = walkingReward(obs_.u, obs_.planner.ydot.x(), obs_.planner.y.z(), task_.stride_length,
-                              o.controller.timing.single_support + o.controller.timing.double_support,
-                              task_.com_height, o.reward);
+  lastReward_ = walkingReward(obs_.u, obs_.planner.ydot.x(), obs_.planner.y.z(), task_.strideLength,
+                              o.controller.timing.singleSupport + o.controller.timing.doubleSupport,
+                              task_.comHeight, o.reward);
   r.reward = lastReward_.total;
   r.scored = obs_.time > o.warmup + 1e-9;
   if (last) {
@@ -224,7 +224,7 @@ void CassieWalkingEnv<Sim, CV>::controlTick(double t, const Eigen::VectorXd& q, 
   const bool wasSingle =
       lastState_ == control::GaitState::LeftSupport || lastState_ == control::GaitState::RightSupport;
   if (g.state != lastState_ && wasSingle && tick_ > 0)
-    recordTouchdown(t, simState(), lastState_ == control::GaitState::LeftSupport ? Stance::Left : Stance::Right);
+    recordTouchdown(t, simState(), lastState_ == control::GaitState::LeftSupport ? Side::Left : Side::Right);
   lastState_ = g.state;
   if constexpr (!std::is_same_v<std::decay_t<Observer>, NoObserver>) observer(t, simState(), ctrl);
   // The torques the robot receives over this tick (what the simulator holds).
@@ -243,9 +243,9 @@ void CassieWalkingEnv<Sim, CV>::controlTick(double t, const Eigen::VectorXd& q, 
 }
 
 template <RobotSimulator Sim, class CV>
-void CassieWalkingEnv<Sim, CV>::recordTouchdown(double t, typename SimModel::Data& sd, Stance stance) {
+void CassieWalkingEnv<Sim, CV>::recordTouchdown(double t, typename SimModel::Data& sd, Side stance) {
   const Eigen::Vector3d ps = embedding_.footPosition(sd, stance);
-  const Eigen::Vector3d pn = embedding_.footPosition(sd, otherStance(stance));
+  const Eigen::Vector3d pn = embedding_.footPosition(sd, opposite(stance));
   const double yaw = control::yawOf(simModel_.bodyRotation(sd, simModel_.pelvisBody()));
   const Eigen::Vector3d d = control::yawRotation(yaw).transpose() * (pn - ps);
   StepRecord r;
@@ -253,24 +253,24 @@ void CassieWalkingEnv<Sim, CV>::recordTouchdown(double t, typename SimModel::Dat
   r.time = t;
   r.stance = stance;
   r.stride = d.x();
-  r.side_step = std::abs(d.y());
-  r.stride_desired = task_.stride_length;
+  r.sideStep = std::abs(d.y());
+  r.strideDesired = task_.strideLength;
   const Plan& pl = ctrl_->plan();
   int mode = 0;
-  for (int i = 0; i < pl.n_modes; ++i)
+  for (int i = 0; i < pl.nModes; ++i)
     if (pl.modes[static_cast<std::size_t>(i)].stance == stance) {
       mode = i;
       break;
     }
-  if (pl.usable()) r.stride_planned = pl.footsteps_local[static_cast<std::size_t>(mode)].x();
+  if (pl.usable()) r.stridePlanned = pl.footstepsLocal[static_cast<std::size_t>(mode)].x();
   const Eigen::Vector3d pelvis = simModel_.pointPosition(sd, simModel_.pelvisBody(), Eigen::Vector3d::Zero());
-  const double incline = task_.ground_incline;
+  const double incline = task_.groundIncline;
   const Eigen::Vector3d n(std::sin(incline), 0.0, std::cos(incline));
-  r.pelvis_height = pelvis.z() + (n.x() * pelvis.x()) / n.z();
+  r.pelvisHeight = pelvis.z() + (n.x() * pelvis.x()) / n.z();
   r.yaw = yawUnwrapped_;
-  r.yaw_desired = yaw0_ + task_.turning_rate * t;
-  r.torque_cost = stepCost_;
-  r.mean_torque_sq = t > stepStart_ ? stepCost_ / (t - stepStart_) : 0.0;
+  r.yawDesired = yaw0_ + task_.turningRate * t;
+  r.torqueCost = stepCost_;
+  r.meanTorqueSq = t > stepStart_ ? stepCost_ / (t - stepStart_) : 0.0;
   steps_.push_back(r);
   stepCost_ = 0.0;
   stepStart_ = t;

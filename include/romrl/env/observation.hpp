@@ -13,7 +13,7 @@ struct WalkingObservation {
   Eigen::VectorXd q, v;              // the simulated robot's coordinates
   Eigen::VectorXd u;                 // motor torques applied over the last control tick (joint side)
   PlannerTask task{};                // the task, with the step duration the controller uses
-  Stance stance = Stance::Left;      // stance of the current planner mode
+  Side stance = Side::Left;          // stance of the current planner mode
   double phase = 0.0;                // elapsed fraction of that mode ∈ [0, 1)
   bool doubleSupport = false;
   double desiredVelocity = 0.0;      // m/s: vₓ* of the reward (stride / step period)
@@ -23,7 +23,7 @@ struct WalkingObservation {
   // for the springed Cassie).
   Eigen::VectorXd vector() const {
     Eigen::VectorXd s(q.size() + v.size() + u.size() + 4);
-    s << q, v, u, desiredVelocity, task.com_height, stance == Stance::Left ? 1.0 : 0.0, phase;
+    s << q, v, u, desiredVelocity, task.comHeight, stance == Side::Left ? 1.0 : 0.0, phase;
     return s;
   }
 };

@@ -38,7 +38,7 @@ struct BasicWalkOptions {
   // (≈ 6 mm in x; tracked with Kp_x = 40 that bias alone decelerates the CoM by 0.24 m/s²).
   bool plannerStateFromSimulatedModel = false;
   RewardWeights reward{};
-  bool recordQpTimes = false;   // keep every tick's QP solve time (WalkResult::qp_solve_seconds)
+  bool recordQpTimes = false;   // keep every tick's QP solve time (WalkResult::qpSolveSeconds)
 
   // Why the options cannot be used, or empty.
   std::string validate() const {
@@ -77,10 +77,10 @@ BasicWalkOptions<ToSim> withSimulatorOptions(const BasicWalkOptions<FromSim>& fr
 
 // Why a task cannot be walked, or empty (the incline limit is PlannerTask::kMaxIncline).
 inline std::string validateTask(const PlannerTask& t) {
-  if (!std::isfinite(t.stride_length) || !std::isfinite(t.turning_rate) || !std::isfinite(t.ground_incline) ||
-      !std::isfinite(t.com_height) || !std::isfinite(t.yaw_offset))
+  if (!std::isfinite(t.strideLength) || !std::isfinite(t.turningRate) || !std::isfinite(t.groundIncline) ||
+      !std::isfinite(t.comHeight) || !std::isfinite(t.yawOffset))
     return "task has a non-finite entry";
-  if (std::abs(t.ground_incline) > PlannerTask::kMaxIncline)
+  if (!PlannerTask::inclineInRange(t.groundIncline))
     return "ground incline must be within ±" + std::to_string(PlannerTask::kMaxIncline) + " rad";
   return {};
 }
@@ -89,15 +89,15 @@ inline std::string validateTask(const PlannerTask& t) {
 struct StepRecord {
   int index = 0;
   double time = 0.0;               // s
-  Stance stance = Stance::Left;    // the stance foot of the step that just ended
+  Side stance = Side::Left;        // the stance foot of the step that just ended
   double stride = 0.0;             // m: new foot − stance foot along the pelvis heading
-  double stride_desired = 0.0;     // m: the task
-  double stride_planned = 0.0;     // m: the plan's footstep, same measure
-  double side_step = 0.0;          // m: lateral distance between the feet
-  double pelvis_height = 0.0;      // m above the ground below the pelvis
-  double yaw = 0.0, yaw_desired = 0.0;  // rad, continuous (not wrapped to ±π)
-  double torque_cost = 0.0;        // ∫ uᵀu dt over the step, N²m²s
-  double mean_torque_sq = 0.0;     // the same per second of the step, N²m²
+  double strideDesired = 0.0;      // m: the task
+  double stridePlanned = 0.0;      // m: the plan's footstep, same measure
+  double sideStep = 0.0;           // m: lateral distance between the feet
+  double pelvisHeight = 0.0;       // m above the ground below the pelvis
+  double yaw = 0.0, yawDesired = 0.0;   // rad, continuous (not wrapped to ±π)
+  double torqueCost = 0.0;         // ∫ uᵀu dt over the step, N²m²s
+  double meanTorqueSq = 0.0;       // the same per second of the step, N²m²
 };
 
 // Wall time per stage, seconds.
@@ -112,19 +112,19 @@ struct StageTimes {
 
 struct WalkSummary {
   int steps = 0;                  // touchdowns after the settle time
-  double stride_mean = 0.0, stride_max_error = 0.0;  // m, vs the task
-  double side_step_mean = 0.0, pelvis_height_mean = 0.0;
-  double yaw_rate = 0.0;          // rad/s, achieved over the settled steps
-  double torque_cost_per_second = 0.0;
+  double strideMean = 0.0, strideMaxError = 0.0;     // m, vs the task
+  double sideStepMean = 0.0, pelvisHeightMean = 0.0;
+  double yawRate = 0.0;           // rad/s, achieved over the settled steps
+  double torqueCostPerSecond = 0.0;
 };
 
 // Planner options for rollouts: the timing of `settings`, the closed-loop cost weights,
 // and a wall-clock limit far above any 20 Hz solve, so that solves end on the evaluation
 // cap (deterministic).
 inline PlannerOptions walkingPlannerOptions(const control::WalkingSettings& settings = {}) {
-  PlannerOptions o = settings.timing.double_support > 0.0 ? PlannerOptions{} : PlannerOptions::fixedSpring();
-  o.double_support = settings.timing.double_support;
-  o.solver.time_limit = 1.0;
+  PlannerOptions o = settings.timing.doubleSupport > 0.0 ? PlannerOptions{} : PlannerOptions::fixedSpring();
+  o.doubleSupport = settings.timing.doubleSupport;
+  o.solver.timeLimit = 1.0;
   return o;
 }
 
@@ -139,19 +139,19 @@ inline WalkSummary summarizeSteps(const std::vector<StepRecord>& steps, double s
     if (!first) first = &r;
     last = &r;
     ++s.steps;
-    s.stride_mean += r.stride;
-    s.side_step_mean += r.side_step;
-    s.pelvis_height_mean += r.pelvis_height;
-    s.stride_max_error = std::max(s.stride_max_error, std::abs(r.stride - r.stride_desired));
-    cost += r.torque_cost;
+    s.strideMean += r.stride;
+    s.sideStepMean += r.sideStep;
+    s.pelvisHeightMean += r.pelvisHeight;
+    s.strideMaxError = std::max(s.strideMaxError, std::abs(r.stride - r.strideDesired));
+    cost += r.torqueCost;
   }
   if (s.steps == 0) return s;
-  s.stride_mean /= s.steps;
-  s.side_step_mean /= s.steps;
-  s.pelvis_height_mean /= s.steps;
+  s.strideMean /= s.steps;
+  s.sideStepMean /= s.steps;
+  s.pelvisHeightMean /= s.steps;
   if (last->time > first->time) {
-    s.yaw_rate = (last->yaw - first->yaw) / (last->time - first->time);
-    s.torque_cost_per_second = (cost - first->torque_cost) / (last->time - first->time);
+    s.yawRate = (last->yaw - first->yaw) / (last->time - first->time);
+    s.torqueCostPerSecond = (cost - first->torqueCost) / (last->time - first->time);
   }
   return s;
 }

@@ -38,12 +38,12 @@ struct WalkResult {
   double time = 0.0;                   // simulated time reached, s
   std::vector<StepRecord> steps;
   WalkSummary summary{};
-  double torque_cost = 0.0;            // ∫ uᵀu dt over the rollout
+  double torqueCost = 0.0;             // ∫ uᵀu dt over the rollout
   StageTimes times{};
-  long ticks = 0, qp_failures = 0;
-  int planner_calls = 0;
-  std::array<int, kPlanStatusCount> planner_status{};  // counts by PlanStatus
-  std::vector<double> qp_solve_seconds;  // per tick (when WalkLoop::recordQpTimes)
+  long ticks = 0, qpFailures = 0;
+  int plannerCalls = 0;
+  std::array<int, kPlanStatusCount> plannerStatus{};   // counts by PlanStatus
+  std::vector<double> qpSolveSeconds;    // per tick (when WalkLoop::recordQpTimes)
   bool walked() const { return outcome == Outcome::Running; }
 };
 

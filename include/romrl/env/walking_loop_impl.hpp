@@ -32,8 +32,8 @@ WalkResult WalkingLoop<P, SimVariant, ControlVariant, Sim>::run(const PlannerTas
   while (!env_.done()) {
     Stopwatch ps;
     const Plan& plan = policy.act(*obs, obs->task);
-    ++res.planner_calls;
-    ++res.planner_status[static_cast<std::size_t>(plan.status)];
+    ++res.plannerCalls;
+    ++res.plannerStatus[static_cast<std::size_t>(plan.status)];
     res.times.planner += ps.seconds();
     env_.step(plan, log, observer);
     obs = &env_.observation();
@@ -44,14 +44,14 @@ WalkResult WalkingLoop<P, SimVariant, ControlVariant, Sim>::run(const PlannerTas
   if (res.outcome == Outcome::Running) res.message.clear();
   res.time = env_.time();
   res.ticks = env_.ticks();
-  res.qp_failures = env_.qpFailures();
+  res.qpFailures = env_.qpFailures();
   res.steps = env_.steps();
-  res.torque_cost = env_.torqueCost();
+  res.torqueCost = env_.torqueCost();
   const StageTimes& et = env_.times();
   res.times.simulation = et.simulation;
   res.times.model = et.model;
   res.times.qp = et.qp;
-  if (recordQpTimes) res.qp_solve_seconds = env_.qpSolveSeconds();
+  if (recordQpTimes) res.qpSolveSeconds = env_.qpSolveSeconds();
   res.summary = summarizeSteps(res.steps, env_.options().settleTime);
   return res;
 }

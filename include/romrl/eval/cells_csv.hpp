@@ -94,18 +94,18 @@ inline std::string fmt6(double v) {
 // One evaluated cell (a CSV row).
 struct CellResult {
   CellTask task;
-  std::string theta_hash;
+  std::string thetaHash;
   double duration = 0.0, settle = 0.0;  // s
   Outcome outcome = Outcome::Running;
   double time = 0.0;                    // simulated time reached
   int steps = 0;                        // touchdowns
   GaitCheck check = GaitCheck::TooFewSteps;
   bool periodic() const noexcept { return check == GaitCheck::Periodic; }
-  int window_steps = 0;                 // steps in the periodic stretch
+  int windowSteps = 0;                  // steps in the periodic stretch
   WindowVariation variation{};          // of the first periodic window, or of the closest one
-  double stride = 0.0, side_step = 0.0, pelvis_height = 0.0, yaw_rate = 0.0;  // over the stretch
+  double stride = 0.0, sideStep = 0.0, pelvisHeight = 0.0, yawRate = 0.0;     // over the stretch
   double cost = NAN;                    // H, N²m² per s (NaN when not periodic)
-  bool task_ok = false, viable = false;
+  bool taskOk = false, viable = false;
   std::string message;                  // why the rollout ended early (no commas)
   SimulatorKind simulator = SimulatorKind::Project;
 };
@@ -116,7 +116,7 @@ inline std::string cellKey(const CellTask& t, const std::string& hash, double du
          hash + '|' + fmt6(duration) + '|' + fmt6(settle) + '|' + toString(sim);
 }
 inline std::string cellKey(const CellResult& c) {
-  return cellKey(c.task, c.theta_hash, c.duration, c.settle, c.simulator);
+  return cellKey(c.task, c.thetaHash, c.duration, c.settle, c.simulator);
 }
 
 inline const char* cellsCsvHeader() {
@@ -144,10 +144,10 @@ inline std::string cellsCsvRow(const CellResult& c) {
   char num[512];
   std::snprintf(num, sizeof num, "%.4f,%d,%s,%s,%.4g,%.4g,%.4g,%.4g,%d,%.6g,%.6g,%.6g,%.6g,%.8g,%s,%s,", c.time, c.steps,
                 c.periodic() ? "yes" : "no", c.periodic() ? "-" : toString(c.check), c.variation.stride,
-                c.variation.side_step, c.variation.pelvis_height, c.variation.yaw, c.window_steps, c.stride, c.side_step,
-                c.pelvis_height, c.yaw_rate, c.cost, c.task_ok ? "yes" : "no", c.viable ? "yes" : "no");
+                c.variation.sideStep, c.variation.pelvisHeight, c.variation.yaw, c.windowSteps, c.stride, c.sideStep,
+                c.pelvisHeight, c.yawRate, c.cost, c.taskOk ? "yes" : "no", c.viable ? "yes" : "no");
   return std::string(toString(c.task.plane)) + ',' + fmt6(c.task.stride) + ',' + fmt6(c.task.turning) + ',' +
-         fmt6(c.task.incline) + ',' + c.theta_hash + ',' + fmt6(c.duration) + ',' + fmt6(c.settle) + ',' +
+         fmt6(c.task.incline) + ',' + c.thetaHash + ',' + fmt6(c.duration) + ',' + fmt6(c.settle) + ',' +
          toString(c.outcome) + ',' + num + msg + ',' + toString(c.simulator) + '\n';
 }
 
@@ -183,14 +183,14 @@ inline bool parseCellsCsvRow(const std::string& line, CellResult& c) {
   if (!parsePlane(f[0], c.task.plane) || !num(f[1], c.task.stride) || !num(f[2], c.task.turning) ||
       !num(f[3], c.task.incline) || f[4].empty() || !num(f[5], c.duration) || !num(f[6], c.settle) ||
       !parseOutcome(f[7], c.outcome) || !num(f[8], c.time) || !num(f[9], steps) || !yesno(f[10], periodic) ||
-      !num(f[12], c.variation.stride) || !num(f[13], c.variation.side_step) ||
-      !num(f[14], c.variation.pelvis_height) || !num(f[15], c.variation.yaw) || !num(f[16], ws) ||
-      !num(f[17], c.stride) || !num(f[18], c.side_step) || !num(f[19], c.pelvis_height) || !num(f[20], c.yaw_rate) ||
-      !num(f[21], c.cost) || !yesno(f[22], c.task_ok) || !yesno(f[23], c.viable))
+      !num(f[12], c.variation.stride) || !num(f[13], c.variation.sideStep) ||
+      !num(f[14], c.variation.pelvisHeight) || !num(f[15], c.variation.yaw) || !num(f[16], ws) ||
+      !num(f[17], c.stride) || !num(f[18], c.sideStep) || !num(f[19], c.pelvisHeight) || !num(f[20], c.yawRate) ||
+      !num(f[21], c.cost) || !yesno(f[22], c.taskOk) || !yesno(f[23], c.viable))
     return false;
-  c.theta_hash = f[4];
+  c.thetaHash = f[4];
   c.steps = static_cast<int>(steps);
-  c.window_steps = static_cast<int>(ws);
+  c.windowSteps = static_cast<int>(ws);
   if (periodic) c.check = GaitCheck::Periodic;
   else if (!parseGaitCheck(f[11], c.check) || c.check == GaitCheck::Periodic) return false;
   c.message = f[24];

@@ -128,7 +128,7 @@ inline std::vector<PlaneComparison> compareLandscapes(const std::vector<CellResu
 inline std::vector<CellResult> cellsOf(const std::vector<CellResult>& all, const std::string& hash) {
   std::vector<CellResult> out;
   for (const CellResult& c : all)
-    if (hash.empty() || c.theta_hash == hash) out.push_back(c);
+    if (hash.empty() || c.thetaHash == hash) out.push_back(c);
   return out;
 }
 

@@ -86,26 +86,26 @@ inline CellResult makeCellResult(const CellTask& t, const std::string& hash, con
   CellResult out;
   out.task = t;
   out.simulator = sim;
-  out.theta_hash = hash;
+  out.thetaHash = hash;
   out.duration = duration;
-  out.settle = c.settle_time;
+  out.settle = c.settleTime;
   PlannerTask task;
-  task.stride_length = t.stride;
-  task.turning_rate = t.turning;
-  task.ground_incline = t.incline;
+  task.strideLength = t.stride;
+  task.turningRate = t.turning;
+  task.groundIncline = t.incline;
   const CellVerdict v = judgeRollout(r, task, c);
   out.outcome = r.outcome;
   out.time = r.time;
   out.steps = static_cast<int>(r.steps.size());
   out.check = v.gait.check;
   out.variation = v.gait.variation;
-  out.window_steps = v.gait.periodic() ? v.gait.last - v.gait.first + 1 : 0;
-  out.stride = v.gait.periodic() ? v.gait.stride : r.summary.stride_mean;
-  out.side_step = v.gait.periodic() ? v.gait.side_step : r.summary.side_step_mean;
-  out.pelvis_height = v.gait.periodic() ? v.gait.pelvis_height : r.summary.pelvis_height_mean;
-  out.yaw_rate = v.gait.periodic() ? v.gait.yaw_rate : r.summary.yaw_rate;
+  out.windowSteps = v.gait.periodic() ? v.gait.last - v.gait.first + 1 : 0;
+  out.stride = v.gait.periodic() ? v.gait.stride : r.summary.strideMean;
+  out.sideStep = v.gait.periodic() ? v.gait.sideStep : r.summary.sideStepMean;
+  out.pelvisHeight = v.gait.periodic() ? v.gait.pelvisHeight : r.summary.pelvisHeightMean;
+  out.yawRate = v.gait.periodic() ? v.gait.yawRate : r.summary.yawRate;
   out.cost = v.gait.periodic() ? v.gait.cost : NAN;
-  out.task_ok = v.task_ok();
+  out.taskOk = v.taskOk();
   out.viable = v.viable();
   out.message = r.message;
   return out;
@@ -114,10 +114,10 @@ inline CellResult makeCellResult(const CellTask& t, const std::string& hash, con
 // The planner task of a cell: its stride, turning rate and incline at the CoM height.
 inline PlannerTask cellPlannerTask(const CellTask& c, double comHeight) {
   PlannerTask task;
-  task.stride_length = c.stride;
-  task.turning_rate = c.turning;
-  task.ground_incline = c.incline;
-  task.com_height = comHeight;
+  task.strideLength = c.stride;
+  task.turningRate = c.turning;
+  task.groundIncline = c.incline;
+  task.comHeight = comHeight;
   return task;
 }
 
@@ -129,7 +129,7 @@ CellResult runCell(const Cassie& model, const CassieFixedSpring& qpModel, const 
                    const CellTask& cell, const LandscapeOptions& opt, Observer&& observer,
                    WalkResult* walk = nullptr) {
   WalkOptions w = opt.walk;
-  w.settleTime = opt.viability.settle_time;
+  w.settleTime = opt.viability.settleTime;
   const double comHeight = opt.comHeight > 0.0 ? opt.comHeight : referenceComHeight(model);
   const WalkResult r = withSimulator(opt.simulator, w.sim, opt.nativeAccuracy,
                                      [&]<class Sim>(std::type_identity<Sim>, const typename Sim::Options& so) {
@@ -151,7 +151,7 @@ LandscapeRun runLandscape(const Eigen::VectorXd& theta, const std::string& dir, 
   const std::string path = (fs::path(dir) / "cells.csv").string();
   const std::string hash = thetaHash(theta);
   WalkOptions walk = opt.walk;
-  walk.settleTime = opt.viability.settle_time;
+  walk.settleTime = opt.viability.settleTime;
 
   // What is already done; the torn tail (if any) is cut so appends start on a fresh line.
   CellsFile old = readCellsCsv(path);

@@ -6,8 +6,8 @@
 // variation of a quantity over a window is max − min of its values at those steps:
 //
 //   stride          StepRecord::stride          < 2 cm
-//   side step       StepRecord::side_step       < 3 cm
-//   pelvis height   StepRecord::pelvis_height   < 3 cm
+//   side step       StepRecord::sideStep       < 3 cm
+//   pelvis height   StepRecord::pelvisHeight   < 3 cm
 //   pelvis yaw      StepRecord::yaw             < 0.1 rad  (turning task: the per-step
 //                   yaw change yaw_i − yaw_{i−1}, since the yaw itself grows with time)
 //
@@ -43,8 +43,8 @@ namespace romrl::eval {
 struct PeriodicCriteria {
   int window = 4;               // consecutive footsteps
   double stride = 0.02;         // m, max − min of the stride
-  double side_step = 0.03;      // m
-  double pelvis_height = 0.03;  // m
+  double sideStep = 0.03;       // m
+  double pelvisHeight = 0.03;   // m
   double yaw = 0.1;             // rad: of the yaw (straight) or of the per-step yaw change (turning)
 };
 
@@ -76,7 +76,7 @@ inline bool parseGaitCheck(const std::string& s, GaitCheck& out) noexcept {
 
 // max − min of each quantity over one window.
 struct WindowVariation {
-  double stride = 0.0, side_step = 0.0, pelvis_height = 0.0, yaw = 0.0;
+  double stride = 0.0, sideStep = 0.0, pelvisHeight = 0.0, yaw = 0.0;
 };
 
 struct PeriodicGait {
@@ -86,8 +86,8 @@ struct PeriodicGait {
   int first = -1, last = -1;   // step indices of the periodic stretch (inclusive)
   WindowVariation variation;   // the first periodic window's, or the closest window's
   // Over the stretch (zero when not periodic):
-  double stride = 0.0, side_step = 0.0, pelvis_height = 0.0;  // m, means
-  double yaw_rate = 0.0;       // rad/s
+  double stride = 0.0, sideStep = 0.0, pelvisHeight = 0.0;    // m, means
+  double yawRate = 0.0;        // rad/s
   double duration = 0.0;       // s, t_last − t_{first−1}
   double cost = 0.0;           // H: Σ uᵀu dt over the stretch per second, N²m²
 };
@@ -104,8 +104,8 @@ inline WindowVariation windowVariation(const std::vector<StepRecord>& s, int fir
   for (int i = first; i < first + n; ++i) {
     const StepRecord& r = s[static_cast<std::size_t>(i)];
     const double yaw = turning ? r.yaw - s[static_cast<std::size_t>(i - 1)].yaw : r.yaw;
-    const double v[4] = {r.stride, r.side_step, r.pelvis_height, yaw};
-    const int g = turning && r.stance == Stance::Right ? 1 : 0;
+    const double v[4] = {r.stride, r.sideStep, r.pelvisHeight, yaw};
+    const int g = turning && r.stance == Side::Right ? 1 : 0;
     for (int k = 0; k < 4; ++k) {
       lo[g][k] = std::min(lo[g][k], v[k]);
       hi[g][k] = std::max(hi[g][k], v[k]);
@@ -120,7 +120,7 @@ inline WindowVariation windowVariation(const std::vector<StepRecord>& s, int fir
 
 // The first failing criterion (in the table's order) and the largest variation/limit.
 inline GaitCheck judge(const WindowVariation& w, const PeriodicCriteria& c, double& worst) {
-  const double r[4] = {w.stride / c.stride, w.side_step / c.side_step, w.pelvis_height / c.pelvis_height, w.yaw / c.yaw};
+  const double r[4] = {w.stride / c.stride, w.sideStep / c.sideStep, w.pelvisHeight / c.pelvisHeight, w.yaw / c.yaw};
   const GaitCheck k[4] = {GaitCheck::Stride, GaitCheck::SideStep, GaitCheck::PelvisHeight, GaitCheck::Yaw};
   worst = 0.0;
   GaitCheck failed = GaitCheck::Periodic;
@@ -181,17 +181,17 @@ inline PeriodicGait findPeriodicGait(const std::vector<StepRecord>& steps, doubl
   for (int i = g.first; i <= g.last; ++i) {
     const StepRecord& r = steps[static_cast<std::size_t>(i)];
     g.stride += r.stride;
-    g.side_step += r.side_step;
-    g.pelvis_height += r.pelvis_height;
-    cost += r.torque_cost;
+    g.sideStep += r.sideStep;
+    g.pelvisHeight += r.pelvisHeight;
+    cost += r.torqueCost;
   }
   const double m = g.last - g.first + 1;
   g.stride /= m;
-  g.side_step /= m;
-  g.pelvis_height /= m;
+  g.sideStep /= m;
+  g.pelvisHeight /= m;
   g.duration = end.time - before.time;
   if (g.duration > 0.0) {
-    g.yaw_rate = (end.yaw - before.yaw) / g.duration;
+    g.yawRate = (end.yaw - before.yaw) / g.duration;
     g.cost = cost / g.duration;
   }
   return g;
@@ -199,31 +199,31 @@ inline PeriodicGait findPeriodicGait(const std::vector<StepRecord>& steps, doubl
 
 struct ViabilityCriteria {
   PeriodicCriteria periodic{};
-  double settle_time = 6.0;        // s: windows start after it (the paper logs the cost after 6 s)
-  double stride_tolerance = 0.05;  // m: |achieved − commanded stride|
-  // Turning: |achieved − commanded rate| ≤ max(turning_tolerance·|commanded|, turning_floor);
+  double settleTime = 6.0;         // s: windows start after it (the paper logs the cost after 6 s)
+  double strideTolerance = 0.05;   // m: |achieved − commanded stride|
+  // Turning: |achieved − commanded rate| ≤ max(turningTolerance·|commanded|, turningFloor);
   // the floor keeps straight walking (commanded 0) from needing an exact zero.
-  double turning_tolerance = 0.10;
-  double turning_floor = 0.05;     // rad/s
+  double turningTolerance = 0.10;
+  double turningFloor = 0.05;      // rad/s
 };
 
 // Why a rollout is or is not viable.
 struct CellVerdict {
   Outcome outcome = Outcome::Running;
   PeriodicGait gait{};
-  bool stride_ok = false, turning_ok = false;
-  bool task_ok() const noexcept { return stride_ok && turning_ok; }
-  bool viable() const noexcept { return outcome == Outcome::Running && gait.periodic() && task_ok(); }
+  bool strideOk = false, turningOk = false;
+  bool taskOk() const noexcept { return strideOk && turningOk; }
+  bool viable() const noexcept { return outcome == Outcome::Running && gait.periodic() && taskOk(); }
 };
 
 inline CellVerdict judgeRollout(const WalkResult& r, const PlannerTask& task, const ViabilityCriteria& c = {}) {
   CellVerdict v;
   v.outcome = r.outcome;
-  v.gait = findPeriodicGait(r.steps, c.settle_time, task.turning_rate, c.periodic);
+  v.gait = findPeriodicGait(r.steps, c.settleTime, task.turningRate, c.periodic);
   if (v.gait.periodic()) {
-    v.stride_ok = std::abs(v.gait.stride - task.stride_length) <= c.stride_tolerance;
-    v.turning_ok = std::abs(v.gait.yaw_rate - task.turning_rate) <=
-                   std::max(c.turning_tolerance * std::abs(task.turning_rate), c.turning_floor);
+    v.strideOk = std::abs(v.gait.stride - task.strideLength) <= c.strideTolerance;
+    v.turningOk = std::abs(v.gait.yawRate - task.turningRate) <=
+                   std::max(c.turningTolerance * std::abs(task.turningRate), c.turningFloor);
   }
   return v;
 }

@@ -95,14 +95,14 @@ class TaskGrid {
     return tasks_[static_cast<std::size_t>(id)];
   }
 
-  // The planner task of an id: stride, turning and incline set; step_duration, com_height
-  // and yaw_offset keep the PlannerTask defaults (the caller fills them).
+  // The planner task of an id: stride, turning and incline set; stepDuration, comHeight
+  // and yawOffset keep the PlannerTask defaults (the caller fills them).
   PlannerTask task(int id) const {
     const GridTask& g = at(id);
     PlannerTask p;
-    p.stride_length = g.stride;
-    p.turning_rate = g.turning;
-    p.ground_incline = g.incline;
+    p.strideLength = g.stride;
+    p.turningRate = g.turning;
+    p.groundIncline = g.incline;
     return p;
   }
 

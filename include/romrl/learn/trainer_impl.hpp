@@ -89,9 +89,9 @@ std::vector<PlannerTask> Trainer<O, Env, Pol>::tasksOf(const std::vector<int>& i
   for (int id : ids) {
     PlannerTask t = settings_.taskTemplate;
     const PlannerTask g = curriculum_.grid().task(id);
-    t.stride_length = g.stride_length;
-    t.turning_rate = g.turning_rate;
-    t.ground_incline = g.ground_incline;
+    t.strideLength = g.strideLength;
+    t.turningRate = g.turningRate;
+    t.groundIncline = g.groundIncline;
     tasks.push_back(t);
   }
   return tasks;
@@ -177,7 +177,7 @@ void Trainer<O, Env, Pol>::writeGeneration(const GenerationRecord& rec, const Ei
     for (std::size_t i = 0; i < nt; ++i) {
       const RolloutResult& r = results[k * nt + i];
       rows += std::to_string(rec.generation) + ',' + std::to_string(k) + ',' + std::to_string(rec.tasks[i]) + ',' +
-              g17(tasks[i].stride_length) + ',' + g17(tasks[i].turning_rate) + ',' + g17(tasks[i].ground_incline) +
+              g17(tasks[i].strideLength) + ',' + g17(tasks[i].turningRate) + ',' + g17(tasks[i].groundIncline) +
               ',' + g17(r.ret) + ',' + toString(static_cast<EpisodeOutcome>(r.outcome)) + ',' +
               std::to_string(r.steps) + '\n';
     }

@@ -13,110 +13,133 @@ namespace romrl {
 
 template <class A>
 HybridRomNlp<A>::HybridRomNlp(const Rom& rom, const PlannerOptions& options) : rom_(&rom), opt_(options) {
-  const int n = std::max(1, opt_.n_step);
-  const int K = std::max(2, opt_.knots_per_mode);
-  max_knots_ = n * K;
-  max_intervals_ = n * (K - 1);
-  max_var_ = 1 + 6 * n * (K - 1) + 2 * n;
-  mode_knots_.assign(n, 0);
-  mode_first_.assign(n, 0);
-  mode_T_.assign(n, 0.0);
-  mode_dt_.assign(n, 0.0);
-  mode_yaw_.assign(n + 1, 0.0);
-  mode_stance_.assign(n + 1, Stance::Left);
+  const int n = std::max(1, opt_.nStep);
+  const int K = std::max(2, opt_.knotsPerMode);
+  maxKnots_ = n * K;
+  maxIntervals_ = n * (K - 1);
+  maxVar_ = 1 + 6 * n * (K - 1) + 2 * n;
+  modeKnots_.assign(n, 0);
+  modeFirst_.assign(n, 0);
+  modeT_.assign(n, 0.0);
+  modeDt_.assign(n, 0.0);
+  modeYaw_.assign(n + 1, 0.0);
+  modeStance_.assign(n + 1, Side::Left);
   M_.assign(n, Eigen::Matrix3d::Identity());
-  knots_.assign(max_knots_ + 1, KnotInfo{});
-  intervals_.assign(max_intervals_, IntervalInfo{});
-  reset_knots_.assign(n, 0);
-  lb_.reserve(max_var_);
-  ub_.reserve(max_var_);
-  z_reg_.assign(max_knots_ + 1, Vector6d::Zero());
-  x_cached_.assign(max_var_, 0.0);
-  z_.assign(max_knots_ + 1, Vector6d::Zero());
-  f_.assign(max_knots_ + 1, Vector6d::Zero());
-  Adyn_.assign(max_knots_ + 1, Matrix6d::Zero());
-  zc_.assign(max_intervals_, Vector6d::Zero());
-  fc_.assign(max_intervals_, Vector6d::Zero());
-  Ac_.assign(max_intervals_, Matrix6d::Zero());
-  scratch_.assign(6 * max_intervals_ + 4 * n, 0.0);
+  knots_.assign(maxKnots_ + 1, KnotInfo{});
+  intervals_.assign(maxIntervals_, IntervalInfo{});
+  resetKnots_.assign(n, 0);
+  lb_.reserve(maxVar_);
+  ub_.reserve(maxVar_);
+  zReg_.assign(maxKnots_ + 1, Vector6d::Zero());
+  xCached_.assign(maxVar_, 0.0);
+  z_.assign(maxKnots_ + 1, Vector6d::Zero());
+  f_.assign(maxKnots_ + 1, Vector6d::Zero());
+  Adyn_.assign(maxKnots_ + 1, Matrix6d::Zero());
+  zc_.assign(maxIntervals_, Vector6d::Zero());
+  fc_.assign(maxIntervals_, Vector6d::Zero());
+  Ac_.assign(maxIntervals_, Matrix6d::Zero());
+  scratch_.assign(6 * maxIntervals_ + 4 * n, 0.0);
 }
 
 template <class A>
 bool HybridRomNlp<A>::inRange(const PlannerState& s, const PlannerTask& t) const noexcept {
   auto finite = [](double v) { return std::isfinite(v); };
   const auto& b = opt_.bounds;
-  if (opt_.n_step < 1 || opt_.knots_per_mode < 2) return false;
-  if (!(opt_.double_support >= 0.0) || !finite(opt_.double_support)) return false;
+  if (opt_.nStep < 1 || opt_.knotsPerMode < 2) return false;
+  if (!(opt_.doubleSupport >= 0.0) || !finite(opt_.doubleSupport)) return false;
   if (!finite(s.time) || !(s.phase >= 0.0 && s.phase < 1.0) || !s.y.allFinite() || !s.ydot.allFinite() ||
-      !s.stance_foot_world.allFinite() || !finite(s.pelvis_yaw))
+      !s.stanceFootWorld.allFinite() || !finite(s.pelvisYaw))
     return false;
-  if (!finite(t.stride_length) || !finite(t.turning_rate) || !finite(t.ground_incline) || !finite(t.yaw_offset))
+  if (!finite(t.strideLength) || !finite(t.turningRate) || !finite(t.groundIncline) || !finite(t.yawOffset))
     return false;
-  if (!(t.step_duration > 0.0) || !finite(t.step_duration)) return false;
-  if (!(t.com_height >= b.z_min && t.com_height <= b.z_max)) return false;
-  if (!(std::abs(t.ground_incline) < 1.5)) return false;
+  if (!(t.stepDuration > 0.0) || !finite(t.stepDuration)) return false;
+  if (!(t.comHeight >= b.zMin && t.comHeight <= b.zMax)) return false;
+  if (!(std::abs(t.groundIncline) < 1.5)) return false;
   return true;
 }
 
 template <class A>
 bool HybridRomNlp<A>::configure(const PlannerState& s, const PlannerTask& task, const Theta& theta) {
-  cache_valid_ = false;
+  cacheValid_ = false;
   evaluations_ = 0;
-  callback_seconds_ = 0.0;
-  n_var_ = n_eq_ = n_ineq_ = 0;
+  callbackSeconds_ = 0.0;
+  nVar_ = nEq_ = nIneq_ = 0;
   if (!inRange(s, task)) return false;
   theta_ = theta;
-  const int n = opt_.n_step, K = opt_.knots_per_mode;
-  const double Tss = task.step_duration, Tds = opt_.double_support, T = Tss + Tds;
-  const bool ds = opt_.constant_rom_vel_during_double_support && Tds > 0.0;
-  const double ds_factor = opt_.double_support_accel_factor;
-  auto scaleAt = [&](double tau) { return (ds && tau >= Tss - 1e-9) ? ds_factor : 1.0; };
-  const auto& b = opt_.bounds;
-  const auto& w = opt_.weights;
+  layoutModes(s, task);
+  layoutFrames(s, task);
+  layoutKnots(s, task);
+  setBounds(s);
+  setTargets(s, task);
+  return true;
+}
 
-  n_modes_ = n;
+// The accelerations' scale at time τ of a mode: double-support knots (τ past the single
+// support) scale ẍ, ÿ by doubleSupportAccelFactor when the ROM velocity is held there.
+template <class A>
+double HybridRomNlp<A>::accelScaleAt(double tau, double singleSupport) const noexcept {
+  const bool ds = opt_.constantRomVelDuringDoubleSupport && opt_.doubleSupport > 0.0;
+  return (ds && tau >= singleSupport - 1e-9) ? opt_.doubleSupportAccelFactor : 1.0;
+}
+
+// Modes: knots per mode (the first keeps K − ⌊(K−1)·phase⌋), durations, variable counts.
+template <class A>
+void HybridRomNlp<A>::layoutModes(const PlannerState& s, const PlannerTask& task) noexcept {
+  const int n = opt_.nStep, K = opt_.knotsPerMode;
+  const double T = task.stepDuration + opt_.doubleSupport;
+  nModes_ = n;
   const int n0 = std::clamp(K - static_cast<int>(std::floor((K - 1) * s.phase)), 2, K);
-  int free_count = 0;
+  int freeCount = 0;
   for (int i = 0; i < n; ++i) {
-    mode_knots_[i] = i == 0 ? n0 : K;
-    mode_T_[i] = i == 0 ? T * (1.0 - s.phase) : T;
-    mode_dt_[i] = mode_T_[i] / (mode_knots_[i] - 1);
-    free_count += mode_knots_[i] - 1;
+    modeKnots_[i] = i == 0 ? n0 : K;
+    modeT_[i] = i == 0 ? T * (1.0 - s.phase) : T;
+    modeDt_[i] = modeT_[i] / (modeKnots_[i] - 1);
+    freeCount += modeKnots_[i] - 1;
   }
-  foot_var_ = 1 + 6 * free_count;
-  n_var_ = foot_var_ + 2 * n;
+  footVar_ = 1 + 6 * freeCount;
+  nVar_ = footVar_ + 2 * n;
+}
 
-  // Frames: yaw and stance of every mode, and the reset matrices between them.
-  mode_yaw_[0] = s.pelvis_yaw;
-  mode_stance_[0] = s.stance;
+// Frames: yaw and stance of every mode, and the reset matrices between them.
+template <class A>
+void HybridRomNlp<A>::layoutFrames(const PlannerState& s, const PlannerTask& task) noexcept {
+  const int n = nModes_;
+  modeYaw_[0] = s.pelvisYaw;
+  modeStance_[0] = s.stance;
   for (int i = 0; i < n; ++i) {
-    const double dpsi = task.turning_rate * mode_T_[i] + (i == 0 ? task.yaw_offset : 0.0);
-    mode_yaw_[i + 1] = mode_yaw_[i] + dpsi;
-    mode_stance_[i + 1] = otherStance(mode_stance_[i]);
-    const Eigen::Matrix3d Si = Eigen::Vector3d(1.0, stanceSign(mode_stance_[i]), 1.0).asDiagonal();
-    const Eigen::Matrix3d Sj = Eigen::Vector3d(1.0, stanceSign(mode_stance_[i + 1]), 1.0).asDiagonal();
+    const double dpsi = task.turningRate * modeT_[i] + (i == 0 ? task.yawOffset : 0.0);
+    modeYaw_[i + 1] = modeYaw_[i] + dpsi;
+    modeStance_[i + 1] = opposite(modeStance_[i]);
+    const Eigen::Matrix3d Si = Eigen::Vector3d(1.0, lateralSign(modeStance_[i]), 1.0).asDiagonal();
+    const Eigen::Matrix3d Sj = Eigen::Vector3d(1.0, lateralSign(modeStance_[i + 1]), 1.0).asDiagonal();
     M_[i] = Sj * Eigen::AngleAxisd(-dpsi, Eigen::Vector3d::UnitZ()).toRotationMatrix() * Si;
   }
+}
 
-  // Knots.
+// Knots (initial, free, reset; the virtual reset knot after the last mode) and the
+// collocation intervals between consecutive knots of a mode; the constraint counts.
+template <class A>
+void HybridRomNlp<A>::layoutKnots(const PlannerState& s, const PlannerTask& task) noexcept {
+  const int n = nModes_;
+  const double Tss = task.stepDuration, T = Tss + opt_.doubleSupport;
   int k = 0, var = 1, nr = 0;
   for (int i = 0; i < n; ++i) {
-    mode_first_[i] = k;
-    const double tau_start = i == 0 ? s.phase * T : 0.0;
-    for (int j = 0; j < mode_knots_[i]; ++j, ++k) {
+    modeFirst_[i] = k;
+    const double tauStart = i == 0 ? s.phase * T : 0.0;
+    for (int j = 0; j < modeKnots_[i]; ++j, ++k) {
       KnotInfo& kn = knots_[k];
       kn = KnotInfo{};
       kn.mode = i;
-      kn.tau = tau_start + j * mode_dt_[i];
-      kn.scale = scaleAt(kn.tau);
+      kn.tau = tauStart + j * modeDt_[i];
+      kn.scale = accelScaleAt(kn.tau, Tss);
       if (j == 0 && i == 0) {
         kn.kind = KnotKind::Initial;
         kn.var = 0;
       } else if (j == 0) {
         kn.kind = KnotKind::Reset;
         kn.src = k - 1;
-        kn.foot = foot_var_ + 2 * (i - 1);
-        reset_knots_[nr++] = k;
+        kn.foot = footVar_ + 2 * (i - 1);
+        resetKnots_[nr++] = k;
       } else {
         kn.kind = KnotKind::Free;
         kn.var = var;
@@ -124,93 +147,104 @@ bool HybridRomNlp<A>::configure(const PlannerState& s, const PlannerTask& task, 
       }
     }
   }
-  n_knots_ = k;
+  nKnots_ = k;
   {
     KnotInfo& kv = knots_[k];
     kv = KnotInfo{};
     kv.kind = KnotKind::Reset;
     kv.mode = n;
     kv.src = k - 1;
-    kv.foot = foot_var_ + 2 * (n - 1);
-    reset_knots_[nr++] = k;
+    kv.foot = footVar_ + 2 * (n - 1);
+    resetKnots_[nr++] = k;
   }
 
-  // Intervals.
-  n_intervals_ = 0;
+  nIntervals_ = 0;
   for (int i = 0; i < n; ++i)
-    for (int j = 0; j + 1 < mode_knots_[i]; ++j) {
-      IntervalInfo& iv = intervals_[n_intervals_++];
-      iv.k0 = mode_first_[i] + j;
+    for (int j = 0; j + 1 < modeKnots_[i]; ++j) {
+      IntervalInfo& iv = intervals_[nIntervals_++];
+      iv.k0 = modeFirst_[i] + j;
       iv.k1 = iv.k0 + 1;
-      iv.h = mode_dt_[i];
-      iv.scale_mid = scaleAt(knots_[iv.k0].tau + 0.5 * iv.h);
+      iv.h = modeDt_[i];
+      iv.scaleMid = accelScaleAt(knots_[iv.k0].tau + 0.5 * iv.h, Tss);
     }
-  n_eq_ = 6 * n_intervals_;
-  n_ineq_ = 4 * nr;
+  nEq_ = 6 * nIntervals_;
+  nIneq_ = 4 * nr;
+}
 
-  // Bounds.
-  lb_.assign(n_var_, 0.0);
-  ub_.assign(n_var_, 0.0);
+// Variable bounds: the initial velocity, the free knots' states (the pre-impact knots
+// inside the step region), the footsteps (the first one pinned when already down).
+template <class A>
+void HybridRomNlp<A>::setBounds(const PlannerState& s) {
+  const auto& b = opt_.bounds;
+  const int n = nModes_;
+  lb_.assign(nVar_, 0.0);
+  ub_.assign(nVar_, 0.0);
   lb_[0] = -b.velocity;
   ub_[0] = b.velocity;
-  for (int kk = 0; kk < n_knots_; ++kk) {
+  for (int kk = 0; kk < nKnots_; ++kk) {
     const KnotInfo& kn = knots_[kk];
     if (kn.kind != KnotKind::Free) continue;
-    const bool pre_impact = kn.mode >= 1 && kk == mode_first_[kn.mode] + mode_knots_[kn.mode] - 1;
+    const bool preImpact = kn.mode >= 1 && kk == modeFirst_[kn.mode] + modeKnots_[kn.mode] - 1;
     double* l = &lb_[kn.var];
     double* u = &ub_[kn.var];
-    l[0] = pre_impact ? -b.region_x : -b.xy;
-    u[0] = pre_impact ? b.region_x : b.xy;
-    l[1] = pre_impact ? b.region_y_min : -b.xy;
-    u[1] = pre_impact ? b.region_y_max : b.xy;
-    l[2] = b.z_min;
-    u[2] = b.z_max;
+    l[0] = preImpact ? -b.regionX : -b.xy;
+    u[0] = preImpact ? b.regionX : b.xy;
+    l[1] = preImpact ? b.regionYMin : -b.xy;
+    u[1] = preImpact ? b.regionYMax : b.xy;
+    l[2] = b.zMin;
+    u[2] = b.zMax;
     for (int c = 3; c < 6; ++c) {
       l[c] = -b.velocity;
       u[c] = b.velocity;
     }
   }
   for (int i = 0; i < n; ++i) {
-    lb_[foot_var_ + 2 * i] = -b.footstep_x;
-    ub_[foot_var_ + 2 * i] = b.footstep_x;
-    lb_[foot_var_ + 2 * i + 1] = b.footstep_y_min;
-    ub_[foot_var_ + 2 * i + 1] = b.footstep_y_max;
+    lb_[footVar_ + 2 * i] = -b.footstepX;
+    ub_[footVar_ + 2 * i] = b.footstepX;
+    lb_[footVar_ + 2 * i + 1] = b.footstepYMin;
+    ub_[footVar_ + 2 * i + 1] = b.footstepYMax;
   }
-  if (s.first_footstep_fixed) {
+  if (s.firstFootstepFixed) {
     // The first touchdown already happened (double support): its footstep is the
     // measured foot, in mode 0's frame, held within the footstep bounds.
-    const double c = std::cos(mode_yaw_[0]), sn = std::sin(mode_yaw_[0]);
-    const Eigen::Vector3d d = s.first_footstep_world - s.stance_foot_world;
+    const double c = std::cos(modeYaw_[0]), sn = std::sin(modeYaw_[0]);
+    const Eigen::Vector3d d = s.firstFootstepWorld - s.stanceFootWorld;
     const double lx = c * d.x() + sn * d.y();
-    const double ly = stanceSign(s.stance) * (-sn * d.x() + c * d.y());
+    const double ly = lateralSign(s.stance) * (-sn * d.x() + c * d.y());
     for (int k = 0; k < 2; ++k) {
-      double& l = lb_[foot_var_ + k];
-      double& u = ub_[foot_var_ + k];
+      double& l = lb_[footVar_ + k];
+      double& u = ub_[footVar_ + k];
       const double v = std::clamp(k == 0 ? lx : ly, l, u);
       l = u = v;
     }
   }
+}
 
-  // Targets.
-  z_des_ = task.com_height;
-  const double stride = std::clamp(task.stride_length, -b.max_desired_step_length, b.max_desired_step_length);
-  v_des_ = Eigen::Vector2d(stride / T, w.lateral_velocity_offset);
-  const double lateral = std::clamp(std::abs(s.y.y()), -b.region_y_max, -b.region_y_min);
-  p_des_ = Eigen::Vector2d(-0.5 * stride, -lateral);
-  for (int kk = 0; kk < n_knots_; ++kk) {
+// Targets: the desired height, velocity and footstep, the regularization trajectory of
+// every knot, the LIP prediction's coefficients and the initial state.
+template <class A>
+void HybridRomNlp<A>::setTargets(const PlannerState& s, const PlannerTask& task) noexcept {
+  const auto& b = opt_.bounds;
+  const auto& w = opt_.weights;
+  const double Tss = task.stepDuration, T = Tss + opt_.doubleSupport;
+  zDes_ = task.comHeight;
+  const double stride = std::clamp(task.strideLength, -b.maxDesiredStepLength, b.maxDesiredStepLength);
+  vDes_ = Eigen::Vector2d(stride / T, w.lateralVelocityOffset);
+  const double lateral = std::clamp(std::abs(s.y.y()), -b.regionYMax, -b.regionYMin);
+  pDes_ = Eigen::Vector2d(-0.5 * stride, -lateral);
+  for (int kk = 0; kk < nKnots_; ++kk) {
     const double tau = knots_[kk].tau;
-    z_reg_[kk] << p_des_.x() + v_des_.x() * tau, p_des_.y(), z_des_, v_des_.x(), 0.0, 0.0;
+    zReg_[kk] << pDes_.x() + vDes_.x() * tau, pDes_.y(), zDes_, vDes_.x(), 0.0, 0.0;
   }
-  const double omega = std::sqrt(opt_.prediction_gravity / z_des_);
+  const double omega = std::sqrt(opt_.predictionGravity / zDes_);
   // The LIP prediction spans the part of a mode the planner models as a pendulum: with
   // constant ROM velocity in double support that is the single support alone (measured:
   // predicting over the whole mode leaves walking in place drifting forward by 2 cm per
   // step and backward strides 4 cm short).
-  const double Tpred = opt_.constant_rom_vel_during_double_support ? Tss : T;
-  pred_a_ = omega * std::sinh(omega * Tpred);
-  pred_b_ = std::cosh(omega * Tpred);
-  z_init_ << s.y.x(), s.y.y(), z_des_, s.ydot.x(), s.ydot.y(), 0.0;
-  return true;
+  const double Tpred = opt_.constantRomVelDuringDoubleSupport ? Tss : T;
+  predA_ = omega * std::sinh(omega * Tpred);
+  predB_ = std::cosh(omega * Tpred);
+  zInit_ << s.y.x(), s.y.y(), zDes_, s.ydot.x(), s.ydot.y(), 0.0;
 }
 
 template <class A>
@@ -218,7 +252,7 @@ void HybridRomNlp<A>::knotState(const double* x, int k, Vector6d& z) const noexc
   const KnotInfo& kn = knots_[k];
   switch (kn.kind) {
     case KnotKind::Initial:
-      z = z_init_;
+      z = zInit_;
       z[5] = x[kn.var];
       break;
     case KnotKind::Free:
@@ -259,28 +293,28 @@ void HybridRomNlp<A>::dynamics(const Vector6d& z, double scale, Vector6d& f, Mat
 template <class A>
 Eigen::Vector3d HybridRomNlp<A>::knotAcceleration(int k, const Vector6d& z) const noexcept {
   Vector6d f;
-  dynamics(z, k < n_knots_ ? knots_[k].scale : 1.0, f, nullptr);
+  dynamics(z, k < nKnots_ ? knots_[k].scale : 1.0, f, nullptr);
   return f.template tail<3>();
 }
 
 template <class A>
 void HybridRomNlp<A>::evaluate(const double* x) {
-  if (cache_valid_ && std::memcmp(x, x_cached_.data(), sizeof(double) * n_var_) == 0) return;
-  std::memcpy(x_cached_.data(), x, sizeof(double) * n_var_);
-  for (int k = 0; k <= n_knots_; ++k) knotState(x, k, z_[k]);
-  for (int k = 0; k < n_knots_; ++k) dynamics(z_[k], knots_[k].scale, f_[k], &Adyn_[k]);
-  for (int j = 0; j < n_intervals_; ++j) {
+  if (cacheValid_ && std::memcmp(x, xCached_.data(), sizeof(double) * nVar_) == 0) return;
+  std::memcpy(xCached_.data(), x, sizeof(double) * nVar_);
+  for (int k = 0; k <= nKnots_; ++k) knotState(x, k, z_[k]);
+  for (int k = 0; k < nKnots_; ++k) dynamics(z_[k], knots_[k].scale, f_[k], &Adyn_[k]);
+  for (int j = 0; j < nIntervals_; ++j) {
     const IntervalInfo& iv = intervals_[j];
     zc_[j] = 0.5 * (z_[iv.k0] + z_[iv.k1]) + (iv.h / 8.0) * (f_[iv.k0] - f_[iv.k1]);
-    dynamics(zc_[j], iv.scale_mid, fc_[j], &Ac_[j]);
+    dynamics(zc_[j], iv.scaleMid, fc_[j], &Ac_[j]);
   }
-  cache_valid_ = true;
+  cacheValid_ = true;
 }
 
 template <class A>
 void HybridRomNlp<A>::scatter(int k, const double* G, int rows, double* grad) const noexcept {
   const KnotInfo& kn = knots_[k];
-  const int n = n_var_;
+  const int n = nVar_;
   switch (kn.kind) {
     case KnotKind::Free:
       for (int r = 0; r < rows; ++r)
@@ -314,29 +348,29 @@ double HybridRomNlp<A>::objective(const double* x, double* grad) {
   ++evaluations_;
   evaluate(x);
   const auto& w = opt_.weights;
-  if (grad) std::fill(grad, grad + n_var_, 0.0);
+  if (grad) std::fill(grad, grad + nVar_, 0.0);
   double J = 0.0;
   Eigen::Matrix<double, 1, 6> g;
-  for (int k = 0; k < n_knots_; ++k) {
-    const Vector6d r = z_[k] - z_reg_[k];
+  for (int k = 0; k < nKnots_; ++k) {
+    const Vector6d r = z_[k] - zReg_[k];
     J += w.regularization * r.squaredNorm();
     g = 2.0 * w.regularization * r.transpose();
     const KnotInfo& kn = knots_[k];
     if (kn.kind == KnotKind::Reset) {  // start of a mode after the first
-      const Eigen::Vector2d rp = z_[k].template head<2>() - p_des_;
-      const Eigen::Vector2d rv = z_[k].template segment<2>(3) - v_des_;
+      const Eigen::Vector2d rp = z_[k].template head<2>() - pDes_;
+      const Eigen::Vector2d rv = z_[k].template segment<2>(3) - vDes_;
       J += w.position * rp.squaredNorm() + w.velocity * rv.squaredNorm();
       g.template head<2>() += 2.0 * w.position * rp.transpose();
       g.template segment<2>(3) += 2.0 * w.velocity * rv.transpose();
-      if (w.intermediate_predicted_velocity > 0.0) {
-        Eigen::Vector2d v = pred_a_ * z_[k].template head<2>() + pred_b_ * z_[k].template segment<2>(3);
+      if (w.intermediatePredictedVelocity > 0.0) {
+        Eigen::Vector2d v = predA_ * z_[k].template head<2>() + predB_ * z_[k].template segment<2>(3);
         v.y() = -v.y();
-        const Eigen::Vector2d r = v - v_des_;
-        J += w.intermediate_predicted_velocity * r.squaredNorm();
-        Eigen::Vector2d gr = 2.0 * w.intermediate_predicted_velocity * r;
+        const Eigen::Vector2d r = v - vDes_;
+        J += w.intermediatePredictedVelocity * r.squaredNorm();
+        Eigen::Vector2d gr = 2.0 * w.intermediatePredictedVelocity * r;
         gr.y() = -gr.y();
-        g.template head<2>() += pred_a_ * gr.transpose();
-        g.template segment<2>(3) += pred_b_ * gr.transpose();
+        g.template head<2>() += predA_ * gr.transpose();
+        g.template segment<2>(3) += predB_ * gr.transpose();
       }
     }
     if (grad) scatter(k, g.data(), 1, grad);
@@ -345,21 +379,21 @@ double HybridRomNlp<A>::objective(const double* x, double* grad) {
   if (grad) grad[0] += 2.0 * w.slack * x[0];
   {
     // LIP velocity one step past the horizon, mirrored into the next stance frame.
-    const Vector6d& zv = z_[n_knots_];
-    Eigen::Vector2d v = pred_a_ * zv.template head<2>() + pred_b_ * zv.template segment<2>(3);
+    const Vector6d& zv = z_[nKnots_];
+    Eigen::Vector2d v = predA_ * zv.template head<2>() + predB_ * zv.template segment<2>(3);
     v.y() = -v.y();
-    const Eigen::Vector2d r = v - v_des_;
-    J += w.predicted_velocity * r.squaredNorm();
+    const Eigen::Vector2d r = v - vDes_;
+    J += w.predictedVelocity * r.squaredNorm();
     if (grad) {
-      Eigen::Vector2d gr = 2.0 * w.predicted_velocity * r;
+      Eigen::Vector2d gr = 2.0 * w.predictedVelocity * r;
       gr.y() = -gr.y();
       g.setZero();
-      g.template head<2>() = pred_a_ * gr.transpose();
-      g.template segment<2>(3) = pred_b_ * gr.transpose();
-      scatter(n_knots_, g.data(), 1, grad);
+      g.template head<2>() = predA_ * gr.transpose();
+      g.template segment<2>(3) = predB_ * gr.transpose();
+      scatter(nKnots_, g.data(), 1, grad);
     }
   }
-  callback_seconds_ += sw.seconds();
+  callbackSeconds_ += sw.seconds();
   return J;
 }
 
@@ -367,22 +401,22 @@ template <class A>
 void HybridRomNlp<A>::equalities(double* c, const double* x, double* grad) {
   const Stopwatch sw;
   evaluate(x);
-  if (grad) std::fill(grad, grad + static_cast<std::size_t>(n_eq_) * n_var_, 0.0);
+  if (grad) std::fill(grad, grad + static_cast<std::size_t>(nEq_) * nVar_, 0.0);
   const Matrix6d I = Matrix6d::Identity();
   Eigen::Matrix<double, 6, 6, Eigen::RowMajor> D;
-  for (int j = 0; j < n_intervals_; ++j) {
+  for (int j = 0; j < nIntervals_; ++j) {
     const IntervalInfo& iv = intervals_[j];
     const double h = iv.h;
     const Vector6d r = (z_[iv.k1] - z_[iv.k0]) / h - (f_[iv.k0] + 4.0 * fc_[j] + f_[iv.k1]) / 6.0;
     Eigen::Map<Vector6d>(c + 6 * j) = r;
     if (!grad) continue;
-    double* rows = grad + static_cast<std::size_t>(6 * j) * n_var_;
+    double* rows = grad + static_cast<std::size_t>(6 * j) * nVar_;
     D = -I / h - (Adyn_[iv.k0] + 4.0 * Ac_[j] * (0.5 * I + (h / 8.0) * Adyn_[iv.k0])) / 6.0;
     scatter(iv.k0, D.data(), 6, rows);
     D = I / h - (Adyn_[iv.k1] + 4.0 * Ac_[j] * (0.5 * I - (h / 8.0) * Adyn_[iv.k1])) / 6.0;
     scatter(iv.k1, D.data(), 6, rows);
   }
-  callback_seconds_ += sw.seconds();
+  callbackSeconds_ += sw.seconds();
 }
 
 template <class A>
@@ -390,20 +424,20 @@ void HybridRomNlp<A>::inequalities(double* c, const double* x, double* grad) {
   const Stopwatch sw;
   evaluate(x);
   const auto& b = opt_.bounds;
-  if (grad) std::fill(grad, grad + static_cast<std::size_t>(n_ineq_) * n_var_, 0.0);
-  const int nr = n_ineq_ / 4;
+  if (grad) std::fill(grad, grad + static_cast<std::size_t>(nIneq_) * nVar_, 0.0);
+  const int nr = nIneq_ / 4;
   // Rows: x − x_max, x_min − x, y − y_max, y_min − y.
   static constexpr double G[4 * 6] = {1, 0, 0, 0, 0, 0, -1, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, -1, 0, 0, 0, 0};
   for (int r = 0; r < nr; ++r) {
-    const int k = reset_knots_[r];
+    const int k = resetKnots_[r];
     const Vector6d& z = z_[k];
-    c[4 * r + 0] = z[0] - b.region_x;
-    c[4 * r + 1] = -b.region_x - z[0];
-    c[4 * r + 2] = z[1] - b.region_y_max;
-    c[4 * r + 3] = b.region_y_min - z[1];
-    if (grad) scatter(k, G, 4, grad + static_cast<std::size_t>(4 * r) * n_var_);
+    c[4 * r + 0] = z[0] - b.regionX;
+    c[4 * r + 1] = -b.regionX - z[0];
+    c[4 * r + 2] = z[1] - b.regionYMax;
+    c[4 * r + 3] = b.regionYMin - z[1];
+    if (grad) scatter(k, G, 4, grad + static_cast<std::size_t>(4 * r) * nVar_);
   }
-  callback_seconds_ += sw.seconds();
+  callbackSeconds_ += sw.seconds();
 }
 
 template <class A>
@@ -411,28 +445,28 @@ double HybridRomNlp<A>::maxViolation(const double* x) {
   double v = 0.0;
   double* c = scratch_.data();
   equalities(c, x, nullptr);
-  for (int i = 0; i < n_eq_; ++i) v = std::max(v, std::abs(c[i]));
+  for (int i = 0; i < nEq_; ++i) v = std::max(v, std::abs(c[i]));
   inequalities(c, x, nullptr);
-  for (int i = 0; i < n_ineq_; ++i) v = std::max(v, c[i]);
-  for (int i = 0; i < n_var_; ++i) v = std::max({v, lb_[i] - x[i], x[i] - ub_[i]});
+  for (int i = 0; i < nIneq_; ++i) v = std::max(v, c[i]);
+  for (int i = 0; i < nVar_; ++i) v = std::max({v, lb_[i] - x[i], x[i] - ub_[i]});
   if (!std::isfinite(v)) return std::numeric_limits<double>::infinity();
   return v;
 }
 
 template <class A>
 void HybridRomNlp<A>::heuristicGuess(double* x) const noexcept {
-  const double omega = std::sqrt(kStandardGravity / z_des_);
+  const double omega = std::sqrt(kStandardGravity / zDes_);
   x[0] = 0.0;
-  Vector6d start = z_init_;
+  Vector6d start = zInit_;
   auto clampVar = [&](int idx, double v) { return std::clamp(v, lb_[idx], ub_[idx]); };
-  for (int i = 0; i < n_modes_; ++i) {
+  for (int i = 0; i < nModes_; ++i) {
     Vector6d last = start;
-    for (int j = 1; j < mode_knots_[i]; ++j) {
-      const int k = mode_first_[i] + j;
-      const double tau = j * mode_dt_[i];
+    for (int j = 1; j < modeKnots_[i]; ++j) {
+      const int k = modeFirst_[i] + j;
+      const double tau = j * modeDt_[i];
       const double ch = std::cosh(omega * tau), sh = std::sinh(omega * tau);
       Vector6d z;
-      z << start[0] * ch + start[3] / omega * sh, start[1] * ch + start[4] / omega * sh, z_des_,
+      z << start[0] * ch + start[3] / omega * sh, start[1] * ch + start[4] / omega * sh, zDes_,
           start[0] * omega * sh + start[3] * ch, start[1] * omega * sh + start[4] * ch, 0.0;
       const int v = knots_[k].var;
       for (int c = 0; c < 6; ++c) x[v + c] = clampVar(v + c, z[c]);
@@ -440,20 +474,20 @@ void HybridRomNlp<A>::heuristicGuess(double* x) const noexcept {
     }
     // Footstep that puts the post-impact position on its target: y⁻ − p = M_xyᵀ p_des.
     const Eigen::Matrix2d M2 = M_[i].template topLeftCorner<2, 2>();
-    const Eigen::Vector2d p = last.template head<2>() - M2.transpose() * p_des_;
-    const int fv = foot_var_ + 2 * i;
+    const Eigen::Vector2d p = last.template head<2>() - M2.transpose() * pDes_;
+    const int fv = footVar_ + 2 * i;
     x[fv] = clampVar(fv, p.x());
     x[fv + 1] = clampVar(fv + 1, p.y());
-    knotState(x, i + 1 < n_modes_ ? mode_first_[i + 1] : n_knots_, start);
+    knotState(x, i + 1 < nModes_ ? modeFirst_[i + 1] : nKnots_, start);
   }
 }
 
 template <class A>
 std::size_t HybridRomNlp<A>::workspaceBytes() const noexcept {
   auto bytes = [](const auto& v) { return v.capacity() * sizeof(typename std::decay_t<decltype(v)>::value_type); };
-  return sizeof(*this) + bytes(mode_knots_) + bytes(mode_first_) + bytes(mode_T_) + bytes(mode_dt_) +
-         bytes(mode_yaw_) + bytes(mode_stance_) + bytes(M_) + bytes(knots_) + bytes(intervals_) +
-         bytes(reset_knots_) + bytes(lb_) + bytes(ub_) + bytes(z_reg_) + bytes(x_cached_) + bytes(z_) + bytes(f_) +
+  return sizeof(*this) + bytes(modeKnots_) + bytes(modeFirst_) + bytes(modeT_) + bytes(modeDt_) +
+         bytes(modeYaw_) + bytes(modeStance_) + bytes(M_) + bytes(knots_) + bytes(intervals_) +
+         bytes(resetKnots_) + bytes(lb_) + bytes(ub_) + bytes(zReg_) + bytes(xCached_) + bytes(z_) + bytes(f_) +
          bytes(Adyn_) + bytes(zc_) + bytes(fc_) + bytes(Ac_) + bytes(scratch_);
 }
 

@@ -8,10 +8,10 @@
 namespace romrl {
 
 inline int Plan::modeAt(double t) const noexcept {
-  if (n_modes == 0) return 0;
-  for (int i = 0; i < n_modes - 1; ++i)
+  if (nModes == 0) return 0;
+  for (int i = 0; i < nModes - 1; ++i)
     if (t < modes[i].tEnd()) return i;
-  return n_modes - 1;
+  return nModes - 1;
 }
 
 // Cubic Hermite through one mode's knots (positions with the knot velocities as
@@ -37,31 +37,31 @@ inline void sampleMode(const PlanMode& m, double t, Eigen::Vector3d& y, Eigen::V
 
 inline RomSample Plan::rom(double t) const noexcept {
   RomSample out;
-  if (n_modes == 0) return out;
+  if (nModes == 0) return out;
   const int i = modeAt(t);
   out.mode = i;
   out.stance = modes[i].stance;
   sampleMode(modes[i], t, out.y, out.ydot, out.yddot);
   // Incline: the plan is made over flat ground; the ground height under the CoM changes
   // by slope·x, so the ROM height target follows it (as the reference does).
-  out.y.z() += ground_slope * out.y.x();
-  out.ydot.z() += ground_slope * out.ydot.x();
-  out.yddot.z() += ground_slope * out.yddot.x();
+  out.y.z() += groundSlope * out.y.x();
+  out.ydot.z() += groundSlope * out.ydot.x();
+  out.yddot.z() += groundSlope * out.yddot.x();
   return out;
 }
 
 inline WorldSample Plan::comWorld(double t) const noexcept {
   WorldSample w;
-  if (n_modes == 0) return w;
+  if (nModes == 0) return w;
   const RomSample r = rom(t);
   const PlanMode& m = modes[r.mode];
-  const double sgn = stanceSign(m.stance);
+  const double sgn = lateralSign(m.stance);
   const Eigen::Matrix3d R = Eigen::AngleAxisd(m.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   auto toWorld = [&](Eigen::Vector3d v) {
     v.y() *= sgn;
     return Eigen::Vector3d(R * v);
   };
-  w.position = m.foot_world + toWorld(r.y);
+  w.position = m.footWorld + toWorld(r.y);
   w.velocity = toWorld(r.ydot);
   w.acceleration = toWorld(r.yddot);
   return w;
@@ -73,9 +73,9 @@ namespace romrl {
 
 // The planner input a ROM that tracks `plan` exactly would give at time t: the ROM state
 // in the frame of the mode containing t (its stance foot and yaw), and the phase within
-// that mode. mode_duration = single + double support. Used to replay the policy along its
+// that mode. modeDuration = single + double support. Used to replay the policy along its
 // own plans (warm-start studies, benchmarks, examples).
-inline PlannerState stateAlongPlan(const Plan& plan, double t, double mode_duration) noexcept {
+inline PlannerState stateAlongPlan(const Plan& plan, double t, double modeDuration) noexcept {
   PlannerState s;
   if (!plan.usable()) return s;
   const int i = plan.modeAt(t);
@@ -84,9 +84,9 @@ inline PlannerState stateAlongPlan(const Plan& plan, double t, double mode_durat
   sampleMode(m, t, s.y, s.ydot, ydd);
   s.time = t;
   s.stance = m.stance;
-  s.stance_foot_world = m.foot_world;
-  s.pelvis_yaw = m.yaw;
-  s.phase = std::clamp((m.tau0 + (t - m.t0)) / mode_duration, 0.0, 1.0 - 1e-9);
+  s.stanceFootWorld = m.footWorld;
+  s.pelvisYaw = m.yaw;
+  s.phase = std::clamp((m.tau0 + (t - m.t0)) / modeDuration, 0.0, 1.0 - 1e-9);
   return s;
 }
 

@@ -37,7 +37,7 @@ class RomPlanner {
   // status Heuristic: a policy without optimization.
   const Plan& heuristicPlan(const PlannerState& state, const PlannerTask& task) noexcept;
 
-  void reset() noexcept { have_previous_ = false; }
+  void reset() noexcept { havePrevious_ = false; }
   int thetaSize() const noexcept { return kThetaSize; }
   const Rom& rom() const noexcept { return rom_; }
   const PlannerOptions& options() const noexcept { return opt_; }
@@ -45,23 +45,23 @@ class RomPlanner {
   HybridRomNlp<A>& nlp() noexcept { return nlp_; }
   const Plan& lastPlan() const noexcept { return plan_; }
   // The variable vector of the last solve (size nlp().numVariables()).
-  const std::vector<double>& lastSolution() const noexcept { return *x_current_; }
+  const std::vector<double>& lastSolution() const noexcept { return *xCurrent_; }
 
  private:
   struct Solver {
     std::unique_ptr<nlopt::opt> opt;
     std::vector<double> x;
   };
-  Solver* solverFor(int first_mode_knots);
+  Solver* solverFor(int firstModeKnots);
   bool warmGuess(const PlannerState& state, double* x) const noexcept;
-  void fillPlan(const double* x, const PlannerState& state, const PlannerTask& task, bool lip_accelerations) noexcept;
+  void fillPlan(const double* x, const PlannerState& state, const PlannerTask& task, bool lipAccelerations) noexcept;
   void fallback(PlanStatus status, const PlannerState& state, const PlannerTask& task) noexcept;
   static PlannerState sanitized(PlannerState s, const PlannerTask& t, const PlannerBounds& b) noexcept;
   static PlannerTask sanitized(PlannerTask t, const PlannerBounds& b) noexcept;
 
   static double objectiveCallback(unsigned n, const double* x, double* grad, void* data) {
     auto* self = static_cast<RomPlanner*>(data);
-    const double scale = self->opt_.solver.objective_scale;
+    const double scale = self->opt_.solver.objectiveScale;
     const double f = self->nlp_.objective(x, grad);
     if (grad)
       for (unsigned i = 0; i < n; ++i) grad[i] *= scale;
@@ -78,11 +78,11 @@ class RomPlanner {
   PlannerOptions opt_;
   HybridRomNlp<A> nlp_;
   std::vector<Solver> solvers_;  // indexed by the first mode's knot count
-  std::vector<double> fallback_x_;
-  std::vector<double>* x_current_ = &fallback_x_;
+  std::vector<double> fallbackX_;
+  std::vector<double>* xCurrent_ = &fallbackX_;
   Theta theta_ = Theta::Zero();
   Plan plan_, previous_;
-  bool have_previous_ = false;
+  bool havePrevious_ = false;
 };
 
 ROMRL_EXTERN_TEMPLATE(class RomPlanner<LipMonomial2>)

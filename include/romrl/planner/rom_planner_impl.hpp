@@ -14,28 +14,28 @@ namespace romrl {
 template <class A>
 RomPlanner<A>::RomPlanner(Rom rom, PlannerOptions options)
     : rom_(std::move(rom)), opt_(options), nlp_(rom_, opt_) {
-  const int n = std::max(1, opt_.n_step);
-  const int K = std::max(2, opt_.knots_per_mode);
+  const int n = std::max(1, opt_.nStep);
+  const int K = std::max(2, opt_.knotsPerMode);
   PlanMode proto;
   proto.z.assign(K, Vector6d::Zero());
   proto.ydd.assign(K, Eigen::Vector3d::Zero());
   plan_.modes.assign(n, proto);
-  plan_.footsteps_world.assign(n, Eigen::Vector3d::Zero());
-  plan_.footsteps_local.assign(n, Eigen::Vector2d::Zero());
+  plan_.footstepsWorld.assign(n, Eigen::Vector3d::Zero());
+  plan_.footstepsLocal.assign(n, Eigen::Vector2d::Zero());
   previous_ = plan_;
   solvers_.resize(K + 1);
-  fallback_x_.assign(1 + 6 * n * (K - 1) + 2 * n, 0.0);
+  fallbackX_.assign(1 + 6 * n * (K - 1) + 2 * n, 0.0);
 }
 
 template <class A>
-typename RomPlanner<A>::Solver* RomPlanner<A>::solverFor(int first_mode_knots) {
-  Solver& s = solvers_[first_mode_knots];
+typename RomPlanner<A>::Solver* RomPlanner<A>::solverFor(int firstModeKnots) {
+  Solver& s = solvers_[firstModeKnots];
   if (!s.opt) {
     // Built once per first-mode knot count (the only thing that changes the NLP's size).
     const unsigned n = static_cast<unsigned>(nlp_.numVariables());
     s.opt = std::make_unique<nlopt::opt>(nlopt::LD_SLSQP, n);
     s.opt->set_min_objective(&RomPlanner::objectiveCallback, this);
-    const double tol = opt_.solver.constraint_tolerance;
+    const double tol = opt_.solver.constraintTolerance;
     s.opt->add_equality_mconstraint(&RomPlanner::equalityCallback, this,
                                     std::vector<double>(nlp_.numEqualities(), tol));
     s.opt->add_inequality_mconstraint(&RomPlanner::inequalityCallback, this,
@@ -49,12 +49,12 @@ template <class A>
 PlannerTask RomPlanner<A>::sanitized(PlannerTask t, const PlannerBounds& b) noexcept {
   const PlannerTask d{};
   auto fix = [](double v, double def) { return std::isfinite(v) ? v : def; };
-  t.stride_length = fix(t.stride_length, d.stride_length);
-  t.turning_rate = fix(t.turning_rate, d.turning_rate);
-  t.ground_incline = std::clamp(fix(t.ground_incline, d.ground_incline), -1.0, 1.0);
-  t.yaw_offset = fix(t.yaw_offset, d.yaw_offset);
-  t.step_duration = (std::isfinite(t.step_duration) && t.step_duration > 0.0) ? t.step_duration : d.step_duration;
-  t.com_height = std::clamp(fix(t.com_height, d.com_height), b.z_min, b.z_max);
+  t.strideLength = fix(t.strideLength, d.strideLength);
+  t.turningRate = fix(t.turningRate, d.turningRate);
+  t.groundIncline = std::clamp(fix(t.groundIncline, d.groundIncline), -1.0, 1.0);
+  t.yawOffset = fix(t.yawOffset, d.yawOffset);
+  t.stepDuration = (std::isfinite(t.stepDuration) && t.stepDuration > 0.0) ? t.stepDuration : d.stepDuration;
+  t.comHeight = std::clamp(fix(t.comHeight, d.comHeight), b.zMin, b.zMax);
   return t;
 }
 
@@ -63,28 +63,28 @@ PlannerState RomPlanner<A>::sanitized(PlannerState s, const PlannerTask& t, cons
   auto fix = [](double v, double def) { return std::isfinite(v) ? v : def; };
   s.time = fix(s.time, 0.0);
   s.phase = std::clamp(fix(s.phase, 0.0), 0.0, 0.999);
-  s.y = s.y.allFinite() ? Eigen::Vector3d(s.y) : Eigen::Vector3d(0.0, -0.1, t.com_height);
+  s.y = s.y.allFinite() ? Eigen::Vector3d(s.y) : Eigen::Vector3d(0.0, -0.1, t.comHeight);
   s.y.x() = std::clamp(s.y.x(), -b.xy, b.xy);
   s.y.y() = std::clamp(s.y.y(), -b.xy, b.xy);
   s.ydot = s.ydot.allFinite() ? Eigen::Vector3d(s.ydot.cwiseMax(-b.velocity).cwiseMin(b.velocity))
                               : Eigen::Vector3d::Zero();
-  if (!s.stance_foot_world.allFinite()) s.stance_foot_world.setZero();
-  s.pelvis_yaw = fix(s.pelvis_yaw, 0.0);
-  if (!s.first_footstep_world.allFinite()) s.first_footstep_fixed = false;
+  if (!s.stanceFootWorld.allFinite()) s.stanceFootWorld.setZero();
+  s.pelvisYaw = fix(s.pelvisYaw, 0.0);
+  if (!s.firstFootstepWorld.allFinite()) s.firstFootstepFixed = false;
   return s;
 }
 
 template <class A>
 void RomPlanner<A>::fillPlan(const double* x, const PlannerState& state, const PlannerTask& task,
-                             bool lip_accelerations) noexcept {
+                             bool lipAccelerations) noexcept {
   Plan& p = plan_;
-  p.n_modes = nlp_.numModes();
-  p.ground_slope = -std::tan(task.ground_incline);
-  const double omega2 = kStandardGravity / task.com_height;
-  Eigen::Vector3d foot = state.stance_foot_world;
+  p.nModes = nlp_.numModes();
+  p.groundSlope = -std::tan(task.groundIncline);
+  const double omega2 = kStandardGravity / task.comHeight;
+  Eigen::Vector3d foot = state.stanceFootWorld;
   double t0 = state.time;
   Vector6d z;
-  for (int i = 0; i < p.n_modes; ++i) {
+  for (int i = 0; i < p.nModes; ++i) {
     PlanMode& m = p.modes[i];
     m.t0 = t0;
     m.dt = nlp_.modeDt(i);
@@ -92,22 +92,22 @@ void RomPlanner<A>::fillPlan(const double* x, const PlannerState& state, const P
     m.tau0 = nlp_.knot(nlp_.modeFirstKnot(i)).tau;
     m.stance = nlp_.modeStance(i);
     m.yaw = nlp_.modeYaw(i);
-    m.foot_world = foot;
+    m.footWorld = foot;
     for (int j = 0; j < m.knots; ++j) {
       const int k = nlp_.modeFirstKnot(i) + j;
       nlp_.knotState(x, k, z);
       m.z[j] = z;
-      m.ydd[j] = lip_accelerations ? Eigen::Vector3d(omega2 * z[0], omega2 * z[1], 0.0) : nlp_.knotAcceleration(k, z);
+      m.ydd[j] = lipAccelerations ? Eigen::Vector3d(omega2 * z[0], omega2 * z[1], 0.0) : nlp_.knotAcceleration(k, z);
     }
     const Eigen::Vector2d pl(x[nlp_.footVar(i)], x[nlp_.footVar(i) + 1]);
-    p.footsteps_local[i] = pl;
+    p.footstepsLocal[i] = pl;
     const Eigen::Matrix3d R = Eigen::AngleAxisd(m.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-    const Eigen::Vector3d step = R * Eigen::Vector3d(pl.x(), stanceSign(m.stance) * pl.y(), p.ground_slope * pl.x());
+    const Eigen::Vector3d step = R * Eigen::Vector3d(pl.x(), lateralSign(m.stance) * pl.y(), p.groundSlope * pl.x());
     foot += step;
-    p.footsteps_world[i] = foot;
+    p.footstepsWorld[i] = foot;
     t0 += nlp_.modeDuration(i);
   }
-  nlp_.knotState(x, nlp_.virtualKnot(), p.final_state);
+  nlp_.knotState(x, nlp_.virtualKnot(), p.finalState);
 }
 
 template <class A>
@@ -123,12 +123,12 @@ void RomPlanner<A>::fallback(PlanStatus status, const PlannerState& state, const
     ok = nlp_.configure(s, t, theta_);
   }
   if (!ok) {  // the options themselves are invalid: nothing to plan with
-    plan_.n_modes = 0;
+    plan_.nModes = 0;
     return;
   }
-  nlp_.heuristicGuess(fallback_x_.data());
-  x_current_ = &fallback_x_;
-  fillPlan(fallback_x_.data(), s, t, /*lip_accelerations=*/true);
+  nlp_.heuristicGuess(fallbackX_.data());
+  xCurrent_ = &fallbackX_;
+  fillPlan(fallbackX_.data(), s, t, /*lipAccelerations=*/true);
 }
 
 template <class A>
@@ -137,14 +137,14 @@ const Plan& RomPlanner<A>::heuristicPlan(const PlannerState& state, const Planne
   plan_.stats = SolveStats{};
   if constexpr (requires { Rom::lipTheta(); }) theta_ = Rom::lipTheta();
   fallback(PlanStatus::Heuristic, state, task);
-  plan_.stats.solve_seconds = total.seconds();
+  plan_.stats.solveSeconds = total.seconds();
   return plan_;
 }
 
 template <class A>
 bool RomPlanner<A>::warmGuess(const PlannerState& state, double* x) const noexcept {
   const Plan& old = previous_;
-  if (!have_previous_ || !old.usable()) return false;
+  if (!havePrevious_ || !old.usable()) return false;
   if (state.time < old.startTime() || state.time >= old.endTime()) return false;
   const int m = old.modeAt(state.time);
   if (old.modes[m].stance != state.stance) return false;
@@ -153,34 +153,34 @@ bool RomPlanner<A>::warmGuess(const PlannerState& state, double* x) const noexce
   // touchdowns where it has them.
   const int n = nlp_.numModes();
   auto frameR = [](double yaw) { return Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix(); };
-  Eigen::Vector3d foot_new = state.stance_foot_world;
-  double t_mode = state.time;
+  Eigen::Vector3d footNew = state.stanceFootWorld;
+  double tMode = state.time;
   Eigen::Vector3d y, yd, ydd;
   for (int j = 0; j < n; ++j) {
     const int om = m + j;
     const double yaw = nlp_.modeYaw(j);
-    const double sgn = stanceSign(nlp_.modeStance(j));
+    const double sgn = lateralSign(nlp_.modeStance(j));
     const Eigen::Matrix3d RT = frameR(yaw).transpose();
     auto toLocal = [&](const Eigen::Vector3d& w) {
       Eigen::Vector3d v = RT * w;
       v.y() *= sgn;
       return v;
     };
-    if (om < old.n_modes) {
+    if (om < old.nModes) {
       const PlanMode& pm = old.modes[om];
       const Eigen::Matrix3d Ro = frameR(pm.yaw);
-      const double so = stanceSign(pm.stance);
+      const double so = lateralSign(pm.stance);
       const int first = nlp_.modeFirstKnot(j);
-      const double tau_first = nlp_.knot(first).tau;
+      const double tauFirst = nlp_.knot(first).tau;
       for (int i = 0; i < nlp_.modeKnots(j); ++i) {
         const KnotInfo& kn = nlp_.knot(first + i);
-        const double t = t_mode + (kn.tau - tau_first);
+        const double t = tMode + (kn.tau - tauFirst);
         if (t > pm.tEnd() + 1e-9 || kn.kind == KnotKind::Reset) continue;
         sampleMode(pm, t, y, yd, ydd);
         y.y() *= so;
         yd.y() *= so;
-        const Eigen::Vector3d c = pm.foot_world + Ro * y, cd = Ro * yd;
-        const Eigen::Vector3d yl = toLocal(c - foot_new), ydl = toLocal(cd);
+        const Eigen::Vector3d c = pm.footWorld + Ro * y, cd = Ro * yd;
+        const Eigen::Vector3d yl = toLocal(c - footNew), ydl = toLocal(cd);
         if (kn.kind == KnotKind::Initial) {
           x[kn.var] = ydl.z();
         } else {
@@ -191,18 +191,18 @@ bool RomPlanner<A>::warmGuess(const PlannerState& state, double* x) const noexce
         }
       }
       // Footstep: the old touchdown, seen from this mode's frame.
-      const Eigen::Vector3d next = old.footsteps_world[om];
-      const Eigen::Vector3d pl = toLocal(next - foot_new);
+      const Eigen::Vector3d next = old.footstepsWorld[om];
+      const Eigen::Vector3d pl = toLocal(next - footNew);
       x[nlp_.footVar(j)] = pl.x();
       x[nlp_.footVar(j) + 1] = pl.y();
-      foot_new = next;
+      footNew = next;
     } else {
       // Beyond the old horizon: keep the heuristic values already in x for this mode and
       // place the next frame where the heuristic footstep puts it.
       const Eigen::Vector2d pl(x[nlp_.footVar(j)], x[nlp_.footVar(j) + 1]);
-      foot_new += frameR(yaw) * Eigen::Vector3d(pl.x(), sgn * pl.y(), 0.0);
+      footNew += frameR(yaw) * Eigen::Vector3d(pl.x(), sgn * pl.y(), 0.0);
     }
-    t_mode += nlp_.modeDuration(j);
+    tMode += nlp_.modeDuration(j);
   }
   const auto& lb = nlp_.lowerBounds();
   const auto& ub = nlp_.upperBounds();
@@ -219,7 +219,7 @@ const Plan& RomPlanner<A>::plan(const PlannerState& state, const PlannerTask& ta
   const Stopwatch total;
   plan_.stats = SolveStats{};
   auto finish = [&]() -> const Plan& {
-    plan_.stats.solve_seconds = total.seconds();
+    plan_.stats.solveSeconds = total.seconds();
     return plan_;
   };
   try {
@@ -246,16 +246,16 @@ const Plan& RomPlanner<A>::plan(const PlannerState& state, const PlannerTask& ta
     Solver* solver = solverFor(nlp_.modeKnots(0));
     std::vector<double>& x = solver->x;
     nlp_.heuristicGuess(x.data());
-    st.warm_started = opt_.solver.warm_start && warmGuess(state, x.data());
-    if (!st.warm_started) nlp_.heuristicGuess(x.data());
+    st.warmStarted = opt_.solver.warmStart && warmGuess(state, x.data());
+    if (!st.warmStarted) nlp_.heuristicGuess(x.data());
 
     nlopt::opt& o = *solver->opt;
     o.set_lower_bounds(nlp_.lowerBounds());
     o.set_upper_bounds(nlp_.upperBounds());
-    o.set_maxtime(opt_.solver.time_limit);
-    o.set_maxeval(opt_.solver.max_evaluations);
-    o.set_ftol_rel(opt_.solver.ftol_rel);
-    o.set_xtol_rel(opt_.solver.xtol_rel);
+    o.set_maxtime(opt_.solver.timeLimit);
+    o.set_maxeval(opt_.solver.maxEvaluations);
+    o.set_ftol_rel(opt_.solver.ftolRel);
+    o.set_xtol_rel(opt_.solver.xtolRel);
 
     PlanStatus status = PlanStatus::Solved;
     bool converged = false;
@@ -273,9 +273,9 @@ const Plan& RomPlanner<A>::plan(const PlannerState& state, const PlannerTask& ta
     } catch (...) {  // forced_stop, std::runtime_error (NLopt failure), bad_alloc, invalid_argument, …
       status = PlanStatus::SolverFailure;
     }
-    st.nlopt_seconds = solve.seconds();
+    st.nloptSeconds = solve.seconds();
     st.evaluations = nlp_.evaluations();
-    st.callback_seconds = nlp_.callbackSeconds();
+    st.callbackSeconds = nlp_.callbackSeconds();
 
     bool finite = true;
     for (double v : x) finite = finite && std::isfinite(v);
@@ -287,27 +287,27 @@ const Plan& RomPlanner<A>::plan(const PlannerState& state, const PlannerTask& ta
       plan_.stats = keep;
       return finish();
     }
-    if (status != PlanStatus::SolverFailure && violation > opt_.solver.acceptable_violation)
+    if (status != PlanStatus::SolverFailure && violation > opt_.solver.acceptableViolation)
       status = converged ? PlanStatus::Infeasible : status;
-    const bool keep_solution =
+    const bool keepSolution =
         status != PlanStatus::SolverFailure && status != PlanStatus::Infeasible &&
-        violation <= opt_.solver.acceptable_violation;
-    if (!keep_solution) {
+        violation <= opt_.solver.acceptableViolation;
+    if (!keepSolution) {
       const SolveStats keep = st;
       fallback(status, state, task);
       plan_.stats = keep;
-      plan_.stats.max_violation = violation;
+      plan_.stats.maxViolation = violation;
       plan_.stats.cost = cost;
       return finish();
     }
-    st.max_violation = violation;
+    st.maxViolation = violation;
     st.cost = cost;
-    x_current_ = &x;
-    fillPlan(x.data(), state, task, /*lip_accelerations=*/false);
+    xCurrent_ = &x;
+    fillPlan(x.data(), state, task, /*lipAccelerations=*/false);
     plan_.status = status;
     plan_.fallback = false;
     previous_ = plan_;
-    have_previous_ = true;
+    havePrevious_ = true;
     return finish();
   } catch (...) {
     // Nothing above is expected to throw (first-use allocation of a solver may); keep

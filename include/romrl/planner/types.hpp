@@ -14,37 +14,42 @@ using Matrix6d = Eigen::Matrix<double, 6, 6>;
 
 // The high-level command (the task γ).
 struct PlannerTask {
-  double stride_length = 0.0;   // m per step, along the heading
-  double turning_rate = 0.0;    // rad/s, positive = turning left (counter-clockwise)
-  double ground_incline = 0.0;  // rad, positive = walking downhill (the reference's sign)
-  double step_duration = 0.30;  // s, single-support duration of one step
-  double com_height = 0.80;     // m, desired CoM height above the stance contact point
-  double yaw_offset = 0.0;      // rad, extra heading change at the first touchdown (0 = none)
+  double strideLength = 0.0;    // m per step, along the heading
+  double turningRate = 0.0;     // rad/s, positive = turning left (counter-clockwise)
+  double groundIncline = 0.0;   // rad, positive = walking downhill (the reference's sign)
+  double stepDuration = 0.30;   // s, single-support duration of one step
+  double comHeight = 0.80;      // m, desired CoM height above the stance contact point
+  double yawOffset = 0.0;       // rad, extra heading change at the first touchdown (0 = none)
   // rad: the pelvis turned by this much from the walking direction (the turned-pelvis task
   // of the paper's §V-D). Only the pelvis-yaw regularization target moves; the ROM frame,
   // the footsteps and the stride follow the walking direction (WalkingController).
-  double pelvis_yaw_offset = 0.0;
+  double pelvisYawOffset = 0.0;
 
   // The steepest ground the walking stack accepts (the paper's evaluation grid reaches
-  // ±0.7 rad; its training grid ±0.6). Checked once, by validateTask() in env/.
+  // ±0.7 rad; its training grid ±0.6). The one test of it is inclineInRange(), used by
+  // validateTask() in env/ and by the walking controller; the programs' range checks
+  // read the constant.
   static constexpr double kMaxIncline = 0.7;
+  static bool inclineInRange(double incline) noexcept {
+    return std::isfinite(incline) && std::abs(incline) <= kMaxIncline;
+  }
 };
 
 // What the planner is given each time it runs.
 struct PlannerState {
   double time = 0.0;   // s, absolute (aligns warm starts and the output trajectory)
   double phase = 0.0;  // ∈ [0, 1): elapsed fraction of the current stance mode
-  Stance stance = Stance::Left;
+  Side stance = Side::Left;
   // The ROM state as the embedding gives it: CoM − stance contact point in the pelvis-yaw
   // frame, mirrored for right stance (always "as left stance").
   Eigen::Vector3d y = Eigen::Vector3d(0.0, -0.1, 0.8);
   Eigen::Vector3d ydot = Eigen::Vector3d::Zero();
-  Eigen::Vector3d stance_foot_world = Eigen::Vector3d::Zero();  // contact point, world
-  double pelvis_yaw = 0.0;                                      // rad, world
+  Eigen::Vector3d stanceFootWorld = Eigen::Vector3d::Zero();    // contact point, world
+  double pelvisYaw = 0.0;                                       // rad, world
   // In the double support that ends a mode the next stance foot is already down: the
   // first footstep is then fixed to it instead of being planned.
-  bool first_footstep_fixed = false;
-  Eigen::Vector3d first_footstep_world = Eigen::Vector3d::Zero();  // its contact point, world
+  bool firstFootstepFixed = false;
+  Eigen::Vector3d firstFootstepWorld = Eigen::Vector3d::Zero();    // its contact point, world
 };
 
 struct PlannerWeights {
@@ -54,46 +59,46 @@ struct PlannerWeights {
   double slack = 1.0;            // ε² of the initial ż relaxation
   double position = 0.1;         // ‖(x, y) − p_des‖² at the start of each mode after the first
   double velocity = 0.1;         // ‖(ẋ, ẏ) − v_des‖² at the same knots
-  double predicted_velocity = 0.1;  // ‖v_LIP(one step past the horizon) − v_des‖²
+  double predictedVelocity = 0.1;   // ‖v_LIP(one step past the horizon) − v_des‖²
   // The same LIP prediction from the start of every mode after the first (romrl's
   // addition, on by default; 0 = the reference's cost set). Without it a 2-step horizon leaves the
   // second mode's motion to no cost: its start velocity is fixed by the first mode, and
   // the last footstep alone meets the end-of-horizon prediction.
-  double intermediate_predicted_velocity = 0.1;
-  double lateral_velocity_offset = 0.15;  // m/s, ẏ of v_des at the start of a mode
+  double intermediatePredictedVelocity = 0.1;
+  double lateralVelocityOffset = 0.15;    // m/s, ẏ of v_des at the start of a mode
 };
 
 struct PlannerBounds {
   double xy = 2.0;                       // |x|, |y| of the ROM state
-  double z_min = 0.5, z_max = 1.1;       // ROM height
+  double zMin = 0.5, zMax = 1.1;         // ROM height
   double velocity = 10.0;                // |ẋ|, |ẏ|, |ż|
-  double region_x = 0.6;                 // step region |x| (CoM vs stance foot)
-  double region_y_min = -0.5, region_y_max = -0.02;  // step region y (left-stance frame)
-  double footstep_x = 0.8;               // |p_x|
-  double footstep_y_min = -0.8, footstep_y_max = -0.02;  // p_y (left-stance frame)
-  double max_desired_step_length = 0.5;  // clamp of the desired stride in the targets
+  double regionX = 0.6;                  // step region |x| (CoM vs stance foot)
+  double regionYMin = -0.5, regionYMax = -0.02;      // step region y (left-stance frame)
+  double footstepX = 0.8;                // |p_x|
+  double footstepYMin = -0.8, footstepYMax = -0.02;      // p_y (left-stance frame)
+  double maxDesiredStepLength = 0.5;     // clamp of the desired stride in the targets
 };
 
 struct SolverSettings {
-  double time_limit = 0.04;       // s (NLopt maxtime); the policy runs at 20 Hz
-  int max_evaluations = 400;      // NLopt maxeval (SLSQP: one evaluation per line-search step)
-  double ftol_rel = 1e-7;
-  double xtol_rel = 1e-5;
-  double constraint_tolerance = 1e-7;   // handed to NLopt per constraint
-  double acceptable_violation = 1e-4;   // a stopped solve below this is kept (reference feas_tol)
-  bool warm_start = true;
+  double timeLimit = 0.04;        // s (NLopt maxtime); the policy runs at 20 Hz
+  int maxEvaluations = 400;       // NLopt maxeval (SLSQP: one evaluation per line-search step)
+  double ftolRel = 1e-7;
+  double xtolRel = 1e-5;
+  double constraintTolerance = 1e-7;    // handed to NLopt per constraint
+  double acceptableViolation = 1e-4;    // a stopped solve below this is kept (reference feas_tol)
+  bool warmStart = true;
   // SLSQP starts its quasi-Newton Hessian at the identity, so the objective's scale
   // matters: the costs are small (weights 1e-6 … 0.1) next to the collocation residuals.
-  double objective_scale = 1.0;
+  double objectiveScale = 1.0;
 };
 
 struct PlannerOptions {
-  int n_step = 2;          // modes (steps) in the horizon
-  int knots_per_mode = 4;  // knots per full mode; the first mode keeps K − ⌊(K−1)·phase⌋
-  double double_support = 0.10;  // s; a mode lasts step_duration + double_support
-  bool constant_rom_vel_during_double_support = true;
-  double double_support_accel_factor = 0.1;  // multiplies ẍ, ÿ at double-support knots
-  double prediction_gravity = 9.81;  // ω = √(g/z_des) of the LIP velocity prediction (reference value)
+  int nStep = 2;           // modes (steps) in the horizon
+  int knotsPerMode = 4;    // knots per full mode; the first mode keeps K − ⌊(K−1)·phase⌋
+  double doubleSupport = 0.10;   // s; a mode lasts stepDuration + doubleSupport
+  bool constantRomVelDuringDoubleSupport = true;
+  double doubleSupportAccelFactor = 0.1;     // multiplies ẍ, ÿ at double-support knots
+  double predictionGravity = 9.81;   // ω = √(g/z_des) of the LIP velocity prediction (reference value)
   PlannerWeights weights{};
   PlannerBounds bounds{};
   SolverSettings solver{};
@@ -102,12 +107,12 @@ struct PlannerOptions {
   // and its weights.
   static PlannerOptions fixedSpring() {
     PlannerOptions o;
-    o.double_support = 0.0;
-    o.constant_rom_vel_during_double_support = false;
+    o.doubleSupport = 0.0;
+    o.constantRomVelDuringDoubleSupport = false;
     o.weights.velocity = 0.4;
-    o.weights.predicted_velocity = 0.4;
-    o.weights.intermediate_predicted_velocity = 0.4;
-    o.weights.lateral_velocity_offset = 0.2;
+    o.weights.predictedVelocity = 0.4;
+    o.weights.intermediatePredictedVelocity = 0.4;
+    o.weights.lateralVelocityOffset = 0.2;
     return o;
   }
 };
@@ -117,7 +122,7 @@ enum class PlanStatus {
   RoundoffLimited,  // NLopt stopped on round-off at an acceptable point (plan kept)
   TimeLimit,        // the time limit stopped it (plan kept if acceptable, else fallback)
   IterationLimit,   // the evaluation cap stopped it (same rule)
-  Infeasible,       // stopped with constraint violation above acceptable_violation → fallback
+  Infeasible,       // stopped with constraint violation above acceptableViolation → fallback
   InvalidTheta,     // θ has the wrong size, NaN/inf or absurdly large entries → fallback
   InvalidInput,     // non-finite or out-of-range state/task/options → fallback
   SolverFailure,    // NLopt failed or threw, or produced non-finite values → fallback
@@ -143,18 +148,18 @@ constexpr const char* toString(PlanStatus s) noexcept {
 struct SolveStats {
   int evaluations = 0;          // objective evaluations by SLSQP (≈ iterations + line-search steps)
   int variables = 0, equalities = 0, inequalities = 0;
-  double solve_seconds = 0.0;     // whole plan() call
-  double nlopt_seconds = 0.0;     // inside nlopt::opt::optimize (callbacks included)
-  double callback_seconds = 0.0;  // inside romrl's objective and constraint callbacks
-  double max_violation = 0.0;     // of the returned plan's NLP (bounds included)
+  double solveSeconds = 0.0;      // whole plan() call
+  double nloptSeconds = 0.0;      // inside nlopt::opt::optimize (callbacks included)
+  double callbackSeconds = 0.0;   // inside romrl's objective and constraint callbacks
+  double maxViolation = 0.0;      // of the returned plan's NLP (bounds included)
   double cost = 0.0;
-  bool warm_started = false;
+  bool warmStarted = false;
 };
 
 // One evaluation of the planned ROM trajectory.
 struct RomSample {
   int mode = 0;
-  Stance stance = Stance::Left;
+  Side stance = Side::Left;
   Eigen::Vector3d y = Eigen::Vector3d::Zero(), ydot = Eigen::Vector3d::Zero(), yddot = Eigen::Vector3d::Zero();
 };
 
@@ -171,8 +176,8 @@ struct PlanMode {
   double dt = 0.0;        // knot spacing
   double tau0 = 0.0;      // time since the mode's touchdown at the first knot (phase·T for mode 0)
   int knots = 0;
-  Stance stance = Stance::Left;
-  Eigen::Vector3d foot_world = Eigen::Vector3d::Zero();
+  Side stance = Side::Left;
+  Eigen::Vector3d footWorld = Eigen::Vector3d::Zero();
   double yaw = 0.0;
   std::vector<Vector6d> z;  // knots × [y; ẏ] (capacity preallocated)
   std::vector<Eigen::Vector3d> ydd;  // ROM accelerations at the knots (as planned)
@@ -186,16 +191,16 @@ class Plan {
   PlanStatus status = PlanStatus::InvalidInput;
   bool fallback = true;  // true: a heuristic LIP plan, not an NLP solution
   SolveStats stats{};
-  int n_modes = 0;
+  int nModes = 0;
   std::vector<PlanMode> modes;
-  std::vector<Eigen::Vector3d> footsteps_world;  // touchdown contact points, one per mode
-  std::vector<Eigen::Vector2d> footsteps_local;  // the same, relative to each mode's stance foot, in its frame
-  Vector6d final_state = Vector6d::Zero();       // post-impact state after the last touchdown
-  double ground_slope = 0.0;                     // dz/dx along the heading (−tan(incline))
+  std::vector<Eigen::Vector3d> footstepsWorld;   // touchdown contact points, one per mode
+  std::vector<Eigen::Vector2d> footstepsLocal;   // the same, relative to each mode's stance foot, in its frame
+  Vector6d finalState = Vector6d::Zero();        // post-impact state after the last touchdown
+  double groundSlope = 0.0;                      // dz/dx along the heading (−tan(incline))
 
-  bool usable() const noexcept { return n_modes > 0; }
-  double startTime() const noexcept { return n_modes ? modes[0].t0 : 0.0; }
-  double endTime() const noexcept { return n_modes ? modes[n_modes - 1].tEnd() : 0.0; }
+  bool usable() const noexcept { return nModes > 0; }
+  double startTime() const noexcept { return nModes ? modes[0].t0 : 0.0; }
+  double endTime() const noexcept { return nModes ? modes[nModes - 1].tEnd() : 0.0; }
   // Index of the mode that contains t (clamped to the horizon).
   int modeAt(double t) const noexcept;
   // ROM trajectory in the frame of the mode containing t (the OSC's target), with the
@@ -203,7 +208,7 @@ class Plan {
   RomSample rom(double t) const noexcept;
   // The same, as world-frame CoM position, velocity, acceleration.
   WorldSample comWorld(double t) const noexcept;
-  const Eigen::Vector3d& footstepWorld(int i) const { return footsteps_world[i]; }
+  const Eigen::Vector3d& footstepWorld(int i) const { return footstepsWorld[i]; }
 };
 
 // The policy interface the closed loop is templated on.

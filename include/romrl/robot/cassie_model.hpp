@@ -31,7 +31,9 @@
 #include <string_view>
 #include <vector>
 
+#include "romrl/core/assert.hpp"
 #include "romrl/core/explicit_instantiation.hpp"
+#include "romrl/core/side.hpp"
 #include "romrl/robot/cassie_constants.hpp"
 #include "romrl/robot/robot_model.hpp"
 #include "romrl/robot/urdf_error.hpp"
@@ -57,12 +59,14 @@ concept CassieVariant = requires {
   { V::kSprings } -> std::convertible_to<bool>;
 };
 
+namespace testing {
+struct CassieReference;  // robot/testing/cassie_reference.hpp
+}  // namespace testing
+
 namespace detail {
 struct CassieSystem;     // the Simbody system (shared, immutable after construction)
 struct CassieWorkspace;  // a Simbody State plus per-state caches
 }  // namespace detail
-
-enum class Side { Left = 0, Right = 1 };
 
 // A closed kinematic loop's rod: a point of body A kept at `length` from a point of body B
 // (points in the bodies' frames; bodies as in pointPosition).
@@ -123,12 +127,12 @@ class CassieModel {
   const std::string& actuatorName(int i) const;
   int actuatorVelocityIndex(int actuator) const;     // v index the motor drives
   int pelvisBody() const { return pelvis_; }
-  int toeBody(Side s) const { return toe_[static_cast<int>(s)]; }
+  int toeBody(Side s) const { return toe_[sideIndex(s)]; }
   static Eigen::Vector3d toeFront() { return {cassie::kToeFront[0], cassie::kToeFront[1], cassie::kToeFront[2]}; }
   static Eigen::Vector3d toeRear() { return {cassie::kToeRear[0], cassie::kToeRear[1], cassie::kToeRear[2]}; }
   static Eigen::Vector3d toeMid() { return {cassie::kToeMid[0], cassie::kToeMid[1], cassie::kToeMid[2]}; }
   // The leg's achilles rod (the four-bar closure): thigh point, heel-spring point, length.
-  const RodAttachment& achillesRod(Side s) const { return rods_[static_cast<int>(s)]; }
+  const RodAttachment& achillesRod(Side s) const { return rods_[sideIndex(s)]; }
 
   // ---- constant properties (nv- or nu-sized) --------------------------------------
   double totalMass() const;
@@ -158,10 +162,6 @@ class CassieModel {
   // every query are those after setState.
   void setStateLazy(Data& data, const Eigen::Ref<const Eigen::VectorXd>& q,
                     const Eigen::Ref<const Eigen::VectorXd>& v) const;
-  // As setState, reading Simbody's caches through one accessor call per body and
-  // realizing both stages at once: the reference the fast paths are tested against.
-  void setStateReference(Data& data, const Eigen::Ref<const Eigen::VectorXd>& q,
-                         const Eigen::Ref<const Eigen::VectorXd>& v) const;
   const Eigen::VectorXd& q(const Data& data) const;
   const Eigen::VectorXd& v(const Data& data) const;
 
@@ -195,13 +195,19 @@ class CassieModel {
   double kineticEnergy(Data& data) const;    // ½ vᵀ M v (reflected inertia included)
   double potentialEnergy(Data& data) const;  // gravity (zero at z = 0) + springs
 
-  // The Simbody-computed rigid-body mass matrix without reflected inertia (for tests
-  // and benchmarks; the fast path is massMatrix()).
+ private:
+  // Simbody's own paths, which the fast ones are tested against; reached through
+  // romrl/robot/testing/cassie_reference.hpp (tests and benchmarks only).
+  friend struct testing::CassieReference;
+  void setStateReference(Data& data, const Eigen::Ref<const Eigen::VectorXd>& q,
+                         const Eigen::Ref<const Eigen::VectorXd>& v) const;
   void simbodyMassMatrix(Data& data, Eigen::Ref<Eigen::MatrixXd> M) const;
-  // h from Simbody's inverse dynamics (allocates; the fast path is biasForces()).
   void simbodyBiasForces(Data& data, Eigen::Ref<Eigen::VectorXd> h) const;
 
- private:
+  // The pieces of the constructor, in order.
+  static std::shared_ptr<detail::CassieSystem> buildSystem(const std::string& urdfPath);
+  void locateBodies(detail::CassieSystem& sys, const std::string& urdfPath);
+  void setJointParameters(detail::CassieSystem& sys, const std::string& urdfPath);
   void storeState(detail::CassieWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q,
                   const Eigen::Ref<const Eigen::VectorXd>& v) const;
   // From Simbody's position / velocity stage; `arrays`: read its caches as one array each

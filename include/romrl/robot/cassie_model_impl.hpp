@@ -104,8 +104,27 @@ std::string CassieModel<V>::defaultUrdfPath() {
 #endif
 }
 
+namespace detail {
+// The index of a link or joint the Cassie model needs; throws UrdfError naming it if absent.
+inline int requireInUrdf(const std::string& urdfPath, const char* kind, int idx, std::string_view name) {
+  if (idx < 0) throw UrdfError(urdfPath, std::string(kind) + " [" + std::string(name) + "]", "missing (needed by the Cassie model)");
+  return idx;
+}
+}  // namespace detail
+
 template <class V>
 CassieModel<V>::CassieModel(const std::string& urdfPath) {
+  auto sys = buildSystem(urdfPath);
+  sys_ = sys;
+  locateBodies(*sys, urdfPath);
+  setJointParameters(*sys, urdfPath);
+}
+
+// The Simbody system of the URDF (spring joints welded for the fixed-spring variant) and
+// the per-body tables the model's own kinematics read: ancestors, axes, inertias, and the
+// q/v names. Throws UrdfError when the file is not a Cassie of this variant.
+template <class V>
+std::shared_ptr<detail::CassieSystem> CassieModel<V>::buildSystem(const std::string& urdfPath) {
   auto sys = std::make_shared<detail::CassieSystem>();
   std::set<std::string> weld;
   if (!V::kSprings)
@@ -124,10 +143,6 @@ CassieModel<V>::CassieModel(const std::string& urdfPath) {
     throw UrdfError(urdfPath, "", std::string("not a Cassie: the ") + V::kName + " model needs nq=" +
                                       std::to_string(kNq) + ", nv=" + std::to_string(kNv) + " but the file gives nq=" +
                                       std::to_string(sys->nq) + ", nv=" + std::to_string(sys->nv));
-  auto need = [&](const char* kind, int idx, std::string_view name) {
-    if (idx < 0) throw UrdfError(urdfPath, std::string(kind) + " [" + std::string(name) + "]", "missing (needed by the Cassie model)");
-    return idx;
-  };
   sys->qNames.assign(static_cast<std::size_t>(sys->nq), "");
   sys->vNames.assign(static_cast<std::size_t>(sys->nv), "");
   for (int b = 0; b < sys->nb; ++b) {
@@ -162,21 +177,39 @@ CassieModel<V>::CassieModel(const std::string& urdfPath) {
     sys->linkR.push_back(detail::toEigen(l.X_BL.R()));
     sys->linkP.push_back(detail::toEigen(l.X_BL.p()));
   }
-  sys_ = sys;
+  return sys;
+}
+
+// The bodies the controller and the loop closures need: pelvis, toes, the achilles rods.
+template <class V>
+void CassieModel<V>::locateBodies(detail::CassieSystem& sys, const std::string& urdfPath) {
+  auto need = [&](const char* kind, int idx, std::string_view name) {
+    return detail::requireInUrdf(urdfPath, kind, idx, name);
+  };
   pelvis_ = need("link", bodyIndex("pelvis"), "pelvis");
   toe_[0] = need("link", bodyIndex("toe_left"), "toe_left");
   toe_[1] = need("link", bodyIndex("toe_right"), "toe_right");
   const char* thigh[] = {"thigh_left", "thigh_right"};
   const char* heel[] = {"heel_spring_left", "heel_spring_right"};
   for (int k = 0; k < 2; ++k) {
-    sys->rods[k].thighLink = need("link", bodyIndex(thigh[k]), thigh[k]);
-    sys->rods[k].heelLink = need("link", bodyIndex(heel[k]), heel[k]);
+    sys.rods[k].thighLink = need("link", bodyIndex(thigh[k]), thigh[k]);
+    sys.rods[k].heelLink = need("link", bodyIndex(heel[k]), heel[k]);
     const auto& pt = k == 0 ? cassie::kRodOnThighLeft : cassie::kRodOnThighRight;
-    sys->rods[k].pThigh = {pt[0], pt[1], pt[2]};
-    sys->rods[k].pHeel = {cassie::kRodOnHeelSpring[0], cassie::kRodOnHeelSpring[1], cassie::kRodOnHeelSpring[2]};
-    rods_[k] = {sys->rods[k].thighLink, sys->rods[k].pThigh, sys->rods[k].heelLink, sys->rods[k].pHeel,
+    sys.rods[k].pThigh = {pt[0], pt[1], pt[2]};
+    sys.rods[k].pHeel = {cassie::kRodOnHeelSpring[0], cassie::kRodOnHeelSpring[1], cassie::kRodOnHeelSpring[2]};
+    rods_[k] = {sys.rods[k].thighLink, sys.rods[k].pThigh, sys.rods[k].heelLink, sys.rods[k].pHeel,
                 cassie::kAchillesLength};
   }
+}
+
+// Joint limits and damping from the URDF; motors (reflected inertia, torque limits,
+// gears) and spring stiffnesses from cassie_constants.hpp.
+template <class V>
+void CassieModel<V>::setJointParameters(detail::CassieSystem& sys, const std::string& urdfPath) {
+  auto need = [&](const char* kind, int idx, std::string_view name) {
+    return detail::requireInUrdf(urdfPath, kind, idx, name);
+  };
+  const auto& tree = sys.tree;
   const double inf = std::numeric_limits<double>::infinity();
   armature_ = Eigen::VectorXd::Zero(kNv);
   stiffness_ = Eigen::VectorXd::Zero(kNv);
@@ -197,7 +230,7 @@ CassieModel<V>::CassieModel(const std::string& urdfPath) {
     const int ji = need("joint", tree.jointIndex(std::string(m.joint)), m.joint);
     const int u = tree.joints[static_cast<std::size_t>(ji)].u;
     actuatorV_.push_back(u);
-    sys->actNames.emplace_back(m.joint);
+    sys.actNames.emplace_back(m.joint);
     armature_[u] = m.reflectedInertia;
     torqueLimit_[i] = m.torqueLimit;
     gear_[i] = m.gear;
@@ -208,8 +241,8 @@ CassieModel<V>::CassieModel(const std::string& urdfPath) {
       const int u = tree.joints[static_cast<std::size_t>(ji)].u;
       const double k = name.starts_with("knee") ? cassie::kKneeSpringStiffness : cassie::kHeelSpringStiffness;
       stiffness_[u] = k;
-      sys->springV.push_back(u);
-      sys->springK.push_back(k);
+      sys.springV.push_back(u);
+      sys.springK.push_back(k);
     }
   }
 }
@@ -321,6 +354,8 @@ double CassieModel<V>::totalMass() const {
 }
 template <class V>
 void CassieModel<V>::actuationMatrix(Eigen::Ref<Eigen::MatrixXd> B) const {
+  ROMRL_ASSERT(B.rows() == kNv && B.cols() == kNu, "CassieModel: B must be nv × nu");
+
   B.setZero();
   for (int i = 0; i < kNu; ++i) B(actuatorV_[static_cast<std::size_t>(i)], i) = 1.0;
 }
@@ -333,6 +368,8 @@ Eigen::VectorXd CassieModel<V>::neutralConfiguration() const {
 template <class V>
 void CassieModel<V>::integrate(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& v,
                                double dt, Eigen::Ref<Eigen::VectorXd> qOut) const {
+  ROMRL_ASSERT(q.size() == kNq && v.size() == kNv && qOut.size() == kNq, "CassieModel::integrate: q, qOut need nq entries, v nv");
+
   // Joints: q̇ = v. Base (q 0..6 = quaternion, position; v 0..5 = ω, ṗ in the world).
   const Eigen::Vector3d w = v.template segment<3>(0) * dt;
   const double angle = w.norm();
@@ -392,6 +429,7 @@ void CassieModel<V>::setStateReference(Data& data, const Eigen::Ref<const Eigen:
 template <class V>
 void CassieModel<V>::storeState(detail::CassieWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q,
                                 const Eigen::Ref<const Eigen::VectorXd>& v) const {
+  ROMRL_ASSERT(q.size() == kNq && v.size() == kNv, "CassieModel: setState needs q with nq entries and v with nv");
   ws.q = q;
   ws.v = v;
   SimTK::Vector& sq = ws.state.updQ();
@@ -480,6 +518,8 @@ Eigen::Vector3d CassieModel<V>::comVelocity(Data& data) const {
 }
 template <class V>
 void CassieModel<V>::comJacobian(Data& data, Eigen::Ref<Eigen::MatrixXd> J) const {
+  ROMRL_ASSERT(J.rows() == 3 && J.cols() == kNv, "CassieModel: J must be 3 × nv");
+
   auto& ws = *data.ws_;
   const auto& s = *sys_;
   if (!ws.haveComJ) {
@@ -513,6 +553,8 @@ Eigen::Vector3d CassieModel<V>::comJdotV(Data& data) const {
 
 template <class V>
 Eigen::Vector3d CassieModel<V>::pointPosition(Data& data, int body, const Eigen::Vector3d& p) const {
+  ROMRL_ASSERT(body >= 0 && body < nBodies(), "CassieModel: body index out of range");
+
   const auto& ws = *data.ws_;
   const auto& s = *sys_;
   const auto i = static_cast<std::size_t>(body);
@@ -521,6 +563,8 @@ Eigen::Vector3d CassieModel<V>::pointPosition(Data& data, int body, const Eigen:
 }
 template <class V>
 Eigen::Vector3d CassieModel<V>::pointVelocity(Data& data, int body, const Eigen::Vector3d& p) const {
+  ROMRL_ASSERT(body >= 0 && body < nBodies(), "CassieModel: body index out of range");
+
   completeVelocity(*data.ws_);
   const auto& ws = *data.ws_;
   const auto b = static_cast<std::size_t>(sys_->linkMobod[static_cast<std::size_t>(body)]);
@@ -529,6 +573,9 @@ Eigen::Vector3d CassieModel<V>::pointVelocity(Data& data, int body, const Eigen:
 template <class V>
 void CassieModel<V>::pointJacobian(Data& data, int body, const Eigen::Vector3d& p,
                                    Eigen::Ref<Eigen::MatrixXd> J) const {
+  ROMRL_ASSERT(body >= 0 && body < nBodies(), "CassieModel: body index out of range");
+  ROMRL_ASSERT(J.rows() == 3 && J.cols() == kNv, "CassieModel: J must be 3 × nv");
+
   const auto& ws = *data.ws_;
   const auto& s = *sys_;
   const Eigen::Vector3d pw = pointPosition(data, body, p);
@@ -541,6 +588,8 @@ void CassieModel<V>::pointJacobian(Data& data, int body, const Eigen::Vector3d& 
 }
 template <class V>
 Eigen::Vector3d CassieModel<V>::pointJdotV(Data& data, int body, const Eigen::Vector3d& p) const {
+  ROMRL_ASSERT(body >= 0 && body < nBodies(), "CassieModel: body index out of range");
+
   completeVelocity(*data.ws_);
   const auto& ws = *data.ws_;
   const auto b = static_cast<std::size_t>(sys_->linkMobod[static_cast<std::size_t>(body)]);
@@ -549,16 +598,23 @@ Eigen::Vector3d CassieModel<V>::pointJdotV(Data& data, int body, const Eigen::Ve
 }
 template <class V>
 Eigen::Matrix3d CassieModel<V>::bodyRotation(Data& data, int body) const {
+  ROMRL_ASSERT(body >= 0 && body < nBodies(), "CassieModel: body index out of range");
+
   const auto i = static_cast<std::size_t>(body);
   return data.ws_->R[static_cast<std::size_t>(sys_->linkMobod[i])] * sys_->linkR[i];
 }
 template <class V>
 Eigen::Vector3d CassieModel<V>::bodyAngularVelocity(Data& data, int body) const {
+  ROMRL_ASSERT(body >= 0 && body < nBodies(), "CassieModel: body index out of range");
+
   completeVelocity(*data.ws_);
   return data.ws_->w[static_cast<std::size_t>(sys_->linkMobod[static_cast<std::size_t>(body)])];
 }
 template <class V>
 void CassieModel<V>::bodyAngularJacobian(Data& data, int body, Eigen::Ref<Eigen::MatrixXd> J) const {
+  ROMRL_ASSERT(body >= 0 && body < nBodies(), "CassieModel: body index out of range");
+  ROMRL_ASSERT(J.rows() == 3 && J.cols() == kNv, "CassieModel: J must be 3 × nv");
+
   const auto& ws = *data.ws_;
   const auto& s = *sys_;
   J.setZero();
@@ -569,11 +625,15 @@ void CassieModel<V>::bodyAngularJacobian(Data& data, int body, Eigen::Ref<Eigen:
 }
 template <class V>
 Eigen::Vector3d CassieModel<V>::bodyAngularJdotV(Data& data, int body) const {
+  ROMRL_ASSERT(body >= 0 && body < nBodies(), "CassieModel: body index out of range");
+
   completeVelocity(*data.ws_);
   return data.ws_->alphaBias[static_cast<std::size_t>(sys_->linkMobod[static_cast<std::size_t>(body)])];
 }
 template <class V>
 void CassieModel<V>::frameJacobian(Data& data, int body, const Eigen::Vector3d& p, Eigen::Ref<Eigen::MatrixXd> J) const {
+  ROMRL_ASSERT(J.rows() == 6 && J.cols() == kNv, "CassieModel: J must be 6 × nv");
+
   bodyAngularJacobian(data, body, J.topRows(3));
   pointJacobian(data, body, p, J.bottomRows(3));
 }
@@ -623,6 +683,8 @@ const Eigen::MatrixXd& CassieModel<V>::massMatrix(Data& data) const {
 }
 template <class V>
 void CassieModel<V>::massMatrix(Data& data, Eigen::Ref<Eigen::MatrixXd> M) const {
+  ROMRL_ASSERT(M.rows() == kNv && M.cols() == kNv, "CassieModel: M must be nv × nv");
+
   M = massMatrix(data);
 }
 template <class V>
@@ -634,6 +696,8 @@ void CassieModel<V>::simbodyMassMatrix(Data& data, Eigen::Ref<Eigen::MatrixXd> M
 }
 template <class V>
 void CassieModel<V>::gravityForces(Data& data, Eigen::Ref<Eigen::VectorXd> g) const {
+  ROMRL_ASSERT(g.size() == kNv, "CassieModel: g needs nv entries");
+
   auto& ws = *data.ws_;
   if (!ws.haveG) {
     // h's gravity part: −J_comᵀ·(m_total·g_vec) with g_vec = (0, 0, −9.81).
@@ -645,6 +709,8 @@ void CassieModel<V>::gravityForces(Data& data, Eigen::Ref<Eigen::VectorXd> g) co
 }
 template <class V>
 void CassieModel<V>::passiveForces(Data& data, Eigen::Ref<Eigen::VectorXd> f) const {
+  ROMRL_ASSERT(f.size() == kNv, "CassieModel: f needs nv entries");
+
   const auto& ws = *data.ws_;
   f = -damping_.cwiseProduct(ws.v);
   for (std::size_t i = 0; i < sys_->springV.size(); ++i) {
@@ -654,6 +720,8 @@ void CassieModel<V>::passiveForces(Data& data, Eigen::Ref<Eigen::VectorXd> f) co
 }
 template <class V>
 void CassieModel<V>::biasForces(Data& data, Eigen::Ref<Eigen::VectorXd> h) const {
+  ROMRL_ASSERT(h.size() == kNv, "CassieModel: h needs nv entries");
+
   auto& ws = *data.ws_;
   const auto& s = *sys_;
   if (!ws.haveH) {
@@ -695,6 +763,8 @@ void CassieModel<V>::simbodyBiasForces(Data& data, Eigen::Ref<Eigen::VectorXd> h
 
 template <class V>
 void CassieModel<V>::loopConstraintJacobian(Data& data, Eigen::Ref<Eigen::MatrixXd> J) const {
+  ROMRL_ASSERT(J.rows() == 2 && J.cols() == kNv, "CassieModel: J must be 2 × nv");
+
   auto& ws = *data.ws_;
   const auto& s = *sys_;
   if (!ws.haveLoop) {
@@ -716,6 +786,8 @@ void CassieModel<V>::loopConstraintJacobian(Data& data, Eigen::Ref<Eigen::Matrix
 }
 template <class V>
 void CassieModel<V>::loopConstraintJdotV(Data& data, Eigen::Ref<Eigen::VectorXd> b) const {
+  ROMRL_ASSERT(b.size() == 2, "CassieModel: b needs 2 entries (one per rod)");
+
   auto& ws = *data.ws_;
   const auto& s = *sys_;
   if (!ws.haveLoopJdv) {

@@ -65,4 +65,16 @@ concept DynamicModel = KinematicModel<M> &&
   model.loopConstraintJdotV(data, b);     // nLoop
 };
 
+// Joints found by name, as a controller configured by joint names needs them (the
+// walking controller's swing hip-yaw and toe joints): q and v indices, −1 when absent.
+template <class M>
+concept JointIndexedModel = requires(const M& model, std::string_view name) {
+  { model.positionIndex(name) } -> std::convertible_to<int>;
+  { model.velocityIndex(name) } -> std::convertible_to<int>;
+};
+
+// What the walking controller needs: the dynamics, and its joints found by name.
+template <class M>
+concept WalkingModel = DynamicModel<M> && JointIndexedModel<M>;
+
 }  // namespace romrl

@@ -129,11 +129,11 @@ class Monomials {
   }
 
   void evaluateWithJacobians(const RomVector& y, const RomVector& yd, FeatureVector<kFeatures>& phi,
-                             FeatureJacobian<kFeatures>& dphi_dy,
-                             FeatureJacobian<kFeatures>& dphi_dyd) const noexcept {
+                             FeatureJacobian<kFeatures>& dphiDy,
+                             FeatureJacobian<kFeatures>& dphiDyd) const noexcept {
     const std::array<double, 6> s{y[0], y[1], y[2], yd[0], yd[1], yd[2]};
-    dphi_dy.setZero();
-    dphi_dyd.setZero();
+    dphiDy.setZero();
+    dphiDyd.setZero();
     for (int k = 0; k < kFeatures; ++k) {
       const int deg = kTable.degree[k];
       double p = 1.0;
@@ -147,9 +147,9 @@ class Monomials {
           if (l != j) others *= s[kTable.factors[k][l]];
         const int v = kTable.factors[k][j];
         if (v < 3)
-          dphi_dy(k, v) += others;
+          dphiDy(k, v) += others;
         else
-          dphi_dyd(k, v - 3) += others;
+          dphiDyd(k, v - 3) += others;
       }
     }
   }
@@ -158,7 +158,7 @@ class Monomials {
 // ---------------------------------------------------------------------------
 // LIP terms
 
-// g·x/z and g·y/z. The exact 1/z is used for |z| ≥ z_guard; inside the guard band 1/z is
+// g·x/z and g·y/z. The exact 1/z is used for |z| ≥ zGuard; inside the guard band 1/z is
 // replaced by the odd cubic w(z) = z·(2·z_g² − z²)/z_g⁴, which matches 1/z in value and
 // slope at ±z_g (C¹), is 0 at z = 0, has the sign of z and is bounded by ≈1.09/z_g. So
 // the features stay finite and smooth for any z, keep the sign of the pendulum
@@ -169,8 +169,8 @@ class LipTerms {
  public:
   static constexpr int kFeatures = 2;
 
-  explicit LipTerms(double gravity = kStandardGravity, double z_guard = 0.05) noexcept
-      : g_(gravity), zg_(z_guard) {}
+  explicit LipTerms(double gravity = kStandardGravity, double zGuard = 0.05) noexcept
+      : g_(gravity), zg_(zGuard) {}
 
   double gravity() const noexcept { return g_; }
   double zGuard() const noexcept { return zg_; }
@@ -216,22 +216,22 @@ class FixedHeightLipTerms {
   static constexpr int kFeatures = 2;
 
   explicit FixedHeightLipTerms(double height = 0.8, double gravity = kStandardGravity) noexcept
-      : g_over_h_(gravity / height) {}
+      : gOverH_(gravity / height) {}
 
   void evaluate(const RomVector& y, const RomVector&, FeatureVector<2>& phi) const noexcept {
-    phi[0] = g_over_h_ * y[0];
-    phi[1] = g_over_h_ * y[1];
+    phi[0] = gOverH_ * y[0];
+    phi[1] = gOverH_ * y[1];
   }
   void evaluateWithJacobians(const RomVector& y, const RomVector&, FeatureVector<2>& phi, FeatureJacobian<2>& dy,
                              FeatureJacobian<2>& dyd) const noexcept {
-    phi[0] = g_over_h_ * y[0];
-    phi[1] = g_over_h_ * y[1];
-    dy << g_over_h_, 0.0, 0.0, 0.0, g_over_h_, 0.0;
+    phi[0] = gOverH_ * y[0];
+    phi[1] = gOverH_ * y[1];
+    dy << gOverH_, 0.0, 0.0, 0.0, gOverH_, 0.0;
     dyd.setZero();
   }
 
  private:
-  double g_over_h_;
+  double gOverH_;
 };
 
 // ---------------------------------------------------------------------------
@@ -248,7 +248,7 @@ class GaussianRbf {
   using Scales = Eigen::Matrix<double, 1, 6>;
 
   GaussianRbf(const Centres& centres, const Scales& scales) noexcept
-      : centres_(centres), inv_scale_(scales.cwiseInverse()) {}
+      : centres_(centres), invScale_(scales.cwiseInverse()) {}
 
   const Centres& centres() const noexcept { return centres_; }
 
@@ -256,7 +256,7 @@ class GaussianRbf {
     Eigen::Matrix<double, 1, 6> s;
     s << y.transpose(), yd.transpose();
     for (int k = 0; k < N; ++k)
-      phi[k] = std::exp(-0.5 * ((s - centres_.row(k)).cwiseProduct(inv_scale_)).squaredNorm());
+      phi[k] = std::exp(-0.5 * ((s - centres_.row(k)).cwiseProduct(invScale_)).squaredNorm());
   }
 
   void evaluateWithJacobians(const RomVector& y, const RomVector& yd, FeatureVector<N>& phi, FeatureJacobian<N>& dy,
@@ -264,11 +264,11 @@ class GaussianRbf {
     Eigen::Matrix<double, 1, 6> s;
     s << y.transpose(), yd.transpose();
     for (int k = 0; k < N; ++k) {
-      const Eigen::Matrix<double, 1, 6> u = (s - centres_.row(k)).cwiseProduct(inv_scale_);
+      const Eigen::Matrix<double, 1, 6> u = (s - centres_.row(k)).cwiseProduct(invScale_);
       const double v = std::exp(-0.5 * u.squaredNorm());
       phi[k] = v;
       // ∂φ_k/∂s_j = −φ_k · u_j / σ_j
-      const Eigen::Matrix<double, 1, 6> d = -v * u.cwiseProduct(inv_scale_);
+      const Eigen::Matrix<double, 1, 6> d = -v * u.cwiseProduct(invScale_);
       dy.row(k) = d.template head<3>();
       dyd.row(k) = d.template tail<3>();
     }
@@ -276,7 +276,7 @@ class GaussianRbf {
 
  private:
   Centres centres_;
-  Scales inv_scale_;
+  Scales invScale_;
 };
 
 // ---------------------------------------------------------------------------

@@ -28,26 +28,22 @@
 #include <string>
 #include <utility>
 
+#include "romrl/core/side.hpp"
 #include "romrl/robot/robot_model.hpp"
 
 namespace romrl {
 
-enum class Stance { Left, Right };
-
-constexpr double stanceSign(Stance s) noexcept { return s == Stance::Left ? 1.0 : -1.0; }
-constexpr Stance otherStance(Stance s) noexcept { return s == Stance::Left ? Stance::Right : Stance::Left; }
-
 enum class YawFrame { Differentiated, Frozen };
 
 struct EmbeddingConfig {
-  std::string pelvis_body = "pelvis";
-  std::string left_foot_body = "toe_left";
-  std::string right_foot_body = "toe_right";
+  std::string pelvisBody = "pelvis";
+  std::string leftFootBody = "toe_left";
+  std::string rightFootBody = "toe_right";
   // Midpoint of Cassie's toe-front (−0.0457, 0.112, 0) and toe-rear (0.088, 0, 0) points,
   // in the toe frame (both feet use the same offset).
-  Eigen::Vector3d left_contact_point{0.02115, 0.056, 0.0};
-  Eigen::Vector3d right_contact_point{0.02115, 0.056, 0.0};
-  YawFrame yaw_frame = YawFrame::Differentiated;
+  Eigen::Vector3d leftContactPoint{0.02115, 0.056, 0.0};
+  Eigen::Vector3d rightContactPoint{0.02115, 0.056, 0.0};
+  YawFrame yawFrame = YawFrame::Differentiated;
 };
 
 enum class EmbeddingStatus { Ok, MissingBody };
@@ -59,12 +55,12 @@ struct EmbeddingData {
   Eigen::Vector3d JdotV = Eigen::Vector3d::Zero();   // J̇ v
   Eigen::MatrixXd J;                                 // 3 × nv
   double yaw = 0.0;                                  // ψ
-  double yaw_rate = 0.0;                             // ψ̇
-  Eigen::Vector3d foot_position = Eigen::Vector3d::Zero();  // world stance contact point
-  Eigen::Vector3d com_position = Eigen::Vector3d::Zero();   // world CoM
+  double yawRate = 0.0;                              // ψ̇
+  Eigen::Vector3d footPosition = Eigen::Vector3d::Zero();   // world stance contact point
+  Eigen::Vector3d comPosition = Eigen::Vector3d::Zero();    // world CoM
   // scratch
-  Eigen::MatrixXd J_com, J_foot, J_omega;
-  Eigen::RowVectorXd J_yaw;
+  Eigen::MatrixXd Jcom, Jfoot, Jomega;
+  Eigen::RowVectorXd Jyaw;
 };
 
 template <KinematicModel Robot>
@@ -72,9 +68,9 @@ class RomEmbedding {
  public:
   RomEmbedding(const Robot& robot, EmbeddingConfig config = {})
       : robot_(&robot), config_(std::move(config)) {
-    pelvis_ = robot.bodyIndex(config_.pelvis_body);
-    left_ = robot.bodyIndex(config_.left_foot_body);
-    right_ = robot.bodyIndex(config_.right_foot_body);
+    pelvis_ = robot.bodyIndex(config_.pelvisBody);
+    left_ = robot.bodyIndex(config_.leftFootBody);
+    right_ = robot.bodyIndex(config_.rightFootBody);
   }
 
   // MissingBody when a configured body name is not in the robot.
@@ -88,56 +84,56 @@ class RomEmbedding {
     EmbeddingData d;
     const int nv = robot_->nv();
     d.J = Eigen::MatrixXd::Zero(3, nv);
-    d.J_com = Eigen::MatrixXd::Zero(3, nv);
-    d.J_foot = Eigen::MatrixXd::Zero(3, nv);
-    d.J_omega = Eigen::MatrixXd::Zero(3, nv);
-    d.J_yaw = Eigen::RowVectorXd::Zero(nv);
+    d.Jcom = Eigen::MatrixXd::Zero(3, nv);
+    d.Jfoot = Eigen::MatrixXd::Zero(3, nv);
+    d.Jomega = Eigen::MatrixXd::Zero(3, nv);
+    d.Jyaw = Eigen::RowVectorXd::Zero(nv);
     return d;
   }
 
   // World position of a foot's contact point (the ROM's stance point of that side).
-  Eigen::Vector3d footPosition(typename Robot::Data& robot_data, Stance side) const { return footPoint(robot_data, side); }
+  Eigen::Vector3d footPosition(typename Robot::Data& robotData, Side side) const { return footPoint(robotData, side); }
 
-  // Position only (cheap): y = r(q) for the robot state already set in robot_data.
-  Eigen::Vector3d position(typename Robot::Data& robot_data, Stance stance) const {
-    const auto& R = robot_->bodyRotation(robot_data, pelvis_);
+  // Position only (cheap): y = r(q) for the robot state already set in robotData.
+  Eigen::Vector3d position(typename Robot::Data& robotData, Side stance) const {
+    const auto& R = robot_->bodyRotation(robotData, pelvis_);
     const double yaw = std::atan2(R(1, 0), R(0, 0));
-    const Eigen::Vector3d d = robot_->comPosition(robot_data) - footPoint(robot_data, stance);
+    const Eigen::Vector3d d = robot_->comPosition(robotData) - footPoint(robotData, stance);
     return mirror(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix().transpose() * d, stance);
   }
 
-  // y, ẏ, J (3 × nv) and J̇v for the robot state already set in robot_data (setState).
+  // y, ẏ, J (3 × nv) and J̇v for the robot state already set in robotData (setState).
   // Allocation-free after makeData().
-  void compute(typename Robot::Data& robot_data, Stance stance, EmbeddingData& out) const {
-    const int body = stance == Stance::Left ? left_ : right_;
-    const Eigen::Vector3d& c = stance == Stance::Left ? config_.left_contact_point : config_.right_contact_point;
+  void compute(typename Robot::Data& robotData, Side stance, EmbeddingData& out) const {
+    const int body = stance == Side::Left ? left_ : right_;
+    const Eigen::Vector3d& c = stance == Side::Left ? config_.leftContactPoint : config_.rightContactPoint;
 
-    const Eigen::Matrix3d Rp = robot_->bodyRotation(robot_data, pelvis_);
+    const Eigen::Matrix3d Rp = robot_->bodyRotation(robotData, pelvis_);
     const double yaw = std::atan2(Rp(1, 0), Rp(0, 0));
     const double cy = std::cos(yaw), sy = std::sin(yaw);
     Eigen::Matrix3d RyawT;
     RyawT << cy, sy, 0, -sy, cy, 0, 0, 0, 1;
 
-    out.com_position = robot_->comPosition(robot_data);
-    out.foot_position = robot_->pointPosition(robot_data, body, c);
-    const Eigen::Vector3d d = out.com_position - out.foot_position;
-    const Eigen::Vector3d dd = robot_->comVelocity(robot_data) - robot_->pointVelocity(robot_data, body, c);
-    robot_->comJacobian(robot_data, out.J_com);
-    robot_->pointJacobian(robot_data, body, c, out.J_foot);
-    const Eigen::Vector3d JdotV_d = robot_->comJdotV(robot_data) - robot_->pointJdotV(robot_data, body, c);
-    out.J_com -= out.J_foot;  // J_d, in place
+    out.comPosition = robot_->comPosition(robotData);
+    out.footPosition = robot_->pointPosition(robotData, body, c);
+    const Eigen::Vector3d d = out.comPosition - out.footPosition;
+    const Eigen::Vector3d dd = robot_->comVelocity(robotData) - robot_->pointVelocity(robotData, body, c);
+    robot_->comJacobian(robotData, out.Jcom);
+    robot_->pointJacobian(robotData, body, c, out.Jfoot);
+    const Eigen::Vector3d JdotVd = robot_->comJdotV(robotData) - robot_->pointJdotV(robotData, body, c);
+    out.Jcom -= out.Jfoot;    // J_d, in place
 
     out.yaw = yaw;
-    if (config_.yaw_frame == YawFrame::Frozen) {
-      out.yaw_rate = 0.0;
+    if (config_.yawFrame == YawFrame::Frozen) {
+      out.yawRate = 0.0;
       out.y = RyawT * d;
       out.ydot = RyawT * dd;
-      out.J.noalias() = RyawT * out.J_com;
-      out.JdotV = RyawT * JdotV_d;
+      out.J.noalias() = RyawT * out.Jcom;
+      out.JdotV = RyawT * JdotVd;
     } else {
       // ψ̇ = kᵀω with k from the pelvis x axis a (see the header comment).
       const Eigen::Vector3d a = Rp.col(0);
-      const Eigen::Vector3d w = robot_->bodyAngularVelocity(robot_data, pelvis_);
+      const Eigen::Vector3d w = robot_->bodyAngularVelocity(robotData, pelvis_);
       const double rho = a.x() * a.x() + a.y() * a.y();
       const Eigen::Vector3d k(-a.z() * a.x() / rho, -a.z() * a.y() / rho, 1.0);
       const Eigen::Vector3d adot = w.cross(a);
@@ -145,22 +141,22 @@ class RomEmbedding {
       const Eigen::Vector3d kdot(-(adot.z() * a.x() + a.z() * adot.x()) / rho + a.z() * a.x() * rhodot / (rho * rho),
                                  -(adot.z() * a.y() + a.z() * adot.y()) / rho + a.z() * a.y() * rhodot / (rho * rho),
                                  0.0);
-      robot_->bodyAngularJacobian(robot_data, pelvis_, out.J_omega);
-      out.J_yaw.noalias() = k.transpose() * out.J_omega;
+      robot_->bodyAngularJacobian(robotData, pelvis_, out.Jomega);
+      out.Jyaw.noalias() = k.transpose() * out.Jomega;
       const double psidot = k.dot(w);
-      const double JdotV_yaw = k.dot(robot_->bodyAngularJdotV(robot_data, pelvis_)) + kdot.dot(w);
-      out.yaw_rate = psidot;
+      const double JdotVyaw = k.dot(robot_->bodyAngularJdotV(robotData, pelvis_)) + kdot.dot(w);
+      out.yawRate = psidot;
 
       const Eigen::Vector3d zxd(-d.y(), d.x(), 0.0);     // ẑ × d
       const Eigen::Vector3d zxdd(-dd.y(), dd.x(), 0.0);  // ẑ × ḋ
       const Eigen::Vector3d zxzxd(-d.x(), -d.y(), 0.0);  // ẑ × (ẑ × d)
       out.y = RyawT * d;
       out.ydot = RyawT * (dd - psidot * zxd);
-      out.J.noalias() = RyawT * out.J_com;
-      out.J.noalias() -= (RyawT * zxd) * out.J_yaw;
-      out.JdotV = RyawT * (JdotV_d - JdotV_yaw * zxd - 2.0 * psidot * zxdd + psidot * psidot * zxzxd);
+      out.J.noalias() = RyawT * out.Jcom;
+      out.J.noalias() -= (RyawT * zxd) * out.Jyaw;
+      out.JdotV = RyawT * (JdotVd - JdotVyaw * zxd - 2.0 * psidot * zxdd + psidot * psidot * zxzxd);
     }
-    if (stance == Stance::Right) {
+    if (stance == Side::Right) {
       out.y.y() = -out.y.y();
       out.ydot.y() = -out.ydot.y();
       out.J.row(1) *= -1.0;
@@ -168,20 +164,20 @@ class RomEmbedding {
     }
   }
 
-  static Eigen::Vector3d mirror(Eigen::Vector3d v, Stance stance) noexcept {
-    if (stance == Stance::Right) v.y() = -v.y();
+  static Eigen::Vector3d mirror(Eigen::Vector3d v, Side stance) noexcept {
+    if (stance == Side::Right) v.y() = -v.y();
     return v;
   }
 
   int pelvisBody() const noexcept { return pelvis_; }
-  int footBody(Stance s) const noexcept { return s == Stance::Left ? left_ : right_; }
-  const Eigen::Vector3d& contactPoint(Stance s) const noexcept {
-    return s == Stance::Left ? config_.left_contact_point : config_.right_contact_point;
+  int footBody(Side s) const noexcept { return s == Side::Left ? left_ : right_; }
+  const Eigen::Vector3d& contactPoint(Side s) const noexcept {
+    return s == Side::Left ? config_.leftContactPoint : config_.rightContactPoint;
   }
 
  private:
-  Eigen::Vector3d footPoint(typename Robot::Data& robot_data, Stance stance) const {
-    return robot_->pointPosition(robot_data, footBody(stance), contactPoint(stance));
+  Eigen::Vector3d footPoint(typename Robot::Data& robotData, Side stance) const {
+    return robot_->pointPosition(robotData, footBody(stance), contactPoint(stance));
   }
 
   const Robot* robot_;

@@ -42,12 +42,12 @@ class ReducedOrderModel {
   using FeatureJac = FeatureJacobian<kFeatures>;
   using ThetaJacobian = Eigen::Matrix<double, 3, kParameters>;
 
-  // max_abs_theta: any |θ_j| above it is rejected as garbage (CMA-ES searches [−2, 2]).
-  explicit ReducedOrderModel(A approximator = A{}, double max_abs_theta = 1e3)
-      : approx_(std::move(approximator)), max_abs_theta_(max_abs_theta) {}
+  // maxAbsTheta: any |θ_j| above it is rejected as garbage (CMA-ES searches [−2, 2]).
+  explicit ReducedOrderModel(A approximator = A{}, double maxAbsTheta = 1e3)
+      : approx_(std::move(approximator)), maxAbsTheta_(maxAbsTheta) {}
 
   const A& approximator() const noexcept { return approx_; }
-  double maxAbsTheta() const noexcept { return max_abs_theta_; }
+  double maxAbsTheta() const noexcept { return maxAbsTheta_; }
 
   // θ0 = the LIP: ẍ = g·x/z, ÿ = g·y/z, z̈ = 0 (entries 0 and N + 1 set to 1).
   static Theta lipTheta() {
@@ -62,13 +62,13 @@ class ReducedOrderModel {
   template <class Derived>
   ThetaStatus validate(const Eigen::MatrixBase<Derived>& theta) const noexcept {
     if (theta.size() != kParameters) return ThetaStatus::WrongSize;
-    bool too_large = false;
+    bool tooLarge = false;
     for (Eigen::Index j = 0; j < theta.size(); ++j) {
       const double v = theta.derived().coeff(j);
       if (!std::isfinite(v)) return ThetaStatus::NonFinite;
-      if (std::abs(v) > max_abs_theta_) too_large = true;
+      if (std::abs(v) > maxAbsTheta_) tooLarge = true;
     }
-    return too_large ? ThetaStatus::TooLarge : ThetaStatus::Ok;
+    return tooLarge ? ThetaStatus::TooLarge : ThetaStatus::Ok;
   }
 
   static Eigen::Map<const ThetaMatrix> thetaMatrix(const Theta& theta) noexcept {
@@ -88,14 +88,14 @@ class ReducedOrderModel {
 
   // ÿ and its Jacobians ∂ÿ/∂y = Θ·∂φ/∂y, ∂ÿ/∂ẏ = Θ·∂φ/∂ẏ (3 × 3 each).
   void accelerationWithJacobians(const Theta& theta, const RomVector& y, const RomVector& yd, RomVector& ydd,
-                                 Eigen::Matrix3d& dydd_dy, Eigen::Matrix3d& dydd_dyd) const noexcept {
+                                 Eigen::Matrix3d& dyddDy, Eigen::Matrix3d& dyddDyd) const noexcept {
     Features phi;
     FeatureJac dy, dyd;
     approx_.evaluateWithJacobians(y, yd, phi, dy, dyd);
     const auto T = thetaMatrix(theta);
     ydd.noalias() = T * phi;
-    dydd_dy.noalias() = T * dy;
-    dydd_dyd.noalias() = T * dyd;
+    dyddDy.noalias() = T * dy;
+    dyddDyd.noalias() = T * dyd;
   }
 
   // ∂ÿ/∂θ (3 × 3N): block-diagonal with φᵀ in each row, since ÿ is linear in θ.
@@ -108,7 +108,7 @@ class ReducedOrderModel {
 
  private:
   A approx_;
-  double max_abs_theta_;
+  double maxAbsTheta_;
 };
 
 ROMRL_EXTERN_TEMPLATE(class ReducedOrderModel<LipMonomial2>)

@@ -22,8 +22,8 @@ struct ThetaFile {
   bool ok() const noexcept { return status == ThetaFileStatus::Ok; }
 };
 
-// expected_sizes: the accepted counts (e.g. {90, 27}); empty accepts any non-zero count.
-inline ThetaFile readThetaCsv(const std::string& path, const std::vector<int>& expected_sizes = {}) {
+// expectedSizes: the accepted counts (e.g. {90, 27}); empty accepts any non-zero count.
+inline ThetaFile readThetaCsv(const std::string& path, const std::vector<int>& expectedSizes = {}) {
   ThetaFile out;
   std::ifstream in(path);
   if (!in) {
@@ -33,9 +33,9 @@ inline ThetaFile readThetaCsv(const std::string& path, const std::vector<int>& e
   }
   std::vector<double> v;
   std::string line;
-  int line_no = 0;
+  int lineNo = 0;
   while (std::getline(in, line)) {
-    ++line_no;
+    ++lineNo;
     if (const auto hash = line.find('#'); hash != std::string::npos) line.erase(hash);  // comments
     for (char& c : line)
       if (c == ',' || c == ';' || c == '\t' || c == '\r') c = ' ';
@@ -47,7 +47,7 @@ inline ThetaFile readThetaCsv(const std::string& path, const std::vector<int>& e
       const double d = std::strtod(tok.c_str(), &end);
       if (end == tok.c_str() || *end != '\0' || errno == ERANGE) {
         out.status = ThetaFileStatus::Malformed;
-        out.message = path + ":" + std::to_string(line_no) + ": not a number: '" + tok + "'";
+        out.message = path + ":" + std::to_string(lineNo) + ": not a number: '" + tok + "'";
         return out;
       }
       v.push_back(d);
@@ -58,10 +58,10 @@ inline ThetaFile readThetaCsv(const std::string& path, const std::vector<int>& e
     out.message = "'" + path + "' holds no numbers";
     return out;
   }
-  if (!expected_sizes.empty()) {
+  if (!expectedSizes.empty()) {
     bool match = false;
     std::string list;
-    for (int s : expected_sizes) {
+    for (int s : expectedSizes) {
       match = match || static_cast<int>(v.size()) == s;
       list += (list.empty() ? "" : " or ") + std::to_string(s);
     }

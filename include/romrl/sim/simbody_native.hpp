@@ -143,6 +143,12 @@ class SimbodyNativeSimulator {
   int rotors() const;  // rotor bodies (10 with reflectedInertia, else 0)
 
  private:
+  // The pieces of the constructor, in order.
+  void addJointForces();
+  void addRods();
+  void addGround();
+  void addRotors();
+  void finishLayout();
   Outcome fail(Outcome o, const std::string& why);
   Outcome advance(double tTick);  // integrate to tTick with the held control
   void readState();

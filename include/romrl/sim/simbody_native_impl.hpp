@@ -86,15 +86,28 @@ template <class V>
 SimbodyNativeSimulator<V>::SimbodyNativeSimulator(const Model& model, const SimbodyNativeOptions& options,
                                                   const std::string& urdfPath)
     : model_(model), opt_(options), sys_(std::make_unique<detail::SimbodyNativeSystem>()) {
-  using namespace SimTK;
   auto& s = *sys_;
   std::set<std::string> weld;
   if (!V::kSprings)
     for (auto j : cassie::kSpringJoints) weld.insert(std::string(j));
   // The builder CassieModel uses: same bodies, same mobilizer order, same q/v layout.
   s.tree = detail::buildUrdfTree(urdfPath, weld, s.matter);
-  auto& tree = s.tree;
+  addJointForces();
+  addRods();
+  addGround();
+  addRotors();
+  finishLayout();
+  q_ = model.neutralConfiguration();
+  v_ = Eigen::VectorXd::Zero(Model::kNv);
+  u_ = uCmd_ = Eigen::VectorXd::Zero(Model::kNu);
+}
 
+// Gravity, the motors' discrete forces, joint damping and the leaf springs.
+template <class V>
+void SimbodyNativeSimulator<V>::addJointForces() {
+  using namespace SimTK;
+  auto& s = *sys_;
+  auto& tree = s.tree;
   if (opt_.gravity) Force::Gravity(s.forces, s.matter, -ZAxis, 9.81);
   s.motors = Force::DiscreteForces(s.forces, s.matter);
   for (const auto& j : tree.joints) {
@@ -109,6 +122,14 @@ SimbodyNativeSimulator<V>::SimbodyNativeSimulator(const Model& model, const Simb
                                       0.0);
     }
   }
+}
+
+// The achilles rods: Simbody's own distance constraints (the four-bar closures).
+template <class V>
+void SimbodyNativeSimulator<V>::addRods() {
+  using namespace SimTK;
+  auto& s = *sys_;
+  auto& tree = s.tree;
   const char* thigh[] = {"thigh_left", "thigh_right"};
   const char* heel[] = {"heel_spring_left", "heel_spring_right"};
   for (int k = 0; k < 2; ++k) {
@@ -120,6 +141,16 @@ SimbodyNativeSimulator<V>::SimbodyNativeSimulator(const Model& model, const Simb
     s.rods[k] = Constraint::Rod(mt, Xt * Vec3(pt[0], pt[1], pt[2]), mh, Xh * Vec3(ph[0], ph[1], ph[2]),
                                 cassie::kAchillesLength);
   }
+}
+
+// The ground: Simbody's smooth spheres, or the project's point contact and joint limits
+// as a custom force; the toe points the outcome checks read.
+template <class V>
+void SimbodyNativeSimulator<V>::addGround() {
+  using namespace SimTK;
+  const Model& model = model_;
+  auto& s = *sys_;
+  auto& tree = s.tree;
   // Ground: Simbody's half-space is x > 0 of its frame; x must point along −n, and the
   // plane is moved down by the sphere radius so that sphere penetration = point depth.
   const double g = opt_.incline;
@@ -165,6 +196,15 @@ SimbodyNativeSimulator<V>::SimbodyNativeSimulator(const Model& model, const Simb
     auto& mb = detail::mobodOfLink(tree, toe[k], &X);
     s.toeOrigin[k] = {mb, X.p()};
   }
+}
+
+// Reflected motor inertia as rotors coupled 1:1 to their joints.
+template <class V>
+void SimbodyNativeSimulator<V>::addRotors() {
+  using namespace SimTK;
+  const Model& model = model_;
+  auto& s = *sys_;
+  auto& tree = s.tree;
   if (opt_.reflectedInertia) {
     // A rotor on a Ground pin spins only about its own axis: its kinetic energy is
     // ½·a·q̇_rotor², and the 1:1 coupler makes that ½·a·q̇_joint², M's diagonal armature.
@@ -188,6 +228,15 @@ SimbodyNativeSimulator<V>::SimbodyNativeSimulator(const Model& model, const Simb
       s.rotors.push_back({rotor, model.positionIndex(m.joint), model.velocityIndex(m.joint), -1, -1});
     }
   }
+}
+
+// Topology, the default state, and a check that the q/v layout is the model's.
+template <class V>
+void SimbodyNativeSimulator<V>::finishLayout() {
+  using namespace SimTK;
+  const Model& model = model_;
+  auto& s = *sys_;
+  auto& tree = s.tree;
   {
     Transform X;
     auto& mb = detail::mobodOfLink(tree, "pelvis", &X);
@@ -219,9 +268,6 @@ SimbodyNativeSimulator<V>::SimbodyNativeSimulator(const Model& model, const Simb
   s.mobForces = 0;
   s.M.resize(nu + nr, nu + nr);
   s.scratch = s.state;
-  q_ = model.neutralConfiguration();
-  v_ = Eigen::VectorXd::Zero(Model::kNv);
-  u_ = uCmd_ = Eigen::VectorXd::Zero(Model::kNu);
 }
 
 template <class V>

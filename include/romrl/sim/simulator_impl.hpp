@@ -15,7 +15,7 @@ Simulator<V>::Simulator(const Model& model, const SimulatorOptions& options)
                                    : (opt_.incline == 0.0 ? cassie::kFrictionFlat : cassie::kFrictionIncline);
   n_ = Eigen::Vector3d(std::sin(opt_.incline), 0.0, std::cos(opt_.incline));
   for (int s = 0; s < 2; ++s) {
-    const int toe = model.toeBody(s == 0 ? Side::Left : Side::Right);
+    const int toe = model.toeBody(sideAt(s));
     contactBody_[2 * s] = contactBody_[2 * s + 1] = toe;
     contactPoint_[2 * s] = Model::toeFront();
     contactPoint_[2 * s + 1] = Model::toeRear();
@@ -302,7 +302,7 @@ Outcome Simulator<V>::checkOutcome() {
   if (v_.cwiseAbs().maxCoeff() > opt_.maxSpeed) return fail(Outcome::Diverged, "speed beyond the bound");
   const double zp = model_.pointPosition(data_, model_.pelvisBody(), Eigen::Vector3d::Zero()).z();
   for (int s = 0; s < 2; ++s) {
-    const double zt = model_.pointPosition(data_, model_.toeBody(s == 0 ? Side::Left : Side::Right),
+    const double zt = model_.pointPosition(data_, model_.toeBody(sideAt(s)),
                                            Eigen::Vector3d::Zero()).z();
     if (opt_.stopOnFall && zp - zt < opt_.fallHeight) return fail(Outcome::Fallen, "pelvis too close to a toe");
   }

@@ -36,7 +36,7 @@ class StandController {
     // The toe joint turns about the toe frame's z; its world y component tells which
     // sign of toe torque pushes the toes down (moves the centre of pressure forward).
     for (int s = 0; s < 2; ++s)
-      toeSign_[s] = model.bodyRotation(data_, model.toeBody(s == 0 ? Side::Left : Side::Right))(1, 2) > 0 ? 1.0 : -1.0;
+      toeSign_[s] = model.bodyRotation(data_, model.toeBody(sideAt(s)))(1, 2) > 0 ? 1.0 : -1.0;
   }
 
   // u = uRef + Kp (qRef − q) − Kd q̇ + ankle CoM feedback (no allocation).
@@ -51,7 +51,7 @@ class StandController {
     const Eigen::Vector3d cd = model_.comVelocity(data_);
     double xFeet = 0;
     for (int s = 0; s < 2; ++s)
-      xFeet += 0.5 * model_.pointPosition(data_, model_.toeBody(s == 0 ? Side::Left : Side::Right), Model::toeMid()).x();
+      xFeet += 0.5 * model_.pointPosition(data_, model_.toeBody(sideAt(s)), Model::toeMid()).x();
     const double ankle = gains_.comKp * (c.x() - xFeet) + gains_.comKd * cd.x();
     u[8] += toeSign_[0] * ankle;
     u[9] += toeSign_[1] * ankle;

@@ -54,7 +54,7 @@ StandingPose standingPose(const CassieModel<Variant>& model, double incline = 0.
 
   auto legResidual = [&](const Eigen::VectorXd& qq, int s, double xTarget) {
     model.setState(data, qq, zero);
-    const int toe = model.toeBody(s == 0 ? Side::Left : Side::Right);
+    const int toe = model.toeBody(sideAt(s));
     const Eigen::Vector3d pf = model.pointPosition(data, toe, Model::toeFront());
     const Eigen::Vector3d pr = model.pointPosition(data, toe, Model::toeRear());
     Eigen::Vector4d r;
@@ -107,7 +107,7 @@ StandingPose standingPose(const CassieModel<Variant>& model, double incline = 0.
     Eigen::MatrixXd A = Eigen::MatrixXd::Zero(nv, nu + 12 + 2 + ns);
     A.leftCols(nu) = B;
     for (int c = 0; c < 4; ++c) {
-      const int toe = model.toeBody(c < 2 ? Side::Left : Side::Right);
+      const int toe = model.toeBody(sideAt(c / 2));
       model.pointJacobian(data, toe, c % 2 == 0 ? Model::toeFront() : Model::toeRear(), Jp);
       A.middleCols(nu + 3 * c, 3) = Jp.transpose();
     }

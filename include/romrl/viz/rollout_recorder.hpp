@@ -121,11 +121,11 @@ class RolloutRecorder {
 
   // The task: the ground incline and the text the page shows.
   void setTask(const PlannerTask& task) {
-    rec_.incline = task.ground_incline;
-    setInfo("stride", fmt(task.stride_length) + " m");
-    setInfo("turning rate", fmt(task.turning_rate) + " rad/s");
-    setInfo("incline", fmt(task.ground_incline) + " rad");
-    setInfo("CoM height", fmt(task.com_height) + " m");
+    rec_.incline = task.groundIncline;
+    setInfo("stride", fmt(task.strideLength) + " m");
+    setInfo("turning rate", fmt(task.turningRate) + " rad/s");
+    setInfo("incline", fmt(task.groundIncline) + " rad");
+    setInfo("CoM height", fmt(task.comHeight) + " m");
   }
   void setIncline(double incline) { rec_.incline = incline; }
   void setTitle(std::string title) { rec_.title = std::move(title); }
@@ -178,7 +178,7 @@ class RolloutRecorder {
     if (!plan.usable()) return;
     PlanOverlay o;
     o.time = t;
-    for (const auto& f : plan.footsteps_world) o.footsteps.push_back(f.cast<float>());
+    for (const auto& f : plan.footstepsWorld) o.footsteps.push_back(f.cast<float>());
     const double a = plan.startTime(), b = plan.endTime();
     for (int k = 0; k < options_.planSamples; ++k) {
       const double s = a + (b - a) * k / (options_.planSamples - 1);

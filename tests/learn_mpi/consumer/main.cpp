@@ -6,13 +6,13 @@
 int main(int argc, char** argv) {
   romrl::learn::MpiSession mpi(argc, argv);
   auto f = [](int, const Eigen::VectorXd& theta, const romrl::PlannerTask& task) {
-    return romrl::learn::RolloutResult{theta.sum() + task.stride_length, 0, 1, 0.0, 0.0};
+    return romrl::learn::RolloutResult{theta.sum() + task.strideLength, 0, 1, 0.0, 0.0};
   };
   romrl::learn::MpiEvaluator eval(1, f);
   static_assert(romrl::learn::RolloutEvaluator<decltype(eval)>);
   Eigen::MatrixXd thetas = Eigen::MatrixXd::Ones(2, 3);
   std::vector<romrl::PlannerTask> tasks(2);
-  tasks[1].stride_length = 0.5;
+  tasks[1].strideLength = 0.5;
   std::vector<romrl::learn::RolloutResult> out;
   eval.evaluate(thetas, tasks, out);
   std::printf("romrl::mpi consumer: %zu rollouts on %d rank(s), out[1].ret = %g\n", out.size(), eval.size(), out[1].ret);

@@ -198,7 +198,7 @@ QpStatus OperationalSpaceController<Model>::solve(typename Model::Data& data) no
                           beq_.head(neq_),              C,             cl_.head(nin_),
                           cu_.head(nin_),               xl_.head(n_),  xu_.head(n_)};
   QpSolveOptions options;
-  options.warm_start = haveWarm_ && sameContacts;
+  options.warmStart = haveWarm_ && sameContacts;
   Stopwatch sw;
   const QpInfo& info = solver_.solve(problem, options);
   solveSeconds_ = sw.seconds();

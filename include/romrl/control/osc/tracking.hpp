@@ -252,10 +252,10 @@ class RomTracking : public TrackingObjective<Model> {
   RomTracking(const Model& model, const TrackingGains& g, EmbeddingConfig config = {})
       : TrackingObjective<Model>("rom", 3, model.nv(), g), embedding_(model, std::move(config)),
         ed_(embedding_.makeData()) {}
-  void setStance(Stance s) { stance_ = s; }
-  Stance stance() const { return stance_; }
+  void setStance(Side s) { stance_ = s; }
+  Side stance() const { return stance_; }
   // Tracks y in a frame yawed by −offset from the pelvis (the walking direction of a
-  // turned pelvis, PlannerTask::pelvis_yaw_offset): y_w = R_z(offset)·y_p, likewise ẏ, J
+  // turned pelvis, PlannerTask::pelvisYawOffset): y_w = R_z(offset)·y_p, likewise ẏ, J
   // and J̇v (exact for a constant offset). 0 = the pelvis-yaw frame (untouched, bit for bit).
   void setFrameYawOffset(double offset) { frameYawOffset_ = offset; }
   double frameYawOffset() const { return frameYawOffset_; }
@@ -278,7 +278,7 @@ class RomTracking : public TrackingObjective<Model> {
   // (x, y) → R_z(offset)·(x, y) in unmirrored coordinates: unmirror (right stance),
   // rotate, mirror.
   void rotate(double& x, double& y) const {
-    const double sg = stance_ == Stance::Right ? -1.0 : 1.0;
+    const double sg = stance_ == Side::Right ? -1.0 : 1.0;
     const double c = std::cos(frameYawOffset_), s = std::sin(frameYawOffset_);
     const double yu = sg * y;
     const double xr = c * x - s * yu, yr = s * x + c * yu;
@@ -293,7 +293,7 @@ class RomTracking : public TrackingObjective<Model> {
   }
   RomEmbedding<Model> embedding_;
   EmbeddingData ed_;
-  Stance stance_ = Stance::Left;
+  Side stance_ = Side::Left;
   double frameYawOffset_ = 0.0;
 };
 

@@ -5,11 +5,11 @@
 // basis.
 //
 //   minimize    ½ xᵀ H x + gᵀ x
-//   subject to  A_eq x = b_eq
-//               c_lower ≤ C x ≤ c_upper        (two-sided, either side may be ±inf)
-//               x_lower ≤ x   ≤ x_upper        (simple bounds, either side may be ±inf)
+//   subject to  Aeq x = beq
+//               cLower ≤ C x ≤ cUpper        (two-sided, either side may be ±inf)
+//               xLower ≤ x   ≤ xUpper        (simple bounds, either side may be ±inf)
 //
-// H must be symmetric and positive definite on the null space of A_eq (not necessarily on
+// H must be symmetric and positive definite on the null space of Aeq (not necessarily on
 // the whole space). Where it is only semidefinite there, QpSettings::regularization adds
 // δ·½‖x‖² to the objective.
 //
@@ -33,8 +33,8 @@ namespace romrl::control {
 enum class QpStatus : std::uint8_t {
   Optimal,           ///< KKT point found and verified against the data
   Infeasible,        ///< the constraints admit no point (primal infeasible)
-  MaxIterations,     ///< QpSettings::max_iterations reached; the iterate is not feasible
-  NotConvex,         ///< H is not positive definite on the null space of A_eq
+  MaxIterations,     ///< QpSettings::maxIterations reached; the iterate is not feasible
+  NotConvex,         ///< H is not positive definite on the null space of Aeq
   NumericalFailure,  ///< non-finite numbers appeared, or the result failed verification
   InvalidInput,      ///< NaN/inf data, sizes inconsistent or over capacity, lower > upper, H asymmetric
 };
@@ -53,29 +53,29 @@ constexpr const char* toString(QpStatus s) noexcept {
 }
 
 struct QpSettings {
-  int max_iterations = 1000;            ///< primal + dual + partial steps, warm-start drops included
+  int maxIterations = 1000;             ///< primal + dual + partial steps, warm-start drops included
   double regularization = 0.0;          ///< δ ≥ 0 added to the diagonal of H
-  double feasibility_tolerance = 1e-9;  ///< a constraint counts as violated beyond this (scaled by its row norm)
-  double rank_tolerance = 1e-11;        ///< relative pivot size below which equality rows are dependent
-  double dependence_tolerance = 1e-10;  ///< sin of the angle below which a constraint depends on the active set
-  double convexity_tolerance = 1e-13;   ///< relative Cholesky pivot below which H is not positive definite
-  double verify_tolerance = 1e-6;       ///< a final violation beyond this·(1+|rhs|) is a numerical failure
+  double feasibilityTolerance = 1e-9;   ///< a constraint counts as violated beyond this (scaled by its row norm)
+  double rankTolerance = 1e-11;         ///< relative pivot size below which equality rows are dependent
+  double dependenceTolerance = 1e-10;   ///< sin of the angle below which a constraint depends on the active set
+  double convexityTolerance = 1e-13;    ///< relative Cholesky pivot below which H is not positive definite
+  double verifyTolerance = 1e-6;        ///< a final violation beyond this·(1+|rhs|) is a numerical failure
 };
 
 /// Non-owning view of one problem. Bind Eigen::MatrixXd / VectorXd objects or blocks of
 /// them (e.g. M.topLeftCorner(m, n)): those bind without a copy. An expression of another
 /// type is copied into the Ref when the view is built, not in solve().
-/// Empty A_eq / C (0 rows) mean no such constraints; empty x_lower / x_upper mean no bounds.
+/// Empty Aeq / C (0 rows) mean no such constraints; empty xLower / xUpper mean no bounds.
 struct QpProblem {
   Eigen::Ref<const Eigen::MatrixXd> H;
   Eigen::Ref<const Eigen::VectorXd> g;
-  Eigen::Ref<const Eigen::MatrixXd> A_eq;
-  Eigen::Ref<const Eigen::VectorXd> b_eq;
+  Eigen::Ref<const Eigen::MatrixXd> Aeq;
+  Eigen::Ref<const Eigen::VectorXd> beq;
   Eigen::Ref<const Eigen::MatrixXd> C;
-  Eigen::Ref<const Eigen::VectorXd> c_lower;
-  Eigen::Ref<const Eigen::VectorXd> c_upper;
-  Eigen::Ref<const Eigen::VectorXd> x_lower;
-  Eigen::Ref<const Eigen::VectorXd> x_upper;
+  Eigen::Ref<const Eigen::VectorXd> cLower;
+  Eigen::Ref<const Eigen::VectorXd> cUpper;
+  Eigen::Ref<const Eigen::VectorXd> xLower;
+  Eigen::Ref<const Eigen::VectorXd> xUpper;
 };
 
 /// One active one-sided constraint: row `index` of C, or bound on x[index], on its lower or
@@ -90,27 +90,27 @@ struct QpActiveConstraint {
 
 struct QpSolveOptions {
   /// Start from the active set of the previous solve (or the one given to setActiveSet()).
-  bool warm_start = false;
-  /// The caller promises that H, A_eq, the regularization and all sizes are the same as in
+  bool warmStart = false;
+  /// The caller promises that H, Aeq, the regularization and all sizes are the same as in
   /// the previous successful solve: the null-space basis and the Cholesky factor are reused.
-  bool reuse_factorization = false;
+  bool reuseFactorization = false;
 };
 
 struct QpInfo {
   QpStatus status = QpStatus::InvalidInput;
   int iterations = 0;            ///< active-set steps (plus warm-start drops)
-  int active_count = 0;          ///< inequality and bound sides active at the solution
-  int equality_rank = 0;         ///< numerical rank of A_eq
+  int activeCount = 0;           ///< inequality and bound sides active at the solution
+  int equalityRank = 0;          ///< numerical rank of Aeq
   double objective = std::numeric_limits<double>::quiet_NaN();  ///< ½xᵀHx + gᵀx (δ excluded)
-  double max_violation = std::numeric_limits<double>::quiet_NaN();  ///< worst constraint violation, data units
-  bool warm_started = false;         ///< a warm active set was used
-  bool factorization_reused = false;
+  double maxViolation = std::numeric_limits<double>::quiet_NaN();   ///< worst constraint violation, data units
+  bool warmStarted = false;          ///< a warm active set was used
+  bool factorizationReused = false;
 };
 
 class QpSolver {
  public:
-  /// Capacity: at most n_max variables, n_eq_max equality rows, n_ineq_max rows of C.
-  QpSolver(int n_max, int n_eq_max, int n_ineq_max, QpSettings settings = {});
+  /// Capacity: at most nMax variables, nEqMax equality rows, nIneqMax rows of C.
+  QpSolver(int nMax, int nEqMax, int nIneqMax, QpSettings settings = {});
 
   /// Solves the problem. No heap allocation, never throws; any size up to the capacity.
   QpInfo solve(const QpProblem& problem, const QpSolveOptions& options = {}) noexcept;
@@ -132,10 +132,10 @@ class QpSolver {
   void clearActiveSet() noexcept { nwarm_ = 0; }
 
   const QpSettings& settings() const noexcept { return settings_; }
-  void setSettings(const QpSettings& s) noexcept { settings_ = s; factorization_valid_ = false; }
-  int maxVariables() const noexcept { return n_max_; }
-  int maxEqualities() const noexcept { return neq_max_; }
-  int maxInequalities() const noexcept { return nin_max_; }
+  void setSettings(const QpSettings& s) noexcept { settings_ = s; factorizationValid_ = false; }
+  int maxVariables() const noexcept { return nMax_; }
+  int maxEqualities() const noexcept { return neqMax_; }
+  int maxInequalities() const noexcept { return ninMax_; }
 
  private:
   using Mat = Eigen::MatrixXd;
@@ -162,14 +162,14 @@ class QpSolver {
   void equalityConstrainedPoint() noexcept;  // w, u for the current active set
   void updateFullX() noexcept;               // x = x_p + Z w, cx = C x
 
-  int n_max_, neq_max_, nin_max_;
+  int nMax_, neqMax_, ninMax_;
   QpSettings settings_;
   const QpProblem* problem_ = nullptr;  // set during solve() only
 
   // sizes of the current problem
   int n_ = 0, neq_ = 0, nin_ = 0, nb_ = 0, rank_ = 0, nr_ = 0;
-  bool identity_basis_ = true;  // no equality constraints of rank > 0: Z = I
-  bool factorization_valid_ = false;
+  bool identityBasis_ = true;   // no equality constraints of rank > 0: Z = I
+  bool factorizationValid_ = false;
   double delta_ = 0.0;
 
   // equality elimination: A_eqᵀ P = Q R (Householder, column pivoting), Z = Q[:, r:]
@@ -185,7 +185,7 @@ class QpSolver {
   Mat HZ_;                 // n × nr
   Mat L_;                  // nr × nr: Cholesky of the reduced Hessian (lower)
   Mat J0_;                 // nr × nr: L⁻ᵀ
-  Vec xp_;                 // n: minimum-norm solution of A_eq x = b_eq
+  Vec xp_;                 // n: minimum-norm solution of Aeq x = beq
   Vec gr_;                 // nr: reduced gradient
   Mat CZt_;                // nr × nin: (C Z)ᵀ, one reduced normal per column
   Vec cnorm_;              // nin: row norms of CZ
@@ -197,7 +197,7 @@ class QpSolver {
   Mat R_;                  // nr × nr: upper triangular, q columns used
   Vec w_, d_, z_, r_, u_, work_;
   std::vector<int> active_;   // ids, q entries used
-  std::vector<std::uint8_t> in_active_;  // per id
+  std::vector<std::uint8_t> inActive_;   // per id
   int q_ = 0;
 
   // results

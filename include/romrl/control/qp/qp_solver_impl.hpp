@@ -37,12 +37,12 @@ inline void rotate(double* __restrict x, double* __restrict y, int n, double c, 
 }
 }  // namespace qp_detail
 
-inline QpSolver::QpSolver(int n_max, int n_eq_max, int n_ineq_max, QpSettings settings)
-    : n_max_(std::max(n_max, 1)),
-      neq_max_(std::max(n_eq_max, 0)),
-      nin_max_(std::max(n_ineq_max, 0)),
+inline QpSolver::QpSolver(int nMax, int nEqMax, int nIneqMax, QpSettings settings)
+    : nMax_(std::max(nMax, 1)),
+      neqMax_(std::max(nEqMax, 0)),
+      ninMax_(std::max(nIneqMax, 0)),
       settings_(settings) {
-  const int n = n_max_, m = neq_max_, p = nin_max_;
+  const int n = nMax_, m = neqMax_, p = ninMax_;
   At_.resize(n, m);
   tau_.resize(m);
   perm_.resize(m);
@@ -72,7 +72,7 @@ inline QpSolver::QpSolver(int n_max, int n_eq_max, int n_ineq_max, QpSettings se
   u_.resize(n);
   work_.resize(std::max({n, m, p}) + 1);
   active_.assign(static_cast<std::size_t>(n), 0);
-  in_active_.assign(static_cast<std::size_t>(2 * (p + n)), 0);
+  inActive_.assign(static_cast<std::size_t>(2 * (p + n)), 0);
   x_.resize(n);
   cx_.resize(p);
   y_.resize(m);
@@ -89,31 +89,31 @@ inline void QpSolver::setActiveSet(std::span<const QpActiveConstraint> active) n
 
 inline bool QpSolver::validate(const QpProblem& p) noexcept {
   const Eigen::Index n = p.H.rows();
-  const Eigen::Index neq = p.A_eq.rows(), nin = p.C.rows();
-  const Eigen::Index nb = p.x_lower.size();
-  if (n < 1 || n > n_max_ || p.H.cols() != n || p.g.size() != n) return false;
-  if (neq > neq_max_ || p.b_eq.size() != neq || (neq > 0 && p.A_eq.cols() != n)) return false;
-  if (nin > nin_max_ || p.c_lower.size() != nin || p.c_upper.size() != nin || (nin > 0 && p.C.cols() != n))
+  const Eigen::Index neq = p.Aeq.rows(), nin = p.C.rows();
+  const Eigen::Index nb = p.xLower.size();
+  if (n < 1 || n > nMax_ || p.H.cols() != n || p.g.size() != n) return false;
+  if (neq > neqMax_ || p.beq.size() != neq || (neq > 0 && p.Aeq.cols() != n)) return false;
+  if (nin > ninMax_ || p.cLower.size() != nin || p.cUpper.size() != nin || (nin > 0 && p.C.cols() != n))
     return false;
-  if ((nb != 0 && nb != n) || p.x_upper.size() != nb) return false;
+  if ((nb != 0 && nb != n) || p.xUpper.size() != nb) return false;
   if (!(settings_.regularization >= 0.0) || !std::isfinite(settings_.regularization)) return false;
   using qp_detail::allFinite;
   if (!allFinite(p.H) || !allFinite(p.g)) return false;
-  if (neq > 0 && (!allFinite(p.A_eq) || !allFinite(p.b_eq))) return false;
+  if (neq > 0 && (!allFinite(p.Aeq) || !allFinite(p.beq))) return false;
   if (nin > 0 && !allFinite(p.C)) return false;
   // Symmetry, relative to the largest entry (the OSC's JᵀWJ sums are symmetric up to rounding).
   const double hmax = p.H.cwiseAbs().maxCoeff();
   for (Eigen::Index j = 0; j < n; ++j)
     for (Eigen::Index i = j + 1; i < n; ++i)
       if (std::abs(p.H(i, j) - p.H(j, i)) > 1e-10 * (1.0 + hmax)) return false;
-  auto sides_ok = [](const auto& lo, const auto& hi) {
+  auto sidesOk = [](const auto& lo, const auto& hi) {
     for (Eigen::Index i = 0; i < lo.size(); ++i) {
       const double a = lo[i], b = hi[i];
       if (std::isnan(a) || std::isnan(b) || a == qp_detail::kInf || b == -qp_detail::kInf || a > b) return false;
     }
     return true;
   };
-  if (!sides_ok(p.c_lower, p.c_upper) || !sides_ok(p.x_lower, p.x_upper)) return false;
+  if (!sidesOk(p.cLower, p.cUpper) || !sidesOk(p.xLower, p.xUpper)) return false;
   n_ = static_cast<int>(n);
   neq_ = static_cast<int>(neq);
   nin_ = static_cast<int>(nin);
@@ -123,14 +123,14 @@ inline bool QpSolver::validate(const QpProblem& p) noexcept {
 
 inline QpStatus QpSolver::factorize(const QpProblem& p) noexcept {
   const int n = n_, m = neq_;
-  factorization_valid_ = false;
+  factorizationValid_ = false;
   delta_ = settings_.regularization;
   rank_ = 0;
   if (m > 0) {
     // Householder QR with column pivoting of A_eqᵀ: rank-revealing, so dependent equality
     // rows are detected instead of spoiling the basis.
     auto At = At_.topLeftCorner(n, m);
-    At = p.A_eq.transpose();
+    At = p.Aeq.transpose();
     // Remaining column norms² are downdated after each step and recomputed where the
     // downdate has cancelled most of the value (the LAPACK xGEQP3 safeguard).
     double largest = 0.0;
@@ -147,7 +147,7 @@ inline QpStatus QpSolver::factorize(const QpProblem& p) noexcept {
       int best = k;
       for (int j = k + 1; j < m; ++j)
         if (norm2[j] > norm2[best]) best = j;
-      if (!(std::sqrt(std::max(norm2[best], 0.0)) > settings_.rank_tolerance * largest) || largest == 0.0) break;
+      if (!(std::sqrt(std::max(norm2[best], 0.0)) > settings_.rankTolerance * largest) || largest == 0.0) break;
       if (best != k) {
         At.col(k).swap(At.col(best));
         std::swap(perm_[k], perm_[best]);
@@ -168,14 +168,14 @@ inline QpStatus QpSolver::factorize(const QpProblem& p) noexcept {
     }
   }
   nr_ = n - rank_;
-  identity_basis_ = (rank_ == 0);
+  identityBasis_ = (rank_ == 0);
   const int nr = nr_;
   auto L = L_.topLeftCorner(nr, nr);
-  if (identity_basis_) {
+  if (identityBasis_) {
     L = p.H;
     znorm_.head(n).setOnes();
   } else {
-    // Z = Q [0; I]: the trailing columns of Q span the null space of A_eq.
+    // Z = Q [0; I]: the trailing columns of Q span the null space of Aeq.
     // Formed in compact WY form, Q = I − V T Vᵀ (T upper triangular), so that the work
     // is in matrix products rather than one reflector at a time: Z = E − V (T V₂ᵀ) with
     // E = [0; I] and V₂ the last nr rows of V.
@@ -211,7 +211,7 @@ inline QpStatus QpSolver::factorize(const QpProblem& p) noexcept {
   const double dmax = nr > 0 ? L.diagonal().cwiseAbs().maxCoeff() : 0.0;
   for (int j = 0; j < nr; ++j) {
     const double dj = L(j, j) - L.row(j).head(j).squaredNorm();
-    if (!(dj > settings_.convexity_tolerance * dmax) || !std::isfinite(dj)) return QpStatus::NotConvex;
+    if (!(dj > settings_.convexityTolerance * dmax) || !std::isfinite(dj)) return QpStatus::NotConvex;
     const double ljj = std::sqrt(dj);
     L(j, j) = ljj;
     const int below = nr - j - 1;
@@ -225,7 +225,7 @@ inline QpStatus QpSolver::factorize(const QpProblem& p) noexcept {
   J0.setIdentity();
   L.triangularView<Eigen::Lower>().transpose().solveInPlace(J0);
   if (!J0.allFinite()) return QpStatus::NumericalFailure;
-  factorization_valid_ = true;
+  factorizationValid_ = true;
   return QpStatus::Optimal;
 }
 
@@ -235,20 +235,20 @@ inline QpStatus QpSolver::particularSolution(const QpProblem& p) noexcept {
   xp.setZero();
   if (m > 0) {
     // A_eqᵀ P = Q R  ⇒  the minimum-norm solution is Q [R11⁻ᵀ (Pᵀb)_(0:r); 0].
-    for (int k = 0; k < r; ++k) xp[k] = p.b_eq[perm_[k]];
+    for (int k = 0; k < r; ++k) xp[k] = p.beq[perm_[k]];
     At_.topLeftCorner(r, r).triangularView<Eigen::Upper>().transpose().solveInPlace(xp.head(r));
     for (int k = r - 1; k >= 0; --k)
       xp.tail(n - k).applyHouseholderOnTheLeft(At_.col(k).segment(k + 1, n - k - 1), tau_[k], work_.data());
     auto res = eqres_.head(m);
-    res.noalias() = p.A_eq * xp;
-    res -= p.b_eq;
+    res.noalias() = p.Aeq * xp;
+    res -= p.beq;
     const double xscale = xp.cwiseAbs().maxCoeff();
     for (int i = 0; i < m; ++i) {
-      const double scale = 1.0 + std::abs(p.b_eq[i]) + p.A_eq.row(i).cwiseAbs().maxCoeff() * xscale;
-      if (!(std::abs(res[i]) <= 1e3 * settings_.feasibility_tolerance * scale)) return QpStatus::Infeasible;
+      const double scale = 1.0 + std::abs(p.beq[i]) + p.Aeq.row(i).cwiseAbs().maxCoeff() * xscale;
+      if (!(std::abs(res[i]) <= 1e3 * settings_.feasibilityTolerance * scale)) return QpStatus::Infeasible;
     }
   }
-  if (identity_basis_) {
+  if (identityBasis_) {
     gr_.head(n) = p.g;
   } else {
     auto t = rho_.head(n);
@@ -263,7 +263,7 @@ inline void QpSolver::reduceConstraints(const QpProblem& p) noexcept {
   const int n = n_, nin = nin_, nr = nr_;
   if (nin == 0) return;
   auto CZt = CZt_.topLeftCorner(nr, nin);
-  if (identity_basis_) {
+  if (identityBasis_) {
     CZt = p.C.transpose();
     cxp_.head(nin).setZero();
   } else {
@@ -312,7 +312,7 @@ inline void QpSolver::normalTimesJ(int id) noexcept {
     d.noalias() = J.transpose() * CZt_.col(id / 2).head(nr);
   } else {
     const int j = (id - 2 * nin_) / 2;
-    if (identity_basis_)
+    if (identityBasis_)
       d = J.row(j).transpose();  // a bound's normal is a unit vector: d is a row of J
     else
       d.noalias() = J.transpose() * Zt_.col(j).head(nr);
@@ -326,20 +326,20 @@ inline double QpSolver::rhs(int id) const noexcept {
   const QpProblem& p = *problem_;
   if (id < 2 * nin_) {
     const int i = id / 2;
-    return (id & 1) ? -(p.c_upper[i] - cxp_[i]) : (p.c_lower[i] - cxp_[i]);
+    return (id & 1) ? -(p.cUpper[i] - cxp_[i]) : (p.cLower[i] - cxp_[i]);
   }
   const int j = (id - 2 * nin_) / 2;
-  return (id & 1) ? -(p.x_upper[j] - xp_[j]) : (p.x_lower[j] - xp_[j]);
+  return (id & 1) ? -(p.xUpper[j] - xp_[j]) : (p.xLower[j] - xp_[j]);
 }
 
 inline double QpSolver::slack(int id) const noexcept {
   const QpProblem& p = *problem_;
   if (id < 2 * nin_) {
     const int i = id / 2;
-    return (id & 1) ? p.c_upper[i] - cx_[i] : cx_[i] - p.c_lower[i];
+    return (id & 1) ? p.cUpper[i] - cx_[i] : cx_[i] - p.cLower[i];
   }
   const int j = (id - 2 * nin_) / 2;
-  return (id & 1) ? p.x_upper[j] - x_[j] : x_[j] - p.x_lower[j];
+  return (id & 1) ? p.xUpper[j] - x_[j] : x_[j] - p.xLower[j];
 }
 
 inline double QpSolver::slackDirect(int id) const noexcept {
@@ -348,7 +348,7 @@ inline double QpSolver::slackDirect(int id) const noexcept {
   double nw;
   if (id < 2 * nin_)
     nw = CZt_.col(id / 2).head(nr).dot(w_.head(nr));
-  else if (identity_basis_)
+  else if (identityBasis_)
     nw = w_[(id - 2 * nin_) / 2];
   else
     nw = Zt_.col((id - 2 * nin_) / 2).head(nr).dot(w_.head(nr));
@@ -357,7 +357,7 @@ inline double QpSolver::slackDirect(int id) const noexcept {
 
 inline void QpSolver::updateFullX() noexcept {
   const int n = n_, nr = nr_, nin = nin_;
-  if (identity_basis_) {
+  if (identityBasis_) {
     x_.head(n) = w_.head(n);
   } else {
     x_.head(n) = xp_.head(n);
@@ -374,7 +374,7 @@ inline bool QpSolver::addToActiveSet(int id) noexcept {
   if (q >= nr) return false;
   auto d = d_.head(nr);
   const double full = d.norm();
-  if (!(d.tail(nr - q).norm() > settings_.dependence_tolerance * full)) return false;
+  if (!(d.tail(nr - q).norm() > settings_.dependenceTolerance * full)) return false;
   // Rotate d(q+1:) into d(q), applying the same rotations to the columns of J.
   for (int j = nr - 1; j > q; --j) {
     if (d[j] == 0.0) continue;
@@ -385,14 +385,14 @@ inline bool QpSolver::addToActiveSet(int id) noexcept {
   }
   R_.col(q).head(q + 1) = d.head(q + 1);
   active_[q] = id;
-  in_active_[id] = 1;
+  inActive_[id] = 1;
   q_ = q + 1;
   return true;
 }
 
 inline void QpSolver::dropFromActiveSet(int k) noexcept {
   const int nr = nr_, q = q_;
-  in_active_[active_[k]] = 0;
+  inActive_[active_[k]] = 0;
   for (int c = k; c < q - 1; ++c) {
     R_.col(c).head(c + 2) = R_.col(c + 1).head(c + 2);
     active_[c] = active_[c + 1];
@@ -436,10 +436,10 @@ inline QpStatus QpSolver::activeSetLoop(const QpProblem& p, bool warm) noexcept 
   (void)p;
   const int nr = nr_;
   const int ncons = 2 * (nin_ + nb_);
-  const double tol = settings_.feasibility_tolerance;
+  const double tol = settings_.feasibilityTolerance;
   q_ = 0;
   J_.topLeftCorner(nr, nr) = J0_.topLeftCorner(nr, nr);
-  std::fill_n(in_active_.begin(), ncons, std::uint8_t{0});
+  std::fill_n(inActive_.begin(), ncons, std::uint8_t{0});
   int& iter = info_.iterations;
 
   auto usable = [&](int id) {
@@ -449,10 +449,10 @@ inline QpStatus QpSolver::activeSetLoop(const QpProblem& p, bool warm) noexcept 
   };
 
   if (warm && nwarm_ > 0) {
-    info_.warm_started = true;
+    info_.warmStarted = true;
     for (int a = 0; a < nwarm_ && q_ < nr; ++a) {
       const int id = idOf(warm_[a]);
-      if (id < 0 || in_active_[id] || !usable(id)) continue;
+      if (id < 0 || inActive_[id] || !usable(id)) continue;
       normalTimesJ(id);
       addToActiveSet(id);  // skipped when dependent on those already in
     }
@@ -465,7 +465,7 @@ inline QpStatus QpSolver::activeSetLoop(const QpProblem& p, bool warm) noexcept 
     for (int a = 1; a < q_; ++a)
       if (u_[a] < u_[k]) k = a;
     if (!(u_[k] < 0.0)) break;
-    if (++iter > settings_.max_iterations) return QpStatus::MaxIterations;
+    if (++iter > settings_.maxIterations) return QpStatus::MaxIterations;
     dropFromActiveSet(k);
     equalityConstrainedPoint();
   }
@@ -474,28 +474,28 @@ inline QpStatus QpSolver::activeSetLoop(const QpProblem& p, bool warm) noexcept 
     updateFullX();
     if (!w_.head(nr).allFinite()) return QpStatus::NumericalFailure;
     // Most violated constraint, measured as distance in the reduced space.
-    int p_id = -1;
+    int pId = -1;
     double worst = 0.0;
     for (int id = 0; id < ncons; ++id) {
-      if (in_active_[id]) continue;
+      if (inActive_[id]) continue;
       const double s = slack(id);
       if (!(s < 0.0)) continue;
       const int i = id < 2 * nin_ ? id / 2 : (id - 2 * nin_) / 2;
-      const double bound = id < 2 * nin_ ? ((id & 1) ? p.c_upper[i] : p.c_lower[i])
-                                         : ((id & 1) ? p.x_upper[i] : p.x_lower[i]);
+      const double bound = id < 2 * nin_ ? ((id & 1) ? p.cUpper[i] : p.cLower[i])
+                                         : ((id & 1) ? p.xUpper[i] : p.xLower[i]);
       if (!std::isfinite(bound) || s >= -tol * (1.0 + std::abs(bound))) continue;
-      if (!usable(id)) return QpStatus::Infeasible;  // violated, and no point of A_eq x = b_eq moves it
+      if (!usable(id)) return QpStatus::Infeasible;  // violated, and no point of Aeq x = beq moves it
       const double dist = -s / normalNorm(id);
-      if (dist > worst) worst = dist, p_id = id;
+      if (dist > worst) worst = dist, pId = id;
     }
-    if (p_id < 0) return QpStatus::Optimal;
+    if (pId < 0) return QpStatus::Optimal;
 
     double up = 0.0;  // multiplier of the constraint being added
-    double sp = slackDirect(p_id);
+    double sp = slackDirect(pId);
     while (true) {
-      if (++iter > settings_.max_iterations) return QpStatus::MaxIterations;
+      if (++iter > settings_.maxIterations) return QpStatus::MaxIterations;
       const int q = q_;
-      normalTimesJ(p_id);
+      normalTimesJ(pId);
       auto d = d_.head(nr);
       auto J = J_.topLeftCorner(nr, nr);
       // Primal direction z = J2 d2, dual direction r = R⁻¹ d1.
@@ -514,7 +514,7 @@ inline QpStatus QpSolver::activeSetLoop(const QpProblem& p, bool warm) noexcept 
       }
       // Full step: the step that makes constraint p active.
       const double d2sq = d.tail(nr - q).squaredNorm();
-      const bool independent = d2sq > std::pow(settings_.dependence_tolerance, 2) * d.squaredNorm();
+      const bool independent = d2sq > std::pow(settings_.dependenceTolerance, 2) * d.squaredNorm();
       const double t2 = independent ? -sp / d2sq : qp_detail::kInf;
       if (t1 == qp_detail::kInf && t2 == qp_detail::kInf) return QpStatus::Infeasible;
       if (!independent) {
@@ -529,12 +529,12 @@ inline QpStatus QpSolver::activeSetLoop(const QpProblem& p, bool warm) noexcept 
       u_.head(q) -= t * r_.head(q);
       up += t;
       if (t2 <= t1) {
-        if (!addToActiveSet(p_id)) return QpStatus::NumericalFailure;
+        if (!addToActiveSet(pId)) return QpStatus::NumericalFailure;
         u_[q_ - 1] = up;
         break;
       }
       dropFromActiveSet(k);
-      sp = slackDirect(p_id);
+      sp = slackDirect(pId);
     }
   }
 }
@@ -573,24 +573,24 @@ inline void QpSolver::finish(const QpProblem& p) noexcept {
   bool verified = x.allFinite();
   auto check = [&](double v, double scale) {
     worst = std::max(worst, v);
-    if (!(v <= settings_.verify_tolerance * (1.0 + std::abs(scale)))) verified = false;
+    if (!(v <= settings_.verifyTolerance * (1.0 + std::abs(scale)))) verified = false;
   };
   if (m > 0) {
     auto res = eqres_.head(m);
-    res.noalias() = p.A_eq * x;
-    res -= p.b_eq;
-    for (int i = 0; i < m; ++i) check(std::abs(res[i]), p.b_eq[i]);
+    res.noalias() = p.Aeq * x;
+    res -= p.beq;
+    for (int i = 0; i < m; ++i) check(std::abs(res[i]), p.beq[i]);
   }
   for (int i = 0; i < nin; ++i) {
-    if (p.c_lower[i] > -qp_detail::kInf) check(std::max(0.0, p.c_lower[i] - cx_[i]), p.c_lower[i]);
-    if (p.c_upper[i] < qp_detail::kInf) check(std::max(0.0, cx_[i] - p.c_upper[i]), p.c_upper[i]);
+    if (p.cLower[i] > -qp_detail::kInf) check(std::max(0.0, p.cLower[i] - cx_[i]), p.cLower[i]);
+    if (p.cUpper[i] < qp_detail::kInf) check(std::max(0.0, cx_[i] - p.cUpper[i]), p.cUpper[i]);
   }
   for (int j = 0; j < nb; ++j) {
-    if (p.x_lower[j] > -qp_detail::kInf) check(std::max(0.0, p.x_lower[j] - x[j]), p.x_lower[j]);
-    if (p.x_upper[j] < qp_detail::kInf) check(std::max(0.0, x[j] - p.x_upper[j]), p.x_upper[j]);
+    if (p.xLower[j] > -qp_detail::kInf) check(std::max(0.0, p.xLower[j] - x[j]), p.xLower[j]);
+    if (p.xUpper[j] < qp_detail::kInf) check(std::max(0.0, x[j] - p.xUpper[j]), p.xUpper[j]);
   }
-  info_.max_violation = x.allFinite() ? worst : qp_detail::kInf;
-  info_.active_count = q_;
+  info_.maxViolation = x.allFinite() ? worst : qp_detail::kInf;
+  info_.activeCount = q_;
   if (info_.status == QpStatus::Optimal && !verified) info_.status = QpStatus::NumericalFailure;
   if (info_.status == QpStatus::Optimal || info_.status == QpStatus::MaxIterations) {
     nwarm_ = q_;
@@ -599,25 +599,25 @@ inline void QpSolver::finish(const QpProblem& p) noexcept {
 }
 
 inline QpInfo QpSolver::solve(const QpProblem& p, const QpSolveOptions& options) noexcept {
-  const int prev_n = n_, prev_neq = neq_;
+  const int prevN = n_, prevNeq = neq_;
   info_ = QpInfo{};
   if (!validate(p)) {
     n_ = neq_ = nin_ = nb_ = 0;
-    factorization_valid_ = false;
+    factorizationValid_ = false;
     info_.status = QpStatus::InvalidInput;
     return info_;
   }
   problem_ = &p;
-  const bool reuse = options.reuse_factorization && factorization_valid_ && prev_n == n_ && prev_neq == neq_ &&
+  const bool reuse = options.reuseFactorization && factorizationValid_ && prevN == n_ && prevNeq == neq_ &&
                      delta_ == settings_.regularization;
   QpStatus status = QpStatus::Optimal;
   if (!reuse) status = factorize(p);
-  info_.factorization_reused = reuse;
-  info_.equality_rank = rank_;
+  info_.factorizationReused = reuse;
+  info_.equalityRank = rank_;
   if (status == QpStatus::Optimal) status = particularSolution(p);
   if (status == QpStatus::Optimal) {
     reduceConstraints(p);
-    status = activeSetLoop(p, options.warm_start);
+    status = activeSetLoop(p, options.warmStart);
     info_.status = status;
     finish(p);
   } else {

@@ -101,7 +101,7 @@ struct WalkingSettings {
   double loadRampTime = 0.05;
   double loadFactor = 2.0;
   bool unloadOverDoubleSupport = true;
-  // The turned-pelvis offset (PlannerTask::pelvis_yaw_offset) eases in over this time
+  // The turned-pelvis offset (PlannerTask::pelvisYawOffset) eases in over this time
   // (smoothstep) instead of stepping the pelvis target at the start.
   double pelvisYawOffsetRamp = 1.0;  // s
 };
@@ -109,7 +109,7 @@ struct WalkingSettings {
 // What the controller reports of the last tick.
 struct WalkingTick {
   GaitPhase gait{};
-  Stance modeStance = Stance::Left;
+  Side modeStance = Side::Left;
   double modePhase = 0.0;  // elapsed fraction of the planner mode (single + double support)
   QpStatus qp = QpStatus::InvalidInput;
   bool planUsed = false;   // the plan covered this tick with the right stance
@@ -123,7 +123,7 @@ struct WalkingTick {
 // support the next stance foot is down, so the first footstep is fixed to it.
 template <KinematicModel M>
 PlannerState pivotPlannerState(const RomEmbedding<M>& embedding, typename M::Data& data, EmbeddingData& ed, double t,
-                               Stance stance, double phase, bool doubleSupport) {
+                               Side stance, double phase, bool doubleSupport) {
   PlannerState s;
   s.time = t;
   s.stance = stance;
@@ -132,18 +132,18 @@ PlannerState pivotPlannerState(const RomEmbedding<M>& embedding, typename M::Dat
   s.y = ed.y;
   Eigen::Vector3d fl = yawRotation(ed.yaw).transpose() *
                        embedding.robot().pointVelocity(data, embedding.footBody(stance), embedding.contactPoint(stance));
-  fl.y() *= stanceSign(stance);
+  fl.y() *= lateralSign(stance);
   s.ydot = ed.ydot + fl;
-  s.stance_foot_world = ed.foot_position;
-  s.pelvis_yaw = ed.yaw;
+  s.stanceFootWorld = ed.footPosition;
+  s.pelvisYaw = ed.yaw;
   if (doubleSupport) {
-    s.first_footstep_fixed = true;
-    s.first_footstep_world = embedding.footPosition(data, otherStance(stance));
+    s.firstFootstepFixed = true;
+    s.firstFootstepWorld = embedding.footPosition(data, opposite(stance));
   }
   return s;
 }
 
-template <DynamicModel Model>
+template <WalkingModel Model>
 class WalkingController {
  public:
   // `incline` as the simulator's (ground normal (sin γ, 0, cos γ), plane through the
@@ -178,22 +178,22 @@ class WalkingController {
   const WalkingSettings& settings() const noexcept { return settings_; }
   double incline() const noexcept { return incline_; }
   // The pelvis yaw relative to the walking direction at time t (the task's
-  // pelvis_yaw_offset, eased in over WalkingSettings::pelvisYawOffsetRamp). The planner works
+  // pelvisYawOffset, eased in over WalkingSettings::pelvisYawOffsetRamp). The planner works
   // in the walking-direction frame (pelvis yaw − this): plannerState() rotates its input
   // into it and update() rotates the plan's ROM targets back into the pelvis-yaw frame.
   double pelvisYawOffset(double t) const noexcept;
   // Mode (planner) stance and phase at time t, from the state machine alone.
-  void modeAt(double t, Stance& stance, double& phase, GaitPhase& gait) const noexcept;
-  double modeDuration() const noexcept { return settings_.timing.single_support + settings_.timing.double_support; }
+  void modeAt(double t, Side& stance, double& phase, GaitPhase& gait) const noexcept;
+  double modeDuration() const noexcept { return settings_.timing.singleSupport + settings_.timing.doubleSupport; }
   // World position of a foot's mid contact point for the state in `data`.
-  Eigen::Vector3d footPosition(typename Model::Data& data, Stance side) const {
-    return model_.pointPosition(data, foot_[side == Stance::Left ? 0 : 1], settings_.legs.contactMid());
+  Eigen::Vector3d footPosition(typename Model::Data& data, Side side) const {
+    return model_.pointPosition(data, foot_[side == Side::Left ? 0 : 1], settings_.legs.contactMid());
   }
   double groundHeight(double x, double y) const noexcept { return -(normal_.x() * x + normal_.y() * y) / normal_.z(); }
 
  private:
   void configureContacts(const GaitPhase& g) noexcept;
-  bool planModeFor(double t, Stance stance, int& mode) const noexcept;
+  bool planModeFor(double t, Side stance, int& mode) const noexcept;
   void fitSwing(double t, typename Model::Data& data) noexcept;
   double flatToeAngle(typename Model::Data& data, int side) noexcept;
 

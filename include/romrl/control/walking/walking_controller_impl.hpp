@@ -19,8 +19,6 @@ int requireBody(const Model& m, const std::string& name) {
 
 template <class Model>
 void requireJoint(const Model& m, const std::string& name, int& qi, int& vi) {
-  static_assert(requires { m.positionIndex(std::string_view{}); m.velocityIndex(std::string_view{}); },
-                "WalkingController needs a model with positionIndex(name) and velocityIndex(name)");
   qi = m.positionIndex(name);
   vi = m.velocityIndex(name);
   if (qi < 0 || vi < 0) throw std::invalid_argument("WalkingController: the model has no joint '" + name + "'");
@@ -40,7 +38,7 @@ inline Eigen::Vector3d inclineNormal(double incline) { return {std::sin(incline)
 
 }  // namespace detail
 
-template <DynamicModel Model>
+template <WalkingModel Model>
 WalkingController<Model>::WalkingController(const Model& model, WalkingSettings settings, double incline)
     : model_(model),
       settings_(std::move(settings)),
@@ -51,7 +49,7 @@ WalkingController<Model>::WalkingController(const Model& model, WalkingSettings 
       fsm_(settings_.timing, 0.0, settings_.initialState),
       osc_(model, detail::footContacts(settings_.legs, foot_), detail::withNormal(settings_.osc, normal_)),
       swingTraj_(settings_.swing) {
-  if (!std::isfinite(incline) || std::abs(incline) > PlannerTask::kMaxIncline)
+  if (!PlannerTask::inclineInRange(incline))
     throw std::invalid_argument("WalkingController: incline must be finite and within ±PlannerTask::kMaxIncline");
   for (int s = 0; s < 2; ++s) {
     detail::requireJoint(model, settings_.legs.hipYawJoint[s], hipYawQ_[s], hipYawV_[s]);
@@ -59,7 +57,7 @@ WalkingController<Model>::WalkingController(const Model& model, WalkingSettings 
   }
   const WalkingGains& g = settings_.gains;
   EmbeddingConfig romConfig = settings_.embedding;
-  if (settings_.romFrozenYaw) romConfig.yaw_frame = YawFrame::Frozen;
+  if (settings_.romFrozenYaw) romConfig.yawFrame = YawFrame::Frozen;
   rom_ = &osc_.template add<RomTracking<Model>>(model, g.rom, romConfig);
   if (rom_->embedding().status() != EmbeddingStatus::Ok)
     throw std::invalid_argument("WalkingController: the ROM embedding names a body the model does not have");
@@ -76,57 +74,57 @@ WalkingController<Model>::WalkingController(const Model& model, WalkingSettings 
   reset(0.0);
 }
 
-template <DynamicModel Model>
+template <WalkingModel Model>
 void WalkingController<Model>::reset(double t0) {
   fsm_ = GaitFsm(settings_.timing, t0, settings_.initialState);
   t0_ = t0;
   headingSet_ = false;
   swingStep_ = -1;
   planChanged_ = false;
-  plan_.n_modes = 0;
+  plan_.nModes = 0;
   plan_.status = PlanStatus::InvalidInput;
   tick_ = WalkingTick{};
 }
 
-template <DynamicModel Model>
-void WalkingController<Model>::modeAt(double t, Stance& stance, double& phase, GaitPhase& g) const noexcept {
+template <WalkingModel Model>
+void WalkingController<Model>::modeAt(double t, Side& stance, double& phase, GaitPhase& g) const noexcept {
   g = fsm_.at(t);
-  const double Tss = settings_.timing.single_support;
-  double elapsed = g.time_in_state;
+  const double Tss = settings_.timing.singleSupport;
+  double elapsed = g.timeInState;
   switch (g.state) {
-    case GaitState::LeftSupport: stance = Stance::Left; break;
-    case GaitState::DoubleSupportLeftToRight: stance = Stance::Left, elapsed += Tss; break;
-    case GaitState::RightSupport: stance = Stance::Right; break;
-    case GaitState::DoubleSupportRightToLeft: stance = Stance::Right, elapsed += Tss; break;
+    case GaitState::LeftSupport: stance = Side::Left; break;
+    case GaitState::DoubleSupportLeftToRight: stance = Side::Left, elapsed += Tss; break;
+    case GaitState::RightSupport: stance = Side::Right; break;
+    case GaitState::DoubleSupportRightToLeft: stance = Side::Right, elapsed += Tss; break;
   }
   phase = std::clamp(elapsed / modeDuration(), 0.0, 0.999);
 }
 
-template <DynamicModel Model>
+template <WalkingModel Model>
 PlannerState WalkingController<Model>::plannerState(double t, typename Model::Data& data) {
-  Stance stance;
+  Side stance;
   double phase;
   GaitPhase g;
   modeAt(t, stance, phase, g);
-  PlannerState s = pivotPlannerState(rom_->embedding(), data, ed_, t, stance, phase, g.stance == StanceFoot::Both);
+  PlannerState s = pivotPlannerState(rom_->embedding(), data, ed_, t, stance, phase, g.doubleSupport);
   if (const double off = pelvisYawOffset(t); off != 0.0) {
     // Into the walking-direction frame, yawed by −off from the pelvis: v_w = R_z(off)·v_p
     // (y and ẏ are mirrored for right stance: unmirror, rotate, mirror).
-    const double sg = stanceSign(stance);
+    const double sg = lateralSign(stance);
     const Eigen::Matrix3d R = yawRotation(off);
     for (Eigen::Vector3d* v : {&s.y, &s.ydot}) {
       v->y() *= sg;
       *v = R * *v;
       v->y() *= sg;
     }
-    s.pelvis_yaw -= off;
+    s.pelvisYaw -= off;
   }
   return s;
 }
 
-template <DynamicModel Model>
+template <WalkingModel Model>
 double WalkingController<Model>::pelvisYawOffset(double t) const noexcept {
-  const double off = task_.pelvis_yaw_offset;
+  const double off = task_.pelvisYawOffset;
   if (off == 0.0 || !std::isfinite(off)) return 0.0;
   const double ramp = settings_.pelvisYawOffsetRamp;
   if (!(ramp > 0.0)) return off;
@@ -134,20 +132,20 @@ double WalkingController<Model>::pelvisYawOffset(double t) const noexcept {
   return off * x * x * (3.0 - 2.0 * x);
 }
 
-template <DynamicModel Model>
+template <WalkingModel Model>
 void WalkingController<Model>::setPlan(const Plan& plan) {
   plan_ = plan;
   planChanged_ = true;
 }
 
-template <DynamicModel Model>
-bool WalkingController<Model>::planModeFor(double t, Stance stance, int& mode) const noexcept {
+template <WalkingModel Model>
+bool WalkingController<Model>::planModeFor(double t, Side stance, int& mode) const noexcept {
   if (!plan_.usable()) return false;
   // The mode that contains t with the stance of the state machine (a delayed plan may
   // still start in the previous mode).
-  for (int i = 0; i < plan_.n_modes; ++i) {
+  for (int i = 0; i < plan_.nModes; ++i) {
     const PlanMode& m = plan_.modes[static_cast<std::size_t>(i)];
-    if (m.stance == stance && t >= m.t0 - 1e-9 && (t <= m.tEnd() + 1e-9 || i == plan_.n_modes - 1)) {
+    if (m.stance == stance && t >= m.t0 - 1e-9 && (t <= m.tEnd() + 1e-9 || i == plan_.nModes - 1)) {
       mode = i;
       return true;
     }
@@ -155,10 +153,10 @@ bool WalkingController<Model>::planModeFor(double t, Stance stance, int& mode) c
   return false;
 }
 
-template <DynamicModel Model>
+template <WalkingModel Model>
 void WalkingController<Model>::configureContacts(const GaitPhase& g) noexcept {
-  const bool left = g.stance != StanceFoot::Right;
-  const bool right = g.stance != StanceFoot::Left;
+  const bool left = g.inContact(Side::Left);
+  const bool right = g.inContact(Side::Right);
   osc_.setContactActive(0, left);
   osc_.setContactActive(1, left);
   osc_.setContactActive(2, right);
@@ -168,10 +166,10 @@ void WalkingController<Model>::configureContacts(const GaitPhase& g) noexcept {
   constexpr double kInf = std::numeric_limits<double>::infinity();
   double limitNew = kInf, limitOld = kInf;
   int newFoot = -1;
-  if (g.stance == StanceFoot::Both) {
-    newFoot = g.next_stance == StanceFoot::Left ? 0 : 1;
+  if (g.doubleSupport) {
+    newFoot = sideIndex(g.nextStance);
     const double perPoint = 0.5 * settings_.loadFactor * weight_;
-    if (settings_.loadRampTime > 0.0) limitNew = perPoint * std::min(1.0, g.time_in_state / settings_.loadRampTime);
+    if (settings_.loadRampTime > 0.0) limitNew = perPoint * std::min(1.0, g.timeInState / settings_.loadRampTime);
     if (settings_.unloadOverDoubleSupport) limitOld = perPoint * std::max(0.0, 1.0 - g.phase) + 1.0;
   }
   for (int foot = 0; foot < 2; ++foot) {
@@ -181,23 +179,23 @@ void WalkingController<Model>::configureContacts(const GaitPhase& g) noexcept {
   }
 }
 
-template <DynamicModel Model>
+template <WalkingModel Model>
 void WalkingController<Model>::fitSwing(double t, typename Model::Data& /*data*/) noexcept {
-  const double Tss = settings_.timing.single_support;
+  const double Tss = settings_.timing.singleSupport;
   int mode = 0;
-  const Stance stance = tick_.modeStance;
+  const Side stance = tick_.modeStance;
   if (planModeFor(t, stance, mode)) {
-    const Eigen::Vector3d& p = plan_.footsteps_world[static_cast<std::size_t>(mode)];
+    const Eigen::Vector3d& p = plan_.footstepsWorld[static_cast<std::size_t>(mode)];
     touchdown_ = Eigen::Vector3d(p.x(), p.y(), groundHeight(p.x(), p.y()) - settings_.touchdownDepth);
   } else if (swingStep_ < 0 || !std::isfinite(touchdown_.x())) {
     touchdown_ = liftOff_;
   }
-  const double speed = task_.stride_length / std::max(modeDuration(), 1e-3);
-  swingTraj_.fit(swingT0_, Tss, liftOff_, touchdown_, task_.ground_incline, speed);
+  const double speed = task_.strideLength / std::max(modeDuration(), 1e-3);
+  swingTraj_.fit(swingT0_, Tss, liftOff_, touchdown_, task_.groundIncline, speed);
   planChanged_ = false;
 }
 
-template <DynamicModel Model>
+template <WalkingModel Model>
 double WalkingController<Model>::flatToeAngle(typename Model::Data& data, int side) noexcept {
   // One Newton step on n·(front − rear) = 0 in the toe angle: the foot parallel to the
   // ground (on an incline too).
@@ -212,17 +210,17 @@ double WalkingController<Model>::flatToeAngle(typename Model::Data& data, int si
   return q - std::clamp(e / de, -0.5, 0.5);
 }
 
-template <DynamicModel Model>
+template <WalkingModel Model>
 QpStatus WalkingController<Model>::update(double t, typename Model::Data& data) noexcept {
   GaitPhase g;
-  Stance stance;
+  Side stance;
   double modePhase;
   modeAt(t, stance, modePhase, g);
   tick_.gait = g;
   tick_.modeStance = stance;
   tick_.modePhase = modePhase;
   configureContacts(g);
-  const bool single = g.stance != StanceFoot::Both;
+  const bool single = !g.doubleSupport;
   const WalkingGains& gains = settings_.gains;
 
   // ROM: the plan's CoM trajectory in the mode's coordinates. With a turned pelvis the
@@ -248,12 +246,12 @@ QpStatus WalkingController<Model>::update(double t, typename Model::Data& data) 
     headingYaw0_ = yaw;
     headingSet_ = true;
   }
-  double yawDes = headingYaw0_ + task_.turning_rate * (t - t0_) + task_.yaw_offset;
+  double yawDes = headingYaw0_ + task_.turningRate * (t - t0_) + task_.yawOffset;
   if (const double off = pelvisYawOffset(t); off != 0.0) yawDes += off;  // untouched when 0 (bit for bit)
   const Eigen::Matrix3d Rd = yawRotation(yawDes);
   balance_->setDesiredRotation(Rd);
   heading_->setDesiredRotation(Rd);
-  heading_->setDesired(Eigen::Vector3d::Zero(), Eigen::Vector3d(0.0, 0.0, task_.turning_rate));
+  heading_->setDesired(Eigen::Vector3d::Zero(), Eigen::Vector3d(0.0, 0.0, task_.turningRate));
   balance_->setRatio(single ? phaseRamp(g.phase, gains.balanceRampFrom, 1.0, gains.rampFraction) : 1.0);
 
   // Swing leg: foot on the spline relative to the planned CoM, hip yaw 0, toe flat.
@@ -261,11 +259,11 @@ QpStatus WalkingController<Model>::update(double t, typename Model::Data& data) 
   hipYaw_->setActive(single);
   toe_->setActive(single);
   if (single) {
-    const int side = stance == Stance::Left ? 1 : 0;
-    const Stance swingSide = stance == Stance::Left ? Stance::Right : Stance::Left;
+    const Side swingSide = opposite(stance);
+    const int side = sideIndex(swingSide);
     if (g.step != swingStep_) {
       swingStep_ = g.step;
-      swingT0_ = g.last_switch_time;
+      swingT0_ = g.lastSwitchTime;
       liftOff_ = footPosition(data, swingSide);
       planChanged_ = true;
     }

@@ -222,8 +222,8 @@ void MpiEvaluator<F>::evaluate(const Eigen::MatrixXd& thetas, const std::vector<
     w.put(static_cast<std::int32_t>(nTasks));
     w.putBytes(reinterpret_cast<const char*>(thetas.data()), static_cast<std::size_t>(thetas.size()) * sizeof(double));
     for (const PlannerTask& t : tasks)
-      for (double v : {t.stride_length, t.turning_rate, t.ground_incline, t.step_duration, t.com_height, t.yaw_offset,
-                       t.pelvis_yaw_offset})
+      for (double v : {t.strideLength, t.turningRate, t.groundIncline, t.stepDuration, t.comHeight, t.yawOffset,
+                       t.pelvisYawOffset})
         w.put(v);
     const auto message = detail::messageOf(std::move(w));
     for (int r = 1; r < size_; ++r) sends_.post(comm_, r, kTagGeneration, message);
@@ -373,8 +373,8 @@ void MpiEvaluator<F>::serveGeneration(const std::vector<char>& message) {
   }
   tasks_.resize(static_cast<std::size_t>(nTasks));
   for (PlannerTask& t : tasks_)
-    for (double* v : {&t.stride_length, &t.turning_rate, &t.ground_incline, &t.step_duration, &t.com_height, &t.yaw_offset,
-                        &t.pelvis_yaw_offset})
+    for (double* v : {&t.strideLength, &t.turningRate, &t.groundIncline, &t.stepDuration, &t.comHeight, &t.yawOffset,
+                        &t.pelvisYawOffset})
       *v = rd.get<double>();
   const int jobs = lambda * nTasks;
   results_.assign(static_cast<std::size_t>(jobs), RolloutResult{});
