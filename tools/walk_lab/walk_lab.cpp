@@ -126,7 +126,7 @@ struct Tracer {
     const Eigen::Matrix3d R = model.bodyRotation(d, model.pelvisBody());
     const auto& rom = c.romTracking();
     const auto& sw = c.swingFootTracking();
-    const Eigen::Vector3d sv = model.pointVelocity(d, model.toeBody(k.modeStance == Side::Left ? Side::Left : Side::Right),
+    const Eigen::Vector3d sv = model.pointVelocity(d, model.toeBody(k.modeStance),
                                                    Cassie::toeMid());
     const Eigen::VectorXd& u = c.u();
     if (qp) {
