@@ -1,7 +1,8 @@
 // Closed-loop speed of a walking rollout, in the manner of MuJoCo MPC's testspeed: a
 // 10 s LIP walk (simulator + walking controller at 1 kHz, ROM planner at 20 Hz) on one
 // core, with the real-time factor and the share of each stage, and the OSC QP solve
-// time per tick (median, p99).
+// time per tick (median, p99). Second argument: the models' kinematics source (0: the
+// recursive default, 1: Simbody's realizations), for the ratio in one run.
 //
 //   build/bench/bench_walk_loop --benchmark_format=json
 #include <benchmark/benchmark.h>
@@ -21,8 +22,10 @@ namespace {
 using Rom = LipMonomial2;
 
 void BM_WalkLoop(benchmark::State& state) {
-  const Cassie& simModel = romrl::testing::springed();
-  const CassieFixedSpring& qpModel = romrl::testing::fixedSpring();
+  const bool simbodyKinematics = state.range(1) != 0;
+  const Cassie& simModel = simbodyKinematics ? romrl::testing::springedSimbodyKinematics() : romrl::testing::springed();
+  const CassieFixedSpring& qpModel =
+      simbodyKinematics ? romrl::testing::fixedSpringSimbodyKinematics() : romrl::testing::fixedSpring();
   const double stride = static_cast<double>(state.range(0)) / 100.0;
   WalkOptions o;
   o.duration = 10.0;
@@ -53,7 +56,15 @@ void BM_WalkLoop(benchmark::State& state) {
 
 }  // namespace
 
-// Strides in cm: in place, and 0.1 m.
-BENCHMARK(BM_WalkLoop)->Arg(0)->Arg(10)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
+// Strides in cm (0.1 and 0.2 m), each with both kinematics sources.
+BENCHMARK(BM_WalkLoop)
+    ->ArgNames({"stride_cm", "simbody_kinematics"})
+    ->Args({10, 0})
+    ->Args({10, 1})
+    ->Args({20, 0})
+    ->Args({20, 1})
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime();
 
 BENCHMARK_MAIN();

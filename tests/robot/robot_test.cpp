@@ -2,6 +2,7 @@
 
 #include <fstream>
 #include <map>
+#include <random>
 #include <regex>
 #include <sstream>
 
@@ -306,7 +307,8 @@ TEST_CASE("bias forces: inverse dynamics consistency and passive parts", "[robot
 
 namespace {
 // Every query of the model at the state set in `d`, in one vector (exact comparisons).
-Eigen::VectorXd allQueries(const Cassie& m, Cassie::Data& d, bool positionsFirst) {
+template <class Model>
+Eigen::VectorXd allQueries(const Model& m, typename Model::Data& d, bool positionsFirst) {
   std::vector<double> out;
   auto put = [&](const auto& x) {
     for (Eigen::Index j = 0; j < x.cols(); ++j)
@@ -363,10 +365,12 @@ Eigen::VectorXd allQueries(const Cassie& m, Cassie::Data& d, bool positionsFirst
 }  // namespace
 
 TEST_CASE("setState's cache reading and setStateLazy give exactly the reference numbers", "[robot]") {
-  // setStateReference reads Simbody's caches one accessor call per body and realizes both
-  // stages at once; setState reads the cache arrays directly, setStateLazy defers the
-  // velocity stage to the first query that needs it. All three must agree bit for bit.
-  const auto& m = springed();
+  // With Simbody's kinematics: setStateReference reads Simbody's caches one accessor call
+  // per body and realizes both stages at once; setState reads the cache arrays directly,
+  // setStateLazy defers the velocity stage to the first query that needs it. All three
+  // must agree bit for bit.
+  const auto& m = romrl::testing::springedSimbodyKinematics();
+  REQUIRE(m.kinematicsSource() == KinematicsSource::Simbody);
   auto dRef = m.makeData();
   auto dFast = m.makeData();
   auto dLazy = m.makeData();
@@ -391,6 +395,48 @@ TEST_CASE("setState's cache reading and setStateLazy give exactly the reference 
     CHECK(m.q(dLazy) == q);
     CHECK(m.v(dLazy) == v);
   }
+}
+
+namespace {
+// |a − b| ≤ tol·(1 + |b|) entry by entry (the queries mix metres, rad/s and N·m).
+bool closeEntrywise(const Eigen::VectorXd& a, const Eigen::VectorXd& b, double tol) {
+  return a.size() == b.size() && ((a - b).array().abs() <= tol * (1.0 + b.array().abs())).all();
+}
+
+template <class Model>
+void checkRecursiveKinematics(const Model& m) {
+  REQUIRE(m.kinematicsSource() == KinematicsSource::Recursive);
+  auto dRef = m.makeData();
+  auto dRec = m.makeData();
+  auto dLazy = m.makeData();
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int trial = 0; trial < 20; ++trial) {
+    Eigen::VectorXd q = m.neutralConfiguration(), v(m.nv());
+    // A random orientation (unnormalized: Simbody normalizes it, so must the model),
+    // position, joint angles over ±1.5 rad and speeds over ±3 (rad or m)/s.
+    Eigen::Vector4d quat(u(rng), u(rng), u(rng), u(rng));
+    q.template head<4>() = (1.0 + 0.2 * u(rng)) * quat.normalized();
+    for (int i = 4; i < 7; ++i) q[i] = u(rng);
+    for (int i = 7; i < m.nq(); ++i) q[i] = 1.5 * u(rng);
+    for (int i = 0; i < m.nv(); ++i) v[i] = 3.0 * u(rng);
+    romrl::testing::CassieReference::setState(m, dRef, q, v);
+    const Eigen::VectorXd ref = allQueries(m, dRef, true);
+    m.setState(dRec, q, v);
+    const Eigen::VectorXd rec = allQueries(m, dRec, true);
+    INFO("trial " << trial << ", largest difference " << (rec - ref).cwiseAbs().maxCoeff());
+    CHECK(closeEntrywise(rec, ref, 1e-10));
+    m.setStateLazy(dLazy, q, v);
+    CHECK(closeEntrywise(allQueries(m, dLazy, false), allQueries(m, dRef, false), 1e-10));
+  }
+}
+}  // namespace
+
+TEST_CASE("recursive kinematics agree with Simbody's on random states", "[robot]") {
+  // Every query (poses, velocities, Jacobians, J̇v, M, h, energies) of both variants,
+  // with the model's own forward kinematics against Simbody's realized stages.
+  checkRecursiveKinematics(springed());
+  checkRecursiveKinematics(romrl::testing::fixedSpring());
 }
 
 TEST_CASE("queries do not allocate after makeData", "[robot]") {

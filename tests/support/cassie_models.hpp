@@ -20,6 +20,17 @@ inline const CassieFixedSpring& fixedSpring() {
   return m;
 }
 
+// The same two models with Simbody's kinematics (KinematicsSource::Simbody): the
+// reference the recursive kinematics are tested and benchmarked against.
+inline const Cassie& springedSimbodyKinematics() {
+  static const Cassie m(Cassie::defaultUrdfPath(), KinematicsSource::Simbody);
+  return m;
+}
+inline const CassieFixedSpring& fixedSpringSimbodyKinematics() {
+  static const CassieFixedSpring m(CassieFixedSpring::defaultUrdfPath(), KinematicsSource::Simbody);
+  return m;
+}
+
 // The CoM-height task of the reference (referenceComHeight of the springed model).
 inline double referenceHeight() {
   static const double h = referenceComHeight(springed());

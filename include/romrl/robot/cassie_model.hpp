@@ -52,6 +52,14 @@ struct FixedSpring {  // the four spring joints welded
   static constexpr const char* kName = "fixed-spring";
 };
 
+// Where setState takes the body poses, velocities and Coriolis accelerations from.
+// Recursive (the default): the model's own forward kinematics over the tree, joint frames
+// and axes Simbody built (no Simbody realization per state). Simbody: Simbody's position
+// and velocity stages, read from its caches. Both give the same numbers to rounding
+// (tests/robot: 1e-10); every other query is the model's own code either way.
+enum class KinematicsSource { Recursive, Simbody };
+inline const char* toString(KinematicsSource k) { return k == KinematicsSource::Simbody ? "simbody" : "recursive"; }
+
 template <class V>
 concept CassieVariant = requires {
   { V::nq } -> std::convertible_to<int>;
@@ -106,8 +114,10 @@ class CassieModel {
 
   // Loads `urdfPath` (default: the installed/build-tree data/cassie/cassie.urdf).
   // Throws UrdfError on a malformed file or one that is not a Cassie.
-  explicit CassieModel(const std::string& urdfPath = defaultUrdfPath());
+  explicit CassieModel(const std::string& urdfPath = defaultUrdfPath(),
+                       KinematicsSource kinematics = KinematicsSource::Recursive);
   static std::string defaultUrdfPath();
+  KinematicsSource kinematicsSource() const { return kinematics_; }
 
   int nq() const { return kNq; }
   int nv() const { return kNv; }
@@ -210,12 +220,23 @@ class CassieModel {
   void setJointParameters(detail::CassieSystem& sys, const std::string& urdfPath);
   void storeState(detail::CassieWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q,
                   const Eigen::Ref<const Eigen::VectorXd>& v) const;
-  // From Simbody's position / velocity stage; `arrays`: read its caches as one array each
-  // (only where ws.contiguousCaches), else one accessor call per body.
-  void readPositions(detail::CassieWorkspace& ws, bool arrays) const;
-  void readVelocities(detail::CassieWorkspace& ws, bool arrays) const;
+  // Body poses (R, p) and velocities (ω, v_origin, Coriolis accelerations): from Simbody's
+  // position / velocity stage (`arrays`: read its caches as one array each, only where
+  // ws.contiguousCaches, else one accessor call per body), or recursively (no Simbody).
+  void posesFromSimbody(detail::CassieWorkspace& ws, bool arrays) const;
+  void velocitiesFromSimbody(detail::CassieWorkspace& ws, bool arrays) const;
+  void posesRecursive(detail::CassieWorkspace& ws) const;
+  void velocitiesRecursive(detail::CassieWorkspace& ws) const;
+  // What the other queries read, from the poses / velocities: CoMs, motion subspace,
+  // subtree masses; CoM velocity.
+  void finishPositions(detail::CassieWorkspace& ws) const;
+  void finishVelocities(detail::CassieWorkspace& ws) const;
+  // Both levels of the state stored in ws, from the chosen source.
+  void computePositions(detail::CassieWorkspace& ws) const;
+  void computeVelocities(detail::CassieWorkspace& ws) const;
   void completeVelocity(detail::CassieWorkspace& ws) const;  // the deferred part of setStateLazy
   std::shared_ptr<const detail::CassieSystem> sys_;
+  KinematicsSource kinematics_ = KinematicsSource::Recursive;
   int pelvis_ = -1;
   int toe_[2] = {-1, -1};
   RodAttachment rods_[2];

@@ -37,6 +37,13 @@ struct CassieSystem {
   std::vector<int> mbxOffset;                // per mobod: MobilizedBodyIndex − that of mobods[0]
   std::vector<std::vector<int>> ancestors;   // per mobod: itself, parent, ..., root
   std::vector<Eigen::Vector3d> axisB, comB;  // per mobod, body frame
+  // Per mobod, for the recursive kinematics: Simbody's joint frames, X_PF (inboard, in the
+  // parent body; Ground for the root) and X_MB = X_BM⁻¹ (outboard), and the first q index.
+  // A pin turns F into M about their common z axis; the root's X_FM is its quaternion and
+  // position.
+  std::vector<Eigen::Matrix3d> R_PF, R_MB;
+  std::vector<Eigen::Vector3d> p_PF, p_MB;
+  std::vector<int> qStart;
   std::vector<Eigen::Matrix3d> inertiaB;     // about the CoM, body frame
   std::vector<double> massB;
   std::vector<int> linkMobod;                // per link
@@ -113,7 +120,7 @@ inline int requireInUrdf(const std::string& urdfPath, const char* kind, int idx,
 }  // namespace detail
 
 template <class V>
-CassieModel<V>::CassieModel(const std::string& urdfPath) {
+CassieModel<V>::CassieModel(const std::string& urdfPath, KinematicsSource kinematics) : kinematics_(kinematics) {
   auto sys = buildSystem(urdfPath);
   sys_ = sys;
   locateBodies(*sys, urdfPath);
@@ -157,6 +164,13 @@ std::shared_ptr<detail::CassieSystem> CassieModel<V>::buildSystem(const std::str
     sys->comB.push_back(detail::toEigen(tree.com[static_cast<std::size_t>(b)]));
     sys->inertiaB.push_back(tree.inertiaAboutCom[static_cast<std::size_t>(b)]);
     sys->massB.push_back(tree.mass[static_cast<std::size_t>(b)]);
+    const SimTK::Transform& X_PF = mb.getDefaultInboardFrame();
+    const SimTK::Transform X_MB = ~mb.getDefaultOutboardFrame();
+    sys->R_PF.push_back(detail::toEigen(X_PF.R()));
+    sys->p_PF.push_back(detail::toEigen(X_PF.p()));
+    sys->R_MB.push_back(detail::toEigen(X_MB.R()));
+    sys->p_MB.push_back(detail::toEigen(X_MB.p()));
+    sys->qStart.push_back(q0);
     sys->totalMass += tree.mass[static_cast<std::size_t>(b)];
     if (tree.parent[static_cast<std::size_t>(b)] < 0) {
       if (mb.getNumQ(s) != 7) throw UrdfError(urdfPath, "", "the root must be floating");
@@ -391,9 +405,10 @@ void CassieModel<V>::setState(Data& data, const Eigen::Ref<const Eigen::VectorXd
                               const Eigen::Ref<const Eigen::VectorXd>& v) const {
   auto& ws = *data.ws_;
   storeState(ws, q, v);
-  sys_->system.realize(ws.state, SimTK::Stage::Velocity);  // both stages in one call
-  readPositions(ws, ws.contiguousCaches);
-  readVelocities(ws, ws.contiguousCaches);
+  if (kinematics_ == KinematicsSource::Simbody)
+    sys_->system.realize(ws.state, SimTK::Stage::Velocity);  // both stages in one call
+  computePositions(ws);
+  computeVelocities(ws);
   ws.velocityPending = false;
 }
 
@@ -402,17 +417,35 @@ void CassieModel<V>::setStateLazy(Data& data, const Eigen::Ref<const Eigen::Vect
                                   const Eigen::Ref<const Eigen::VectorXd>& v) const {
   auto& ws = *data.ws_;
   storeState(ws, q, v);
-  sys_->system.realize(ws.state, SimTK::Stage::Position);
-  readPositions(ws, ws.contiguousCaches);
+  if (kinematics_ == KinematicsSource::Simbody) sys_->system.realize(ws.state, SimTK::Stage::Position);
+  computePositions(ws);
   ws.velocityPending = true;
 }
 
 template <class V>
 void CassieModel<V>::completeVelocity(detail::CassieWorkspace& ws) const {
   if (!ws.velocityPending) return;
-  sys_->system.realize(ws.state, SimTK::Stage::Velocity);
-  readVelocities(ws, ws.contiguousCaches);
+  if (kinematics_ == KinematicsSource::Simbody) sys_->system.realize(ws.state, SimTK::Stage::Velocity);
+  computeVelocities(ws);
   ws.velocityPending = false;
+}
+
+template <class V>
+void CassieModel<V>::computePositions(detail::CassieWorkspace& ws) const {
+  if (kinematics_ == KinematicsSource::Simbody)
+    posesFromSimbody(ws, ws.contiguousCaches);
+  else
+    posesRecursive(ws);
+  finishPositions(ws);
+}
+
+template <class V>
+void CassieModel<V>::computeVelocities(detail::CassieWorkspace& ws) const {
+  if (kinematics_ == KinematicsSource::Simbody)
+    velocitiesFromSimbody(ws, ws.contiguousCaches);
+  else
+    velocitiesRecursive(ws);
+  finishVelocities(ws);
 }
 
 template <class V>
@@ -421,8 +454,10 @@ void CassieModel<V>::setStateReference(Data& data, const Eigen::Ref<const Eigen:
   auto& ws = *data.ws_;
   storeState(ws, q, v);
   sys_->system.realize(ws.state, SimTK::Stage::Velocity);
-  readPositions(ws, false);
-  readVelocities(ws, false);
+  posesFromSimbody(ws, false);
+  finishPositions(ws);
+  velocitiesFromSimbody(ws, false);
+  finishVelocities(ws);
   ws.velocityPending = false;
 }
 
@@ -432,6 +467,7 @@ void CassieModel<V>::storeState(detail::CassieWorkspace& ws, const Eigen::Ref<co
   ROMRL_ASSERT(q.size() == kNq && v.size() == kNv, "CassieModel: setState needs q with nq entries and v with nv");
   ws.q = q;
   ws.v = v;
+  // Simbody's state too (its reference paths realize from it on demand).
   SimTK::Vector& sq = ws.state.updQ();
   for (int i = 0; i < kNq; ++i) sq[i] = q[i];
   SimTK::Vector& su = ws.state.updU();
@@ -440,15 +476,55 @@ void CassieModel<V>::storeState(detail::CassieWorkspace& ws, const Eigen::Ref<co
 }
 
 template <class V>
-void CassieModel<V>::readPositions(detail::CassieWorkspace& ws, bool arrays) const {
+void CassieModel<V>::posesFromSimbody(detail::CassieWorkspace& ws, bool arrays) const {
   const auto& s = *sys_;
   const auto nb = static_cast<std::size_t>(s.nb);
   const SimTK::Transform* X0 = arrays ? &s.tree.mobods[0].getBodyTransform(ws.state) : nullptr;
   for (std::size_t b = 0; b < nb; ++b) {
-    const auto& mb = s.tree.mobods[b];
-    const SimTK::Transform& X = X0 ? X0[s.mbxOffset[b]] : mb.getBodyTransform(ws.state);
+    const SimTK::Transform& X = X0 ? X0[s.mbxOffset[b]] : s.tree.mobods[b].getBodyTransform(ws.state);
     ws.R[b] = detail::toEigen(X.R());
     ws.p[b] = detail::toEigen(X.p());
+  }
+}
+
+// X_GB = X_GP · X_PF · X_FM(q) · X_MB, parents first (mobods are in topological order).
+template <class V>
+void CassieModel<V>::posesRecursive(detail::CassieWorkspace& ws) const {
+  const auto& s = *sys_;
+  const auto nb = static_cast<std::size_t>(s.nb);
+  for (std::size_t b = 0; b < nb; ++b) {
+    const int par = s.tree.parent[b];
+    const int q0 = s.qStart[b];
+    Eigen::Matrix3d R_FM;
+    Eigen::Vector3d p_FM = Eigen::Vector3d::Zero();
+    if (par < 0) {
+      // Free root: quaternion (normalized, as Simbody does) and position in F.
+      R_FM = Eigen::Quaterniond(ws.q[q0], ws.q[q0 + 1], ws.q[q0 + 2], ws.q[q0 + 3]).normalized().toRotationMatrix();
+      p_FM = ws.q.template segment<3>(q0 + 4);
+    } else {
+      const double c = std::cos(ws.q[q0]), sn = std::sin(ws.q[q0]);
+      R_FM << c, -sn, 0, sn, c, 0, 0, 0, 1;
+    }
+    const Eigen::Matrix3d R_PM = s.R_PF[b] * R_FM;
+    const Eigen::Matrix3d R_PB = R_PM * s.R_MB[b];
+    const Eigen::Vector3d p_PB = s.p_PF[b] + s.R_PF[b] * p_FM + R_PM * s.p_MB[b];
+    if (par < 0) {
+      ws.R[b] = R_PB;
+      ws.p[b] = p_PB;
+    } else {
+      const auto pb = static_cast<std::size_t>(par);
+      ws.R[b].noalias() = ws.R[pb] * R_PB;
+      ws.p[b] = ws.p[pb];
+      ws.p[b].noalias() += ws.R[pb] * p_PB;
+    }
+  }
+}
+
+template <class V>
+void CassieModel<V>::finishPositions(detail::CassieWorkspace& ws) const {
+  const auto& s = *sys_;
+  const auto nb = static_cast<std::size_t>(s.nb);
+  for (std::size_t b = 0; b < nb; ++b) {
     ws.c[b] = ws.p[b] + ws.R[b] * s.comB[b];
     // Motion subspace in world coordinates about the world origin: twist (ω, v_O).
     const int u0 = s.uStart[b];
@@ -474,7 +550,7 @@ void CassieModel<V>::readPositions(detail::CassieWorkspace& ws, bool arrays) con
 }
 
 template <class V>
-void CassieModel<V>::readVelocities(detail::CassieWorkspace& ws, bool arrays) const {
+void CassieModel<V>::velocitiesFromSimbody(detail::CassieWorkspace& ws, bool arrays) const {
   const auto& s = *sys_;
   const auto nb = static_cast<std::size_t>(s.nb);
   const SimTK::SpatialVec* V0 = nullptr;
@@ -493,6 +569,47 @@ void CassieModel<V>::readVelocities(detail::CassieWorkspace& ws, bool arrays) co
     ws.alphaBias[b] = detail::toEigen(Ab[0]);
     ws.aBias[b] = detail::toEigen(Ab[1]);
   }
+}
+
+// Body angular velocity ω, origin velocity v and their values at v̇ = 0 of the
+// accelerations (the Coriolis terms), parents first. A joint moves B about the origin of M,
+// a point fixed in the parent: v_M = v_P + ω_P × (p_M − p_P), v_B = v_M + ω_B × (p_B − p_M),
+// and the same two rigid-body transports for the accelerations with ω̇_B = ω̇_P + ω_P × a u
+// (a pin's axis a turns with the parent).
+template <class V>
+void CassieModel<V>::velocitiesRecursive(detail::CassieWorkspace& ws) const {
+  const auto& s = *sys_;
+  const auto nb = static_cast<std::size_t>(s.nb);
+  for (std::size_t b = 0; b < nb; ++b) {
+    const int par = s.tree.parent[b];
+    const int u0 = s.uStart[b];
+    if (par < 0) {
+      // Free root: u = [ω; v_M] in F (F fixed in Ground); v̇_M and ω̇ are u̇ exactly.
+      const Eigen::Vector3d pM = s.p_PF[b] + s.R_PF[b] * ws.q.template segment<3>(s.qStart[b] + 4);
+      const Eigen::Vector3d d2 = ws.p[b] - pM;
+      ws.w[b] = s.R_PF[b] * ws.v.template segment<3>(u0);
+      ws.vo[b] = s.R_PF[b] * ws.v.template segment<3>(u0 + 3) + ws.w[b].cross(d2);
+      ws.alphaBias[b].setZero();
+      ws.aBias[b] = ws.w[b].cross(ws.w[b].cross(d2));
+      continue;
+    }
+    const auto pb = static_cast<std::size_t>(par);
+    const Eigen::Vector3d& wP = ws.w[pb];
+    const Eigen::Vector3d pM = ws.p[pb] + ws.R[pb] * s.p_PF[b];
+    const Eigen::Vector3d d1 = pM - ws.p[pb], d2 = ws.p[b] - pM;
+    const Eigen::Vector3d axisRate = (ws.R[pb] * s.R_PF[b].col(2)) * ws.v[u0];
+    ws.w[b] = wP + axisRate;
+    ws.vo[b] = ws.vo[pb] + wP.cross(d1) + ws.w[b].cross(d2);
+    ws.alphaBias[b] = ws.alphaBias[pb] + wP.cross(axisRate);
+    const Eigen::Vector3d aM = ws.aBias[pb] + ws.alphaBias[pb].cross(d1) + wP.cross(wP.cross(d1));
+    ws.aBias[b] = aM + ws.alphaBias[b].cross(d2) + ws.w[b].cross(ws.w[b].cross(d2));
+  }
+}
+
+template <class V>
+void CassieModel<V>::finishVelocities(detail::CassieWorkspace& ws) const {
+  const auto& s = *sys_;
+  const auto nb = static_cast<std::size_t>(s.nb);
   Eigen::Vector3d mv = Eigen::Vector3d::Zero();
   for (std::size_t b = 0; b < nb; ++b) mv += s.massB[b] * (ws.vo[b] + ws.w[b].cross(ws.c[b] - ws.p[b]));
   ws.comVel = mv / s.totalMass;
@@ -690,6 +807,7 @@ void CassieModel<V>::massMatrix(Data& data, Eigen::Ref<Eigen::MatrixXd> M) const
 template <class V>
 void CassieModel<V>::simbodyMassMatrix(Data& data, Eigen::Ref<Eigen::MatrixXd> M) const {
   auto& ws = *data.ws_;
+  sys_->system.realize(ws.state, SimTK::Stage::Position);  // a no-op after Simbody's kinematics
   sys_->matter.calcM(ws.state, ws.simM);
   for (int i = 0; i < kNv; ++i)
     for (int j = 0; j < kNv; ++j) M(i, j) = ws.simM(i, j);
@@ -753,6 +871,7 @@ template <class V>
 void CassieModel<V>::simbodyBiasForces(Data& data, Eigen::Ref<Eigen::VectorXd> h) const {
   auto& ws = *data.ws_;
   completeVelocity(ws);
+  sys_->system.realize(ws.state, SimTK::Stage::Velocity);  // a no-op after Simbody's kinematics
   sys_->matter.calcResidualForceIgnoringConstraints(ws.state, ws.simApplied, ws.simBodyForces, ws.simZeroUdot,
                                                      ws.simResidual);
   Eigen::VectorXd g(kNv), f(kNv);
