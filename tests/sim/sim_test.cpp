@@ -8,7 +8,6 @@
 #include <fstream>
 
 #include "romrl/sim.hpp"
-#include "romrl/robot/testing/cassie_reference.hpp"
 #include "support/alloc_counter.hpp"
 #include "support/cassie_models.hpp"
 
@@ -225,7 +224,8 @@ TEST_CASE("simulator: no allocation per step, bad input gives a defined outcome"
 
 TEST_CASE("the simulator's deferred velocity stage gives the numbers of a full setState", "[sim]") {
   // step() sets the model state with setStateLazy (the rod projection reads positions
-  // only); every query of sim.data() must equal one on a state set from scratch.
+  // only); every query of sim.data() must equal one on a state set from scratch (with the
+  // model's kinematics source; the sources agree to rounding, tests/robot).
   const auto& m = springed();
   Simulator<> sim(m);
   StandingStart<> standing(m, 0.0);
@@ -236,7 +236,7 @@ TEST_CASE("the simulator's deferred velocity stage gives the numbers of a full s
   int checked = 0;
   for (int k = 0; k < 100; ++k) {
     REQUIRE(sim.stepTo(sim.time() + 1e-3, ctrl) == Outcome::Running);
-    romrl::testing::CassieReference::setState(m, ref, sim.q(), sim.v());
+    m.setState(ref, sim.q(), sim.v());
     auto& d = sim.data();
     m.biasForces(d, h);
     m.biasForces(ref, hRef);

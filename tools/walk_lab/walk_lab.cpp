@@ -7,6 +7,7 @@
 //            [--trace S] [--trace-plan] [--trace-feet] [--trace-qp]
 //            [--sim-step S] [--sim-integrator euler|rk4] [--spring-implicitness θ] [--native-accuracy A]
 //            [--contact-stiffness K] [--contact-damping B] [--friction-transition V] [--sim-urdf FILE]
+//            [--kinematics recursive|simbody]
 //
 // e.g. the project's simulator with fourth-order Runge-Kutta at 50 µs against its default:
 //   walk_lab --stride 0.1 --height 0.8 --duration 4 --sim-integrator rk4 --sim-step 5e-5
@@ -236,12 +237,19 @@ int main(int argc, char** argv) {
                  "model stays the shipped fixed-spring one")
       ->check(CLI::ExistingFile)
       ->group(numerics);
+  std::string kinematics = "recursive";
+  app.add_option("--kinematics", kinematics,
+                 "both models' body kinematics: recursive (the model's own, the default) or simbody (Simbody's "
+                 "position and velocity stages; same numbers to rounding, slower)")
+      ->check(CLI::IsMember({"recursive", "simbody"}))
+      ->group(numerics);
   if (const int rc = parse(app, argc, argv); rc >= 0) return rc;
+  const KinematicsSource source = kinematics == "simbody" ? KinematicsSource::Simbody : KinematicsSource::Recursive;
   a.walk.sim.integrator = integrator == "rk4" ? Integrator::RungeKutta4 : Integrator::LinearlyImplicitEuler;
   if (const std::string why = a.walk.sim.validate(); !why.empty()) return usageError(app, why);  // e.g. --sim-step
   try {
-    const Cassie model(simUrdf.empty() ? Cassie::defaultUrdfPath() : simUrdf);  // simulated: the springed Cassie
-    const CassieFixedSpring qpModel;  // the controller's QP model (springs welded)
+    const Cassie model(simUrdf.empty() ? Cassie::defaultUrdfPath() : simUrdf, source);  // simulated: springed
+    const CassieFixedSpring qpModel(CassieFixedSpring::defaultUrdfPath(), source);  // the QP model (springs welded)
     tracer.model_ = &model;
     return runWalk("walk_lab", a, s, model, qpModel, tracer);
   } catch (const std::exception& e) {  // a malformed --sim-urdf
