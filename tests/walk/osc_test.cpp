@@ -355,7 +355,7 @@ TEST_CASE("OSC QP: the reduced formulation gives the full formulation's solution
       CHECK(reduced.osc.qpInfo().warmStarted == (tick == 1));
       const int nc = c.doubleSupport ? 4 : 2;
       CHECK(full.osc.nVariables() == m.nv() + m.nu() + 6 * nc + m.nLoop());
-      CHECK(reduced.osc.nVariables() == m.nu() + 3 * nc + m.nLoop());
+      CHECK(reduced.osc.nVariables() == m.nu() + 3 * nc);  // λh eliminated with the loop closures
       const double du = relativeDifference(reduced.osc.u(), full.osc.u());
       const double df = relativeDifference(stackedForces(reduced.osc), stackedForces(full.osc));
       const double dv = relativeDifference(reduced.osc.vdot(), full.osc.vdot());

@@ -10,11 +10,11 @@
 //
 // where the stance contacts are soft: their acceleration Jcᵢ v̇ + J̇cᵢ v (the slack εᵢ)
 // is penalized, not forced to zero. Two equivalent formulations (OscFormulation):
-//  - Reduced (default): ε substituted into the cost, and v̇ eliminated through the
-//    dynamics, v̇ = M⁻¹(B u + Jcᵀ λc + Jhᵀ λh − h) = A z + a₀, so the QP is over
-//    z = [u (nu) | λc (3 per active point) | λh (nLoop)] with only the nLoop loop-closure
-//    equalities. Every point of the Full problem's feasible set is a z of this one and
-//    back, with the same cost up to a constant: the minimizer is the same.
+//  - Reduced (default): ε substituted into the cost, v̇ eliminated through the dynamics,
+//    v̇ = M⁻¹(B u + Jcᵀ λc + Jhᵀ λh − h), and λh through the loop closures (it has no bound
+//    and no cost), so the QP is over z = [u (nu) | λc (3 per active point)] with no
+//    equality at all and v̇ = Â z + â₀. Every point of the Full problem's feasible set is a
+//    z of this one and back, with the same cost up to a constant: the minimizer is the same.
 //  - Full: the original form over x = [v̇ | u | λc | λh | ε] with the dynamics
 //    (nv rows), loop closures and Jcᵢ v̇ − εᵢ = −J̇cᵢ v as equalities. Kept as the
 //    reference the reduced form is tested against (and measured against, docs/benchmarks.md).
@@ -133,7 +133,7 @@ class OperationalSpaceController {
   std::vector<std::unique_ptr<Objective>> objectives_;
   int nv_, nu_, nl_, nc_;
   // Sizes and offsets of the current QP. Full: x = [v̇ | u | λc | λh | ε] (v̇ at 0);
-  // Reduced: z = [u | λc | λh] (no v̇, no ε).
+  // Reduced: z = [u | λc] (no v̇, no ε; λh at ih_ = n_ in xSol_ after the solve).
   int n_ = 0, neq_ = 0, nin_ = 0, nac_ = 0, iu_ = 0, il_ = 0, ih_ = 0, ie_ = 0;
   int nacSol_ = 0;  // active points of the last optimal solve (contactSlack)
   QpSolver solver_;
@@ -145,12 +145,14 @@ class OperationalSpaceController {
   Eigen::MatrixXd M_, B_, Jh_, Jc_, WJ_, Hv_;
   Eigen::VectorXd h_, Jhdv_, Jcdv_, gv_;
   // Reduced form: the Cholesky factor of M; the contact-force basis λc = T w (T from the
-  // pivoted QR of Jc); A = M⁻¹[B | Jcᵀ T | Jhᵀ], a₀ = −M⁻¹h, Hv·A; the variable scaling
-  // z = D z̃ (diagonal of D); the solution z = [u | w | λh] (zw_).
-  Eigen::LLT<Eigen::MatrixXd> llt_;
+  // pivoted QR of Jc); A = M⁻¹[B | Jcᵀ T], A_h = M⁻¹Jhᵀ, a₀ = −M⁻¹h, Hv·Â; the variable
+  // scaling z = D z̃ (diagonal of D); the solution z = [u | w] (zw_).
+  // The loop-closure forces λh = k_h0 − K_h z (Cholesky of S = Jh M⁻¹ Jhᵀ in lltS_); A_
+  // holds Â = A − A_h K_h in its first n columns and A_h = M⁻¹Jhᵀ after them.
+  Eigen::LLT<Eigen::MatrixXd> llt_, lltS_;
   Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qrJc_;
-  Eigen::MatrixXd A_, HvA_, T_, CT_;
-  Eigen::VectorXd a0_, tmp_, scale_, zw_, qrWork_;
+  Eigen::MatrixXd A_, HvA_, T_, CT_, Kh_;
+  Eigen::VectorXd a0_, tmp_, scale_, zw_, qrWork_, kh0_;
   // Results.
   Eigen::VectorXd uOut_, vdot_, loopForces_, slack_, tauMax_;
   Eigen::Matrix3Xd forces_;  // per contact point (zero columns for inactive ones)

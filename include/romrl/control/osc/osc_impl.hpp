@@ -15,7 +15,7 @@ struct QpCapacity {
 };
 inline QpCapacity qpCapacity(OscFormulation f, int nv, int nu, int nl, int nc) {
   if (f == OscFormulation::Full) return {nv + nu + 6 * nc + nl, nv + nl + 3 * nc, 5 * nc};
-  return {nu + 3 * nc + nl, nl, 5 * nc};
+  return {nu + 3 * nc, 0, 5 * nc};  // λh eliminated with the loop closures (poseReduced)
 }
 }  // namespace osc_detail
 
@@ -47,7 +47,7 @@ OperationalSpaceController<Model>::OperationalSpaceController(const Model& model
   cu_ = Eigen::VectorXd::Zero(cap.nin);
   xl_ = Eigen::VectorXd::Zero(cap.n);
   xu_ = Eigen::VectorXd::Zero(cap.n);
-  xSol_ = Eigen::VectorXd::Zero(cap.n);
+  xSol_ = Eigen::VectorXd::Zero(cap.n + (settings_.formulation == OscFormulation::Full ? 0 : nl_));
   M_ = Eigen::MatrixXd::Zero(nv_, nv_);
   B_ = Eigen::MatrixXd::Zero(nv_, nu_);
   model.actuationMatrix(B_);
@@ -63,6 +63,10 @@ OperationalSpaceController<Model>::OperationalSpaceController(const Model& model
   llt_.compute(Eigen::MatrixXd::Identity(nv_, nv_));
   const int nzMax = nu_ + 3 * nc_ + nl_;
   A_ = Eigen::MatrixXd::Zero(nv_, nzMax);
+  Kh_ = Eigen::MatrixXd::Zero(nl_, nzMax);
+  kh0_ = Eigen::VectorXd::Zero(nl_);
+  lltS_ = Eigen::LLT<Eigen::MatrixXd>(nl_);
+  lltS_.compute(Eigen::MatrixXd::Identity(nl_, nl_));  // sized here: no allocation per tick
   HvA_ = Eigen::MatrixXd::Zero(nv_, nzMax);
   scale_ = Eigen::VectorXd::Ones(nzMax);
   zw_ = Eigen::VectorXd::Zero(nzMax);
@@ -124,11 +128,13 @@ QpStatus OperationalSpaceController<Model>::solve(typename Model::Data& data) no
     n_ = ie_ + 3 * nac_;
     neq_ = nv_ + nl_ + 3 * nac_;
   } else {
+    // z = [u | λc]; λh follows from z through the loop closures (poseReduced) and is kept
+    // after z in xSol_.
     iu_ = 0;
     il_ = nu_;
     ih_ = il_ + 3 * nac_;
-    ie_ = n_ = ih_ + nl_;
-    neq_ = nl_;
+    ie_ = n_ = ih_;
+    neq_ = 0;
   }
   nin_ = 5 * nac_;
 
@@ -209,6 +215,8 @@ QpStatus OperationalSpaceController<Model>::solve(typename Model::Data& data) no
       // z = D z̃ (kept with w for v̇ = A z + a₀), then λc = T w.
       xSol_.head(n_).array() *= scale_.head(n_).array();
       zw_.head(n_) = xSol_.head(n_);
+      xSol_.segment(ih_, nl_) = kh0_;  // λh = k_h0 − K_h z
+      xSol_.segment(ih_, nl_).noalias() -= Kh_.leftCols(n_) * zw_.head(n_);
       const int nlc = 3 * nac_;
       tmp_.head(nlc).noalias() = T_.topLeftCorner(nlc, nlc) * xSol_.segment(il_, nlc);
       xSol_.segment(il_, nlc) = tmp_.head(nlc);
@@ -255,11 +263,14 @@ void OperationalSpaceController<Model>::poseFull() {
   H.diagonal().segment(ie_, 3 * nac_).array() += 2.0 * settings_.wSoftContact;
 }
 
-// z = [u | λc | λh]. With ε = Jc v̇ + J̇c v in the cost and v̇ = A z + a₀ (A = M⁻¹[B Jcᵀ Jhᵀ],
-// a₀ = −M⁻¹h), the cost ½v̇ᵀHv v̇ + gvᵀv̇ becomes ½zᵀ(AᵀHvA)z + (Aᵀ(Hv a₀ + gv))ᵀz + const
-// and the loop closures Jh A z = −J̇h v − Jh a₀: the Full problem with its dynamics and
-// contact rows solved exactly, so both have the same minimizer. The friction rows and
-// torque bounds (posed by solve()) are scaled here with the variables.
+// z = [u | λc]. With v̇ = A z + A_h λh + a₀ (A = M⁻¹[B Jcᵀ], A_h = M⁻¹Jhᵀ, a₀ = −M⁻¹h),
+// the loop closures Jh v̇ = −J̇h v fix λh = k_h0 − K_h z (S = Jh A_h, K_h = S⁻¹ Jh A,
+// k_h0 = S⁻¹(−J̇h v − Jh a₀)): λh has no bound and no cost, so substituting it is exact and
+// leaves v̇ = Â z + â₀ with Â = A − A_h K_h, â₀ = a₀ + A_h k_h0. With ε = Jc v̇ + J̇c v in the
+// cost, ½v̇ᵀHv v̇ + gvᵀv̇ becomes ½zᵀ(ÂᵀHvÂ)z + (Âᵀ(Hv â₀ + gv))ᵀz + const: the Full
+// problem with its dynamics, loop-closure and contact rows solved exactly, so both have the
+// same minimizer, and the QP has no equality left. The friction rows and torque bounds
+// (posed by solve()) are scaled here with the variables.
 template <DynamicModel Model>
 bool OperationalSpaceController<Model>::poseReduced() {
   llt_.compute(M_);
@@ -276,13 +287,27 @@ bool OperationalSpaceController<Model>::poseReduced() {
     qrJc_.compute(Jc_);
     qrJc_.householderQ().evalTo(T_, qrWork_);  // no allocation with a caller-given workspace
   }
-  auto A = A_.leftCols(n_);
-  A.leftCols(nu_) = B_;
-  A.middleCols(il_, nlc).noalias() = Jc_.topRows(nlc).transpose() * T;
-  A.middleCols(ih_, nl_) = Jh_.transpose();
-  llt_.solveInPlace(A);
+  auto Az = A_.leftCols(n_ + nl_);  // [A | A_h]
+  Az.leftCols(nu_) = B_;
+  Az.middleCols(il_, nlc).noalias() = Jc_.topRows(nlc).transpose() * T;
+  Az.middleCols(ih_, nl_) = Jh_.transpose();
+  llt_.solveInPlace(Az);
   a0_ = -h_;
   llt_.solveInPlace(a0_);
+  auto A = A_.leftCols(n_);
+  if (nl_ > 0) {
+    const auto Ah = A_.middleCols(ih_, nl_);
+    lltS_.compute(Jh_ * Ah);  // nl × nl, S = Jh M⁻¹ Jhᵀ
+    if (lltS_.info() != Eigen::Success) return false;
+    auto K = Kh_.leftCols(n_);
+    K.noalias() = Jh_ * A;
+    lltS_.solveInPlace(K);
+    kh0_ = -Jhdv_;
+    kh0_.noalias() -= Jh_ * a0_;
+    lltS_.solveInPlace(kh0_);
+    A.noalias() -= Ah * K;  // disjoint columns of A_
+    a0_.noalias() += Ah * kh0_;
+  }
   // Soft contacts: w_soft ‖Jc v̇ + J̇c v‖² into the v̇ cost.
   const double ws = 2.0 * settings_.wSoftContact;
   Hv_.noalias() += ws * Jc_.topRows(nlc).transpose() * Jc_.topRows(nlc);
@@ -300,11 +325,6 @@ bool OperationalSpaceController<Model>::poseReduced() {
   tmp_ = gv_;
   tmp_.noalias() += Hv_ * a0_;
   g_.head(n_).noalias() = A.transpose() * tmp_;
-  // Loop closures.
-  auto Aeq = Aeq_.topLeftCorner(nl_, n_);
-  Aeq.noalias() = Jh_ * A;
-  beq_.head(nl_) = -Jhdv_;
-  beq_.head(nl_).noalias() -= Jh_ * a0_;
 
   // Friction rows on w: C_λ T (T orthogonal, so w_force ‖λc‖² = w_force ‖w‖² above).
   auto Cl = C_.block(0, il_, nin_, nlc);
@@ -325,7 +345,6 @@ bool OperationalSpaceController<Model>::poseReduced() {
   }
   for (int j = 0; j < n_; ++j) {
     H.col(j) *= D[j];
-    Aeq.col(j) *= D[j];
     C_.col(j).head(nin_) *= D[j];
   }
   for (int i = 0; i < n_; ++i) H.row(i) *= D[i];
