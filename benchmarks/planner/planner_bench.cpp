@@ -109,12 +109,14 @@ void report(benchmark::State& state, std::vector<double>& us, std::vector<double
   state.counters["maxrss_MB"] = ru.ru_maxrss / 1024.0;
 }
 
-// Arguments: nStep, knotsPerMode, perturbed θ (0/1), warm (0/1).
+// Arguments: nStep, knotsPerMode, perturbed θ (0/1), warm (0/1), dense (0: the condensed
+// NLP, the default; 1: SLSQP over every knot).
 void BM_Plan(benchmark::State& state) {
   PlannerOptions opt;
   opt.nStep = static_cast<int>(state.range(0));
   opt.knotsPerMode = static_cast<int>(state.range(1));
   opt.solver.timeLimit = 1.0;   // measure the solve, not the cap
+  opt.solver.formulation = state.range(4) != 0 ? PlanFormulation::Dense : PlanFormulation::Condensed;
   const Eigen::VectorXd theta = benchTheta(state.range(2) != 0);
   const bool warm = state.range(3) != 0;
   RomPlanner<LipMonomial2> planner(ReducedOrderModel<LipMonomial2>{}, opt);
@@ -126,7 +128,7 @@ void BM_Plan(benchmark::State& state) {
   ev.reserve(state.max_iterations);
   cpu.reserve(state.max_iterations);
   double cb = 0, nl = 0;
-  int solved = 0, kept = 0;
+  int solved = 0, kept = 0, retried = 0, variables = 0;
   PlannerState s = startState();
   // Cold problems: the states of a warm replay, so cold and warm see the same mix of phases.
   std::vector<PlannerState> states;
@@ -152,6 +154,8 @@ void BM_Plan(benchmark::State& state) {
     cb += p.stats.callbackSeconds;
     nl += p.stats.nloptSeconds;
     solved += p.status == PlanStatus::Solved;
+    retried += p.stats.condensedRetried;
+    variables = p.stats.variables;
     if (warm) {
       s = stateAlongPlan(p, s.time + 0.05, T);
       if (p.fallback) {  // restart the replay rather than walk a fallback
@@ -160,23 +164,27 @@ void BM_Plan(benchmark::State& state) {
       }
     }
   }
-  state.counters["variables"] = planner.nlp().numVariables();
-  report(state, us, cpu, ev, cb, nl, solved, kept, planner.nlp().workspaceBytes());
+  state.counters["variables"] = variables;   // of the NLP SLSQP solved (last call)
+  state.counters["retried_frac"] = static_cast<double>(retried) / static_cast<double>(us.size());
+  report(state, us, cpu, ev, cb, nl, solved, kept,
+         planner.nlp().workspaceBytes() + (state.range(4) ? 0 : planner.condensedNlp().workspaceBytes()));
 }
 
 void planArgs(benchmark::internal::Benchmark* b) {
-  b->ArgNames({"n_step", "knots", "perturbed", "warm"});
-  for (int warm : {0, 1})
-    for (int pert : {0, 1}) b->Args({2, 4, pert, warm});
+  b->ArgNames({"n_step", "knots", "perturbed", "warm", "dense"});
+  for (int dense : {0, 1})
+    for (int warm : {0, 1})
+      for (int pert : {0, 1}) b->Args({2, 4, pert, warm, dense});
   b->Iterations(1000)->Unit(benchmark::kMicrosecond);
 }
 void largerArgs(benchmark::internal::Benchmark* b) {
-  b->ArgNames({"n_step", "knots", "perturbed", "warm"});
-  for (int warm : {0, 1})
-    for (int n : {2, 3})
-      for (int K : {4, 8})
-        if (n != 2 || K != 4)
-          for (int pert : {0, 1}) b->Args({n, K, pert, warm});
+  b->ArgNames({"n_step", "knots", "perturbed", "warm", "dense"});
+  for (int dense : {0, 1})
+    for (int warm : {0, 1})
+      for (int n : {2, 3})
+        for (int K : {4, 8})
+          if (n != 2 || K != 4)
+            for (int pert : {0, 1}) b->Args({n, K, pert, warm, dense});
   b->Iterations(160)->Unit(benchmark::kMicrosecond);
 }
 // 2 × 4 (the paper's horizon) with more samples; the larger horizons with fewer.

@@ -280,18 +280,23 @@ TEST_CASE("three steps and eight knots plan, and steady-state planning does not 
   opt.nStep = 3;
   opt.knotsPerMode = 8;
   opt.solver.timeLimit = 2.0;   // SLSQP's dense subproblem grows as O(n³) (133 variables here)
-  RomPlanner<LipMonomial2> planner(ReducedOrderModel<LipMonomial2>{}, opt);
-  const auto theta = ReducedOrderModel<LipMonomial2>::lipTheta();
-  const Plan& p = planner.plan(midStance(0.0), walkTask(), theta);
-  INFO("status " << toString(p.status) << " evaluations " << p.stats.evaluations << " nlopt s " << p.stats.nloptSeconds
-                 << " callbacks s " << p.stats.callbackSeconds << " violation " << p.stats.maxViolation);
-  REQUIRE(p.status == PlanStatus::Solved);
-  REQUIRE(p.nModes == 3);
-  REQUIRE(p.stats.variables == 1 + 6 * 21 + 6);
-  REQUIRE(planFinite(p));
+  for (PlanFormulation f : {PlanFormulation::Condensed, PlanFormulation::Dense}) {
+    opt.solver.formulation = f;
+    RomPlanner<LipMonomial2> planner(ReducedOrderModel<LipMonomial2>{}, opt);
+    const auto theta = ReducedOrderModel<LipMonomial2>::lipTheta();
+    const Plan& p = planner.plan(midStance(0.0), walkTask(), theta);
+    INFO(toString(f) << ": status " << toString(p.status) << " evaluations " << p.stats.evaluations << " nlopt s "
+                     << p.stats.nloptSeconds << " callbacks s " << p.stats.callbackSeconds << " violation "
+                     << p.stats.maxViolation);
+    REQUIRE(p.status == PlanStatus::Solved);
+    REQUIRE(p.nModes == 3);
+    REQUIRE(p.stats.formulation == f);
+    REQUIRE(p.stats.variables == (f == PlanFormulation::Dense ? 1 + 6 * 21 + 6 : 1 + 2 * 3));
+    REQUIRE(planFinite(p));
+  }
 
   RomPlanner<LipMonomial2> small;
-  const Eigen::VectorXd th = theta;
+  const Eigen::VectorXd th = ReducedOrderModel<LipMonomial2>::lipTheta();
   small.plan(midStance(0.1), walkTask(), th);  // builds the solver for this knot count
   romrl::test::AllocationScope scope;
   const Plan& q = small.plan(midStance(0.1), walkTask(), th);

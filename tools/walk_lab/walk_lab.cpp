@@ -44,7 +44,8 @@ constexpr const char* kSetKeys =
     "KEY=VALUE, repeatable. Controller: wsoft, waccel, winput, wforce (OSC weights), depth (touchdown depth), "
     "apex (swing apex height), romramp, balanceramp (gain ramps), swingworld (0/1), romfrozen (0/1); "
     "double-support weight transfer: loadramp (s), loadfactor, unload (0/1); planner weights: plan_pos, plan_vel, "
-    "plan_pred, plan_ipred, plan_yvel, plan_reg; planner solver: plan_xtol, plan_ftol, plan_maxeval";
+    "plan_pred, plan_ipred, plan_yvel, plan_reg; planner solver: plan_xtol, plan_ftol, plan_maxeval, plan_dense (0/1: SLSQP over every knot, not the "
+    "condensed NLP)";
 
 // --set KEY=VALUE (keys in kSetKeys).
 void setOption(control::WalkingSettings& s, PlannerWeights& w, SolverSettings& so, const std::string& spec) {
@@ -77,6 +78,7 @@ void setOption(control::WalkingSettings& s, PlannerWeights& w, SolverSettings& s
   else if (key == "plan_xtol") so.xtolRel = v;
   else if (key == "plan_ftol") so.ftolRel = v;
   else if (key == "plan_maxeval") so.maxEvaluations = static_cast<int>(v);
+  else if (key == "plan_dense") so.formulation = v != 0.0 ? PlanFormulation::Dense : PlanFormulation::Condensed;
   else throw CLI::ValidationError("--set", "unknown key '" + key + "'");
 }
 

@@ -11,5 +11,6 @@
 namespace romrl {
 template class ReducedOrderModel<LipMonomial2>;
 template class HybridRomNlp<LipMonomial2>;
+template class CondensedRomNlp<LipMonomial2>;
 template class RomPlanner<LipMonomial2>;
 }  // namespace romrl

@@ -92,6 +92,23 @@ class HybridRomNlp {
   void knotState(const double* x, int k, Vector6d& z) const noexcept;
   // ROM acceleration at a knot state (double-support factor applied).
   Eigen::Vector3d knotAcceleration(int k, const Vector6d& z) const noexcept;
+  // ż = f(z) with ẍ, ÿ scaled by `scale`, and its Jacobian A = ∂f/∂z when asked.
+  void dynamics(const Vector6d& z, double scale, Vector6d& f, Matrix6d* Adyn) const noexcept;
+  // The cost at the knot states z[0 … numKnots()] (the virtual knot last) and ż0, and
+  // ∂J/∂z_k into dJdz[k] when given (the slack's own 2·w·ż0 is the caller's to add: it
+  // is variable 0 in both formulations).
+  double knotCost(const Vector6d* z, double zdot0, Vector6d* dJdz) const noexcept;
+
+  int numIntervals() const noexcept { return nIntervals_; }
+  const IntervalInfo& interval(int j) const noexcept { return intervals_[j]; }
+  // The post-impact knots (first knot of every mode ≥ 1, then the virtual knot), whose
+  // (x, y) the step-region inequalities hold: 4 rows each, in this order.
+  int numResetKnots() const noexcept { return nIneq_ / 4; }
+  int resetKnot(int r) const noexcept { return resetKnots_[r]; }
+  // The 4 step-region rows (g ≤ 0) of a post-impact state: x − x_max, x_min − x,
+  // y − y_max, y_min − y.
+  void stepRegion(const Vector6d& z, double* c) const noexcept;
+  const PlannerOptions& options() const noexcept { return opt_; }
 
   // A heuristic guess: LIP rollout (z = z_des) from the initial state with footsteps that
   // put each post-impact state on its targets, clamped to the bounds. Also the fallback.
@@ -105,7 +122,6 @@ class HybridRomNlp {
 
  private:
   void evaluate(const double* x);  // fills the caches for x (skipped if x is cached)
-  void dynamics(const Vector6d& z, double scale, Vector6d& f, Matrix6d* Adyn) const noexcept;
   // grad_row(s) += G · ∂z_k/∂x for a block G of `rows` rows × 6, rows at stride nVar_.
   void scatter(int k, const double* G, int rows, double* grad) const noexcept;
   bool inRange(const PlannerState& state, const PlannerTask& task) const noexcept;
@@ -145,6 +161,7 @@ class HybridRomNlp {
   std::vector<Matrix6d> Adyn_;
   std::vector<Vector6d> zc_, fc_;
   std::vector<Matrix6d> Ac_;
+  std::vector<Vector6d> dJdz_;
   std::vector<double> scratch_;  // 6 × 6 row-major blocks
 
   int evaluations_ = 0;

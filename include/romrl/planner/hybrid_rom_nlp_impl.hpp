@@ -38,6 +38,7 @@ HybridRomNlp<A>::HybridRomNlp(const Rom& rom, const PlannerOptions& options) : r
   zc_.assign(maxIntervals_, Vector6d::Zero());
   fc_.assign(maxIntervals_, Vector6d::Zero());
   Ac_.assign(maxIntervals_, Matrix6d::Zero());
+  dJdz_.assign(maxKnots_ + 1, Vector6d::Zero());
   scratch_.assign(6 * maxIntervals_ + 4 * n, 0.0);
 }
 
@@ -343,55 +344,64 @@ void HybridRomNlp<A>::scatter(int k, const double* G, int rows, double* grad) co
 }
 
 template <class A>
-double HybridRomNlp<A>::objective(const double* x, double* grad) {
-  const Stopwatch sw;
-  ++evaluations_;
-  evaluate(x);
+double HybridRomNlp<A>::knotCost(const Vector6d* z, double zdot0, Vector6d* dJdz) const noexcept {
   const auto& w = opt_.weights;
-  if (grad) std::fill(grad, grad + nVar_, 0.0);
   double J = 0.0;
-  Eigen::Matrix<double, 1, 6> g;
+  Vector6d g;
   for (int k = 0; k < nKnots_; ++k) {
-    const Vector6d r = z_[k] - zReg_[k];
+    const Vector6d r = z[k] - zReg_[k];
     J += w.regularization * r.squaredNorm();
-    g = 2.0 * w.regularization * r.transpose();
+    g = 2.0 * w.regularization * r;
     const KnotInfo& kn = knots_[k];
     if (kn.kind == KnotKind::Reset) {  // start of a mode after the first
-      const Eigen::Vector2d rp = z_[k].template head<2>() - pDes_;
-      const Eigen::Vector2d rv = z_[k].template segment<2>(3) - vDes_;
+      const Eigen::Vector2d rp = z[k].template head<2>() - pDes_;
+      const Eigen::Vector2d rv = z[k].template segment<2>(3) - vDes_;
       J += w.position * rp.squaredNorm() + w.velocity * rv.squaredNorm();
-      g.template head<2>() += 2.0 * w.position * rp.transpose();
-      g.template segment<2>(3) += 2.0 * w.velocity * rv.transpose();
+      g.template head<2>() += 2.0 * w.position * rp;
+      g.template segment<2>(3) += 2.0 * w.velocity * rv;
       if (w.intermediatePredictedVelocity > 0.0) {
-        Eigen::Vector2d v = predA_ * z_[k].template head<2>() + predB_ * z_[k].template segment<2>(3);
+        Eigen::Vector2d v = predA_ * z[k].template head<2>() + predB_ * z[k].template segment<2>(3);
         v.y() = -v.y();
         const Eigen::Vector2d r = v - vDes_;
         J += w.intermediatePredictedVelocity * r.squaredNorm();
         Eigen::Vector2d gr = 2.0 * w.intermediatePredictedVelocity * r;
         gr.y() = -gr.y();
-        g.template head<2>() += predA_ * gr.transpose();
-        g.template segment<2>(3) += predB_ * gr.transpose();
+        g.template head<2>() += predA_ * gr;
+        g.template segment<2>(3) += predB_ * gr;
       }
     }
-    if (grad) scatter(k, g.data(), 1, grad);
+    if (dJdz) dJdz[k] = g;
   }
-  J += w.slack * x[0] * x[0];
-  if (grad) grad[0] += 2.0 * w.slack * x[0];
+  J += w.slack * zdot0 * zdot0;
   {
     // LIP velocity one step past the horizon, mirrored into the next stance frame.
-    const Vector6d& zv = z_[nKnots_];
+    const Vector6d& zv = z[nKnots_];
     Eigen::Vector2d v = predA_ * zv.template head<2>() + predB_ * zv.template segment<2>(3);
     v.y() = -v.y();
     const Eigen::Vector2d r = v - vDes_;
     J += w.predictedVelocity * r.squaredNorm();
-    if (grad) {
+    if (dJdz) {
       Eigen::Vector2d gr = 2.0 * w.predictedVelocity * r;
       gr.y() = -gr.y();
       g.setZero();
-      g.template head<2>() = predA_ * gr.transpose();
-      g.template segment<2>(3) = predB_ * gr.transpose();
-      scatter(nKnots_, g.data(), 1, grad);
+      g.template head<2>() = predA_ * gr;
+      g.template segment<2>(3) = predB_ * gr;
+      dJdz[nKnots_] = g;
     }
+  }
+  return J;
+}
+
+template <class A>
+double HybridRomNlp<A>::objective(const double* x, double* grad) {
+  const Stopwatch sw;
+  ++evaluations_;
+  evaluate(x);
+  const double J = knotCost(z_.data(), x[0], grad ? dJdz_.data() : nullptr);
+  if (grad) {
+    std::fill(grad, grad + nVar_, 0.0);
+    for (int k = 0; k <= nKnots_; ++k) scatter(k, dJdz_[k].data(), 1, grad);
+    grad[0] += 2.0 * opt_.weights.slack * x[0];
   }
   callbackSeconds_ += sw.seconds();
   return J;
@@ -420,21 +430,25 @@ void HybridRomNlp<A>::equalities(double* c, const double* x, double* grad) {
 }
 
 template <class A>
+void HybridRomNlp<A>::stepRegion(const Vector6d& z, double* c) const noexcept {
+  const auto& b = opt_.bounds;
+  c[0] = z[0] - b.regionX;
+  c[1] = -b.regionX - z[0];
+  c[2] = z[1] - b.regionYMax;
+  c[3] = b.regionYMin - z[1];
+}
+
+template <class A>
 void HybridRomNlp<A>::inequalities(double* c, const double* x, double* grad) {
   const Stopwatch sw;
   evaluate(x);
-  const auto& b = opt_.bounds;
   if (grad) std::fill(grad, grad + static_cast<std::size_t>(nIneq_) * nVar_, 0.0);
   const int nr = nIneq_ / 4;
   // Rows: x − x_max, x_min − x, y − y_max, y_min − y.
   static constexpr double G[4 * 6] = {1, 0, 0, 0, 0, 0, -1, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, -1, 0, 0, 0, 0};
   for (int r = 0; r < nr; ++r) {
     const int k = resetKnots_[r];
-    const Vector6d& z = z_[k];
-    c[4 * r + 0] = z[0] - b.regionX;
-    c[4 * r + 1] = -b.regionX - z[0];
-    c[4 * r + 2] = z[1] - b.regionYMax;
-    c[4 * r + 3] = b.regionYMin - z[1];
+    stepRegion(z_[k], c + 4 * r);
     if (grad) scatter(k, G, 4, grad + static_cast<std::size_t>(4 * r) * nVar_);
   }
   callbackSeconds_ += sw.seconds();
@@ -488,7 +502,7 @@ std::size_t HybridRomNlp<A>::workspaceBytes() const noexcept {
   return sizeof(*this) + bytes(modeKnots_) + bytes(modeFirst_) + bytes(modeT_) + bytes(modeDt_) +
          bytes(modeYaw_) + bytes(modeStance_) + bytes(M_) + bytes(knots_) + bytes(intervals_) +
          bytes(resetKnots_) + bytes(lb_) + bytes(ub_) + bytes(zReg_) + bytes(xCached_) + bytes(z_) + bytes(f_) +
-         bytes(Adyn_) + bytes(zc_) + bytes(fc_) + bytes(Ac_) + bytes(scratch_);
+         bytes(Adyn_) + bytes(zc_) + bytes(fc_) + bytes(Ac_) + bytes(dJdz_) + bytes(scratch_);
 }
 
 }  // namespace romrl

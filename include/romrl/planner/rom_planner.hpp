@@ -1,7 +1,9 @@
 #pragma once
 // RomPlanner<A>: the policy. Solves the hybrid ROM NLP with NLopt's SLSQP using exact
 // gradients, warm-started from its previous plan moved into the current frame, under a
-// time limit. plan() never throws: every failure gives a defined fallback plan (a LIP
+// time limit. By default SLSQP sees the condensed NLP (ż0 and the footsteps; the knots
+// from the collocation, CondensedRomNlp), and the dense one (HybridRomNlp) when a
+// condensed solve fails or SolverSettings::formulation asks for it. plan() never throws: every failure gives a defined fallback plan (a LIP
 // rollout with heuristic footsteps) and a status saying why.
 #include <nlopt.hpp>
 
@@ -11,6 +13,7 @@
 #include <vector>
 
 #include "romrl/core/explicit_instantiation.hpp"
+#include "romrl/planner/condensed_rom_nlp.hpp"
 #include "romrl/planner/hybrid_rom_nlp.hpp"
 #include "romrl/planner/types.hpp"
 #include "romrl/rom/reduced_order_model.hpp"
@@ -41,8 +44,9 @@ class RomPlanner {
   int thetaSize() const noexcept { return kThetaSize; }
   const Rom& rom() const noexcept { return rom_; }
   const PlannerOptions& options() const noexcept { return opt_; }
-  // The NLP as last configured (for inspection and tests).
+  // The NLP as last configured (for inspection and tests), and its condensed form.
   HybridRomNlp<A>& nlp() noexcept { return nlp_; }
+  CondensedRomNlp<A>& condensedNlp() noexcept { return cnlp_; }
   const Plan& lastPlan() const noexcept { return plan_; }
   // The variable vector of the last solve (size nlp().numVariables()).
   const std::vector<double>& lastSolution() const noexcept { return *xCurrent_; }
@@ -52,7 +56,13 @@ class RomPlanner {
     std::unique_ptr<nlopt::opt> opt;
     std::vector<double> x;
   };
+  // Built once per first-mode knot count (the only thing that changes the NLPs' sizes).
   Solver* solverFor(int firstModeKnots);
+  Solver* condensedSolverFor(int firstModeKnots);
+  // One SLSQP run from x within [lb, ub]; the status, and whether NLopt reported success.
+  PlanStatus runSolver(nlopt::opt& o, std::vector<double>& x, const std::vector<double>& lb,
+                       const std::vector<double>& ub, double timeLimit, bool& converged) noexcept;
+  bool solveCondensed(std::vector<double>& x, PlanStatus& status, bool& converged);
   bool warmGuess(const PlannerState& state, double* x) const noexcept;
   void fillPlan(const double* x, const PlannerState& state, const PlannerTask& task, bool lipAccelerations) noexcept;
   void fallback(PlanStatus status, const PlannerState& state, const PlannerTask& task) noexcept;
@@ -73,11 +83,28 @@ class RomPlanner {
   static void inequalityCallback(unsigned, double* c, unsigned, const double* x, double* grad, void* data) {
     static_cast<RomPlanner*>(data)->nlp_.inequalities(c, x, grad);
   }
+  // A condensed point whose collocation Newton fails stops SLSQP (then the dense retry).
+  static double condensedObjectiveCallback(unsigned n, const double* p, double* grad, void* data) {
+    auto* self = static_cast<RomPlanner*>(data);
+    const double scale = self->opt_.solver.objectiveScale;
+    const double f = self->cnlp_.objective(p, grad);
+    if (self->cnlp_.failed()) throw nlopt::forced_stop();
+    if (grad)
+      for (unsigned i = 0; i < n; ++i) grad[i] *= scale;
+    return scale * f;
+  }
+  static void condensedInequalityCallback(unsigned, double* c, unsigned, const double* p, double* grad, void* data) {
+    auto* self = static_cast<RomPlanner*>(data);
+    self->cnlp_.inequalities(c, p, grad);
+    if (self->cnlp_.failed()) throw nlopt::forced_stop();
+  }
 
   Rom rom_;
   PlannerOptions opt_;
   HybridRomNlp<A> nlp_;
-  std::vector<Solver> solvers_;  // indexed by the first mode's knot count
+  CondensedRomNlp<A> cnlp_;      // over nlp_'s configuration
+  std::vector<Solver> solvers_, condensedSolvers_;  // indexed by the first mode's knot count
+  std::vector<double> condensedX_;                  // the condensed solution as dense variables
   std::vector<double> fallbackX_;
   std::vector<double>* xCurrent_ = &fallbackX_;
   Theta theta_ = Theta::Zero();

@@ -13,7 +13,7 @@ namespace romrl {
 
 template <class A>
 RomPlanner<A>::RomPlanner(Rom rom, PlannerOptions options)
-    : rom_(std::move(rom)), opt_(options), nlp_(rom_, opt_) {
+    : rom_(std::move(rom)), opt_(options), nlp_(rom_, opt_), cnlp_(nlp_) {
   const int n = std::max(1, opt_.nStep);
   const int K = std::max(2, opt_.knotsPerMode);
   PlanMode proto;
@@ -24,14 +24,15 @@ RomPlanner<A>::RomPlanner(Rom rom, PlannerOptions options)
   plan_.footstepsLocal.assign(n, Eigen::Vector2d::Zero());
   previous_ = plan_;
   solvers_.resize(K + 1);
+  condensedSolvers_.resize(K + 1);
   fallbackX_.assign(1 + 6 * n * (K - 1) + 2 * n, 0.0);
+  condensedX_ = fallbackX_;
 }
 
 template <class A>
 typename RomPlanner<A>::Solver* RomPlanner<A>::solverFor(int firstModeKnots) {
   Solver& s = solvers_[firstModeKnots];
   if (!s.opt) {
-    // Built once per first-mode knot count (the only thing that changes the NLP's size).
     const unsigned n = static_cast<unsigned>(nlp_.numVariables());
     s.opt = std::make_unique<nlopt::opt>(nlopt::LD_SLSQP, n);
     s.opt->set_min_objective(&RomPlanner::objectiveCallback, this);
@@ -43,6 +44,62 @@ typename RomPlanner<A>::Solver* RomPlanner<A>::solverFor(int firstModeKnots) {
     s.x.assign(n, 0.0);
   }
   return &s;
+}
+
+template <class A>
+typename RomPlanner<A>::Solver* RomPlanner<A>::condensedSolverFor(int firstModeKnots) {
+  Solver& s = condensedSolvers_[firstModeKnots];
+  if (!s.opt) {
+    const unsigned n = static_cast<unsigned>(cnlp_.numVariables());
+    s.opt = std::make_unique<nlopt::opt>(nlopt::LD_SLSQP, n);
+    s.opt->set_min_objective(&RomPlanner::condensedObjectiveCallback, this);
+    s.opt->add_inequality_mconstraint(&RomPlanner::condensedInequalityCallback, this,
+                                      std::vector<double>(cnlp_.numInequalities(), opt_.solver.constraintTolerance));
+    s.x.assign(n, 0.0);
+  }
+  return &s;
+}
+
+template <class A>
+PlanStatus RomPlanner<A>::runSolver(nlopt::opt& o, std::vector<double>& x, const std::vector<double>& lb,
+                                    const std::vector<double>& ub, double timeLimit, bool& converged) noexcept {
+  converged = false;
+  try {
+    o.set_lower_bounds(lb);
+    o.set_upper_bounds(ub);
+    o.set_maxtime(timeLimit);
+    o.set_maxeval(opt_.solver.maxEvaluations);
+    o.set_ftol_rel(opt_.solver.ftolRel);
+    o.set_xtol_rel(opt_.solver.xtolRel);
+    double f = 0.0;
+    const nlopt::result r = o.optimize(x, f);
+    switch (r) {
+      case nlopt::MAXEVAL_REACHED: return PlanStatus::IterationLimit;
+      case nlopt::MAXTIME_REACHED: return PlanStatus::TimeLimit;
+      default: converged = r > 0; return converged ? PlanStatus::Solved : PlanStatus::SolverFailure;
+    }
+  } catch (const nlopt::roundoff_limited&) {
+    return PlanStatus::RoundoffLimited;
+  } catch (...) {  // forced_stop, std::runtime_error (NLopt failure), bad_alloc, invalid_argument, …
+    return PlanStatus::SolverFailure;
+  }
+}
+
+// The condensed solve from the dense start x; true (and x its solution, dense layout) when
+// its solution is one plan() keeps.
+template <class A>
+bool RomPlanner<A>::solveCondensed(std::vector<double>& x, PlanStatus& status, bool& converged) {
+  cnlp_.configure();
+  Solver* cs = condensedSolverFor(nlp_.modeKnots(0));
+  cnlp_.fromDense(x.data(), cs->x.data());
+  status = runSolver(*cs->opt, cs->x, cnlp_.lowerBounds(), cnlp_.upperBounds(), opt_.solver.timeLimit, converged);
+  if (status == PlanStatus::SolverFailure || !cnlp_.toDense(cs->x.data(), condensedX_.data())) return false;
+  const int n = nlp_.numVariables();
+  for (int i = 0; i < n; ++i)
+    if (!std::isfinite(condensedX_[i])) return false;
+  if (!(nlp_.maxViolation(condensedX_.data()) <= opt_.solver.acceptableViolation)) return false;
+  std::copy(condensedX_.begin(), condensedX_.begin() + n, x.begin());
+  return true;
 }
 
 template <class A>
@@ -249,33 +306,27 @@ const Plan& RomPlanner<A>::plan(const PlannerState& state, const PlannerTask& ta
     st.warmStarted = opt_.solver.warmStart && warmGuess(state, x.data());
     if (!st.warmStarted) nlp_.heuristicGuess(x.data());
 
-    nlopt::opt& o = *solver->opt;
-    o.set_lower_bounds(nlp_.lowerBounds());
-    o.set_upper_bounds(nlp_.upperBounds());
-    o.set_maxtime(opt_.solver.timeLimit);
-    o.set_maxeval(opt_.solver.maxEvaluations);
-    o.set_ftol_rel(opt_.solver.ftolRel);
-    o.set_xtol_rel(opt_.solver.xtolRel);
-
     PlanStatus status = PlanStatus::Solved;
     bool converged = false;
-    double f = 0.0;
     const Stopwatch solve;
-    try {
-      const nlopt::result r = o.optimize(x, f);
-      switch (r) {
-        case nlopt::MAXEVAL_REACHED: status = PlanStatus::IterationLimit; break;
-        case nlopt::MAXTIME_REACHED: status = PlanStatus::TimeLimit; break;
-        default: converged = r > 0; status = converged ? PlanStatus::Solved : PlanStatus::SolverFailure; break;
-      }
-    } catch (const nlopt::roundoff_limited&) {
-      status = PlanStatus::RoundoffLimited;
-    } catch (...) {  // forced_stop, std::runtime_error (NLopt failure), bad_alloc, invalid_argument, …
-      status = PlanStatus::SolverFailure;
+    const bool condensedFirst = opt_.solver.formulation == PlanFormulation::Condensed;
+    if (condensedFirst && solveCondensed(x, status, converged)) {
+      st.formulation = PlanFormulation::Condensed;
+      st.variables = cnlp_.numVariables();
+      st.equalities = 0;
+      st.inequalities = cnlp_.numInequalities();
+    } else {
+      // Dense, or the dense retry from the same start with what is left of the time limit
+      // (at least a quarter of it).
+      st.condensedRetried = condensedFirst;
+      const double limit = condensedFirst ? std::max(opt_.solver.timeLimit - solve.seconds(), 0.25 * opt_.solver.timeLimit)
+                                          : opt_.solver.timeLimit;
+      status = runSolver(*solver->opt, x, nlp_.lowerBounds(), nlp_.upperBounds(), limit, converged);
     }
     st.nloptSeconds = solve.seconds();
-    st.evaluations = nlp_.evaluations();
-    st.callbackSeconds = nlp_.callbackSeconds();
+    st.evaluations = nlp_.evaluations() + (condensedFirst ? cnlp_.evaluations() : 0);
+    st.callbackSeconds = nlp_.callbackSeconds() + (condensedFirst ? cnlp_.callbackSeconds() : 0.0);
+    st.newtonIterations = condensedFirst ? cnlp_.newtonIterations() : 0;
 
     bool finite = true;
     for (double v : x) finite = finite && std::isfinite(v);

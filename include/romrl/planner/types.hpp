@@ -79,6 +79,19 @@ struct PlannerBounds {
   double maxDesiredStepLength = 0.5;     // clamp of the desired stride in the targets
 };
 
+// How the planner hands the NLP to SLSQP (the same problem either way).
+enum class PlanFormulation {
+  // SLSQP over ż0 and the footsteps; each evaluation solves the collocation for the knot
+  // states (CondensedRomNlp). A condensed solve that fails is retried dense.
+  Condensed,
+  // SLSQP over every free knot state too, the collocation as equalities (HybridRomNlp).
+  Dense,
+};
+
+constexpr const char* toString(PlanFormulation f) noexcept {
+  return f == PlanFormulation::Condensed ? "condensed" : "dense";
+}
+
 struct SolverSettings {
   double timeLimit = 0.04;        // s (NLopt maxtime); the policy runs at 20 Hz
   int maxEvaluations = 400;       // NLopt maxeval (SLSQP: one evaluation per line-search step)
@@ -90,6 +103,7 @@ struct SolverSettings {
   // SLSQP starts its quasi-Newton Hessian at the identity, so the objective's scale
   // matters: the costs are small (weights 1e-6 … 0.1) next to the collocation residuals.
   double objectiveScale = 1.0;
+  PlanFormulation formulation = PlanFormulation::Condensed;
 };
 
 struct PlannerOptions {
@@ -146,14 +160,19 @@ constexpr const char* toString(PlanStatus s) noexcept {
 }
 
 struct SolveStats {
-  int evaluations = 0;          // objective evaluations by SLSQP (≈ iterations + line-search steps)
-  int variables = 0, equalities = 0, inequalities = 0;
+  int evaluations = 0;          // objective evaluations by SLSQP (≈ iterations + line-search steps), all tries
+  int variables = 0, equalities = 0, inequalities = 0;   // of the NLP SLSQP solved last
   double solveSeconds = 0.0;      // whole plan() call
   double nloptSeconds = 0.0;      // inside nlopt::opt::optimize (callbacks included)
   double callbackSeconds = 0.0;   // inside romrl's objective and constraint callbacks
   double maxViolation = 0.0;      // of the returned plan's NLP (bounds included)
   double cost = 0.0;
   bool warmStarted = false;
+  // The formulation whose solution was kept (Dense also after a failed condensed try,
+  // which `condensedRetried` says), and the condensed evaluations' Newton iterations.
+  PlanFormulation formulation = PlanFormulation::Dense;
+  bool condensedRetried = false;
+  int newtonIterations = 0;
 };
 
 // One evaluation of the planned ROM trajectory.
