@@ -59,7 +59,38 @@ void BM_FeaturesRbf16(benchmark::State& s) {
     for (int j = 0; j < 6; ++j) c(i, j) = u(rng) + (j == 2 ? 0.8 : 0.0);
   featureBench(s, GaussianRbf<16>(c, GaussianRbf<16>::Scales::Constant(0.3)));
 }
+// ÿ and ∂ÿ/∂(y, ẏ) as the planner's collocation asks for them: direct (0, DirectJacobians:
+// Θ·∂φ accumulated term by term) or dense (1: the N × 3 feature Jacobians, then Θ·∂φ).
+void BM_RomJacobiansLipMonomial2(benchmark::State& state) {
+  const ReducedOrderModel<LipMonomial2> rom;
+  auto theta = rom.lipTheta();
+  std::mt19937 rng(2);
+  std::normal_distribution<double> n(0.0, 0.02);
+  for (int j = 0; j < theta.size(); ++j) theta[j] += n(rng);
+  RomVector y(0.05, -0.1, 0.82), yd(0.3, 0.1, 0.0), a;
+  Eigen::Matrix3d Jy, Jyd;
+  const bool dense = state.range(0) != 0;
+  const auto T = ReducedOrderModel<LipMonomial2>::thetaMatrix(theta);
+  FeatureVector<30> phi;
+  FeatureJacobian<30> dy, dyd;
+  for (auto _ : state) {
+    y.x() += 1e-9;
+    if (dense) {
+      rom.approximator().evaluateWithJacobians(y, yd, phi, dy, dyd);
+      a.noalias() = T * phi;
+      Jy.noalias() = T * dy;
+      Jyd.noalias() = T * dyd;
+    } else {
+      rom.accelerationWithJacobians(theta, y, yd, a, Jy, Jyd);
+    }
+    benchmark::DoNotOptimize(a.data());
+    benchmark::DoNotOptimize(Jy.data());
+    benchmark::DoNotOptimize(Jyd.data());
+  }
+}
+
 BENCHMARK(BM_FeaturesLipMonomial2)->Arg(0)->Arg(1)->ArgName("jacobians");
+BENCHMARK(BM_RomJacobiansLipMonomial2)->Arg(0)->Arg(1)->ArgName("dense");
 BENCHMARK(BM_FeaturesFixedLipMonomial1)->Arg(0)->Arg(1)->ArgName("jacobians");
 BENCHMARK(BM_FeaturesRbf16)->Arg(0)->Arg(1)->ArgName("jacobians");
 

@@ -84,9 +84,10 @@ int parse(int argc, char** argv, Args& a) {
 }
 
 void print(const Plan& p) {
-  std::printf("status %s%s, %d evaluations, %d variables, %d equalities, %d inequalities\n", toString(p.status),
-              p.fallback ? " (fallback plan)" : "", p.stats.evaluations, p.stats.variables, p.stats.equalities,
-              p.stats.inequalities);
+  std::printf("status %s%s, %d evaluations, %s NLP: %d variables, %d equalities, %d inequalities%s\n",
+              toString(p.status), p.fallback ? " (fallback plan)" : "", p.stats.evaluations,
+              toString(p.stats.formulation), p.stats.variables, p.stats.equalities, p.stats.inequalities,
+              p.stats.condensedRetried ? " (after a condensed try)" : "");
   std::printf("cost %.6g, max constraint violation %.2e\n", p.stats.cost, p.stats.maxViolation);
   std::printf("time: plan() %.1f us, of which NLopt %.1f us (romrl callbacks %.1f us)\n", p.stats.solveSeconds * 1e6,
               p.stats.nloptSeconds * 1e6, p.stats.callbackSeconds * 1e6);

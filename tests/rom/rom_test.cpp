@@ -206,6 +206,43 @@ TEST_CASE("ROM dynamics Jacobians wrt state and theta match finite differences",
   }
 }
 
+TEST_CASE("direct ROM Jacobians equal Θ times the feature Jacobians", "[rom]") {
+  // accumulateAcceleration (the planner's path) against ÿ = Θφ, J = Θ∂φ formed densely.
+  auto check = [](const auto& approx, unsigned seed) {
+    using A = std::decay_t<decltype(approx)>;
+    static_assert(DirectJacobians<A>);
+    constexpr int N = A::kFeatures;
+    const ReducedOrderModel<A> rom(approx);
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    for (int trial = 0; trial < 30; ++trial) {
+      typename ReducedOrderModel<A>::Theta theta;
+      for (int j = 0; j < theta.size(); ++j) theta[j] = u(rng);
+      const RomVector y(0.3 * u(rng), 0.3 * u(rng), trial == 0 ? 0.01 : 0.5 + 0.6 * std::abs(u(rng)));  // trial 0: in the LIP guard
+      const RomVector yd(u(rng), u(rng), u(rng));
+      FeatureVector<N> phi;
+      FeatureJacobian<N> dy, dyd;
+      approx.evaluateWithJacobians(y, yd, phi, dy, dyd);
+      const auto T = ReducedOrderModel<A>::thetaMatrix(theta);
+      const RomVector a0 = T * phi;
+      const Eigen::Matrix3d Jy0 = T * dy, Jyd0 = T * dyd;
+      RomVector a;
+      Eigen::Matrix3d Jy, Jyd;
+      rom.accelerationWithJacobians(theta, y, yd, a, Jy, Jyd);
+      const double scale = 1.0 + a0.norm() + Jy0.norm() + Jyd0.norm();
+      REQUIRE((a - a0).norm() <= 1e-14 * scale);
+      REQUIRE((Jy - Jy0).norm() <= 1e-14 * scale);
+      REQUIRE((Jyd - Jyd0).norm() <= 1e-14 * scale);
+    }
+  };
+  check(LipMonomial2{}, 1);
+  check(FixedLipMonomial1{}, 2);
+  check(Monomials<3>{}, 3);
+  check(LipRbf<5>(LipTerms{}, makeRbf()), 4);   // the RBF part through the generic path
+  check(Concat<Monomials<1>, FixedHeightLipTerms, Monomials<2>>{}, 5);
+  static_assert(!DirectJacobians<GaussianRbf<5>>);
+}
+
 TEST_CASE("theta validation gives a defined status", "[rom]") {
   const ReducedOrderModel<LipMonomial2> rom;
   auto theta = rom.lipTheta();

@@ -49,6 +49,46 @@ concept Approximator = requires(const A& a, const RomVector& y, const RomVector&
   { a.evaluateWithJacobians(y, yd, phi, dy, dyd) } noexcept;
 };
 
+// Θ's columns that multiply one approximator's features: T(i, k) = data[i·stride + k]
+// (Θ is 3 × N, row-major, as θ stores it).
+struct ThetaColumns {
+  const double* data;
+  int stride;
+  double operator()(int i, int k) const noexcept { return data[i * stride + k]; }
+  ThetaColumns shifted(int k0) const noexcept { return {data + k0, stride}; }
+};
+
+// ∂ÿ/∂(y, ẏ) as one 3 × 6 block.
+using RomStateJacobian = Eigen::Matrix<double, 3, 6>;
+
+// Optional, for speed: an approximator that adds Θ·φ to ÿ and Θ·∂φ/∂(y, ẏ) to J itself,
+// without forming the N × 3 feature Jacobians (the planner's collocation needs ÿ and J at
+// every knot and midpoint of every evaluation). ReducedOrderModel uses it when present.
+template <class A>
+concept DirectJacobians = requires(const A& a, ThetaColumns T, const RomVector& y, const RomVector& yd, RomVector& ydd,
+                                   RomStateJacobian& J) {
+  { a.accumulateAcceleration(T, y, yd, ydd, J) } noexcept;
+};
+
+// The same from evaluateWithJacobians, for an approximator without it.
+template <class A>
+void accumulateAccelerationGeneric(const A& a, ThetaColumns T, const RomVector& y, const RomVector& yd, RomVector& ydd,
+                                   RomStateJacobian& J) noexcept {
+  constexpr int N = A::kFeatures;
+  FeatureVector<N> phi;
+  FeatureJacobian<N> dy, dyd;
+  a.evaluateWithJacobians(y, yd, phi, dy, dyd);
+  for (int k = 0; k < N; ++k)
+    for (int i = 0; i < 3; ++i) {
+      const double t = T(i, k);
+      ydd[i] += t * phi[k];
+      for (int v = 0; v < 3; ++v) {
+        J(i, v) += t * dy(k, v);
+        J(i, 3 + v) += t * dyd(k, v);
+      }
+    }
+}
+
 // Readable failure for templates that take an approximator.
 template <class A>
 constexpr bool checkApproximator() {
@@ -153,6 +193,34 @@ class Monomials {
       }
     }
   }
+
+  // ÿ += Θφ, J += Θ∂φ/∂s by the same product rule, a column of Θ at a time; unrolled
+  // over the monomials at compile time (the table is constexpr), so each term is a few
+  // multiply-adds with fixed indices.
+  void accumulateAcceleration(ThetaColumns T, const RomVector& y, const RomVector& yd, RomVector& ydd,
+                              RomStateJacobian& J) const noexcept {
+    const std::array<double, 6> s{y[0], y[1], y[2], yd[0], yd[1], yd[2]};
+    [&]<int... K>(std::integer_sequence<int, K...>) {
+      (accumulateTerm<K>(T, s, ydd, J), ...);
+    }(std::make_integer_sequence<int, kFeatures>{});
+  }
+
+ private:
+  template <int K>
+  static void accumulateTerm(ThetaColumns T, const std::array<double, 6>& s, RomVector& ydd,
+                             RomStateJacobian& J) noexcept {
+    constexpr int deg = kTable.degree[K];
+    const Eigen::Vector3d t(T(0, K), T(1, K), T(2, K));
+    double p = 1.0;
+    for (int j = 0; j < deg; ++j) p *= s[kTable.factors[K][j]];
+    ydd += p * t;
+    for (int j = 0; j < deg; ++j) {
+      double others = 1.0;
+      for (int l = 0; l < deg; ++l)
+        if (l != j) others *= s[kTable.factors[K][l]];
+      J.col(kTable.factors[K][j]) += others * t;
+    }
+  }
 };
 
 // ---------------------------------------------------------------------------
@@ -203,6 +271,17 @@ class LipTerms {
     dy << g_ * w, 0.0, g_ * y[0] * dw,  //
         0.0, g_ * w, g_ * y[1] * dw;
     dyd.setZero();
+  }
+
+  void accumulateAcceleration(ThetaColumns T, const RomVector& y, const RomVector&, RomVector& ydd,
+                              RomStateJacobian& J) const noexcept {
+    double w, dw;
+    inverseHeight(y[2], w, dw);
+    const Eigen::Vector3d t0(T(0, 0), T(1, 0), T(2, 0)), t1(T(0, 1), T(1, 1), T(2, 1));
+    ydd += (g_ * y[0] * w) * t0 + (g_ * y[1] * w) * t1;
+    J.col(0) += (g_ * w) * t0;
+    J.col(1) += (g_ * w) * t1;
+    J.col(2) += (g_ * y[0] * dw) * t0 + (g_ * y[1] * dw) * t1;
   }
 
  private:
@@ -306,7 +385,28 @@ class Concat {
     jacobianParts(y, yd, phi, dy, dyd, std::index_sequence_for<Parts...>{});
   }
 
+  // Each part adds its own share (directly where it can).
+  void accumulateAcceleration(ThetaColumns T, const RomVector& y, const RomVector& yd, RomVector& ydd,
+                              RomStateJacobian& J) const noexcept {
+    accumulateParts(T, y, yd, ydd, J, std::index_sequence_for<Parts...>{});
+  }
+
  private:
+  template <std::size_t... I>
+  void accumulateParts(ThetaColumns T, const RomVector& y, const RomVector& yd, RomVector& ydd, RomStateJacobian& J,
+                       std::index_sequence<I...>) const noexcept {
+    (accumulateOne<I>(T.shifted(offset<I>()), y, yd, ydd, J), ...);
+  }
+  template <std::size_t I>
+  void accumulateOne(ThetaColumns T, const RomVector& y, const RomVector& yd, RomVector& ydd,
+                     RomStateJacobian& J) const noexcept {
+    using P = std::tuple_element_t<I, std::tuple<Parts...>>;
+    if constexpr (DirectJacobians<P>)
+      std::get<I>(parts_).accumulateAcceleration(T, y, yd, ydd, J);
+    else
+      accumulateAccelerationGeneric(std::get<I>(parts_), T, y, yd, ydd, J);
+  }
+
   template <std::size_t I>
   static constexpr int offset() {
     constexpr int sizes[] = {Parts::kFeatures...};

@@ -87,8 +87,18 @@ class ReducedOrderModel {
   }
 
   // ÿ and its Jacobians ∂ÿ/∂y = Θ·∂φ/∂y, ∂ÿ/∂ẏ = Θ·∂φ/∂ẏ (3 × 3 each).
+  // Approximators with accumulateAcceleration (DirectJacobians) skip the N × 3 feature
+  // Jacobians; the result is the same up to the order of the sums.
   void accelerationWithJacobians(const Theta& theta, const RomVector& y, const RomVector& yd, RomVector& ydd,
                                  Eigen::Matrix3d& dyddDy, Eigen::Matrix3d& dyddDyd) const noexcept {
+    if constexpr (DirectJacobians<A>) {
+      RomStateJacobian J = RomStateJacobian::Zero();
+      ydd.setZero();
+      approx_.accumulateAcceleration(ThetaColumns{theta.data(), kFeatures}, y, yd, ydd, J);
+      dyddDy = J.template leftCols<3>();
+      dyddDyd = J.template rightCols<3>();
+      return;
+    }
     Features phi;
     FeatureJac dy, dyd;
     approx_.evaluateWithJacobians(y, yd, phi, dy, dyd);
