@@ -209,6 +209,21 @@ TEST_CASE("condensed and dense planners find the same plan", "[planner][condense
     }
 }
 
+TEST_CASE("a mode that is almost over plans condensed too", "[planner][condensed]") {
+  // Phase → 1 leaves the first mode one interval of h = T(1 − phase): (z1 − z0)/h then
+  // amplifies the rounding of z by 1/h, and Newton must stop on its step, not the residual.
+  using Rom = ReducedOrderModel<LipMonomial2>;
+  RomPlanner<LipMonomial2> planner(Rom{}, PlannerOptions{});
+  for (double phase : {0.99, 0.9999, 0.999999}) {
+    INFO("phase " << phase);
+    planner.reset();
+    const Plan& p = planner.plan(state(phase, Side::Left), task(0.2, 0.0), Rom::lipTheta());
+    REQUIRE(p.status == PlanStatus::Solved);
+    REQUIRE(p.stats.formulation == PlanFormulation::Condensed);
+    REQUIRE_FALSE(p.stats.condensedRetried);
+  }
+}
+
 TEST_CASE("condensed NLP: evaluations do not allocate", "[planner][nlp][condensed]") {
   using Rom = ReducedOrderModel<LipMonomial2>;
   const Rom rom;

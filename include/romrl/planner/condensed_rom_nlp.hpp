@@ -62,8 +62,10 @@ class CondensedRomNlp {
   double callbackSeconds() const noexcept { return callbackSeconds_; }
   std::size_t workspaceBytes() const noexcept;
 
-  // Newton stops at ‖r‖∞ ≤ kResidualTolerance (the dense problem asks 1e-7 of SLSQP).
+  // Newton stops at ‖r‖∞ ≤ kResidualTolerance·(1 + ‖f‖∞) (the dense problem asks 1e-7 of
+  // SLSQP), or after a step ‖Δz‖∞ ≤ kStepTolerance·(1 + ‖z‖∞).
   static constexpr double kResidualTolerance = 1e-11;
+  static constexpr double kStepTolerance = 1e-13;
   static constexpr int kMaxNewtonIterations = 30;
 
  private:

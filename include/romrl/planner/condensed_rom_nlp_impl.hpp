@@ -116,6 +116,7 @@ bool CondensedRomNlp<A>::solveInterval(int j) {
   Vector6d f1, fc, r;
   Matrix6d A1, Ac, D1;
   Eigen::PartialPivLU<Matrix6d> lu;
+  double lastStep = std::numeric_limits<double>::infinity();
   for (int it = 0;; ++it) {
     d.dynamics(z1, scale1, f1, &A1);
     const Vector6d zc = 0.5 * (z0 + z1) + (h / 8.0) * (f0 - f1);
@@ -124,12 +125,18 @@ bool CondensedRomNlp<A>::solveInterval(int j) {
     if (!r.allFinite()) return false;
     D1 = I / h - (A1 + 4.0 * Ac * (0.5 * I - (h / 8.0) * A1)) / 6.0;
     lu.compute(D1);
+    // Converged: a residual at round-off, or (for the short intervals of a mode that is
+    // almost over, where (z1 − z0)/h amplifies the rounding of z by 1/h) a last step at
+    // round-off of z.
     const double tol = kResidualTolerance * (1.0 + std::max(f0.template lpNorm<Eigen::Infinity>(),
                                                             f1.template lpNorm<Eigen::Infinity>()));
     if (r.template lpNorm<Eigen::Infinity>() <= tol) break;
+    if (lastStep <= kStepTolerance * (1.0 + z1.template lpNorm<Eigen::Infinity>())) break;
     if (it == kMaxNewtonIterations) return false;
     ++newtonIterations_;
-    z1 -= lu.solve(r);
+    const Vector6d dz = lu.solve(r);
+    z1 -= dz;
+    lastStep = dz.template lpNorm<Eigen::Infinity>();
   }
   z_[iv.k1] = z1;
   f_[iv.k1] = f1;
