@@ -3,8 +3,9 @@
 // gradients, warm-started from its previous plan moved into the current frame, under a
 // time limit. By default SLSQP sees the condensed NLP (ż0 and the footsteps; the knots
 // from the collocation, CondensedRomNlp), and the dense one (HybridRomNlp) when a
-// condensed solve fails or SolverSettings::formulation asks for it. plan() never throws: every failure gives a defined fallback plan (a LIP
-// rollout with heuristic footsteps) and a status saying why.
+// condensed solve fails or SolverSettings::formulation asks for it. plan() never throws:
+// every failure gives a defined fallback plan (a LIP rollout with heuristic footsteps)
+// and a status saying why.
 #include <nlopt.hpp>
 
 #include <Eigen/Core>
