@@ -23,6 +23,10 @@ option(ROMRL_BUILD_BENCHMARKS "Build the Google Benchmark microbenchmarks" ${PRO
 # romrl/core/explicit_instantiation.hpp); off = every program header-only, as consumers
 # use it by default. Results do not depend on it, only build time.
 option(ROMRL_EXPLICIT_INSTANTIATION "Build the project's own programs against romrl_instances" ON)
+# Parse the system headers of a Simbody program (the standard library, Eigen, NLopt,
+# Simbody) once, into one precompiled header that the project's own Simbody programs
+# share (romrlHelpers.cmake). Build time only; never part of the installed package.
+option(ROMRL_PRECOMPILED_HEADERS "Share one precompiled header among the project's own Simbody programs" ON)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -107,6 +111,12 @@ if(ROMRL_EXPLICIT_INSTANTIATION AND (ROMRL_BUILD_TESTS OR ROMRL_BUILD_EXAMPLES O
   target_link_libraries(romrl_instances PRIVATE romrl_warnings)
 endif()
 include(romrlHelpers)
+if(ROMRL_PRECOMPILED_HEADERS AND (ROMRL_BUILD_TESTS OR ROMRL_BUILD_EXAMPLES OR ROMRL_BUILD_BENCHMARKS))
+  romrl_add_precompiled_headers(romrl_pch)
+  if(TARGET romrl_instances)
+    target_precompile_headers(romrl_instances REUSE_FROM romrl_pch)
+  endif()
+endif()
 if(ROMRL_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
