@@ -228,7 +228,7 @@ TEST_CASE("Jacobians and JdotV match finite differences", "[robot]") {
     CHECK((fd - G.col(k)).norm() < 1e-7);
   }
   // The base does not change a rod's length.
-  CHECK(G.leftCols(6).norm() < 1e-12);
+  CHECK(G.leftCols(6).isZero(0.0));  // exactly: the shared joints are skipped, not summed to round-off
   const Eigen::MatrixXd Gdot = fdVelocity(m, q, v, [&](const Eigen::VectorXd& qq) {
     m.setState(d2, qq, v);
     Eigen::MatrixXd Gq(2, m.nv());

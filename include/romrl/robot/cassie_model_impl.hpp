@@ -1,6 +1,7 @@
 #pragma once
 // Definitions of CassieModel (Simbody). Included by <romrl/sim.hpp>.
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <limits>
@@ -888,15 +889,32 @@ void CassieModel<V>::loopConstraintJacobian(Data& data, Eigen::Ref<Eigen::Matrix
   const auto& s = *sys_;
   if (!ws.haveLoop) {
     // Position level only (the rod projection reads these before the velocity level).
-    Eigen::Matrix<double, 3, kNv> JA, JH;
+    // Row k is eᵀ(J_A − J_H), e the rod's direction. A joint that moves both ends moves
+    // them rigidly, adding ω × d to their difference d, and eᵀ(ω × d) = 0: only the joints
+    // between the ends (ancestors of one end only) enter, each as ±(eᵀv + ωᵀ(p × e)) of its
+    // world motion (ω, v); the shared ones (the base, the hip) are exactly zero.
+    ws.loopJ.setZero();
     for (int k = 0; k < 2; ++k) {
       const auto& rod = s.rods[k];
-      const Eigen::Vector3d d = pointPosition(data, rod.thighLink, rod.pThigh) - pointPosition(data, rod.heelLink, rod.pHeel);
+      const Eigen::Vector3d pA = pointPosition(data, rod.thighLink, rod.pThigh);
+      const Eigen::Vector3d pH = pointPosition(data, rod.heelLink, rod.pHeel);
+      const Eigen::Vector3d d = pA - pH;
       const double len = d.norm();
       const Eigen::Vector3d e = d / len;
-      pointJacobian(data, rod.thighLink, rod.pThigh, JA);
-      pointJacobian(data, rod.heelLink, rod.pHeel, JH);
-      ws.loopJ.row(k) = e.transpose() * (JA - JH);
+      const auto bA = static_cast<std::size_t>(s.linkMobod[static_cast<std::size_t>(rod.thighLink)]);
+      const auto bH = static_cast<std::size_t>(s.linkMobod[static_cast<std::size_t>(rod.heelLink)]);
+      const auto addEnd = [&](std::size_t own, std::size_t other, const Eigen::Vector3d& p, double sign) {
+        const auto& shared = s.ancestors[other];
+        const Eigen::Vector3d pe = p.cross(e);
+        for (int a : s.ancestors[own]) {
+          if (std::find(shared.begin(), shared.end(), a) != shared.end()) continue;
+          const auto ua = static_cast<std::size_t>(a);
+          for (int j = s.uStart[ua]; j < s.uStart[ua] + s.uCount[ua]; ++j)
+            ws.loopJ(k, j) = sign * (e.dot(ws.S.col(j).template tail<3>()) + pe.dot(ws.S.col(j).template head<3>()));
+        }
+      };
+      addEnd(bA, bH, pA, 1.0);
+      addEnd(bH, bA, pH, -1.0);
       ws.loopErr[k] = len - cassie::kAchillesLength;
     }
     ws.haveLoop = true;
