@@ -150,9 +150,16 @@ class OperationalSpaceController {
   // The loop-closure forces λh = k_h0 − K_h z (Cholesky of S = Jh M⁻¹ Jhᵀ in lltS_); A_
   // holds Â = A − A_h K_h in its first n columns and A_h = M⁻¹Jhᵀ after them.
   Eigen::LLT<Eigen::MatrixXd> llt_, lltS_;
-  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qrJc_;
-  Eigen::MatrixXd A_, HvA_, T_, CT_, Kh_;
-  Eigen::VectorXd a0_, tmp_, scale_, zw_, qrWork_, kh0_;
+  // Per number k of active points: the pivoted QR of the 3k active rows of Jc and its Q,
+  // T (poseReduced), sized here so that a tick neither allocates nor factors zero rows.
+  struct ContactBasis {
+    Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr;
+    Eigen::MatrixXd T;
+    Eigen::VectorXd work;
+  };
+  std::vector<ContactBasis> basis_;
+  Eigen::MatrixXd A_, HvA_, CT_, Kh_;
+  Eigen::VectorXd a0_, tmp_, scale_, zw_, kh0_;
   // Results.
   Eigen::VectorXd uOut_, vdot_, loopForces_, slack_, tauMax_;
   Eigen::Matrix3Xd forces_;  // per contact point (zero columns for inactive ones)

@@ -70,10 +70,10 @@ OperationalSpaceController<Model>::OperationalSpaceController(const Model& model
   HvA_ = Eigen::MatrixXd::Zero(nv_, nzMax);
   scale_ = Eigen::VectorXd::Ones(nzMax);
   zw_ = Eigen::VectorXd::Zero(nzMax);
-  T_ = Eigen::MatrixXd::Identity(3 * nc_, 3 * nc_);
   CT_ = Eigen::MatrixXd::Zero(5 * nc_, 3 * nc_);
-  qrWork_ = Eigen::VectorXd::Zero(3 * nc_);
-  qrJc_ = Eigen::ColPivHouseholderQR<Eigen::MatrixXd>(3 * nc_, nv_);
+  for (int k = 0; k <= nc_; ++k)
+    basis_.push_back({Eigen::ColPivHouseholderQR<Eigen::MatrixXd>(3 * k, nv_), Eigen::MatrixXd::Identity(3 * k, 3 * k),
+                      Eigen::VectorXd::Zero(3 * k)});
   a0_ = Eigen::VectorXd::Zero(nv_);
   tmp_ = Eigen::VectorXd::Zero(std::max(nv_, 3 * nc_));
   uOut_ = Eigen::VectorXd::Zero(nu_);
@@ -218,7 +218,7 @@ QpStatus OperationalSpaceController<Model>::solve(typename Model::Data& data) no
       xSol_.segment(ih_, nl_) = kh0_;  // λh = k_h0 − K_h z
       xSol_.segment(ih_, nl_).noalias() -= Kh_.leftCols(n_) * zw_.head(n_);
       const int nlc = 3 * nac_;
-      tmp_.head(nlc).noalias() = T_.topLeftCorner(nlc, nlc) * xSol_.segment(il_, nlc);
+      tmp_.head(nlc).noalias() = basis_[static_cast<std::size_t>(nac_)].T * xSol_.segment(il_, nlc);
       xSol_.segment(il_, nlc) = tmp_.head(nlc);
     }
     storeSolution();
@@ -281,11 +281,11 @@ bool OperationalSpaceController<Model>::poseReduced() {
   // of Jc. Only w_force sees those directions; in this basis their columns of A are tiny
   // (not a difference of large numbers), so forming AᵀHvA keeps their curvature 2·w_force
   // exact instead of burying it under rounding of the 2·10⁴-sized entries.
-  auto T = T_.topLeftCorner(nlc, nlc);
+  ContactBasis& basis = basis_[static_cast<std::size_t>(nac_)];
+  const Eigen::MatrixXd& T = basis.T;
   if (nlc > 0) {
-    Jc_.bottomRows(3 * nc_ - nlc).setZero();  // inactive slots: zero rows, so Q = diag(T, I)
-    qrJc_.compute(Jc_);
-    qrJc_.householderQ().evalTo(T_, qrWork_);  // no allocation with a caller-given workspace
+    basis.qr.compute(Jc_.topRows(nlc));
+    basis.qr.householderQ().evalTo(basis.T, basis.work);  // no allocation with a caller-given workspace
   }
   auto Az = A_.leftCols(n_ + nl_);  // [A | A_h]
   Az.leftCols(nu_) = B_;
