@@ -8,6 +8,18 @@
 
 namespace romrl {
 
+namespace sim_detail {
+// X ← A⁻¹X from A's Cholesky factor, one column at a time: for the two rod columns Eigen's
+// vector triangular solves cost less than its blocked matrix path (solve(Gᵀ)).
+inline void solveColumns(const Eigen::LLT<Eigen::MatrixXd>& llt, Eigen::MatrixXd& X) {
+  for (Eigen::Index c = 0; c < X.cols(); ++c) {
+    auto x = X.col(c);
+    llt.matrixL().solveInPlace(x);
+    llt.matrixU().solveInPlace(x);
+  }
+}
+}  // namespace sim_detail
+
 template <class V>
 Simulator<V>::Simulator(const Model& model, const SimulatorOptions& options)
     : model_(model), opt_(options), data_(model.makeData()) {
@@ -233,7 +245,8 @@ Outcome Simulator<V>::step() {
       model_.loopConstraintJacobian(data_, G_);
       const Eigen::Vector2d phi = model_.loopConstraintError(data_);
       gb_ = -phi / dt - G_ * v_;
-      AinvGt_ = llt_.solve(G_.transpose());
+      AinvGt_ = G_.transpose();
+      sim_detail::solveColumns(llt_, AinvGt_);
       dv_ = llt_.solve(rhs_);
       S_.noalias() = G_ * AinvGt_;
       lam_ = S_.ldlt().solve(G_ * dv_ - gb_);
@@ -290,7 +303,8 @@ void Simulator<V>::accelerationRK(const Eigen::VectorXd& q, const Eigen::VectorX
   llt_.compute(M);
   model_.loopConstraintJacobian(data_, G_);
   model_.loopConstraintJdotV(data_, gdv_);
-  AinvGt_ = llt_.solve(G_.transpose());
+  AinvGt_ = G_.transpose();
+  sim_detail::solveColumns(llt_, AinvGt_);
   a = llt_.solve(f_);
   S_.noalias() = G_ * AinvGt_;
   lam_ = S_.ldlt().solve(G_ * a + gdv_);
