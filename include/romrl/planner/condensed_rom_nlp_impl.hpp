@@ -6,6 +6,7 @@
 #include <type_traits>
 
 #include "romrl/core/timer.hpp"
+#include "romrl/planner/detail/hermite_simpson.hpp"
 
 namespace romrl {
 
@@ -111,7 +112,6 @@ bool CondensedRomNlp<A>::solveInterval(int j) {
   const Vector6d& z0 = z_[iv.k0];
   const Vector6d& f0 = f_[iv.k0];
   const double scale1 = d.knot(iv.k1).scale;
-  const Matrix6d I = Matrix6d::Identity();
   Vector6d z1 = cacheValid_ ? z_[iv.k1] : Vector6d(z0 + h * f0);
   Vector6d f1, fc, r;
   Matrix6d A1, Ac, D1;
@@ -119,11 +119,10 @@ bool CondensedRomNlp<A>::solveInterval(int j) {
   double lastStep = std::numeric_limits<double>::infinity();
   for (int it = 0;; ++it) {
     d.dynamics(z1, scale1, f1, &A1);
-    const Vector6d zc = 0.5 * (z0 + z1) + (h / 8.0) * (f0 - f1);
-    d.dynamics(zc, iv.scaleMid, fc, &Ac);
-    r = (z1 - z0) / h - (f0 + 4.0 * fc + f1) / 6.0;
+    d.dynamics(detail::hsMidpoint(z0, z1, f0, f1, h), iv.scaleMid, fc, &Ac);
+    r = detail::hsResidual(z0, z1, f0, fc, f1, h);
     if (!r.allFinite()) return false;
-    D1 = I / h - (A1 + 4.0 * Ac * (0.5 * I - (h / 8.0) * A1)) / 6.0;
+    D1 = detail::hsResidualDz1(A1, Ac, h);
     lu.compute(D1);
     // Converged: a residual at round-off, or (for the short intervals of a mode that is
     // almost over, where (z1 − z0)/h amplifies the rounding of z by 1/h) a last step at
@@ -141,8 +140,7 @@ bool CondensedRomNlp<A>::solveInterval(int j) {
   z_[iv.k1] = z1;
   f_[iv.k1] = f1;
   Adyn_[iv.k1] = A1;
-  // −D0 = I/h + (A0 + 4 Ac (I/2 + h/8 A0))/6
-  const Matrix6d minusD0 = I / h + (Adyn_[iv.k0] + 4.0 * Ac * (0.5 * I + (h / 8.0) * Adyn_[iv.k0])) / 6.0;
+  const Matrix6d minusD0 = -detail::hsResidualDz0(Adyn_[iv.k0], Ac, h);
   tmp_.noalias() = minusD0 * S_[iv.k0];
   S_[iv.k1] = lu.solve(tmp_);
   return S_[iv.k1].allFinite();

@@ -8,6 +8,7 @@
 #include <type_traits>
 
 #include "romrl/core/timer.hpp"
+#include "romrl/planner/detail/hermite_simpson.hpp"
 
 namespace romrl {
 
@@ -306,7 +307,7 @@ void HybridRomNlp<A>::evaluate(const double* x) {
   for (int k = 0; k < nKnots_; ++k) dynamics(z_[k], knots_[k].scale, f_[k], &Adyn_[k]);
   for (int j = 0; j < nIntervals_; ++j) {
     const IntervalInfo& iv = intervals_[j];
-    zc_[j] = 0.5 * (z_[iv.k0] + z_[iv.k1]) + (iv.h / 8.0) * (f_[iv.k0] - f_[iv.k1]);
+    zc_[j] = detail::hsMidpoint(z_[iv.k0], z_[iv.k1], f_[iv.k0], f_[iv.k1], iv.h);
     dynamics(zc_[j], iv.scaleMid, fc_[j], &Ac_[j]);
   }
   cacheValid_ = true;
@@ -412,18 +413,16 @@ void HybridRomNlp<A>::equalities(double* c, const double* x, double* grad) {
   const Stopwatch sw;
   evaluate(x);
   if (grad) std::fill(grad, grad + static_cast<std::size_t>(nEq_) * nVar_, 0.0);
-  const Matrix6d I = Matrix6d::Identity();
   Eigen::Matrix<double, 6, 6, Eigen::RowMajor> D;
   for (int j = 0; j < nIntervals_; ++j) {
     const IntervalInfo& iv = intervals_[j];
     const double h = iv.h;
-    const Vector6d r = (z_[iv.k1] - z_[iv.k0]) / h - (f_[iv.k0] + 4.0 * fc_[j] + f_[iv.k1]) / 6.0;
-    Eigen::Map<Vector6d>(c + 6 * j) = r;
+    Eigen::Map<Vector6d>(c + 6 * j) = detail::hsResidual(z_[iv.k0], z_[iv.k1], f_[iv.k0], fc_[j], f_[iv.k1], h);
     if (!grad) continue;
     double* rows = grad + static_cast<std::size_t>(6 * j) * nVar_;
-    D = -I / h - (Adyn_[iv.k0] + 4.0 * Ac_[j] * (0.5 * I + (h / 8.0) * Adyn_[iv.k0])) / 6.0;
+    D = detail::hsResidualDz0(Adyn_[iv.k0], Ac_[j], h);
     scatter(iv.k0, D.data(), 6, rows);
-    D = I / h - (Adyn_[iv.k1] + 4.0 * Ac_[j] * (0.5 * I - (h / 8.0) * Adyn_[iv.k1])) / 6.0;
+    D = detail::hsResidualDz1(Adyn_[iv.k1], Ac_[j], h);
     scatter(iv.k1, D.data(), 6, rows);
   }
   callbackSeconds_ += sw.seconds();
