@@ -31,8 +31,8 @@
 // lift at ≈ 2 s), with 1e-2 it holds 6 s with < 2 mm CoM error (measured with the
 // [.trace] test of tests/walk).
 //
-// All memory is sized in the constructor; update() + solve() do not allocate (given
-// objectives that do not) and never throw. When the QP fails, u() keeps the last good
+// All memory is sized in the constructor and add(); solve() does not allocate (given
+// objectives that do not) and never throws. When the QP fails, u() keeps the last good
 // torque and the status says why.
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
@@ -84,6 +84,11 @@ class OperationalSpaceController {
     auto p = std::make_unique<T>(std::forward<Args>(args)...);
     T& ref = *p;
     objectives_.push_back(std::move(p));
+    // Room for its (at most 3) rows in the stacked cost rows (solve()); sized here, not per tick.
+    const auto rows = static_cast<Eigen::Index>(3 * (objectives_.size() + contacts_.size()));
+    costJ_.resize(rows, nv_);
+    costWJ_.resize(rows, nv_);
+    costR_.resize(rows);
     return ref;
   }
 
@@ -142,8 +147,12 @@ class OperationalSpaceController {
   Eigen::VectorXd g_, beq_, cl_, cu_, xl_, xu_, xSol_;
   // Model quantities of this tick: M, B, Jh, the active contact Jacobians stacked (3 rows
   // per slot) and their J̇v; the v̇ cost ½v̇ᵀHv v̇ + gvᵀv̇ (tracking + w_accel).
-  Eigen::MatrixXd M_, B_, Jh_, Jc_, WJ_, Hv_;
+  Eigen::MatrixXd M_, B_, Jh_, Jc_, Hv_;
   Eigen::VectorXd h_, Jhdv_, Jcdv_, gv_;
+  // The v̇ cost's rows stacked (tracking rows, then the reduced form's soft contacts): J,
+  // W J and J̇v − ÿ_cmd, so Hv and gv are one product each (solve()).
+  Eigen::MatrixXd costJ_, costWJ_;
+  Eigen::VectorXd costR_;
   // Reduced form: the Cholesky factor of M; the contact-force basis λc = T w (T from the
   // pivoted QR of Jc); A = M⁻¹[B | Jcᵀ T], A_h = M⁻¹Jhᵀ, a₀ = −M⁻¹h, Hv·Â; the variable
   // scaling z = D z̃ (diagonal of D); the solution z = [u | w] (zw_).

@@ -53,7 +53,8 @@ OperationalSpaceController<Model>::OperationalSpaceController(const Model& model
   model.actuationMatrix(B_);
   Jh_ = Eigen::MatrixXd::Zero(nl_, nv_);
   Jc_ = Eigen::MatrixXd::Zero(3 * nc_, nv_);
-  WJ_ = Eigen::MatrixXd::Zero(3, nv_);
+  costJ_ = costWJ_ = Eigen::MatrixXd::Zero(3 * nc_, nv_);
+  costR_ = Eigen::VectorXd::Zero(3 * nc_);
   Hv_ = Eigen::MatrixXd::Zero(nv_, nv_);
   h_ = Eigen::VectorXd::Zero(nv_);
   Jhdv_ = Eigen::VectorXd::Zero(nl_);
@@ -152,18 +153,34 @@ QpStatus OperationalSpaceController<Model>::solve(typename Model::Data& data) no
     Jcdv_.segment<3>(3 * s) = model_.pointJdotV(data, c.body, c.offset);
   }
 
-  // Cost on v̇, ½v̇ᵀHv v̇ + gvᵀv̇: tracking, Hv = 2ΣJᵀWJ, gv = 2ΣJᵀW(J̇v − ÿ_cmd), and w_accel.
-  Hv_.setZero();
-  gv_.setZero();
+  // Cost on v̇, ½v̇ᵀHv v̇ + gvᵀv̇: Σ ‖J v̇ + J̇v − ÿ_cmd‖²_W over the tracking objectives and,
+  // in the reduced form (its slack substituted), w_soft ‖Jc v̇ + J̇c v‖², plus w_accel ‖v̇‖².
+  // With every row stacked, Hv = 2 JᵀWJ and gv = 2 (WJ)ᵀ(J̇v − ÿ_cmd): one product each
+  // instead of a small one per objective.
+  int rows = 0;
   for (auto& obj : objectives_) {
     if (!obj->active()) continue;
     obj->evaluate(model_, data);
     const int k = obj->dim();
     const Eigen::Vector3d w = obj->weight();
-    const Eigen::Vector3d r = obj->JdotV() - obj->commandedAcceleration();
-    WJ_.topRows(k).noalias() = w.head(k).asDiagonal() * obj->J().topRows(k);
-    Hv_.noalias() += 2.0 * obj->J().topRows(k).transpose() * WJ_.topRows(k);
-    for (int i = 0; i < k; ++i) gv_ += (2.0 * r[i]) * WJ_.row(i).transpose();
+    costJ_.middleRows(rows, k) = obj->J().topRows(k);
+    costWJ_.middleRows(rows, k).noalias() = w.head(k).asDiagonal() * obj->J().topRows(k);
+    costR_.segment(rows, k) = (obj->JdotV() - obj->commandedAcceleration()).head(k);
+    rows += k;
+  }
+  if (!full) {
+    const int nlc = 3 * nac_;
+    costJ_.middleRows(rows, nlc) = Jc_.topRows(nlc);
+    costWJ_.middleRows(rows, nlc) = settings_.wSoftContact * Jc_.topRows(nlc);
+    costR_.segment(rows, nlc) = Jcdv_.head(nlc);
+    rows += nlc;
+  }
+  if (rows > 0) {
+    Hv_.noalias() = 2.0 * costJ_.topRows(rows).transpose() * costWJ_.topRows(rows);
+    gv_.noalias() = 2.0 * costWJ_.topRows(rows).transpose() * costR_.head(rows);
+  } else {
+    Hv_.setZero();
+    gv_.setZero();
   }
   Hv_.diagonal().array() += 2.0 * settings_.wAccel;
 
@@ -308,11 +325,7 @@ bool OperationalSpaceController<Model>::poseReduced() {
     A.noalias() -= Ah * K;  // disjoint columns of A_
     a0_.noalias() += Ah * kh0_;
   }
-  // Soft contacts: w_soft ‖Jc v̇ + J̇c v‖² into the v̇ cost.
-  const double ws = 2.0 * settings_.wSoftContact;
-  Hv_.noalias() += ws * Jc_.topRows(nlc).transpose() * Jc_.topRows(nlc);
-  gv_.noalias() += ws * Jc_.topRows(nlc).transpose() * Jcdv_.head(nlc);
-
+  // (The soft contacts' w_soft ‖Jc v̇ + J̇c v‖² is already in Hv, gv: solve().)
   auto H = H_.topLeftCorner(n_, n_);
   auto HvA = HvA_.leftCols(n_);
   HvA.noalias() = Hv_ * A;
