@@ -171,6 +171,9 @@ class Simulator {
   Eigen::LLT<Eigen::MatrixXd> llt_;
   ContactForces fc_, fc0_;
   Eigen::Matrix3d Kc_[kNc], Cc_[kNc];
+  // The touching points' Jc, W Jc and forces stacked (step()): one product for Σ Jcᵀ W Jc.
+  Eigen::MatrixXd JcStack_, WJcStack_;
+  Eigen::VectorXd fcStack_;
   Eigen::VectorXd kJoint_, cJoint_;
   // RK4 stages.
   Eigen::VectorXd k1q_, k2q_, k3q_, k4q_, k1v_, k2v_, k3v_, k4v_, qs_, vs_, vSave_, gdv_;

@@ -47,6 +47,8 @@ Simulator<V>::Simulator(const Model& model, const SimulatorOptions& options)
   G_ = Eigen::MatrixXd::Zero(2, kNv);
   AinvGt_ = Eigen::MatrixXd::Zero(kNv, 2);
   for (auto& J : Jc_) J = Eigen::MatrixXd::Zero(3, kNv);
+  JcStack_ = WJcStack_ = Eigen::MatrixXd::Zero(3 * kNc, kNv);
+  fcStack_ = Eigen::VectorXd::Zero(3 * kNc);
   llt_ = Eigen::LLT<Eigen::MatrixXd>(kNv);
   fc_.setZero();
   fc0_.setZero();
@@ -230,13 +232,21 @@ Outcome Simulator<V>::step() {
       A_.diagonal() += dt * cJoint_ + dt * dt * kJoint_;
       rhs_ = f_ - dt * kJoint_.cwiseProduct(v_);
       contactTerms(true);
+      // A += Σ Jcᵢᵀ Wᵢ Jcᵢ (Wᵢ = h·Cᵢ + h²·Kᵢ) and rhs += Σ Jcᵢᵀ (fᵢ − h·Kᵢ Jcᵢ v) over the
+      // touching points, their rows stacked so that each is one product.
+      int rows = 0;
       for (int i = 0; i < kNc; ++i) {
         if (fc0_.col(i).isZero(0.0)) continue;
-        const Eigen::Matrix3d Ki = Kc_[i], Ci = Cc_[i];
-        const Eigen::Matrix3d W = dt * Ci + dt * dt * Ki;
-        A_.noalias() += Jc_[i].transpose() * (W * Jc_[i]);
+        const Eigen::Matrix3d W = dt * Cc_[i] + dt * dt * Kc_[i];
+        JcStack_.middleRows<3>(rows) = Jc_[i];
+        WJcStack_.middleRows<3>(rows).noalias() = W * Jc_[i];
         const Eigen::Vector3d pv = Jc_[i] * v_;
-        rhs_.noalias() += Jc_[i].transpose() * (fc0_.col(i) - dt * (Ki * pv));
+        fcStack_.segment<3>(rows) = fc0_.col(i) - dt * (Kc_[i] * pv);
+        rows += 3;
+      }
+      if (rows > 0) {
+        A_.noalias() += JcStack_.topRows(rows).transpose() * WJcStack_.topRows(rows);
+        rhs_.noalias() += JcStack_.topRows(rows).transpose() * fcStack_.head(rows);
       }
       rhs_ *= dt;
       llt_.compute(A_);
