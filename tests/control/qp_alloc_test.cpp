@@ -1,6 +1,6 @@
 // solve() performs no heap allocation once the solver is sized. Two guards: the test's
-// operator-new counter, and Eigen's own malloc guard (Eigen allocates with std::malloc,
-// which operator new never sees), with its assertion turned into a counter here.
+// allocation counter (operator new and the malloc family), and Eigen's own malloc guard,
+// with its assertion turned into a counter here.
 namespace {
 int gEigenAssertFailures = 0;
 }
@@ -28,7 +28,7 @@ class NoMallocRegion {
  public:
   NoMallocRegion() : eigenBefore_(gEigenAssertFailures) { Eigen::internal::set_is_malloc_allowed(false); }
   ~NoMallocRegion() { Eigen::internal::set_is_malloc_allowed(true); }
-  std::size_t newCalls() const { return scope_.count(); }
+  std::size_t heapCalls() const { return scope_.count(); }
   int eigenMallocs() const { return gEigenAssertFailures - eigenBefore_; }
 
  private:
@@ -39,12 +39,12 @@ class NoMallocRegion {
 
 TEST_CASE("QP alloc: the guards see Eigen and operator-new allocations", "[control][qp][alloc]") {
   NoMallocRegion region;
-  Eigen::VectorXd v(64);  // Eigen's std::malloc
+  Eigen::VectorXd v(64);  // Eigen's std::malloc: both guards
   v.setZero();
-  auto* p = new int(3);   // operator new
+  auto* p = new int(3);   // operator new: the counter
   delete p;
   REQUIRE(region.eigenMallocs() >= 1);
-  REQUIRE(region.newCalls() == 1);
+  REQUIRE(region.heapCalls() == 2);
 }
 
 TEST_CASE("QP alloc: no heap allocation in solve() after setup", "[control][qp][alloc]") {
@@ -85,7 +85,7 @@ TEST_CASE("QP alloc: no heap allocation in solve() after setup", "[control][qp][
   const auto a = solver.solve(infeasible.view());
   const auto b = solver.solve(invalid.view());
   const auto c = solver.solve(notConvex.view());
-  REQUIRE(region.newCalls() == 0);
+  REQUIRE(region.heapCalls() == 0);
   REQUIRE(region.eigenMallocs() == 0);
   REQUIRE(optimal == 80);
   REQUIRE(a.status == QpStatus::Infeasible);

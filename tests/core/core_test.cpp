@@ -1,5 +1,6 @@
 #include <catch2/catch.hpp>
 
+#include <cstdlib>
 #include <memory>
 #include <thread>
 #include <vector>
@@ -23,6 +24,17 @@ TEST_CASE("the allocation counter sees heap allocations of this thread only", "[
     REQUIRE(*p == 3);
   }
   REQUIRE(scope.count() == 2);
+
+  // Eigen (and Simbody) allocate with std::malloc, not operator new: counted too.
+  romrl::test::AllocationScope cHeap;
+  {
+    Eigen::MatrixXd m(20, 20);
+    m.setZero();
+    void* raw = std::malloc(16);
+    std::free(raw);
+    REQUIRE(m.sum() == 0.0);
+  }
+  REQUIRE(cHeap.count() == 2);
 
   romrl::test::AllocationScope quiet;
   std::thread t([] { std::vector<int> other(10); (void)other; });

@@ -3,11 +3,53 @@
 #include <cstdlib>
 #include <new>
 
+// Every heap allocation is counted where it reaches the C allocator: the malloc family is
+// interposed here (forwarding to glibc's own entry points), so Eigen's and Simbody's
+// allocations, which call std::malloc directly, count as well as operator new's (below,
+// which allocates through malloc / aligned_alloc and so is counted there).
+extern "C" {
+void* __libc_malloc(std::size_t);
+void* __libc_calloc(std::size_t, std::size_t);
+void* __libc_realloc(void*, std::size_t);
+void* __libc_memalign(std::size_t, std::size_t);
+void __libc_free(void*) noexcept;
+}
+
 namespace {
 thread_local std::size_t gAllocations = 0;
+}  // namespace
 
-void* countedAlloc(std::size_t size, std::size_t align) {
+extern "C" {
+void* malloc(std::size_t n) noexcept {
   ++gAllocations;
+  return __libc_malloc(n);
+}
+void* calloc(std::size_t count, std::size_t n) noexcept {
+  ++gAllocations;
+  return __libc_calloc(count, n);
+}
+void* realloc(void* p, std::size_t n) noexcept {
+  ++gAllocations;
+  return __libc_realloc(p, n);
+}
+void free(void* p) noexcept { __libc_free(p); }
+void* aligned_alloc(std::size_t align, std::size_t n) noexcept {
+  ++gAllocations;
+  return __libc_memalign(align, n);
+}
+void* memalign(std::size_t align, std::size_t n) noexcept {
+  ++gAllocations;
+  return __libc_memalign(align, n);
+}
+int posix_memalign(void** p, std::size_t align, std::size_t n) noexcept {
+  ++gAllocations;
+  *p = __libc_memalign(align, n);
+  return *p ? 0 : 12;  // ENOMEM
+}
+}
+
+namespace {
+void* countedAlloc(std::size_t size, std::size_t align) {
   if (size == 0) size = 1;
   void* p = align > alignof(std::max_align_t) ? std::aligned_alloc(align, (size + align - 1) / align * align)
                                               : std::malloc(size);

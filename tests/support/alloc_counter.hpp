@@ -1,7 +1,10 @@
 #pragma once
-// Counts calls to the global operator new in this process (test support only).
+// Counts heap allocations in this process (test support only): operator new and the C
+// allocator's malloc, calloc, realloc and aligned allocations, so that Eigen's and
+// Simbody's count too (they call std::malloc).
 // Usage: { romrl::test::AllocationScope scope; hot_call(); REQUIRE(scope.count() == 0); }
-// Requires linking the romrl_alloc_counter object library, which replaces operator new.
+// Requires linking the romrl_alloc_counter object library, which replaces operator new
+// and interposes the malloc family (glibc).
 #include <atomic>
 #include <cstddef>
 

@@ -164,7 +164,7 @@ class Simulator {
   Eigen::Vector3d contactPoint_[kNc];
   std::vector<int> checkBodies_;  // non-foot bodies that must not touch the ground
   // Workspace (sized once).
-  Eigen::VectorXd q_, v_, u_, uCmd_, qNext_, f_, rhs_, dv_, h_, tau_, tmpV_;
+  Eigen::VectorXd q_, v_, u_, uCmd_, uTick_, qNext_, f_, rhs_, dv_, h_, tau_, tmpV_;
   Eigen::MatrixXd M_, A_, B_, G_, AinvGt_, Jc_[kNc];
   Eigen::Matrix2d S_;
   Eigen::Vector2d gb_, lam_;

@@ -38,7 +38,7 @@ Simulator<V>::Simulator(const Model& model, const SimulatorOptions& options)
     if (model.bodyIndex(b) >= 0) checkBodies_.push_back(model.bodyIndex(b));
   q_ = model.neutralConfiguration();
   v_ = Eigen::VectorXd::Zero(kNv);
-  u_ = uCmd_ = Eigen::VectorXd::Zero(kNu);
+  u_ = uCmd_ = uTick_ = Eigen::VectorXd::Zero(kNu);
   qNext_ = q_;
   f_ = rhs_ = dv_ = h_ = tau_ = tmpV_ = Eigen::VectorXd::Zero(kNv);
   M_ = A_ = Eigen::MatrixXd::Zero(kNv, kNv);
@@ -212,7 +212,11 @@ Outcome Simulator<V>::step() {
       A_ = M_;
       // Implicit joint springs and dampers (diagonal).
       kJoint_ = opt_.springImplicitness * model_.jointStiffness();
-      cJoint_ = opt_.jointDamping ? model_.jointDamping() : Eigen::VectorXd::Zero(kNv);
+      // (Not a ?: of the two: its common type is a temporary VectorXd, one allocation a step.)
+      if (opt_.jointDamping)
+        cJoint_ = model_.jointDamping();
+      else
+        cJoint_.setZero();
       if (opt_.jointLimits) {
         const auto& lo = model_.lowerLimits();
         const auto& hi = model_.upperLimits();
@@ -259,7 +263,8 @@ Outcome Simulator<V>::step() {
       sim_detail::solveColumns(llt_, AinvGt_);
       dv_ = llt_.solve(rhs_);
       S_.noalias() = G_ * AinvGt_;
-      lam_ = S_.ldlt().solve(G_ * dv_ - gb_);
+      const Eigen::Vector2d rodRhs = G_ * dv_ - gb_;  // fixed size: as solve()'s argument it would be a heap temporary
+      lam_ = S_.ldlt().solve(rodRhs);
       dv_.noalias() -= AinvGt_ * lam_;
       // Applied contact forces at v⁺ (for reporting).
       tmpV_ = v_ + dv_;
@@ -317,7 +322,8 @@ void Simulator<V>::accelerationRK(const Eigen::VectorXd& q, const Eigen::VectorX
   sim_detail::solveColumns(llt_, AinvGt_);
   a = llt_.solve(f_);
   S_.noalias() = G_ * AinvGt_;
-  lam_ = S_.ldlt().solve(G_ * a + gdv_);
+  const Eigen::Vector2d rodRhs = G_ * a + gdv_;
+  lam_ = S_.ldlt().solve(rodRhs);
   a.noalias() -= AinvGt_ * lam_;
 }
 
@@ -355,7 +361,7 @@ Outcome Simulator<V>::stepTo(double tEnd, Controller&& controller, RolloutLog* l
   const double period = opt_.controlPeriod;
   const int stepsPerTick = std::max(1, static_cast<int>(std::lround(period / opt_.timeStep)));
   const long ticks = std::max(0L, static_cast<long>(std::floor((tEnd - t_) / period + 1e-9)));
-  Eigen::VectorXd u = u_;
+  Eigen::VectorXd& u = uTick_;  // storage of its own: a copy here would allocate per call
   for (long k = 0; k < ticks; ++k) {
     u = uCmd_;
     if (std::string why; !detail::runControlTick(controller, t_, q_, v_, u, why)) return fail(Outcome::Diverged, why);

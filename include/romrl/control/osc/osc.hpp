@@ -167,7 +167,7 @@ class OperationalSpaceController {
     Eigen::VectorXd work;
   };
   std::vector<ContactBasis> basis_;
-  Eigen::MatrixXd A_, HvA_, CT_, Kh_;
+  Eigen::MatrixXd A_, HvA_, CT_, Kh_, Sh_;
   Eigen::VectorXd a0_, tmp_, scale_, zw_, kh0_;
   // Results.
   Eigen::VectorXd uOut_, vdot_, loopForces_, slack_, tauMax_;

@@ -66,6 +66,7 @@ OperationalSpaceController<Model>::OperationalSpaceController(const Model& model
   A_ = Eigen::MatrixXd::Zero(nv_, nzMax);
   Kh_ = Eigen::MatrixXd::Zero(nl_, nzMax);
   kh0_ = Eigen::VectorXd::Zero(nl_);
+  Sh_ = Eigen::MatrixXd::Zero(nl_, nl_);
   lltS_ = Eigen::LLT<Eigen::MatrixXd>(nl_);
   lltS_.compute(Eigen::MatrixXd::Identity(nl_, nl_));  // sized here: no allocation per tick
   HvA_ = Eigen::MatrixXd::Zero(nv_, nzMax);
@@ -314,7 +315,8 @@ bool OperationalSpaceController<Model>::poseReduced() {
   auto A = A_.leftCols(n_);
   if (nl_ > 0) {
     const auto Ah = A_.middleCols(ih_, nl_);
-    lltS_.compute(Jh_ * Ah);  // nl × nl, S = Jh M⁻¹ Jhᵀ
+    Sh_.noalias() = Jh_ * Ah;  // nl × nl, S = Jh M⁻¹ Jhᵀ (into storage: compute(Jh_ * Ah) would allocate it)
+    lltS_.compute(Sh_);
     if (lltS_.info() != Eigen::Success) return false;
     auto K = Kh_.leftCols(n_);
     K.noalias() = Jh_ * A;
