@@ -220,10 +220,15 @@ inline QpStatus QpSolver::factorize(const QpProblem& p) noexcept {
       L.col(j).tail(below) /= ljj;
     }
   }
-  // J0 = L⁻ᵀ, upper triangular: column by column back substitution of Lᵀ J0 = I.
+  // J0 = L⁻ᵀ, upper triangular: column j solves Lᵀ x = e_j by back substitution, and x is
+  // zero below j, so only rows 0..j are visited (a third of a general triangular solve).
   auto J0 = J0_.topLeftCorner(nr, nr);
-  J0.setIdentity();
-  L.triangularView<Eigen::Lower>().transpose().solveInPlace(J0);
+  J0.setZero();
+  for (int j = 0; j < nr; ++j) {
+    auto x = J0.col(j);
+    x[j] = 1.0 / L(j, j);
+    for (int i = j - 1; i >= 0; --i) x[i] = -L.col(i).segment(i + 1, j - i).dot(x.segment(i + 1, j - i)) / L(i, i);
+  }
   if (!J0.allFinite()) return QpStatus::NumericalFailure;
   factorizationValid_ = true;
   return QpStatus::Optimal;
