@@ -99,16 +99,27 @@ TEST_CASE("condensed NLP: gradients match central differences", "[planner][nlp][
   auto check = [](auto& nlp, std::vector<double> p) {
     const int n = nlp.numVariables(), m = nlp.numInequalities();
     std::vector<double> g(n), c(m), J(static_cast<std::size_t>(m) * n);
+    nlp.configure();
     nlp.objective(p.data(), g.data());
     nlp.inequalities(c.data(), p.data(), J.data());
     REQUIRE_FALSE(nlp.failed());
+    // The analytic values and the differences solve every point afresh (configure() drops the cached knots). An
+    // evaluation that starts from its predecessor's knots moved along their sensitivities
+    // may stop as soon as the collocation residual is under Newton's tolerance, and the
+    // differences' 1/h would amplify that tolerance; such an evaluation agrees with the
+    // fresh one to within it (below).
     for (int j = 0; j < n; ++j) {
       INFO("variable " << j);
-      const double fd =
-          centralPartial([&](const std::vector<double>& ps) { return nlp.objective(ps.data(), nullptr); }, p, j);
+      const double fd = centralPartial(
+          [&](const std::vector<double>& ps) {
+            nlp.configure();
+            return nlp.objective(ps.data(), nullptr);
+          },
+          p, j);
       REQUIRE(std::abs(fd - g[j]) <= 1e-6 * (1 + std::abs(g[j])));
       const Eigen::VectorXd fdc = centralPartial(
           [&](const std::vector<double>& ps) {
+            nlp.configure();
             Eigen::VectorXd cs(m);
             nlp.inequalities(cs.data(), ps.data(), nullptr);
             return cs;
@@ -120,6 +131,13 @@ TEST_CASE("condensed NLP: gradients match central differences", "[planner][nlp][
         REQUIRE(std::abs(fdc[r] - an) <= 2e-6 * (1 + std::abs(an)));
       }
     }
+    nlp.configure();
+    const double exact = nlp.objective(p.data(), nullptr);
+    std::vector<double> near = p;
+    near[0] += 1e-3;
+    nlp.objective(near.data(), nullptr);
+    const double fromNeighbour = nlp.objective(p.data(), nullptr);  // Newton from near's knots
+    REQUIRE(std::abs(fromNeighbour - exact) <= 1e-9 * (1 + std::abs(exact)));
   };
   using Rom = ReducedOrderModel<LipMonomial2>;
   const Rom rom;

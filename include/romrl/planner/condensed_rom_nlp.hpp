@@ -5,11 +5,12 @@
 // collocation as 6 equalities per interval. But given ż0 and the footsteps, those
 // equalities fix every knot: each interval's 6 equations determine its end state z1 from
 // its start state z0. CondensedRomNlp solves them inside each evaluation (Newton on
-// z1, a 6 × 6 system per interval, to round-off), so SLSQP sees only
+// z1, a 6 × 6 system per interval, to a residual of 1e-11; the first guess is the
+// previous evaluation's z1 moved along its sensitivity), so SLSQP sees only
 //   p = [ż0, footsteps (2 each)]   (1 + 2·nStep variables, no equality),
 // with the knot-state bounds of the dense problem as inequalities. It is the same
 // problem: the same cost, the same constraints, at knot states that satisfy the
-// collocation exactly instead of to the solver's tolerance. SLSQP's subproblem is dense
+// collocation to Newton's tolerance instead of to the solver's. SLSQP's subproblem is dense
 // and grows as O(n³), so 5 variables instead of 29–41 make each iteration far cheaper.
 // Gradients by forward sensitivities S_k = ∂z_k/∂p through the implicit function
 // theorem: S_k1 = −D1⁻¹·D0·S_k0 with D0, D1 the collocation Jacobians of the interval.
@@ -79,6 +80,7 @@ class CondensedRomNlp {
   int nVar_ = 0, nIneq_ = 0, nFree_ = 0;
   std::vector<double> lb_, ub_;
   std::vector<double> pCached_;
+  Eigen::VectorXd dp_;  // p − pCached_ of the evaluation in progress (Newton's predictor)
   bool cacheValid_ = false, failed_ = false;
   std::vector<Vector6d> z_, f_, dJdz_;
   std::vector<Matrix6d> Adyn_;

@@ -21,6 +21,7 @@ CondensedRomNlp<A>::CondensedRomNlp(Dense& dense) : dense_(&dense) {
   lb_.reserve(np);
   ub_.reserve(np);
   pCached_.assign(np, 0.0);
+  dp_ = Eigen::VectorXd::Zero(np);
   z_.assign(maxKnots_ + 1, Vector6d::Zero());
   f_.assign(maxKnots_ + 1, Vector6d::Zero());
   dJdz_.assign(maxKnots_ + 1, Vector6d::Zero());
@@ -112,7 +113,13 @@ bool CondensedRomNlp<A>::solveInterval(int j) {
   const Vector6d& z0 = z_[iv.k0];
   const Vector6d& f0 = f_[iv.k0];
   const double scale1 = d.knot(iv.k1).scale;
-  Vector6d z1 = cacheValid_ ? z_[iv.k1] : Vector6d(z0 + h * f0);
+  // First guess: the previous evaluation's end state moved along its sensitivity,
+  // z1 + S1 (p − p_prev) (one Newton step fewer near convergence), else an Euler step.
+  Vector6d z1 = z0 + h * f0;
+  if (cacheValid_) {
+    z1 = z_[iv.k1];
+    z1.noalias() += S_[iv.k1] * dp_.head(nVar_);
+  }
   Vector6d f1, fc, r;
   Matrix6d A1, Ac, D1;
   Eigen::PartialPivLU<Matrix6d> lu;
@@ -150,6 +157,8 @@ template <class A>
 void CondensedRomNlp<A>::evaluate(const double* p) {
   if (cacheValid_ && std::memcmp(p, pCached_.data(), sizeof(double) * nVar_) == 0) return;
   const Dense& d = *dense_;
+  if (cacheValid_)
+    for (int i = 0; i < nVar_; ++i) dp_[i] = p[i] - pCached_[static_cast<std::size_t>(i)];
   failed_ = false;
   bool ok = true;
   int j = 0;
