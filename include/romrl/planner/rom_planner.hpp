@@ -70,13 +70,16 @@ class RomPlanner {
   static PlannerState sanitized(PlannerState s, const PlannerTask& t, const PlannerBounds& b) noexcept;
   static PlannerTask sanitized(PlannerTask t, const PlannerBounds& b) noexcept;
 
-  static double objectiveCallback(unsigned n, const double* x, double* grad, void* data) {
-    auto* self = static_cast<RomPlanner*>(data);
-    const double scale = self->opt_.solver.objectiveScale;
-    const double f = self->nlp_.objective(x, grad);
+  // SLSQP sees the objective (and its gradient) times SolverSettings::objectiveScale.
+  double scaledObjective(double f, double* grad, unsigned n) const noexcept {
+    const double scale = opt_.solver.objectiveScale;
     if (grad)
       for (unsigned i = 0; i < n; ++i) grad[i] *= scale;
     return scale * f;
+  }
+  static double objectiveCallback(unsigned n, const double* x, double* grad, void* data) {
+    auto* self = static_cast<RomPlanner*>(data);
+    return self->scaledObjective(self->nlp_.objective(x, grad), grad, n);
   }
   static void equalityCallback(unsigned, double* c, unsigned, const double* x, double* grad, void* data) {
     static_cast<RomPlanner*>(data)->nlp_.equalities(c, x, grad);
@@ -87,12 +90,9 @@ class RomPlanner {
   // A condensed point whose collocation Newton fails stops SLSQP (then the dense retry).
   static double condensedObjectiveCallback(unsigned n, const double* p, double* grad, void* data) {
     auto* self = static_cast<RomPlanner*>(data);
-    const double scale = self->opt_.solver.objectiveScale;
     const double f = self->cnlp_.objective(p, grad);
     if (self->cnlp_.failed()) throw nlopt::forced_stop();
-    if (grad)
-      for (unsigned i = 0; i < n; ++i) grad[i] *= scale;
-    return scale * f;
+    return self->scaledObjective(f, grad, n);
   }
   static void condensedInequalityCallback(unsigned, double* c, unsigned, const double* p, double* grad, void* data) {
     auto* self = static_cast<RomPlanner*>(data);
