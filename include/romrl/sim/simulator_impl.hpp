@@ -258,12 +258,17 @@ Outcome Simulator<V>::step() {
       // Rod rows: G (v + Δv) = −φ/h.
       model_.loopConstraintJacobian(data_, G_);
       const Eigen::Vector2d phi = model_.loopConstraintError(data_);
-      gb_ = -phi / dt - G_ * v_;
+      // A dynamic-size product inside a larger expression is evaluated into a heap
+      // temporary: each is evaluated into fixed-size storage first.
+      gb_.noalias() = G_ * v_;
+      gb_ = -phi / dt - gb_;
       AinvGt_ = G_.transpose();
       sim_detail::solveColumns(llt_, AinvGt_);
       dv_ = llt_.solve(rhs_);
       S_.noalias() = G_ * AinvGt_;
-      const Eigen::Vector2d rodRhs = G_ * dv_ - gb_;  // fixed size: as solve()'s argument it would be a heap temporary
+      Eigen::Vector2d rodRhs;
+      rodRhs.noalias() = G_ * dv_;
+      rodRhs -= gb_;
       lam_ = S_.ldlt().solve(rodRhs);
       dv_.noalias() -= AinvGt_ * lam_;
       // Applied contact forces at v⁺ (for reporting).
@@ -322,7 +327,9 @@ void Simulator<V>::accelerationRK(const Eigen::VectorXd& q, const Eigen::VectorX
   sim_detail::solveColumns(llt_, AinvGt_);
   a = llt_.solve(f_);
   S_.noalias() = G_ * AinvGt_;
-  const Eigen::Vector2d rodRhs = G_ * a + gdv_;
+  Eigen::Vector2d rodRhs;
+  rodRhs.noalias() = G_ * a;
+  rodRhs += gdv_;
   lam_ = S_.ldlt().solve(rodRhs);
   a.noalias() -= AinvGt_ * lam_;
 }
