@@ -7,7 +7,7 @@
 # no longer instantiate those templates. Every translation unit of a program must agree:
 # link <target> to all of a program's targets that include romrl, or to none.
 function(romrl_add_instances target)
-  set(_parts robot_sim planner control env)
+  set(_parts robot_sim planner control env native)
   set(_sources)
   foreach(part IN LISTS _parts)
     set(_cpp "${CMAKE_CURRENT_BINARY_DIR}/${target}_${part}.cpp")

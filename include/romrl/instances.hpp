@@ -7,3 +7,4 @@
 #include "romrl/instances/planner.hpp"
 #include "romrl/instances/control.hpp"
 #include "romrl/instances/env.hpp"
+#include "romrl/instances/native.hpp"

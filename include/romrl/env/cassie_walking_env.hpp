@@ -36,7 +36,9 @@
 #include "romrl/env/walk_options.hpp"
 #include "romrl/robot/state_map.hpp"
 #include "romrl/rom/embedding.hpp"
+#include "romrl/sim/cassie_controllers.hpp"  // the controller's instantiation mode
 #include "romrl/sim/rollout_log.hpp"
+#include "romrl/sim/simbody_native.hpp"  // the second simulator's standard loop below
 #include "romrl/sim/simulator.hpp"
 #include "romrl/sim/simulator_concept.hpp"
 #include "romrl/sim/standing_pose.hpp"
@@ -142,11 +144,15 @@ static_assert(Environment<CassieWalkingEnv<>>, "CassieWalkingEnv must model romr
 // The standard closed loop: springed Cassie simulated, fixed-spring OSC.
 ROMRL_EXTERN_TEMPLATE(class RomEmbedding<CassieModel<Springed>>)
 ROMRL_EXTERN_TEMPLATE(class RomEmbedding<CassieModel<FixedSpring>>)
-ROMRL_EXTERN_TEMPLATE(class control::OperationalSpaceController<CassieModel<FixedSpring>>)
-ROMRL_EXTERN_TEMPLATE(class control::WalkingController<CassieModel<FixedSpring>>)
 ROMRL_EXTERN_TEMPLATE(class CassieWalkingEnv<Simulator<Springed>, FixedSpring>)
 ROMRL_EXTERN_TEMPLATE(StepResult CassieWalkingEnv<romrl::Simulator<Springed>, FixedSpring>::step(
     const Plan&, RolloutLog*, CassieWalkingEnv<romrl::Simulator<Springed>, FixedSpring>::NoObserver&&))
+// The same loop on Simbody's own integrators (SimulatorKind::SimbodyNative), which every
+// program with a --simulator choice instantiates too.
+ROMRL_EXTERN_TEMPLATE(class SimbodyNativeSimulator<Springed>)
+ROMRL_EXTERN_TEMPLATE(class CassieWalkingEnv<SimbodyNativeSimulator<Springed>, FixedSpring>)
+ROMRL_EXTERN_TEMPLATE(StepResult CassieWalkingEnv<SimbodyNativeSimulator<Springed>, FixedSpring>::step(
+    const Plan&, RolloutLog*, CassieWalkingEnv<SimbodyNativeSimulator<Springed>, FixedSpring>::NoObserver&&))
 
 }  // namespace romrl
 

@@ -12,4 +12,5 @@ namespace romrl {
 template class CassieModel<Springed>;
 template class CassieModel<FixedSpring>;
 template class Simulator<Springed>;
+template class Simulator<FixedSpring>;
 }  // namespace romrl

@@ -180,6 +180,7 @@ class Simulator {
 };
 
 ROMRL_EXTERN_TEMPLATE(class Simulator<Springed>)
+ROMRL_EXTERN_TEMPLATE(class Simulator<FixedSpring>)  // the fixed-spring model's stands and tests
 
 }  // namespace romrl
 

@@ -28,6 +28,8 @@
 #include <span>
 #include <vector>
 
+#include "romrl/core/explicit_instantiation.hpp"
+
 namespace romrl::control {
 
 enum class QpStatus : std::uint8_t {
@@ -107,10 +109,15 @@ struct QpInfo {
   bool factorizationReused = false;
 };
 
-class QpSolver {
+namespace detail {
+// The solver is a class template only so that its members are compiled where they are used:
+// as plain inline functions, their Eigen code cost every translation unit that includes this
+// header about 10 s of template instantiation, used or not. Use it as QpSolver.
+template <class = void>
+class BasicQpSolver {
  public:
   /// Capacity: at most nMax variables, nEqMax equality rows, nIneqMax rows of C.
-  QpSolver(int nMax, int nEqMax, int nIneqMax, QpSettings settings = {});
+  BasicQpSolver(int nMax, int nEqMax, int nIneqMax, QpSettings settings = {});
 
   /// Solves the problem. No heap allocation, never throws; any size up to the capacity.
   QpInfo solve(const QpProblem& problem, const QpSolveOptions& options = {}) noexcept;
@@ -206,6 +213,11 @@ class QpSolver {
   int nwarm_ = 0;
   QpInfo info_;
 };
+}  // namespace detail
+
+using QpSolver = detail::BasicQpSolver<>;
+
+ROMRL_EXTERN_TEMPLATE(class detail::BasicQpSolver<void>)
 
 }  // namespace romrl::control
 

@@ -37,7 +37,8 @@ inline void rotate(double* __restrict x, double* __restrict y, int n, double c, 
 }
 }  // namespace qp_detail
 
-inline QpSolver::QpSolver(int nMax, int nEqMax, int nIneqMax, QpSettings settings)
+template <class Tag>
+detail::BasicQpSolver<Tag>::BasicQpSolver(int nMax, int nEqMax, int nIneqMax, QpSettings settings)
     : nMax_(std::max(nMax, 1)),
       neqMax_(std::max(nEqMax, 0)),
       ninMax_(std::max(nIneqMax, 0)),
@@ -82,12 +83,14 @@ inline QpSolver::QpSolver(int nMax, int nEqMax, int nIneqMax, QpSettings setting
   warm_.assign(static_cast<std::size_t>(n), QpActiveConstraint{});
 }
 
-inline void QpSolver::setActiveSet(std::span<const QpActiveConstraint> active) noexcept {
+template <class Tag>
+void detail::BasicQpSolver<Tag>::setActiveSet(std::span<const QpActiveConstraint> active) noexcept {
   nwarm_ = static_cast<int>(std::min(active.size(), warm_.size()));
   std::copy_n(active.begin(), nwarm_, warm_.begin());
 }
 
-inline bool QpSolver::validate(const QpProblem& p) noexcept {
+template <class Tag>
+bool detail::BasicQpSolver<Tag>::validate(const QpProblem& p) noexcept {
   const Eigen::Index n = p.H.rows();
   const Eigen::Index neq = p.Aeq.rows(), nin = p.C.rows();
   const Eigen::Index nb = p.xLower.size();
@@ -121,7 +124,8 @@ inline bool QpSolver::validate(const QpProblem& p) noexcept {
   return true;
 }
 
-inline QpStatus QpSolver::factorize(const QpProblem& p) noexcept {
+template <class Tag>
+QpStatus detail::BasicQpSolver<Tag>::factorize(const QpProblem& p) noexcept {
   const int n = n_, m = neq_;
   factorizationValid_ = false;
   delta_ = settings_.regularization;
@@ -234,7 +238,8 @@ inline QpStatus QpSolver::factorize(const QpProblem& p) noexcept {
   return QpStatus::Optimal;
 }
 
-inline QpStatus QpSolver::particularSolution(const QpProblem& p) noexcept {
+template <class Tag>
+QpStatus detail::BasicQpSolver<Tag>::particularSolution(const QpProblem& p) noexcept {
   const int n = n_, m = neq_, r = rank_, nr = nr_;
   auto xp = xp_.head(n);
   xp.setZero();
@@ -264,7 +269,8 @@ inline QpStatus QpSolver::particularSolution(const QpProblem& p) noexcept {
   return QpStatus::Optimal;
 }
 
-inline void QpSolver::reduceConstraints(const QpProblem& p) noexcept {
+template <class Tag>
+void detail::BasicQpSolver<Tag>::reduceConstraints(const QpProblem& p) noexcept {
   const int n = n_, nin = nin_, nr = nr_;
   if (nin == 0) return;
   auto CZt = CZt_.topLeftCorner(nr, nin);
@@ -281,7 +287,8 @@ inline void QpSolver::reduceConstraints(const QpProblem& p) noexcept {
   }
 }
 
-inline int QpSolver::idOf(const QpActiveConstraint& c) const noexcept {
+template <class Tag>
+int detail::BasicQpSolver<Tag>::idOf(const QpActiveConstraint& c) const noexcept {
   const int side = c.upper ? 1 : 0;
   if (c.kind == QpActiveConstraint::Kind::Inequality) {
     if (c.index < 0 || c.index >= nin_) return -1;
@@ -291,7 +298,8 @@ inline int QpSolver::idOf(const QpActiveConstraint& c) const noexcept {
   return 2 * nin_ + 2 * c.index + side;
 }
 
-inline QpActiveConstraint QpSolver::constraintOf(int id) const noexcept {
+template <class Tag>
+QpActiveConstraint detail::BasicQpSolver<Tag>::constraintOf(int id) const noexcept {
   QpActiveConstraint c;
   c.upper = (id & 1) != 0;
   if (id < 2 * nin_) {
@@ -304,11 +312,13 @@ inline QpActiveConstraint QpSolver::constraintOf(int id) const noexcept {
   return c;
 }
 
-inline double QpSolver::normalNorm(int id) const noexcept {
+template <class Tag>
+double detail::BasicQpSolver<Tag>::normalNorm(int id) const noexcept {
   return id < 2 * nin_ ? cnorm_[id / 2] : znorm_[(id - 2 * nin_) / 2];
 }
 
-inline void QpSolver::normalTimesJ(int id) noexcept {
+template <class Tag>
+void detail::BasicQpSolver<Tag>::normalTimesJ(int id) noexcept {
   const int nr = nr_;
   const double sigma = (id & 1) ? -1.0 : 1.0;
   auto d = d_.head(nr);
@@ -327,7 +337,8 @@ inline void QpSolver::normalTimesJ(int id) noexcept {
 
 // The problem data are needed for the constraint sides; they are kept by pointer only for
 // the duration of solve().
-inline double QpSolver::rhs(int id) const noexcept {
+template <class Tag>
+double detail::BasicQpSolver<Tag>::rhs(int id) const noexcept {
   const QpProblem& p = *problem_;
   if (id < 2 * nin_) {
     const int i = id / 2;
@@ -337,7 +348,8 @@ inline double QpSolver::rhs(int id) const noexcept {
   return (id & 1) ? -(p.xUpper[j] - xp_[j]) : (p.xLower[j] - xp_[j]);
 }
 
-inline double QpSolver::slack(int id) const noexcept {
+template <class Tag>
+double detail::BasicQpSolver<Tag>::slack(int id) const noexcept {
   const QpProblem& p = *problem_;
   if (id < 2 * nin_) {
     const int i = id / 2;
@@ -347,7 +359,8 @@ inline double QpSolver::slack(int id) const noexcept {
   return (id & 1) ? p.xUpper[j] - x_[j] : x_[j] - p.xLower[j];
 }
 
-inline double QpSolver::slackDirect(int id) const noexcept {
+template <class Tag>
+double detail::BasicQpSolver<Tag>::slackDirect(int id) const noexcept {
   const int nr = nr_;
   const double sigma = (id & 1) ? -1.0 : 1.0;
   double nw;
@@ -360,7 +373,8 @@ inline double QpSolver::slackDirect(int id) const noexcept {
   return sigma * nw - rhs(id);
 }
 
-inline void QpSolver::updateFullX() noexcept {
+template <class Tag>
+void detail::BasicQpSolver<Tag>::updateFullX() noexcept {
   const int n = n_, nr = nr_, nin = nin_;
   if (identityBasis_) {
     x_.head(n) = w_.head(n);
@@ -374,7 +388,8 @@ inline void QpSolver::updateFullX() noexcept {
   }
 }
 
-inline bool QpSolver::addToActiveSet(int id) noexcept {
+template <class Tag>
+bool detail::BasicQpSolver<Tag>::addToActiveSet(int id) noexcept {
   const int nr = nr_, q = q_;
   if (q >= nr) return false;
   auto d = d_.head(nr);
@@ -395,7 +410,8 @@ inline bool QpSolver::addToActiveSet(int id) noexcept {
   return true;
 }
 
-inline void QpSolver::dropFromActiveSet(int k) noexcept {
+template <class Tag>
+void detail::BasicQpSolver<Tag>::dropFromActiveSet(int k) noexcept {
   const int nr = nr_, q = q_;
   inActive_[active_[k]] = 0;
   for (int c = k; c < q - 1; ++c) {
@@ -421,7 +437,8 @@ inline void QpSolver::dropFromActiveSet(int k) noexcept {
   q_ = q - 1;
 }
 
-inline void QpSolver::equalityConstrainedPoint() noexcept {
+template <class Tag>
+void detail::BasicQpSolver<Tag>::equalityConstrainedPoint() noexcept {
   // With w = J ξ: ξ(0:q) = R⁻ᵀ b_A, ξ(q:) = −J2ᵀ g, and R u = ξ(0:q) + J1ᵀ g.
   const int nr = nr_, q = q_;
   auto xi = z_.head(nr);
@@ -437,7 +454,8 @@ inline void QpSolver::equalityConstrainedPoint() noexcept {
   R.solveInPlace(u_.head(q));
 }
 
-inline QpStatus QpSolver::activeSetLoop(const QpProblem& p, bool warm) noexcept {
+template <class Tag>
+QpStatus detail::BasicQpSolver<Tag>::activeSetLoop(const QpProblem& p, bool warm) noexcept {
   (void)p;
   const int nr = nr_;
   const int ncons = 2 * (nin_ + nb_);
@@ -544,7 +562,8 @@ inline QpStatus QpSolver::activeSetLoop(const QpProblem& p, bool warm) noexcept 
   }
 }
 
-inline void QpSolver::finish(const QpProblem& p) noexcept {
+template <class Tag>
+void detail::BasicQpSolver<Tag>::finish(const QpProblem& p) noexcept {
   const int n = n_, m = neq_, nin = nin_, nb = nb_, r = rank_;
   updateFullX();
   auto x = x_.head(n);
@@ -603,7 +622,8 @@ inline void QpSolver::finish(const QpProblem& p) noexcept {
   }
 }
 
-inline QpInfo QpSolver::solve(const QpProblem& p, const QpSolveOptions& options) noexcept {
+template <class Tag>
+QpInfo detail::BasicQpSolver<Tag>::solve(const QpProblem& p, const QpSolveOptions& options) noexcept {
   const int prevN = n_, prevNeq = neq_;
   info_ = QpInfo{};
   if (!validate(p)) {

@@ -1,0 +1,16 @@
+#pragma once
+// The controllers over the Cassie models that programs share: in the explicit-instantiation
+// mode (romrl/core/explicit_instantiation.hpp) they are compiled once, in romrl_instances.
+// Here rather than in the controllers' headers, which do not know the Cassie model.
+#include "romrl/control/osc/osc.hpp"
+#include "romrl/control/walking/walking_controller.hpp"
+#include "romrl/core/explicit_instantiation.hpp"
+#include "romrl/robot/cassie_model.hpp"
+
+namespace romrl {
+// The walking loop's controller (fixed-spring model) and the springed model's OSC (stands,
+// the OSC tests and benchmarks).
+ROMRL_EXTERN_TEMPLATE(class control::OperationalSpaceController<CassieModel<FixedSpring>>)
+ROMRL_EXTERN_TEMPLATE(class control::WalkingController<CassieModel<FixedSpring>>)
+ROMRL_EXTERN_TEMPLATE(class control::OperationalSpaceController<CassieModel<Springed>>)
+}  // namespace romrl
