@@ -10,12 +10,12 @@
 #include "romrl/rom.hpp"
 
 namespace romrl {
+using NativeEnv = CassieWalkingEnv<SimbodyNativeSimulator<Springed>, FixedSpring>;
+using NativeLoop = WalkingLoop<RomPlanner<LipMonomial2>, Springed, FixedSpring, SimbodyNativeSimulator<Springed>>;
 template class SimbodyNativeSimulator<Springed>;
 template class CassieWalkingEnv<SimbodyNativeSimulator<Springed>, FixedSpring>;
-template StepResult CassieWalkingEnv<SimbodyNativeSimulator<Springed>, FixedSpring>::step(
-    const Plan&, RolloutLog*, CassieWalkingEnv<SimbodyNativeSimulator<Springed>, FixedSpring>::NoObserver&&);
+template StepResult NativeEnv::step(const Plan&, RolloutLog*, NativeEnv::NoObserver&&);
 template class WalkingLoop<RomPlanner<LipMonomial2>, Springed, FixedSpring, SimbodyNativeSimulator<Springed>>;
-template WalkResult WalkingLoop<RomPlanner<LipMonomial2>, Springed, FixedSpring, SimbodyNativeSimulator<Springed>>::run(
-    const PlannerTask&, const Eigen::Ref<const Eigen::VectorXd>&, RolloutLog*,
-    WalkingLoop<RomPlanner<LipMonomial2>, Springed, FixedSpring, SimbodyNativeSimulator<Springed>>::NoObserver&&);
+template WalkResult NativeLoop::run(const PlannerTask&, const Eigen::Ref<const Eigen::VectorXd>&, RolloutLog*,
+                                    NativeLoop::NoObserver&&);
 }  // namespace romrl
