@@ -97,10 +97,14 @@ class CassieWalkingEnv {
   Controller& controller() { return *ctrl_; }
   const Controller& controller() const { return *ctrl_; }
 
- private:
+  // The observer that observes nothing: step() recognizes it by type and then sets the
+  // simulated model's state only on the ticks that read it (touchdowns), not every tick.
+  // Wrappers that forward "no observer" (WalkingLoop) must pass this type, not their own.
   struct NoObserver {
     void operator()(double, typename SimModel::Data&, const Controller&) const noexcept {}
   };
+
+ private:
   void end(Outcome o, std::string why);
   void observe();  // fills obs_ from the simulator's current state
   template <class Observer>

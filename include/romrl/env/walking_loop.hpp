@@ -85,12 +85,13 @@ class WalkingLoop {
   const Options& options() const { return env_.options(); }
   Env& environment() { return env_; }
 
- private:
   // Without an observer the simulated model's state is only set on the ticks that read it
-  // (planner ticks and touchdowns): a Simbody realization per tick saved.
-  struct NoObserver {
-    void operator()(double, typename SimModel::Data&, const Controller&) const noexcept {}
-  };
+  // (touchdowns; planner ticks with plannerStateFromSimulatedModel): one kinematics pass per
+  // tick saved. The environment recognizes its own NoObserver type only, so run() without
+  // an observer passes exactly that one.
+  using NoObserver = typename Env::NoObserver;
+
+ private:
   Env env_;
   Planner& planner_;
 };
