@@ -4,13 +4,17 @@
 // (median, p99, max in µs; mean iterations).
 #include <benchmark/benchmark.h>
 
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
 #include <nlopt.hpp>
 
 #include <time.h>
 
 #include <algorithm>
 #include <chrono>
+#include <cstdlib>
 #include <map>
+#include <type_traits>
 #include <vector>
 
 #include "control/osc_qp_fixture.hpp"
@@ -229,6 +233,34 @@ void BM_QpOscSlsqp(benchmark::State& st) {
   st.counters["slsqp_failures"] = slsqpFailures;
 }
 BENCHMARK(BM_QpOscSlsqp)->ArgName("contacts")->Arg(2)->Arg(4)->Iterations(5)->Unit(benchmark::kMillisecond);
+
+// The reduced posing's largest product (OperationalSpaceController::poseReduced): M⁻¹ applied
+// to [B | Jcᵀ T | Jhᵀ], the QP model's nv = 18 rows by nu + 3·4 contact points + 2 rods = 24
+// columns, through an LLT of M. Dynamic sizes as the controller does it (fixed:0) against
+// Eigen's fixed-size types (fixed:1), to see whether compile-time sizes would buy anything.
+template <int N, int K, bool Fixed>
+void poseSolve(benchmark::State& st) {
+  using Mat = std::conditional_t<Fixed, Eigen::Matrix<double, N, N>, Eigen::MatrixXd>;
+  using Rhs = std::conditional_t<Fixed, Eigen::Matrix<double, N, K>, Eigen::MatrixXd>;
+  std::srand(2026);
+  const Eigen::MatrixXd X = Eigen::MatrixXd::Random(N, N);
+  const Mat M = X * X.transpose() + N * Eigen::MatrixXd::Identity(N, N);  // SPD, like M
+  const Rhs R = Eigen::MatrixXd::Random(N, K);
+  Eigen::LLT<Mat> llt(M);
+  Rhs A = R;
+  for (auto _ : st) {
+    llt.compute(M);
+    A = R;
+    llt.solveInPlace(A);
+    benchmark::DoNotOptimize(A.data());
+    benchmark::ClobberMemory();
+  }
+}
+void BM_PoseSolve(benchmark::State& st) {
+  if (st.range(0) != 0) poseSolve<18, 24, true>(st);
+  else poseSolve<18, 24, false>(st);
+}
+BENCHMARK(BM_PoseSolve)->ArgName("fixed")->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 
