@@ -328,10 +328,12 @@ TEST_CASE("OSC QP: the reduced formulation gives the full formulation's solution
     const char* name;
     bool doubleSupport;
     double torqueLimit;  // 0: the model's limits
+    int alone = -1;      // a point of a pair left active without its partner (the QR basis)
   };
   for (const Case& c : {Case{"double support", true, 0.0}, Case{"left single support", false, 0.0},
                         Case{"double support, 5 N m limits", true, 5.0},
-                        Case{"left single support, 20 N m limits", false, 20.0}}) {
+                        Case{"left single support, 20 N m limits", false, 20.0},
+                        Case{"left foot and the right toe's front point", false, 0.0, 2}}) {
     INFO(c.name);
     const StandTune tune;
     OscSettings set = tune.settings();
@@ -343,6 +345,7 @@ TEST_CASE("OSC QP: the reduced formulation gives the full formulation's solution
     for (StandOsc* s : {&full, &reduced}) {
       s->osc.setContactActive(2, c.doubleSupport);
       s->osc.setContactActive(3, c.doubleSupport);
+      if (c.alone >= 0) s->osc.setContactActive(c.alone, true);
     }
     // A cold solve, then a warm one at a nearby state (the active set carried over).
     for (int tick = 0; tick < 2; ++tick) {
@@ -353,7 +356,7 @@ TEST_CASE("OSC QP: the reduced formulation gives the full formulation's solution
       REQUIRE(full.osc.solve(d) == QpStatus::Optimal);
       REQUIRE(reduced.osc.solve(d) == QpStatus::Optimal);
       CHECK(reduced.osc.qpInfo().warmStarted == (tick == 1));
-      const int nc = c.doubleSupport ? 4 : 2;
+      const int nc = c.doubleSupport ? 4 : (c.alone >= 0 ? 3 : 2);
       CHECK(full.osc.nVariables() == m.nv() + m.nu() + 6 * nc + m.nLoop());
       CHECK(reduced.osc.nVariables() == m.nu() + 3 * nc);  // λh eliminated with the loop closures
       const double du = relativeDifference(reduced.osc.u(), full.osc.u());

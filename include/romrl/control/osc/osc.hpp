@@ -127,6 +127,9 @@ class OperationalSpaceController {
   // shared part of solve() has filled the model quantities and the v̇ cost).
   void poseFull();
   bool poseReduced();  // false when M is not positive definite
+  // The contact-force basis T from the active points' geometry when they come in pairs on
+  // rigid bodies (false otherwise: poseReduced then takes the pivoted QR of Jc).
+  bool pairBasis(typename Model::Data& data, Eigen::MatrixXd& T) const;
   void storeSolution();
 
   const Model& model_;
@@ -134,6 +137,7 @@ class OperationalSpaceController {
   std::vector<char> contactActive_;
   std::vector<double> normalLimit_;
   std::vector<int> activeIndex_;  // per contact: slot among active ones, −1 if inactive
+  std::vector<int> partner_;      // per contact: the other point on its body if it has exactly two, else −1
   OscSettings settings_;
   std::vector<std::unique_ptr<Objective>> objectives_;
   int nv_, nu_, nl_, nc_;
@@ -159,13 +163,15 @@ class OperationalSpaceController {
   // The loop-closure forces λh = k_h0 − K_h z (Cholesky of S = Jh M⁻¹ Jhᵀ in lltS_); A_
   // holds Â = A − A_h K_h in its first n columns and A_h = M⁻¹Jhᵀ after them.
   Eigen::LLT<Eigen::MatrixXd> llt_, lltS_;
-  // Per number k of active points: the pivoted QR of the 3k active rows of Jc and its Q,
-  // T (poseReduced), sized here so that a tick neither allocates nor factors zero rows.
+  // Per number k of active points: T (3k × 3k), and the pivoted QR of the 3k active rows of
+  // Jc whose Q is T when the points are not in pairs (poseReduced), sized here so that a
+  // tick neither allocates nor factors zero rows.
   struct ContactBasis {
     Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr;
     Eigen::MatrixXd T;
     Eigen::VectorXd work;
   };
+  bool pairedBasis_ = false;  // this tick's T came from pairBasis
   std::vector<ContactBasis> basis_;
   Eigen::MatrixXd A_, HvA_, CT_, Kh_, Sh_;
   Eigen::VectorXd a0_, tmp_, scale_, zw_, kh0_;

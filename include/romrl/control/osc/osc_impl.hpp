@@ -27,6 +27,7 @@ OperationalSpaceController<Model>::OperationalSpaceController(const Model& model
       contactActive_(contacts_.size(), 1),
       normalLimit_(contacts_.size(), std::numeric_limits<double>::infinity()),
       activeIndex_(contacts_.size(), -1),
+      partner_(contacts_.size(), -1),
       settings_(std::move(settings)),
       nv_(model.nv()),
       nu_(model.nu()),
@@ -89,6 +90,12 @@ OperationalSpaceController<Model>::OperationalSpaceController(const Model& model
     tauMax_ = model.torqueLimits();
   } else {
     tauMax_ = Eigen::VectorXd::Constant(nu_, std::numeric_limits<double>::infinity());
+  }
+  for (std::size_t i = 0; i < contacts_.size(); ++i) {
+    int others = 0, j = -1;
+    for (std::size_t k = 0; k < contacts_.size(); ++k)
+      if (k != i && contacts_[k].body == contacts_[i].body) ++others, j = static_cast<int>(k);
+    if (others == 1 && contacts_[static_cast<std::size_t>(j)].offset != contacts_[i].offset) partner_[i] = j;
   }
   nrm_ = settings_.groundNormal.normalized();
   // Two tangents orthogonal to the normal (x-ish first, so the flat-ground pyramid is the
@@ -153,6 +160,7 @@ QpStatus OperationalSpaceController<Model>::solve(typename Model::Data& data) no
     model_.pointJacobian(data, c.body, c.offset, Jci);
     Jcdv_.segment<3>(3 * s) = model_.pointJdotV(data, c.body, c.offset);
   }
+  pairedBasis_ = !full && nac_ > 0 && pairBasis(data, basis_[static_cast<std::size_t>(nac_)].T);
 
   // Cost on v̇, ½v̇ᵀHv v̇ + gvᵀv̇: Σ ‖J v̇ + J̇v − ÿ_cmd‖²_W over the tracking objectives and,
   // in the reduced form (its slack substituted), w_soft ‖Jc v̇ + J̇c v‖², plus w_accel ‖v̇‖².
@@ -295,13 +303,14 @@ bool OperationalSpaceController<Model>::poseReduced() {
   if (llt_.info() != Eigen::Success) return false;
   const int nlc = 3 * nac_;
   // Contact forces in an orthonormal basis λc = T w that separates the internal forces
-  // (Jcᵀ T e ≈ 0, e.g. the front/rear pair along a rigid toe): T = Q of the pivoted QR
-  // of Jc. Only w_force sees those directions; in this basis their columns of A are tiny
+  // (Jcᵀ T e ≈ 0, e.g. the front/rear pair along a rigid toe): built from the points'
+  // geometry when they come in pairs on rigid bodies (pairBasis, in solve()), else T = Q of
+  // the pivoted QR of Jc. Only w_force sees those directions; in this basis their columns of A are tiny
   // (not a difference of large numbers), so forming AᵀHvA keeps their curvature 2·w_force
   // exact instead of burying it under rounding of the 2·10⁴-sized entries.
   ContactBasis& basis = basis_[static_cast<std::size_t>(nac_)];
   const Eigen::MatrixXd& T = basis.T;
-  if (nlc > 0) {
+  if (nlc > 0 && !pairedBasis_) {
     basis.qr.compute(Jc_.topRows(nlc));
     basis.qr.householderQ().evalTo(basis.T, basis.work);  // no allocation with a caller-given workspace
   }
@@ -366,6 +375,42 @@ bool OperationalSpaceController<Model>::poseReduced() {
   g_.head(n_).array() *= D.array();
   xl_.segment(iu_, nu_).array() /= D.head(nu_).array();
   xu_.segment(iu_, nu_).array() /= D.head(nu_).array();
+  return true;
+}
+
+// For two points a, b on one rigid body, the force pair (d, −d) along d = p_a − p_b is
+// internal: it has no net wrench, so Jcᵀ maps it to zero. With R = [d t₁ t₂] orthonormal, the
+// pair's block of T is [R R; R −R]/√2: the first three columns (in a's slot) move the
+// resultant, the last three (in b's slot) the difference, of which the first is internal:
+// its column of Jcᵀ T is at rounding level, as the QR basis' are, at a fraction of the QR's
+// cost. Any orthonormal T gives the same QP solution; T only decides its rounding.
+template <DynamicModel Model>
+bool OperationalSpaceController<Model>::pairBasis(typename Model::Data& data, Eigen::MatrixXd& T) const {
+  for (int i = 0; i < nc_; ++i) {
+    const auto si = static_cast<std::size_t>(i);
+    if (activeIndex_[si] >= 0 && (partner_[si] < 0 || activeIndex_[static_cast<std::size_t>(partner_[si])] < 0))
+      return false;
+  }
+  T.setZero();
+  const double s = std::sqrt(0.5);
+  for (int i = 0; i < nc_; ++i) {
+    const auto si = static_cast<std::size_t>(i);
+    const int j = partner_[si];
+    if (activeIndex_[si] < 0 || j < i) continue;
+    const ContactPoint& a = contacts_[si];
+    const ContactPoint& b = contacts_[static_cast<std::size_t>(j)];
+    Eigen::Matrix3d R;
+    R.col(0) = (model_.bodyRotation(data, a.body) * (a.offset - b.offset)).normalized();
+    const Eigen::Vector3d e = std::abs(R(0, 0)) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
+    R.col(1) = (e - R.col(0).dot(e) * R.col(0)).normalized();
+    R.col(2) = R.col(0).cross(R.col(1));
+    R *= s;
+    const int ra = 3 * activeIndex_[si], rb = 3 * activeIndex_[static_cast<std::size_t>(j)];
+    T.block<3, 3>(ra, ra) = R;
+    T.block<3, 3>(rb, ra) = R;
+    T.block<3, 3>(ra, rb) = R;
+    T.block<3, 3>(rb, rb) = -R;
+  }
   return true;
 }
 
