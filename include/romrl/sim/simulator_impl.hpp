@@ -249,7 +249,9 @@ Outcome Simulator<V>::step() {
         rows += 3;
       }
       if (rows > 0) {
-        A_.noalias() += JcStack_.topRows(rows).transpose() * WJcStack_.topRows(rows);
+        // Only the lower triangle: the Cholesky factorization below reads nothing else, and
+        // as dot products it costs less than the blocked matrix product at these sizes.
+        A_.triangularView<Eigen::Lower>() += JcStack_.topRows(rows).transpose().lazyProduct(WJcStack_.topRows(rows));
         rhs_.noalias() += JcStack_.topRows(rows).transpose() * fcStack_.head(rows);
       }
       rhs_ *= dt;

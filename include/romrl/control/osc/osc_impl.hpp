@@ -185,7 +185,16 @@ QpStatus OperationalSpaceController<Model>::solve(typename Model::Data& data) no
     rows += nlc;
   }
   if (rows > 0) {
-    Hv_.noalias() = 2.0 * costJ_.topRows(rows).transpose() * costWJ_.topRows(rows);
+    // Hv is symmetric: its lower triangle as coefficient-wise (vectorized) dot products of
+    // the stacked columns, then mirrored. At these sizes (18 × 18 from ≈ 30 rows) that is a
+    // third faster than the blocked matrix product, which also fills the upper half.
+    // (The factor 2 is applied after: inside the lazy product it makes Eigen evaluate a
+    // temporary, on the heap.)
+    Hv_.triangularView<Eigen::Lower>() = costJ_.topRows(rows).transpose().lazyProduct(costWJ_.topRows(rows));
+    for (int j = 0; j < nv_; ++j) {
+      Hv_(j, j) *= 2.0;
+      for (int i = j + 1; i < nv_; ++i) Hv_(j, i) = Hv_(i, j) *= 2.0;
+    }
     gv_.noalias() = 2.0 * costWJ_.topRows(rows).transpose() * costR_.head(rows);
   } else {
     Hv_.setZero();
@@ -340,8 +349,9 @@ bool OperationalSpaceController<Model>::poseReduced() {
   auto H = H_.topLeftCorner(n_, n_);
   auto HvA = HvA_.leftCols(n_);
   HvA.noalias() = Hv_ * A;
-  H.noalias() = A.transpose() * HvA;
-  // Exactly symmetric (the product is only up to rounding): mirror the lower triangle.
+  // Symmetric: the lower triangle as dot products (as Hv in solve()), then mirrored, so H
+  // is exactly symmetric.
+  H.template triangularView<Eigen::Lower>() = A.transpose().lazyProduct(HvA);
   for (int j = 0; j < n_; ++j)
     for (int i = j + 1; i < n_; ++i) H(j, i) = H(i, j);
   H.diagonal().segment(iu_, nu_).array() += 2.0 * settings_.wInput;
