@@ -105,12 +105,14 @@ template <class V>
 bool Simulator<V>::project(bool velocity) {
   // Newton steps on φ(q) = 0 (minimum-norm in the joint speeds; the rods do not depend
   // on the base), then remove the velocity component along the rod Jacobian.
+  // The rod Jacobian only where it is used: for a Newton step, and for the velocity
+  // projection (a step's own rows already handle the velocity).
   for (int it = 0; it < 6; ++it) {
     const Eigen::Vector2d phi = model_.loopConstraintError(data_);
-    model_.loopConstraintJacobian(data_, G_);
     rodErr_ = phi.cwiseAbs().maxCoeff();
     if (!std::isfinite(rodErr_)) return false;
     if (rodErr_ < (velocity ? 1e-12 : opt_.rodProjectionThreshold)) break;
+    model_.loopConstraintJacobian(data_, G_);
     S_.noalias() = G_ * G_.transpose();
     const Eigen::Vector2d y = S_.ldlt().solve(phi);
     tmpV_.noalias() = -G_.transpose() * y;
@@ -119,14 +121,16 @@ bool Simulator<V>::project(bool velocity) {
   }
   const Eigen::Vector2d phi = model_.loopConstraintError(data_);
   rodErr_ = phi.cwiseAbs().maxCoeff();
-  model_.loopConstraintJacobian(data_, G_);
-  S_.noalias() = G_ * G_.transpose();
-  const Eigen::Vector2d gv = G_ * v_;
   // In a step the KKT rows already enforce G v⁺ = −φ/h; only setState re-projects v.
-  if (velocity && gv.cwiseAbs().maxCoeff() > 1e-12) {
-    const Eigen::Vector2d y = S_.ldlt().solve(gv);
-    v_.noalias() -= G_.transpose() * y;
-    model_.setState(data_, q_, v_);
+  if (velocity) {
+    model_.loopConstraintJacobian(data_, G_);
+    S_.noalias() = G_ * G_.transpose();
+    const Eigen::Vector2d gv = G_ * v_;
+    if (gv.cwiseAbs().maxCoeff() > 1e-12) {
+      const Eigen::Vector2d y = S_.ldlt().solve(gv);
+      v_.noalias() -= G_.transpose() * y;
+      model_.setState(data_, q_, v_);
+    }
   }
   return std::isfinite(rodErr_) && rodErr_ < opt_.rodTolerance;
 }
