@@ -113,7 +113,7 @@ bool Simulator<V>::project(bool velocity) {
     if (!std::isfinite(rodErr_)) return false;
     if (rodErr_ < (velocity ? 1e-12 : opt_.rodProjectionThreshold)) break;
     model_.loopConstraintJacobian(data_, G_);
-    S_.noalias() = G_ * G_.transpose();
+    S_ = G_.lazyProduct(G_.transpose());  // 2 × 2: coefficient-wise, not a blocked product
     const Eigen::Vector2d y = S_.ldlt().solve(phi);
     tmpV_.noalias() = -G_.transpose() * y;
     for (int i = 6; i < kNv; ++i) q_[i + 1] += tmpV_[i];
@@ -124,7 +124,7 @@ bool Simulator<V>::project(bool velocity) {
   // In a step the KKT rows already enforce G v⁺ = −φ/h; only setState re-projects v.
   if (velocity) {
     model_.loopConstraintJacobian(data_, G_);
-    S_.noalias() = G_ * G_.transpose();
+    S_ = G_.lazyProduct(G_.transpose());  // 2 × 2: coefficient-wise, not a blocked product
     const Eigen::Vector2d gv = G_ * v_;
     if (gv.cwiseAbs().maxCoeff() > 1e-12) {
       const Eigen::Vector2d y = S_.ldlt().solve(gv);
@@ -271,7 +271,7 @@ Outcome Simulator<V>::step() {
       AinvGt_ = G_.transpose();
       sim_detail::solveColumns(llt_, AinvGt_);
       dv_ = llt_.solve(rhs_);
-      S_.noalias() = G_ * AinvGt_;
+      S_ = G_.lazyProduct(AinvGt_);
       Eigen::Vector2d rodRhs;
       rodRhs.noalias() = G_ * dv_;
       rodRhs -= gb_;
@@ -332,7 +332,7 @@ void Simulator<V>::accelerationRK(const Eigen::VectorXd& q, const Eigen::VectorX
   AinvGt_ = G_.transpose();
   sim_detail::solveColumns(llt_, AinvGt_);
   a = llt_.solve(f_);
-  S_.noalias() = G_ * AinvGt_;
+  S_ = G_.lazyProduct(AinvGt_);
   Eigen::Vector2d rodRhs;
   rodRhs.noalias() = G_ * a;
   rodRhs += gdv_;
