@@ -512,24 +512,3 @@ TEST_CASE("OSC QP sensitivity to rounding", "[.conditioning]") {
     }
   }
 }
-
-TEST_CASE("Both Cassie models' mass matrices have the arrow structure the OSC factors blockwise", "[osc]") {
-  auto check = [](const auto& m) {
-    using M = std::decay_t<decltype(m)>;
-    static_assert(ArrowMassMatrix<M>);
-    auto d = m.makeData();
-    Eigen::VectorXd q = m.neutralConfiguration();
-    for (int i = 7; i < m.nq(); ++i) q[i] += 0.05 * std::sin(1.0 + i);  // a generic pose
-    m.setState(d, q, Eigen::VectorXd::Constant(m.nv(), 0.1));
-    Eigen::MatrixXd Mm(m.nv(), m.nv());
-    m.massMatrix(d, Mm);
-    ArrowCholesky<M::kArrowRoot, M::kArrowBranch, M::kArrowBranches> chol;
-    REQUIRE(chol.compute(Mm));
-    CHECK(chol.usedArrow());
-    Eigen::MatrixXd X = Eigen::MatrixXd::Identity(m.nv(), m.nv());
-    chol.solveInPlace(X);
-    CHECK((Mm * X - Eigen::MatrixXd::Identity(m.nv(), m.nv())).cwiseAbs().maxCoeff() < 1e-9);
-  };
-  check(springed());
-  check(romrl::testing::fixedSpring());
-}

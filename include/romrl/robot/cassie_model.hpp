@@ -95,9 +95,6 @@ class CassieModel {
   static constexpr int kNv = Variant::nv;
   static constexpr int kNu = 10;
   static constexpr int kNLoop = 2;
-  // The mass matrix's arrow structure (core/arrow_cholesky.hpp): the base's six speeds, then
-  // the left leg's and the right leg's, which are not coupled.
-  static constexpr int kArrowRoot = 6, kArrowBranch = (kNv - 6) / 2, kArrowBranches = 2;
   using VectorQ = Eigen::Matrix<double, kNq, 1>;
   using VectorV = Eigen::Matrix<double, kNv, 1>;
   using VectorU = Eigen::Matrix<double, kNu, 1>;

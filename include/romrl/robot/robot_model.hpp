@@ -65,16 +65,6 @@ concept DynamicModel = KinematicModel<M> &&
   model.loopConstraintJdotV(data, b);     // nLoop
 };
 
-// A model whose mass matrix is a root block followed by kArrowBranches uncoupled blocks of
-// kArrowBranch speeds each (a floating base and its legs) may say so: the OSC then factors
-// it blockwise (core/arrow_cholesky.hpp).
-template <class M>
-concept ArrowMassMatrix = requires {
-  { M::kArrowRoot } -> std::convertible_to<int>;
-  { M::kArrowBranch } -> std::convertible_to<int>;
-  { M::kArrowBranches } -> std::convertible_to<int>;
-};
-
 // Joints found by name, as a controller configured by joint names needs them (the
 // walking controller's swing hip-yaw and toe joints): q and v indices, −1 when absent.
 template <class M>

@@ -19,7 +19,6 @@
 #include <limits>
 #include <string>
 
-#include "romrl/core/arrow_cholesky.hpp"
 #include "romrl/core/explicit_instantiation.hpp"
 #include "romrl/robot/cassie_model.hpp"
 #include "romrl/sim/rollout_log.hpp"
@@ -169,9 +168,7 @@ class Simulator {
   Eigen::MatrixXd M_, A_, B_, G_, AinvGt_, Jc_[kNc];
   Eigen::Matrix2d S_;
   Eigen::Vector2d gb_, lam_;
-  // The step matrix keeps the mass matrix's base-and-legs structure (the joint terms are
-  // diagonal, a contact point's act on the base and its own leg): factored blockwise.
-  ArrowCholesky<Model::kArrowRoot, Model::kArrowBranch, Model::kArrowBranches> llt_;
+  Eigen::LLT<Eigen::MatrixXd> llt_;
   ContactForces fc_, fc0_;
   Eigen::Matrix3d Kc_[kNc], Cc_[kNc];
   // The touching points' Jc, W Jc and forces stacked (step()): one product for Σ Jcᵀ W Jc.

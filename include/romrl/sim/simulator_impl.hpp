@@ -8,6 +8,18 @@
 
 namespace romrl {
 
+namespace sim_detail {
+// X ← A⁻¹X from A's Cholesky factor, one column at a time: for the two rod columns Eigen's
+// vector triangular solves cost less than its blocked matrix path (solve(Gᵀ)).
+inline void solveColumns(const Eigen::LLT<Eigen::MatrixXd>& llt, Eigen::MatrixXd& X) {
+  for (Eigen::Index c = 0; c < X.cols(); ++c) {
+    auto x = X.col(c);
+    llt.matrixL().solveInPlace(x);
+    llt.matrixU().solveInPlace(x);
+  }
+}
+}  // namespace sim_detail
+
 template <class V>
 Simulator<V>::Simulator(const Model& model, const SimulatorOptions& options)
     : model_(model), opt_(options), data_(model.makeData()) {
@@ -37,6 +49,7 @@ Simulator<V>::Simulator(const Model& model, const SimulatorOptions& options)
   for (auto& J : Jc_) J = Eigen::MatrixXd::Zero(3, kNv);
   JcStack_ = WJcStack_ = Eigen::MatrixXd::Zero(3 * kNc, kNv);
   fcStack_ = Eigen::VectorXd::Zero(3 * kNc);
+  llt_ = Eigen::LLT<Eigen::MatrixXd>(kNv);
   fc_.setZero();
   fc0_.setZero();
   kJoint_ = cJoint_ = Eigen::VectorXd::Zero(kNv);
@@ -246,7 +259,8 @@ Outcome Simulator<V>::step() {
         rhs_.noalias() += JcStack_.topRows(rows).transpose() * fcStack_.head(rows);
       }
       rhs_ *= dt;
-      if (!llt_.compute(A_)) return fail(Outcome::Diverged, "step matrix is not positive definite");
+      llt_.compute(A_);
+      if (llt_.info() != Eigen::Success) return fail(Outcome::Diverged, "step matrix is not positive definite");
       // Rod rows: G (v + Δv) = −φ/h.
       model_.loopConstraintJacobian(data_, G_);
       const Eigen::Vector2d phi = model_.loopConstraintError(data_);
@@ -255,9 +269,8 @@ Outcome Simulator<V>::step() {
       gb_.noalias() = G_ * v_;
       gb_ = -phi / dt - gb_;
       AinvGt_ = G_.transpose();
-      llt_.solveInPlace(AinvGt_);
-      dv_ = rhs_;
-      llt_.solveInPlace(dv_);
+      sim_detail::solveColumns(llt_, AinvGt_);
+      dv_ = llt_.solve(rhs_);
       S_ = G_.lazyProduct(AinvGt_);
       Eigen::Vector2d rodRhs;
       rodRhs.noalias() = G_ * dv_;
@@ -313,16 +326,12 @@ void Simulator<V>::accelerationRK(const Eigen::VectorXd& q, const Eigen::VectorX
   v_ = vSave_;
   for (int i = 0; i < kNc; ++i)
     if (!fc0_.col(i).isZero(0.0)) f_.noalias() += Jc_[i].transpose() * fc0_.col(i);
-  if (!llt_.compute(M)) {  // not positive definite: NaN, which the step reports as diverged
-    a.setConstant(std::numeric_limits<double>::quiet_NaN());
-    return;
-  }
+  llt_.compute(M);
   model_.loopConstraintJacobian(data_, G_);
   model_.loopConstraintJdotV(data_, gdv_);
   AinvGt_ = G_.transpose();
-  llt_.solveInPlace(AinvGt_);
-  a = f_;
-  llt_.solveInPlace(a);
+  sim_detail::solveColumns(llt_, AinvGt_);
+  a = llt_.solve(f_);
   S_ = G_.lazyProduct(AinvGt_);
   Eigen::Vector2d rodRhs;
   rodRhs.noalias() = G_ * a;

@@ -46,7 +46,6 @@
 
 #include "romrl/control/osc/tracking.hpp"
 #include "romrl/control/qp/qp_solver.hpp"
-#include "romrl/core/arrow_cholesky.hpp"
 #include "romrl/robot/robot_model.hpp"
 
 namespace romrl::control {
@@ -70,17 +69,6 @@ struct OscSettings {
   OscFormulation formulation = OscFormulation::Reduced;
   QpSettings qp{};
 };
-
-namespace osc_detail {
-template <class Model>
-struct MassCholesky {
-  using type = DenseCholesky;
-};
-template <ArrowMassMatrix Model>
-struct MassCholesky<Model> {
-  using type = ArrowCholesky<Model::kArrowRoot, Model::kArrowBranch, Model::kArrowBranches>;
-};
-}  // namespace osc_detail
 
 template <DynamicModel Model>
 class OperationalSpaceController {
@@ -174,8 +162,7 @@ class OperationalSpaceController {
   // scaling z = D z̃ (diagonal of D); the solution z = [u | w] (zw_).
   // The loop-closure forces λh = k_h0 − K_h z (Cholesky of S = Jh M⁻¹ Jhᵀ in lltS_); A_
   // holds Â = A − A_h K_h in its first n columns and A_h = M⁻¹Jhᵀ after them.
-  typename osc_detail::MassCholesky<Model>::type llt_;  // of M: blockwise where the model says how
-  Eigen::LLT<Eigen::MatrixXd> lltS_;
+  Eigen::LLT<Eigen::MatrixXd> llt_, lltS_;
   // Per number k of active points: T (3k × 3k), and the pivoted QR of the 3k active rows of
   // Jc whose Q is T when the points are not in pairs (poseReduced), sized here so that a
   // tick neither allocates nor factors zero rows.

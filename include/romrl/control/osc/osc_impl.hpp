@@ -61,7 +61,7 @@ OperationalSpaceController<Model>::OperationalSpaceController(const Model& model
   Jhdv_ = Eigen::VectorXd::Zero(nl_);
   Jcdv_ = Eigen::VectorXd::Zero(3 * nc_);
   gv_ = Eigen::VectorXd::Zero(nv_);
-  // The factorization's storage is sized here (its compute copies): no allocation per tick.
+  // LLT::compute copies into its own nv × nv storage: sized here, so no allocation per tick.
   llt_.compute(Eigen::MatrixXd::Identity(nv_, nv_));
   const int nzMax = nu_ + 3 * nc_ + nl_;
   A_ = Eigen::MatrixXd::Zero(nv_, nzMax);
@@ -308,7 +308,8 @@ void OperationalSpaceController<Model>::poseFull() {
 // (posed by solve()) are scaled here with the variables.
 template <DynamicModel Model>
 bool OperationalSpaceController<Model>::poseReduced() {
-  if (!llt_.compute(M_)) return false;
+  llt_.compute(M_);
+  if (llt_.info() != Eigen::Success) return false;
   const int nlc = 3 * nac_;
   // Contact forces in an orthonormal basis λc = T w that separates the internal forces
   // (Jcᵀ T e ≈ 0, e.g. the front/rear pair along a rigid toe): built from the points'
