@@ -126,7 +126,7 @@ class OperationalSpaceController {
   // Poses the QP of the chosen formulation into H_, g_, Aeq_, beq_, C_, bounds (after the
   // shared part of solve() has filled the model quantities and the v̇ cost).
   void poseFull();
-  bool poseReduced();  // false when M is not positive definite
+  bool poseReduced(typename Model::Data& data);  // false when M is not positive definite
   // The contact-force basis T from the active points' geometry when they come in pairs on
   // rigid bodies (false otherwise: poseReduced then takes the pivoted QR of Jc).
   bool pairBasis(typename Model::Data& data, Eigen::MatrixXd& T) const;
@@ -171,7 +171,6 @@ class OperationalSpaceController {
     Eigen::MatrixXd T;
     Eigen::VectorXd work;
   };
-  bool pairedBasis_ = false;  // this tick's T came from pairBasis
   std::vector<ContactBasis> basis_;
   Eigen::MatrixXd A_, HvA_, CT_, Kh_, Sh_;
   Eigen::VectorXd a0_, tmp_, scale_, zw_, kh0_;

@@ -17,6 +17,13 @@ inline QpCapacity qpCapacity(OscFormulation f, int nv, int nu, int nl, int nc) {
   if (f == OscFormulation::Full) return {nv + nu + 6 * nc + nl, nv + nl + 3 * nc, 5 * nc};
   return {nu + 3 * nc, 0, 5 * nc};  // λh eliminated with the loop closures (poseReduced)
 }
+// A symmetric matrix whose lower triangle alone was computed (a lazy triangular product):
+// its upper triangle mirrored from it, so that it is exactly symmetric.
+template <class Derived>
+void mirrorLowerTriangle(Eigen::MatrixBase<Derived>& S) {
+  for (Eigen::Index j = 0; j < S.cols(); ++j)
+    for (Eigen::Index i = j + 1; i < S.rows(); ++i) S(j, i) = S(i, j);
+}
 }  // namespace osc_detail
 
 template <DynamicModel Model>
@@ -160,7 +167,6 @@ QpStatus OperationalSpaceController<Model>::solve(typename Model::Data& data) no
     model_.pointJacobian(data, c.body, c.offset, Jci);
     Jcdv_.segment<3>(3 * s) = model_.pointJdotV(data, c.body, c.offset);
   }
-  pairedBasis_ = !full && nac_ > 0 && pairBasis(data, basis_[static_cast<std::size_t>(nac_)].T);
 
   // Cost on v̇, ½v̇ᵀHv v̇ + gvᵀv̇: Σ ‖J v̇ + J̇v − ÿ_cmd‖²_W over the tracking objectives and,
   // in the reduced form (its slack substituted), w_soft ‖Jc v̇ + J̇c v‖², plus w_accel ‖v̇‖².
@@ -191,10 +197,8 @@ QpStatus OperationalSpaceController<Model>::solve(typename Model::Data& data) no
     // (The factor 2 is applied after: inside the lazy product it makes Eigen evaluate a
     // temporary, on the heap.)
     Hv_.triangularView<Eigen::Lower>() = costJ_.topRows(rows).transpose().lazyProduct(costWJ_.topRows(rows));
-    for (int j = 0; j < nv_; ++j) {
-      Hv_(j, j) *= 2.0;
-      for (int i = j + 1; i < nv_; ++i) Hv_(j, i) = Hv_(i, j) *= 2.0;
-    }
+    Hv_.triangularView<Eigen::Lower>() *= 2.0;
+    osc_detail::mirrorLowerTriangle(Hv_);
     gv_.noalias() = 2.0 * costWJ_.topRows(rows).transpose() * costR_.head(rows);
   } else {
     Hv_.setZero();
@@ -226,7 +230,7 @@ QpStatus OperationalSpaceController<Model>::solve(typename Model::Data& data) no
 
   if (full) {
     poseFull();
-  } else if (!poseReduced()) {
+  } else if (!poseReduced(data)) {
     // M is not positive definite (or not finite): no dynamics to eliminate through.
     status_ = QpStatus::NumericalFailure;
     haveWarm_ = false;
@@ -307,19 +311,19 @@ void OperationalSpaceController<Model>::poseFull() {
 // same minimizer, and the QP has no equality left. The friction rows and torque bounds
 // (posed by solve()) are scaled here with the variables.
 template <DynamicModel Model>
-bool OperationalSpaceController<Model>::poseReduced() {
+bool OperationalSpaceController<Model>::poseReduced(typename Model::Data& data) {
   llt_.compute(M_);
   if (llt_.info() != Eigen::Success) return false;
   const int nlc = 3 * nac_;
   // Contact forces in an orthonormal basis λc = T w that separates the internal forces
   // (Jcᵀ T e ≈ 0, e.g. the front/rear pair along a rigid toe): built from the points'
-  // geometry when they come in pairs on rigid bodies (pairBasis, in solve()), else T = Q of
-  // the pivoted QR of Jc. Only w_force sees those directions; in this basis their columns of A are tiny
+  // geometry when they come in pairs on rigid bodies (pairBasis), else T = Q of the pivoted
+  // QR of Jc. Only w_force sees those directions; in this basis their columns of A are tiny
   // (not a difference of large numbers), so forming AᵀHvA keeps their curvature 2·w_force
   // exact instead of burying it under rounding of the 2·10⁴-sized entries.
   ContactBasis& basis = basis_[static_cast<std::size_t>(nac_)];
   const Eigen::MatrixXd& T = basis.T;
-  if (nlc > 0 && !pairedBasis_) {
+  if (nlc > 0 && !pairBasis(data, basis.T)) {
     basis.qr.compute(Jc_.topRows(nlc));
     basis.qr.householderQ().evalTo(basis.T, basis.work);  // no allocation with a caller-given workspace
   }
@@ -352,8 +356,7 @@ bool OperationalSpaceController<Model>::poseReduced() {
   // Symmetric: the lower triangle as dot products (as Hv in solve()), then mirrored, so H
   // is exactly symmetric.
   H.template triangularView<Eigen::Lower>() = A.transpose().lazyProduct(HvA);
-  for (int j = 0; j < n_; ++j)
-    for (int i = j + 1; i < n_; ++i) H(j, i) = H(i, j);
+  osc_detail::mirrorLowerTriangle(H);
   H.diagonal().segment(iu_, nu_).array() += 2.0 * settings_.wInput;
   H.diagonal().segment(il_, nlc).array() += 2.0 * settings_.wForce;
   tmp_ = gv_;
