@@ -11,3 +11,13 @@ endif()
 if(ROMRL_BUILD_TESTS)
   include(${PROJECT_SOURCE_DIR}/tests/train/cli_tests.cmake)
 endif()
+# The commit that built train goes into every generation's row (the `commit` column):
+# a run resumed across builds says which build ran which generation.
+set(_build_id_dir ${CMAKE_CURRENT_BINARY_DIR}/generated)
+add_custom_target(train_build_id
+  COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${_build_id_dir}/romrl_build_id.h
+          -P ${PROJECT_SOURCE_DIR}/cmake/build_id.cmake
+  BYPRODUCTS ${_build_id_dir}/romrl_build_id.h
+  COMMENT "" VERBATIM)
+add_dependencies(train train_build_id)
+target_include_directories(train PRIVATE ${_build_id_dir})

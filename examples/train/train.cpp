@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <csignal>
 #include <cstdlib>
@@ -21,11 +22,14 @@
 #include <fstream>
 #include <memory>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <unistd.h>
 
 #include "common/cli.hpp"
+#include "romrl/core/file_lock.hpp"
+#include "romrl_build_id.h"
 #include "romrl/env.hpp"
 #include "romrl/learn/learning_curve.hpp"
 #include "romrl/learn/rollout_evaluator.hpp"
@@ -58,10 +62,17 @@ struct TrainConfig {
   int minTasks = 3;
   int growEvery = 30;         // N_c
   std::string theta0;         // θ0 file; empty = the LIP
+  // The learned estimate (the CMA-ES mean) on fixed tasks every validateEvery generations
+  // (0 = never): stride m, turning rad/s, incline rad. Straight flat strides of the initial
+  // curriculum and the first tasks it grows into, so the LIP walks them all.
+  int validateEvery = 10;
+  std::vector<std::array<double, 3>> validationTasks = {
+      {-0.1, 0, 0}, {0, 0, 0}, {0.1, 0, 0}, {0.2, 0, 0}, {0.3, 0, 0},
+      {0.2, -0.45, 0}, {0.2, 0.45, 0}, {0.2, 0, -0.1}, {0.2, 0, 0.1}};
 };
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(TrainConfig, rom, generations, seed, episodeSteps, warmup, sigma0,
                                                 sigmaNormalized, population, bound, comHeight, density, minTasks,
-                                                growEvery, theta0)
+                                                growEvery, theta0, validateEvery, validationTasks)
 
 std::atomic<bool> gStop{false};
 
@@ -101,11 +112,14 @@ struct Progress {
     if (tty) std::fprintf(stderr, "\r%60s\r", "");
     const double el = tr.elapsedSeconds();
     const double per = (el - startElapsed) / static_cast<double>(std::max(1L, r.generation - startGeneration));
-    std::printf("gen %4ld/%ld  best %8.3f  mean %8.3f  median %8.3f  sigma %.2e  tasks %3d (N=%d)  success %5.1f%%  "
-                "%5.1f rollouts/s  elapsed %s  ETA %s\n",
-                r.generation, target, r.best, r.mean, r.median, r.sigma, r.activeTasks, r.sampledTasks,
-                100.0 * r.successRate, r.seconds > 0 ? static_cast<double>(r.rollouts) / r.seconds : 0.0,
-                duration(el).c_str(), duration(per * static_cast<double>(target - r.generation)).c_str());
+    char val[48] = "";
+    if (std::isfinite(r.validationReturn)) std::snprintf(val, sizeof val, "  validation %8.3f", r.validationReturn);
+    std::printf("gen %4ld/%ld  best %8.3f  mean %8.3f  median %8.3f  sigma %.2e  |m-θ0| %.3f%s  tasks %3d (N=%d)  "
+                "success %5.1f%%  %5.1f rollouts/s  elapsed %s  ETA %s\n",
+                r.generation, target, r.best, r.mean, r.median, r.sigma, r.meanDistance, val, r.activeTasks,
+                r.sampledTasks, 100.0 * r.successRate,
+                r.seconds > 0 ? static_cast<double>(r.rollouts) / r.seconds : 0.0, duration(el).c_str(),
+                duration(per * static_cast<double>(target - r.generation)).c_str());
     std::fflush(stdout);
   }
 };
@@ -251,13 +265,26 @@ int train(const Run& run, int ranks, bool useMpi) {
     ts.generations = cfg.generations;
     ts.seed = cfg.seed;
     ts.taskTemplate = taskTemplate;
+    ts.validationEvery = cfg.validateEvery;
+    for (const auto& v : cfg.validationTasks) {
+      PlannerTask t;
+      t.strideLength = v[0];
+      t.turningRate = v[1];
+      t.groundIncline = v[2];
+      ts.validationTasks.push_back(t);
+    }
+    ts.buildId = ROMRL_BUILD_ID;
     learn::Trainer<optim::CmaEs<>, Env, Pol> trainer(std::move(es), std::move(curriculum), ts);
     trainer.setStopFlag(&gStop);
-    const bool resumed = trainer.resume();
-    {
-      std::ofstream c(run.out + "/config.json");
-      c << nlohmann::json(cfg).dump(2) << '\n';
+    bool resumed = false;
+    try {
+      resumed = trainer.resume();
+    } catch (const learn::RunLockedError& e) {
+      std::fprintf(stderr, "train: %s\n", e.what());
+      return 2;
     }
+    if (!trainer.resumeNote().empty()) std::printf("train: %s\n", trainer.resumeNote().c_str());
+    files::writeDurably(run.out + "/config.json", nlohmann::json(cfg).dump(2) + '\n');
     std::printf("train: %s, θ ∈ R^%d (%s), λ = %d, σ0 = %g%s, seed %llu, %d worker%s%s\n",
                 resumed ? ("resuming at generation " + std::to_string(trainer.generation())).c_str() : "new run", n,
                 cfg.rom.c_str(), trainer.optimizer().populationSize(), cfg.sigma0,
@@ -285,20 +312,22 @@ int train(const Run& run, int ranks, bool useMpi) {
     std::printf("done: %ld generations, %ld rollouts, %s of training; best J = %.4f\n", res.generations,
                 trainer.rollouts(), duration(trainer.elapsedSeconds()).c_str(), res.bestReturn);
 
-    if (run.compare && res.bestTheta.size() == theta0.size()) {
-      // θ_best against θ0 on the initial tasks, same episodes.
+    if (run.compare && res.learnedTheta.size() == theta0.size()) {
+      // The learned estimate (the CMA-ES mean, docs/learning.md) against θ0 on the initial
+      // tasks, same episodes.
       std::vector<PlannerTask> tasks;
       learn::Curriculum initial(learn::TaskGrid{}, co);
       const std::vector<int> ids = uniqueTasks(initial.grid(), initial.active());
       tasks = trainer.tasksOf(ids);
       Eigen::MatrixXd th(n, 2);
       th.col(0) = theta0;
-      th.col(1) = res.bestTheta;
+      th.col(1) = res.learnedTheta;
       std::vector<learn::RolloutResult> r(2 * tasks.size());
       evaluator.evaluate(th, tasks, r);
       if (gStop.load()) return 0;
       std::ofstream csv(run.out + "/comparison.csv");
       csv << "stride,turning,incline,return_theta0,outcome_theta0,return_learned,outcome_learned\n";
+      std::printf("learned = the CMA-ES mean after generation %ld (theta/mean.csv)\n", res.generations);
       std::printf("%8s %8s %8s %14s %14s\n", "stride", "turning", "incline", "return θ0", "return learned");
       const std::size_t nt = tasks.size();
       for (std::size_t i = 0; i < nt; ++i) {
@@ -315,8 +344,8 @@ int train(const Run& run, int ranks, bool useMpi) {
       std::printf("mean return on the initial tasks: θ0 %.4f, learned %.4f (%+.4f, %+.3f%%)\n", m0, m1, m1 - m0,
                   m0 != 0 ? 100.0 * (m1 - m0) / m0 : 0.0);
     }
-    std::printf("files: %s/{generations.csv, rollouts.csv, theta/best.csv, theta/gen_<g>.csv, learning_curve.png, "
-                "config.json, comparison.csv}\n",
+    std::printf("files: %s/{generations.csv, rollouts.csv, validation.csv, theta/mean.csv, theta/mean_<g>.csv, "
+                "theta/gen_<g>.csv, theta/best.csv, learning_curve.png, config.json, comparison.csv}\n",
                 run.out.c_str());
     return 0;
 
@@ -381,6 +410,12 @@ int main(int argc, char** argv) {
   auto* mt = app.add_option("--min-tasks", cfg.minTasks, "at least this many tasks per generation")->check(CLI::Range(1, 1000));
   auto* ge = app.add_option("--grow-every", cfg.growEvery, "N_c: generations between curriculum growths")->check(CLI::Range(1, 1000000));
   auto* th0 = app.add_option("--theta0", cfg.theta0, "start from this θ file (default: the LIP)");
+  auto* ve = app.add_option("--validate-every", cfg.validateEvery,
+                            "run the learned estimate (the CMA-ES mean) on the validation tasks every N generations (0 = never)")
+      ->check(CLI::Range(0, 1000000));
+  std::string validationTasks;
+  auto* vt = app.add_option("--validation-tasks", validationTasks,
+                            "the fixed validation tasks: STRIDE,TURNING,INCLINE;... (default: 9 tasks, see config.json)");
   app.add_flag("--quiet", run.quiet, "no per-generation lines");
   bool noCompare = false;
   app.add_flag("--no-compare", noCompare, "skip the final learned-vs-θ0 rollouts");
@@ -427,8 +462,11 @@ int main(int argc, char** argv) {
     run.resume = true;
     cfgPath = resumeDir + "/config.json";
     if (!std::filesystem::exists(cfgPath)) return fail("--resume " + resumeDir + ": no config.json there (not a train output folder)");
-    for (CLI::Option* o : {seed, rom, steps, warm, sig, sn, pop, bnd, com, den, mt, ge, th0})
+    for (CLI::Option* o : {seed, rom, steps, warm, sig, sn, pop, bnd, com, den, mt, ge, th0, ve, vt})
       if (o->count()) return fail("--resume: " + o->get_name() + " cannot change in a resumed run (only --generations and --workers)");
+    if (paper) return fail("--resume: --paper cannot change a resumed run (its settings are in " + cfgPath + ")");
+    if (!configFile.empty()) return fail("--resume: --config cannot change a resumed run (its settings are in " + cfgPath + ")");
+    if (app.get_option("--out")->count()) return fail("--resume DIR writes into DIR: leave out --out");
   }
   if (!cfgPath.empty()) {
     try {
@@ -456,8 +494,31 @@ int main(int argc, char** argv) {
   take(mt, cfg.minTasks, fromFlags.minTasks);
   take(ge, cfg.growEvery, fromFlags.growEvery);
   take(th0, cfg.theta0, fromFlags.theta0);
+  take(ve, cfg.validateEvery, fromFlags.validateEvery);
+  if (vt->count()) {
+    cfg.validationTasks.clear();
+    std::stringstream ss(validationTasks);
+    std::string one;
+    while (std::getline(ss, one, ';')) {
+      std::vector<double> v;
+      if (!examples::parseNumberList(one, v) || v.size() != 3)
+        return fail("--validation-tasks '" + one + "': give STRIDE,TURNING,INCLINE (three numbers) per task, ';' between");
+      cfg.validationTasks.push_back({v[0], v[1], v[2]});
+    }
+  }
   (void)wrk;
   if (cfg.rom != "lip-monomial2" && cfg.rom != "fixed-lip-monomial1") return fail("unknown --rom " + cfg.rom);
+  if (cfg.validateEvery < 0) return fail("config: validateEvery must be >= 0");
+  if (cfg.validateEvery > 0 && cfg.validationTasks.empty()) return fail("config: validateEvery > 0 needs validation tasks");
+  for (const auto& v : cfg.validationTasks) {
+    PlannerTask t;
+    t.strideLength = v[0];
+    t.turningRate = v[1];
+    t.groundIncline = v[2];
+    if (const std::string why = validateTask(t); !why.empty())
+      return fail("validation task (" + std::to_string(v[0]) + ", " + std::to_string(v[1]) + ", " +
+                  std::to_string(v[2]) + "): " + why);
+  }
   if (!(cfg.sigma0 > 0) || !(cfg.bound > 0) || cfg.episodeSteps < 1 || !(cfg.warmup >= 0))
     return fail("config: sigma0 and bound must be positive, episodeSteps >= 1, warmup >= 0");
   if (!run.resume && !run.warmupStudy && std::filesystem::exists(run.out + "/checkpoint/state.bin"))

@@ -56,11 +56,16 @@ std::string readFile(const std::string& p) {
   return s.str();
 }
 
-// generations.csv without its wall-time column (the last one).
+// generations.csv without its columns that are not a function of the seed (the last four:
+// seconds, rss_mb, peak_rss_mb, commit).
 std::string withoutSeconds(const std::string& csv) {
   std::stringstream in(csv), out;
   std::string line;
-  while (std::getline(in, line)) out << line.substr(0, line.rfind(',')) << '\n';
+  while (std::getline(in, line)) {
+    std::size_t cut = line.size();
+    for (int k = 0; k < 4 && cut != std::string::npos; ++k) cut = line.rfind(',', cut - 1);
+    out << line.substr(0, cut) << '\n';
+  }
   return out.str();
 }
 

@@ -6,7 +6,10 @@
 //   generation,best_return,mean_return,median_return,sigma,active_tasks,sampled_tasks,
 //   success_rate,rollouts,seconds
 // (found by name, so their order may change; sampled_tasks and success_rate are optional).
-// Top panel: best / mean / median return per generation (left axis) and σ (right axis, log).
+// Top panel: best / mean / median return per generation (left axis) and σ (right axis, log),
+// and, when DIR/validation.csv has rows, the learned estimate's return on the fixed
+// validation tasks (its column validation_return): the sampled J moves with the tasks
+// drawn, the validation return only with θ.
 // Bottom panel: the active tasks |Γ_d| and the sampled tasks N_γ (left), the success rate
 // (right, 0…1).
 #include <fstream>
@@ -67,6 +70,23 @@ inline PlotResult renderLearningCurve(const std::string& outDir) {
   while (std::getline(in, line))
     if (line.find_first_not_of(" \t\r") != std::string::npos) ++rows;
 
+  // The validation log (optional): generation and validation_return, found by name.
+  int valGen = 0, valRet = 0, valRows = 0;
+  {
+    std::ifstream v(outDir + "/validation.csv");
+    std::string vl;
+    if (v && std::getline(v, vl)) {
+      const std::vector<std::string> vh = detail::splitCsvLine(vl);
+      for (std::size_t i = 0; i < vh.size(); ++i) {
+        if (vh[i] == "generation") valGen = static_cast<int>(i) + 1;
+        if (vh[i] == "validation_return") valRet = static_cast<int>(i) + 1;
+      }
+      while (std::getline(v, vl))
+        if (vl.find_first_not_of(" \t\r") != std::string::npos) ++valRows;
+    }
+  }
+  const bool withValidation = valGen && valRet && valRows > 0;
+
   const std::string x = std::to_string(gen);
   auto col = [](int c) { return std::to_string(c); };
   // Points as well as lines while a run is short, so its first generations are visible.
@@ -98,7 +118,11 @@ inline PlotResult renderLearningCurve(const std::string& outDir) {
     << "     '' using " << x << ":" << col(median) << " with " << style
     << " lw 1.5 dt 2 lc rgb '#9467bd' title 'median', \\\n"
     << "     '' using " << x << ":" << col(sigma) << " axes x1y2 with " << style
-    << " lw 1.5 lc rgb '#d62728' title 'sigma (right)'\n"
+    << " lw 1.5 lc rgb '#d62728' title 'sigma (right)'";
+  if (withValidation)
+    s << ", \\\n     'validation.csv' using " << col(valGen) << ":" << col(valRet)
+      << " with linespoints pointtype 7 pointsize 0.8 lw 2.5 lc rgb '#000000' title 'validation (mean θ)'";
+  s << "\n"
     << "# bottom: the curriculum (tasks) and the success rate\n"
     << "set tmargin at screen 0.47\n"
     << "set bmargin at screen 0.08\n"

@@ -24,18 +24,32 @@
 //
 // Output folder (settings.outDir):
 //   generations.csv  generation,best_return,mean_return,median_return,sigma,active_tasks,
-//                    sampled_tasks,success_rate,rollouts,seconds
+//                    sampled_tasks,success_rate,rollouts,mean_distance,validation_return,
+//                    seconds,rss_mb,peak_rss_mb,commit
 //   rollouts.csv     generation,candidate,task,stride,turning,incline,return,outcome,steps
-//   theta/gen_<g>.csv (the generation's best θ), theta/best.csv (best J so far)
-//   checkpoint/state.bin + checkpoint/optimizer_<g>.bin
-// Every column but `seconds` is a function of the seed alone.
+//   validation.csv   generation,validation_return,success_rate,return_0,…  (the learned
+//                    estimate, the optimizer's mean, on the fixed validation tasks)
+//   theta/gen_<g>.csv (the generation's best candidate), theta/mean_<g>.csv (the optimizer's
+//   mean after it: the learned estimate), theta/best.csv (the best J so far), theta/mean.csv
+//   checkpoint/state.bin, state_<g>.bin, optimizer_<g>.bin (the last few generations)
+// Every column but the last four of generations.csv is a function of the seed alone.
+//
+// Durability: logs and θ files are fsynced before the checkpoint that records their
+// lengths, and the last settings.keepCheckpoints checkpoints are kept. A copy of the folder
+// taken at any instant (files copied at different moments) resumes from the newest
+// checkpoint that its logs cover. One process at a time holds the folder (a lock file).
 #include <Eigen/Core>
 
 #include <atomic>
 #include <cstdint>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "romrl/core/file_lock.hpp"
 #include "romrl/core/rng.hpp"
 #include "romrl/env/environment.hpp"
 #include "romrl/learn/curriculum.hpp"
@@ -51,8 +65,15 @@ struct TrainerSettings {
   long generations = 30;           // stop after this many (a resumed run continues to it)
   std::uint64_t seed = 1;          // task sampling; the optimizer has its own seed
   PlannerTask taskTemplate{};      // CoM height, step duration … of every grid task
-  bool thetaPerGeneration = true;  // theta/gen_<g>.csv for every generation
+  bool thetaPerGeneration = true;  // theta/gen_<g>.csv and theta/mean_<g>.csv for every generation
   bool checkpoints = true;
+  int keepCheckpoints = 3;         // checkpoints kept (≥ 1): older copies of the folder stay resumable
+  // The learned estimate (the optimizer's mean) on fixed tasks every validationEvery
+  // generations (0 = never) and before the first: a learning curve free of the sampled
+  // tasks' noise. Stride, turning and incline come from each task; the rest from taskTemplate.
+  std::vector<PlannerTask> validationTasks;
+  long validationEvery = 0;
+  std::string buildId;             // written per generation (the `commit` column): which build ran it
 };
 
 // One generation, as its row of generations.csv.
@@ -63,7 +84,10 @@ struct GenerationRecord {
   int activeTasks = 0, sampledTasks = 0;
   double successRate = 0.0;        // of this generation's rollouts
   long rollouts = 0;               // this generation's
+  double meanDistance = 0.0;       // ‖mean − θ0‖ after this generation
+  double validationReturn = std::numeric_limits<double>::quiet_NaN();  // NaN: not validated this generation
   double seconds = 0.0;            // wall time of this generation (not reproducible)
+  double rssMb = 0.0, peakRssMb = 0.0;  // resident memory after it, now and at most (not reproducible)
   std::vector<int> tasks;          // sampled task ids
 };
 
@@ -72,7 +96,14 @@ struct TrainResult {
   bool interrupted = false; // stopped by the stop flag (the last checkpoint is the last finished generation)
   bool stoppedByCallback = false;
   double bestReturn = 0.0;  // best J seen
-  Eigen::VectorXd bestTheta;
+  Eigen::VectorXd bestTheta;     // the candidate with that J (over that generation's tasks only)
+  Eigen::VectorXd learnedTheta;  // the learned estimate: the optimizer's mean (bestTheta if it has none)
+};
+
+// Thrown by resume() when another process holds the output folder.
+class RunLockedError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
 };
 
 template <optim::Optimizer O, class Env, class Pol>
@@ -84,14 +115,18 @@ class Trainer {
                 "Trainer<O, Env, Pol>: the curriculum's tasks are PlannerTasks; Env::Task must be romrl::PlannerTask");
 
  public:
-  static constexpr std::uint32_t kStateVersion = 1;
+  static constexpr std::uint32_t kStateVersion = 2;  // reads 1 (logs keep their old columns) and 2
 
   Trainer(O optimizer, Curriculum curriculum, TrainerSettings settings);
 
-  // Continues the run saved in settings.outDir if it has a checkpoint (returns true), or
-  // starts a new one (false). Throws optim::CheckpointError for a damaged or foreign
-  // checkpoint, std::runtime_error when the logs do not match it.
+  // Continues the run saved in settings.outDir from its newest checkpoint that the logs
+  // cover (returns true), or starts a new one (false). Takes the folder's lock first
+  // (RunLockedError names the holder's PID). Throws std::runtime_error, saying what is
+  // wrong with each checkpoint, when none is usable, and when the folder holds logs of
+  // several generations but no checkpoint.
   bool resume();
+  // What resume() did, for the program to print ("" for a new run).
+  const std::string& resumeNote() const noexcept { return resumeNote_; }
 
   // Trains until settings.generations, the optimizer's own stop, a callback's stop or
   // the stop flag. Rollouts run through `evaluator` (a RolloutEvaluator).
@@ -111,16 +146,26 @@ class Trainer {
   double elapsedSeconds() const noexcept { return elapsed_; }
   double bestReturn() const noexcept { return bestReturn_; }
   const Eigen::VectorXd& bestTheta() const noexcept { return bestTheta_; }
+  // The learned estimate: the optimizer's mean (the best candidate if it has none).
+  Eigen::VectorXd learnedTheta() const;
+  const Eigen::VectorXd& initialMean() const noexcept { return theta0_; }
+  double lastValidationReturn() const noexcept { return lastValidation_; }  // NaN before the first
   std::string statePath() const { return settings_.outDir + "/checkpoint/state.bin"; }
   // The tasks of one generation as the environments get them.
   std::vector<PlannerTask> tasksOf(const std::vector<int>& ids) const;
 
  private:
   template <class Archive>
-  void serializeState(Archive& ar);
+  void serializeState(Archive& ar, std::uint32_t version);
+  PlannerTask withTemplate(const PlannerTask& gridTask) const;
+  bool validating() const noexcept;
   void openLogs(bool fresh);
+  bool loadCheckpoint(const std::string& path, std::string& why);
+  template <class Evaluator>
+  bool validate(Evaluator& evaluator, const Eigen::VectorXd& theta, long generation, std::string& row);
   void writeGeneration(const GenerationRecord& rec, const Eigen::MatrixXd& thetas, const std::vector<double>& J,
-                       const std::vector<RolloutResult>& results, const std::vector<PlannerTask>& tasks);
+                       const std::vector<RolloutResult>& results, const std::vector<PlannerTask>& tasks,
+                       const std::string& validationRow);
   void saveCheckpoint();
 
   O opt_;
@@ -133,6 +178,12 @@ class Trainer {
   bool haveBest_ = false;
   Eigen::VectorXd bestTheta_;
   std::uint64_t generationsBytes_ = 0, rolloutsBytes_ = 0;  // the logs' sizes at the last checkpoint
+  std::uint64_t validationBytes_ = 0;
+  Eigen::VectorXd theta0_;         // the optimizer's mean before the first generation
+  double lastValidation_ = std::numeric_limits<double>::quiet_NaN();
+  bool legacyLogs_ = false;        // resumed from a version-1 checkpoint: the logs keep their old columns
+  std::string resumeNote_;
+  std::shared_ptr<FileLock> lock_;  // shared: a Trainer stays movable
   const std::atomic<bool>* stop_ = nullptr;
 };
 

@@ -3,11 +3,15 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <sstream>
 #include <stdexcept>
 
+#include "romrl/core/file_lock.hpp"
+#include "romrl/core/memory.hpp"
 #include "romrl/core/timer.hpp"
 #include "romrl/optim/checkpoint.hpp"
 #include "romrl/rom/theta_io.hpp"
@@ -29,13 +33,42 @@ inline std::uint64_t fileSize(const std::string& path) {
   return ec ? 0 : static_cast<std::uint64_t>(n);
 }
 
-// Appends `text` and flushes it to the OS (a SIGKILL after this keeps it; the checkpoint
-// records how much of it belongs to finished generations).
-inline void appendFile(const std::string& path, const std::string& text) {
-  std::FILE* f = std::fopen(path.c_str(), "ab");
-  if (!f) throw std::runtime_error("cannot append to " + path);
-  const bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size() && std::fflush(f) == 0;
-  if (std::fclose(f) != 0 || !ok) throw std::runtime_error("cannot write " + path);
+// Appends `text` and syncs it to the disk before anything records its length (the
+// checkpoint records how much of each log belongs to finished generations).
+inline void appendFile(const std::string& path, const std::string& text) { files::appendDurably(path, text); }
+
+// A θ file's text, as writeThetaCsv writes it (one %.17g value per line).
+inline std::string thetaText(const Eigen::Ref<const Eigen::VectorXd>& theta) {
+  std::ostringstream o;
+  o.precision(17);
+  for (Eigen::Index i = 0; i < theta.size(); ++i) o << theta[i] << '\n';
+  return o.str();
+}
+
+// The number of data rows (complete lines after the header) of a log; 0 if it is absent.
+inline long dataRows(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  long lines = 0;
+  char c;
+  while (in.get(c)) lines += c == '\n';
+  return lines > 0 ? lines - 1 : 0;
+}
+
+inline constexpr const char* kGenerationsHeader =
+    "generation,best_return,mean_return,median_return,sigma,active_tasks,sampled_tasks,success_rate,rollouts,"
+    "mean_distance,validation_return,seconds,rss_mb,peak_rss_mb,commit\n";
+
+template <class O>
+Eigen::VectorXd optimizerMean(const O& opt, const Eigen::VectorXd& fallback) {
+  if constexpr (requires { opt.mean(); }) return opt.mean().template cast<double>();
+  else return fallback;
+}
+
+// A build id as one CSV cell.
+inline std::string csvCell(std::string s) {
+  for (char& c : s)
+    if (c == ',' || c == '\n' || c == '\r' || c == '"') c = '_';
+  return s;
 }
 
 template <class Cb, class Tr, class Rec>
@@ -63,11 +96,21 @@ Trainer<O, Env, Pol>::Trainer(O optimizer, Curriculum curriculum, TrainerSetting
       taskRng_(settings_.seed, /*stream=*/0x7461736bULL) {
   if (settings_.outDir.empty()) throw std::invalid_argument("Trainer: settings.outDir is empty");
   if (settings_.generations < 0) throw std::invalid_argument("Trainer: settings.generations must be ≥ 0");
+  if (settings_.keepCheckpoints < 1) throw std::invalid_argument("Trainer: settings.keepCheckpoints must be ≥ 1");
+  if (settings_.validationEvery < 0) throw std::invalid_argument("Trainer: settings.validationEvery must be ≥ 0");
+  theta0_ = detail::optimizerMean(opt_, Eigen::VectorXd());
 }
 
 template <optim::Optimizer O, class Env, class Pol>
+Eigen::VectorXd Trainer<O, Env, Pol>::learnedTheta() const {
+  return detail::optimizerMean(opt_, bestTheta_);
+}
+
+// Version 1 ends with the curriculum. Version 2 adds θ0, the validation log's length, the
+// last validation return and whether the logs keep version 1's columns.
+template <optim::Optimizer O, class Env, class Pol>
 template <class Archive>
-void Trainer<O, Env, Pol>::serializeState(Archive& ar) {
+void Trainer<O, Env, Pol>::serializeState(Archive& ar, std::uint32_t version) {
   ar(generation_);
   ar(rollouts_);
   ar(elapsed_);
@@ -80,95 +123,228 @@ void Trainer<O, Env, Pol>::serializeState(Archive& ar) {
   ar(rs);
   if constexpr (Archive::kLoading) taskRng_.setState(rs);
   curriculum_.serialize(ar);
+  if (version >= 2) {
+    ar(theta0_);
+    ar(validationBytes_);
+    ar(lastValidation_);
+    ar(legacyLogs_);
+  } else if constexpr (Archive::kLoading) {
+    legacyLogs_ = true;  // a version-1 run: its generations.csv has the old columns and no validation
+    validationBytes_ = 0;
+    lastValidation_ = std::numeric_limits<double>::quiet_NaN();
+  }
 }
 
 template <optim::Optimizer O, class Env, class Pol>
 std::vector<PlannerTask> Trainer<O, Env, Pol>::tasksOf(const std::vector<int>& ids) const {
   std::vector<PlannerTask> tasks;
   tasks.reserve(ids.size());
-  for (int id : ids) {
-    PlannerTask t = settings_.taskTemplate;
-    const PlannerTask g = curriculum_.grid().task(id);
-    t.strideLength = g.strideLength;
-    t.turningRate = g.turningRate;
-    t.groundIncline = g.groundIncline;
-    tasks.push_back(t);
-  }
+  for (int id : ids) tasks.push_back(withTemplate(curriculum_.grid().task(id)));
   return tasks;
+}
+
+template <optim::Optimizer O, class Env, class Pol>
+PlannerTask Trainer<O, Env, Pol>::withTemplate(const PlannerTask& g) const {
+  PlannerTask t = settings_.taskTemplate;
+  t.strideLength = g.strideLength;
+  t.turningRate = g.turningRate;
+  t.groundIncline = g.groundIncline;
+  return t;
+}
+
+template <optim::Optimizer O, class Env, class Pol>
+bool Trainer<O, Env, Pol>::validating() const noexcept {
+  return !legacyLogs_ && settings_.validationEvery > 0 && !settings_.validationTasks.empty();
 }
 
 template <optim::Optimizer O, class Env, class Pol>
 void Trainer<O, Env, Pol>::openLogs(bool fresh) {
   namespace fs = std::filesystem;
   const std::string& d = settings_.outDir;
-  fs::create_directories(d + "/theta");
-  fs::create_directories(d + "/checkpoint");
-  const std::string gens = d + "/generations.csv", rolls = d + "/rollouts.csv";
+  const std::string gens = d + "/generations.csv", rolls = d + "/rollouts.csv", vals = d + "/validation.csv";
   if (fresh) {
-    for (const std::string& p : {gens, rolls}) fs::remove(p);
-    detail::appendFile(gens,
-                       "generation,best_return,mean_return,median_return,sigma,active_tasks,sampled_tasks,"
-                       "success_rate,rollouts,seconds\n");
+    for (const std::string& p : {gens, rolls, vals}) fs::remove(p);
+    detail::appendFile(gens, detail::kGenerationsHeader);
     detail::appendFile(rolls, "generation,candidate,task,stride,turning,incline,return,outcome,steps\n");
     generationsBytes_ = detail::fileSize(gens);
     rolloutsBytes_ = detail::fileSize(rolls);
+    validationBytes_ = 0;
+    if (validating()) {
+      std::string h = "generation,validation_return,success_rate";
+      for (std::size_t i = 0; i < settings_.validationTasks.size(); ++i) h += ",return_" + std::to_string(i);
+      detail::appendFile(vals, h + '\n');
+      validationBytes_ = detail::fileSize(vals);
+    }
+    if (theta0_.size()) files::writeDurably(d + "/theta/mean_0.csv", detail::thetaText(theta0_));
     return;
   }
-  // Resuming: drop whatever a killed run wrote after its last checkpoint.
-  for (auto [path, bytes] : {std::pair{gens, generationsBytes_}, std::pair{rolls, rolloutsBytes_}}) {
-    const std::uint64_t have = detail::fileSize(path);
-    if (have < bytes)
-      throw std::runtime_error(path + " is shorter (" + std::to_string(have) + " bytes) than its checkpoint says (" +
-                               std::to_string(bytes) + "): the folder was changed after the run");
-    if (have > bytes) fs::resize_file(path, bytes);
+  // Resuming: drop whatever was written after the checkpoint (loadCheckpoint checked the sizes).
+  for (auto [path, bytes] : {std::pair{gens, generationsBytes_}, std::pair{rolls, rolloutsBytes_},
+                             std::pair{vals, validationBytes_}}) {
+    if (bytes == 0 && !fs::exists(path)) continue;
+    if (detail::fileSize(path) > bytes) fs::resize_file(path, bytes);
+  }
+}
+
+// Loads one checkpoint (a state file and the optimizer state it names) and checks that the
+// logs cover it; false with the reason if not. The members are overwritten either way.
+template <optim::Optimizer O, class Env, class Pol>
+bool Trainer<O, Env, Pol>::loadCheckpoint(const std::string& path, std::string& why) {
+  try {
+    std::vector<char> payload;
+    const optim::checkpoint::Header h = optim::checkpoint::readFile(path, kStateVersion, sizeof(double), payload,
+                                                                    detail::kTrainerMagic, "trainer", 1);
+    optim::checkpoint::Reader r(payload.data(), payload.size(), path);
+    serializeState(r, h.formatVersion);
+    if (r.remaining() != 0) r.fail("unread bytes at the end");
+    if (h.dimension != static_cast<std::uint64_t>(opt_.dimension()))
+      throw std::runtime_error("it is of a " + std::to_string(h.dimension) + "-parameter run, this one has " +
+                               std::to_string(opt_.dimension()));
+    const std::string& d = settings_.outDir;
+    for (auto [name, bytes] : {std::pair{"generations.csv", generationsBytes_}, std::pair{"rollouts.csv", rolloutsBytes_},
+                               std::pair{"validation.csv", validationBytes_}}) {
+      const std::uint64_t have = detail::fileSize(d + "/" + name);
+      if (have < bytes)
+        throw std::runtime_error(std::string(name) + " is shorter (" + std::to_string(have) +
+                                 " bytes) than the checkpoint says (" + std::to_string(bytes) + ")");
+    }
+    const std::string optPath = d + "/checkpoint/optimizer_" + std::to_string(generation_) + ".bin";
+    if (!std::filesystem::exists(optPath)) throw std::runtime_error("optimizer_" + std::to_string(generation_) + ".bin is missing");
+    opt_.load(optPath);
+    return true;
+  } catch (const std::exception& e) {
+    why = e.what();
+    return false;
   }
 }
 
 template <optim::Optimizer O, class Env, class Pol>
 bool Trainer<O, Env, Pol>::resume() {
   namespace fs = std::filesystem;
-  const std::string path = statePath();
-  if (!fs::exists(path)) {
+  const std::string& d = settings_.outDir;
+  fs::create_directories(d + "/theta");
+  fs::create_directories(d + "/checkpoint");
+  if (!lock_) {
+    auto lock = std::make_shared<FileLock>(d + "/.lock");
+    if (!lock->held())
+      throw RunLockedError(d + " is in use by another process (PID " + lock->holder() +
+                           "): one run writes a folder at a time; stop that one first or choose another folder");
+    lock_ = std::move(lock);
+  }
+  resumeNote_.clear();
+  // Every checkpoint in the folder, newest first: state.bin, then state_<g>.bin by g.
+  struct Candidate {
+    long generation;  // from the name; state.bin is tried first
+    std::string path;
+  };
+  std::vector<Candidate> found;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(d + "/checkpoint", ec)) {
+    const std::string n = e.path().filename().string();
+    if (n == "state.bin") {
+      found.push_back({std::numeric_limits<long>::max(), e.path().string()});
+    } else if (n.size() > 10 && n.rfind("state_", 0) == 0 && n.substr(n.size() - 4) == ".bin") {
+      const std::string g = n.substr(6, n.size() - 10);
+      if (!g.empty() && g.size() < 18 && g.find_first_not_of("0123456789") == std::string::npos)
+        found.push_back({std::stol(g), e.path().string()});
+    }
+  }
+  if (found.empty()) {
+    // A run killed before its first checkpoint starts again; logs of more than that, without
+    // any checkpoint, are a damaged copy, never overwritten.
+    const long rows = detail::dataRows(d + "/generations.csv");
+    if (rows > 1)
+      throw std::runtime_error(d + "/generations.csv holds " + std::to_string(rows) +
+                               " generations but there is no checkpoint (checkpoint/state*.bin): restore checkpoint/ "
+                               "from the copy the logs came from, or start anew in another folder");
     openLogs(true);
     return false;
   }
-  std::vector<char> payload;
-  optim::checkpoint::readFile(path, kStateVersion, sizeof(double), payload, detail::kTrainerMagic, "trainer");
-  optim::checkpoint::Reader r(payload.data(), payload.size(), path);
-  serializeState(r);
-  if (r.remaining() != 0) r.fail("unread bytes at the end");
-  const std::string optPath = settings_.outDir + "/checkpoint/optimizer_" + std::to_string(generation_) + ".bin";
-  opt_.load(optPath);
-  openLogs(false);
-  return true;
+  std::sort(found.begin(), found.end(), [](const Candidate& a, const Candidate& b) { return a.generation > b.generation; });
+  std::string reasons;
+  for (const Candidate& c : found) {
+    std::string why;
+    const std::string name = fs::path(c.path).filename().string();
+    if (loadCheckpoint(c.path, why)) {
+      if (!reasons.empty())
+        resumeNote_ = "resumed from " + name + " (generation " + std::to_string(generation_) +
+                      "): newer checkpoints were not usable:" + reasons;
+      openLogs(false);
+      return true;
+    }
+    reasons += "\n  " + name + ": " + why;
+  }
+  throw std::runtime_error("no usable checkpoint in " + d + "/checkpoint:" + reasons +
+                           "\nrestore the folder (its logs and checkpoint/ together) from one copy, e.g. git checkout -- " + d);
 }
 
 template <optim::Optimizer O, class Env, class Pol>
 void Trainer<O, Env, Pol>::saveCheckpoint() {
   namespace fs = std::filesystem;
   const std::string dir = settings_.outDir + "/checkpoint";
-  const std::string optPath = dir + "/optimizer_" + std::to_string(generation_) + ".bin";
-  opt_.save(optPath);  // atomic on its own; the state file below makes it current
+  const std::string g = std::to_string(generation_);
+  opt_.save(dir + "/optimizer_" + g + ".bin");  // atomic on its own; the state files below make it current
   optim::checkpoint::Writer w;
-  serializeState(w);
+  serializeState(w, kStateVersion);
   optim::checkpoint::Header h{};
   h.formatVersion = kStateVersion;
   h.scalarBytes = sizeof(double);
   h.compiledDimension = -1;
   h.dimension = static_cast<std::uint64_t>(opt_.dimension());
+  optim::checkpoint::writeFile(dir + "/state_" + g + ".bin", h, w.bytes(), detail::kTrainerMagic);
   optim::checkpoint::writeFile(statePath(), h, w.bytes(), detail::kTrainerMagic);
-  // Older optimizer states are no longer referenced.
+  files::syncDirectory(dir);
+  // Keep the last keepCheckpoints generations: a copy of the folder whose logs were read
+  // before the newest checkpoint was written resumes from an older one.
+  const long oldest = generation_ - settings_.keepCheckpoints + 1;
   std::error_code ec;
+  std::vector<fs::path> stale;
   for (const auto& e : fs::directory_iterator(dir, ec)) {
     const std::string n = e.path().filename().string();
-    if (n.rfind("optimizer_", 0) == 0 && e.path().string() != optPath) fs::remove(e.path(), ec);
+    for (const char* prefix : {"optimizer_", "state_"}) {
+      const std::size_t k = std::strlen(prefix);
+      if (n.size() > k + 4 && n.rfind(prefix, 0) == 0 && n.substr(n.size() - 4) == ".bin") {
+        const std::string num = n.substr(k, n.size() - k - 4);
+        if (!num.empty() && num.size() < 18 && num.find_first_not_of("0123456789") == std::string::npos &&
+            std::stol(num) < oldest)
+          stale.push_back(e.path());
+      }
+    }
   }
+  for (const auto& p : stale) fs::remove(p, ec);
+}
+
+// Runs the learned estimate on the validation tasks; false if it was stopped. `row` is its
+// line of validation.csv.
+template <optim::Optimizer O, class Env, class Pol>
+template <class Evaluator>
+bool Trainer<O, Env, Pol>::validate(Evaluator& evaluator, const Eigen::VectorXd& theta, long generation,
+                                    std::string& row) {
+  std::vector<PlannerTask> tasks;
+  for (const PlannerTask& t : settings_.validationTasks) tasks.push_back(withTemplate(t));
+  Eigen::MatrixXd th(theta.size(), 1);
+  th.col(0) = theta;
+  std::vector<RolloutResult> res(tasks.size());
+  evaluator.evaluate(th, tasks, res);
+  if (stop_ && stop_->load()) return false;
+  double sum = 0.0;
+  int ok = 0;
+  std::string returns;
+  for (const RolloutResult& r : res) {
+    sum += std::isfinite(r.ret) ? r.ret : 0.0;
+    ok += r.outcome == static_cast<int>(EpisodeOutcome::Success);
+    returns += ',' + detail::g17(r.ret);
+  }
+  lastValidation_ = sum / static_cast<double>(tasks.size());
+  row = std::to_string(generation) + ',' + detail::g17(lastValidation_) + ',' +
+        detail::g17(static_cast<double>(ok) / static_cast<double>(tasks.size())) + returns + '\n';
+  return true;
 }
 
 template <optim::Optimizer O, class Env, class Pol>
 void Trainer<O, Env, Pol>::writeGeneration(const GenerationRecord& rec, const Eigen::MatrixXd& thetas,
                                            const std::vector<double>& J, const std::vector<RolloutResult>& results,
-                                           const std::vector<PlannerTask>& tasks) {
+                                           const std::vector<PlannerTask>& tasks, const std::string& validationRow) {
   using detail::g17;
   const std::string& d = settings_.outDir;
   std::string rows;
@@ -182,20 +358,31 @@ void Trainer<O, Env, Pol>::writeGeneration(const GenerationRecord& rec, const Ei
               std::to_string(r.steps) + '\n';
     }
   detail::appendFile(d + "/rollouts.csv", rows);
-  char line[512];
-  std::snprintf(line, sizeof line, "%ld,%.17g,%.17g,%.17g,%.17g,%d,%d,%.17g,%ld,%.3f\n", rec.generation, rec.best,
-                rec.mean, rec.median, rec.sigma, rec.activeTasks, rec.sampledTasks, rec.successRate, rec.rollouts,
-                rec.seconds);
+  char line[768];
+  if (legacyLogs_) {
+    std::snprintf(line, sizeof line, "%ld,%.17g,%.17g,%.17g,%.17g,%d,%d,%.17g,%ld,%.3f\n", rec.generation, rec.best,
+                  rec.mean, rec.median, rec.sigma, rec.activeTasks, rec.sampledTasks, rec.successRate, rec.rollouts,
+                  rec.seconds);
+  } else {
+    const std::string val = std::isfinite(rec.validationReturn) ? g17(rec.validationReturn) : std::string();
+    std::snprintf(line, sizeof line, "%ld,%.17g,%.17g,%.17g,%.17g,%d,%d,%.17g,%ld,%.17g,%s,%.3f,%.1f,%.1f,%s\n",
+                  rec.generation, rec.best, rec.mean, rec.median, rec.sigma, rec.activeTasks, rec.sampledTasks,
+                  rec.successRate, rec.rollouts, rec.meanDistance, val.c_str(), rec.seconds, rec.rssMb, rec.peakRssMb,
+                  detail::csvCell(settings_.buildId).substr(0, 200).c_str());
+  }
   detail::appendFile(d + "/generations.csv", line);
-  const auto kBest = static_cast<Eigen::Index>(std::max_element(J.begin(), J.end()) - J.begin());
-  if (settings_.thetaPerGeneration &&
-      !writeThetaCsv(d + "/theta/gen_" + std::to_string(rec.generation) + ".csv", thetas.col(kBest)))
-    throw std::runtime_error("cannot write " + d + "/theta/gen_" + std::to_string(rec.generation) + ".csv");
-  if (!writeThetaCsv(d + "/theta/best.csv.tmp", bestTheta_))
-    throw std::runtime_error("cannot write " + d + "/theta/best.csv");
-  std::filesystem::rename(d + "/theta/best.csv.tmp", d + "/theta/best.csv");
+  if (!validationRow.empty()) detail::appendFile(d + "/validation.csv", validationRow);
+  const std::string g = std::to_string(rec.generation);
+  if (settings_.thetaPerGeneration) {
+    const auto kBest = static_cast<Eigen::Index>(std::max_element(J.begin(), J.end()) - J.begin());
+    files::writeDurably(d + "/theta/gen_" + g + ".csv", detail::thetaText(thetas.col(kBest)));
+    files::writeDurably(d + "/theta/mean_" + g + ".csv", detail::thetaText(learnedTheta()));
+  }
+  files::writeDurably(d + "/theta/best.csv", detail::thetaText(bestTheta_));
+  files::writeDurably(d + "/theta/mean.csv", detail::thetaText(learnedTheta()));
   generationsBytes_ = detail::fileSize(d + "/generations.csv");
   rolloutsBytes_ = detail::fileSize(d + "/rollouts.csv");
+  validationBytes_ = detail::fileSize(d + "/validation.csv");
 }
 
 template <optim::Optimizer O, class Env, class Pol>
@@ -205,6 +392,23 @@ TrainResult Trainer<O, Env, Pol>::train(Evaluator& evaluator, Callbacks&&... cal
                 "Trainer::train(evaluator): the evaluator must model romrl::learn::RolloutEvaluator");
   TrainResult res;
   std::vector<RolloutResult> results;
+  auto finish = [&] {
+    res.generations = generation_;
+    res.bestReturn = bestReturn_;
+    res.bestTheta = bestTheta_;
+    res.learnedTheta = learnedTheta();
+    return res;
+  };
+  // The starting point's validation (generation 0), once, before the first generation.
+  if (validating() && generation_ == 0 && validationBytes_ > 0 && detail::dataRows(settings_.outDir + "/validation.csv") == 0 &&
+      settings_.generations > 0) {
+    std::string row;
+    if (!validate(evaluator, learnedTheta(), 0, row)) {
+      res.interrupted = true;
+      return finish();
+    }
+    detail::appendFile(settings_.outDir + "/validation.csv", row);
+  }
   while (generation_ < settings_.generations && !opt_.done()) {
     if (stop_ && stop_->load()) {
       res.interrupted = true;
@@ -228,11 +432,12 @@ TrainResult Trainer<O, Env, Pol>::train(Evaluator& evaluator, Callbacks&&... cal
       res.interrupted = true;  // the generation is incomplete (cancelled rollouts): drop it
       break;
     }
-    taskRng_ = rng;
     // J(θ_k) = Σ_i R_ki / N_γ; CMA-ES minimises −J.
     std::vector<double> J(lambda, 0.0);
     typename O::FitnessVector fitness(static_cast<Eigen::Index>(lambda));
     int successes = 0;
+    std::vector<std::pair<int, bool>> outcomes;
+    outcomes.reserve(lambda * nt);
     for (std::size_t k = 0; k < lambda; ++k) {
       double sum = 0.0;
       for (std::size_t i = 0; i < nt; ++i) {
@@ -240,13 +445,31 @@ TrainResult Trainer<O, Env, Pol>::train(Evaluator& evaluator, Callbacks&&... cal
         sum += std::isfinite(r.ret) ? r.ret : 0.0;
         const bool ok = r.outcome == static_cast<int>(EpisodeOutcome::Success);
         successes += ok;
-        curriculum_.record(ids[i], ok);
+        outcomes.emplace_back(ids[i], ok);
       }
       J[k] = nt ? sum / static_cast<double>(nt) : 0.0;
       fitness[static_cast<Eigen::Index>(k)] = static_cast<typename O::Scalar>(-J[k]);
     }
+    const long g = generation_ + 1;
+    const bool validateNow = validating() && g % settings_.validationEvery == 0;
+    // The validation runs the mean after tell(); if it is stopped, the generation is dropped
+    // as a whole, so the optimizer goes back to its state before tell().
+    std::optional<O> before;
+    if constexpr (std::is_copy_constructible_v<O> && std::is_copy_assignable_v<O>)
+      if (validateNow) before.emplace(opt_);
     opt_.tell(batch, fitness);
-    ++generation_;
+    std::string validationRow;
+    const double validationBefore = lastValidation_;
+    if (validateNow && !validate(evaluator, learnedTheta(), g, validationRow)) {
+      if constexpr (std::is_copy_constructible_v<O> && std::is_copy_assignable_v<O>) opt_ = std::move(*before);
+      lastValidation_ = validationBefore;
+      res.interrupted = true;
+      break;
+    }
+    // From here on the generation is kept.
+    taskRng_ = rng;
+    for (const auto& [id, ok] : outcomes) curriculum_.record(id, ok);
+    generation_ = g;
     const std::size_t kBest = static_cast<std::size_t>(std::max_element(J.begin(), J.end()) - J.begin());
     if (!haveBest_ || J[kBest] > bestReturn_) {
       bestReturn_ = J[kBest];
@@ -268,12 +491,17 @@ TrainResult Trainer<O, Env, Pol>::train(Evaluator& evaluator, Callbacks&&... cal
     rec.rollouts = static_cast<long>(lambda * nt);
     rec.successRate = lambda * nt > 0 ? static_cast<double>(successes) / static_cast<double>(lambda * nt) : 0.0;
     rec.tasks = ids;
+    const Eigen::VectorXd m = learnedTheta();
+    rec.meanDistance = theta0_.size() == m.size() ? (m - theta0_).norm() : std::numeric_limits<double>::quiet_NaN();
+    if (validateNow) rec.validationReturn = lastValidation_;
     curriculum_.endGeneration();  // may grow the active set (Algorithm 2)
     rec.activeTasks = static_cast<int>(curriculum_.activeCount());
     rollouts_ += rec.rollouts;
     rec.seconds = sw.seconds();
+    rec.rssMb = static_cast<double>(currentRssBytes()) / (1024.0 * 1024.0);
+    rec.peakRssMb = static_cast<double>(peakRssBytes()) / (1024.0 * 1024.0);
     elapsed_ += rec.seconds;
-    writeGeneration(rec, thetas, J, results, tasks);
+    writeGeneration(rec, thetas, J, results, tasks, validationRow);
     if (settings_.checkpoints) {
       saveCheckpoint();
       (detail::callOnCheckpoint(callbacks, *this, statePath()), ...);
@@ -285,10 +513,7 @@ TrainResult Trainer<O, Env, Pol>::train(Evaluator& evaluator, Callbacks&&... cal
       break;
     }
   }
-  res.generations = generation_;
-  res.bestReturn = bestReturn_;
-  res.bestTheta = bestTheta_;
-  return res;
+  return finish();
 }
 
 }  // namespace romrl::learn

@@ -201,9 +201,13 @@ inline void writeFile(const std::string& path, Header header, const std::vector<
   }
 }
 
-// Reads and validates a file; returns the header and fills `payload`.
+// Reads and validates a file; returns the header and fills `payload`. Format versions
+// oldestVersion … expectedVersion are accepted (0 = only expectedVersion); the caller reads
+// the payload by the header's formatVersion.
 inline Header readFile(const std::string& path, std::uint32_t expectedVersion, std::uint32_t scalarBytes,
-                       std::vector<char>& payload, const char (&magic)[8] = kMagic, const char* kind = "CMA-ES") {
+                       std::vector<char>& payload, const char (&magic)[8] = kMagic, const char* kind = "CMA-ES",
+                       std::uint32_t oldestVersion = 0) {
+  if (oldestVersion == 0) oldestVersion = expectedVersion;
   std::FILE* f = std::fopen(path.c_str(), "rb");
   if (!f) throw CheckpointError("romrl checkpoint '" + path + "': cannot open: " + std::strerror(errno));
   std::vector<char> all;
@@ -220,9 +224,13 @@ inline Header readFile(const std::string& path, std::uint32_t expectedVersion, s
   std::memcpy(&h, all.data(), sizeof h);
   if (h.endianTag != kEndianTag)
     throw CheckpointError("romrl checkpoint '" + path + "': written on a machine of other byte order");
-  if (h.formatVersion != expectedVersion)
+  if (h.formatVersion < oldestVersion || h.formatVersion > expectedVersion)
     throw CheckpointError("romrl checkpoint '" + path + "': format version " + std::to_string(h.formatVersion) +
-                          " is not supported (this build reads version " + std::to_string(expectedVersion) + ")");
+                          " is not supported (this build reads version" +
+                          (oldestVersion == expectedVersion ? " " + std::to_string(expectedVersion)
+                                                            : "s " + std::to_string(oldestVersion) + " to " +
+                                                                  std::to_string(expectedVersion)) +
+                          ")");
   if (h.scalarBytes != scalarBytes)
     throw CheckpointError("romrl checkpoint '" + path + "': written with a " + std::to_string(h.scalarBytes) +
                           "-byte scalar, loading needs " + std::to_string(scalarBytes));
