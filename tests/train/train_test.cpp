@@ -2,6 +2,7 @@
 // 0.5 s warm-up + 10 scored steps per episode, small populations, 2 generations.
 #include <catch2/catch.hpp>
 
+#include <sys/resource.h>
 #include <sys/types.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -87,6 +88,12 @@ learn::Trainer<optim::CmaEs<>, Env, Pol> makeTrainer(const RunSpec& s) {
   ts.generations = s.generations;
   ts.seed = 7;
   ts.taskTemplate.comHeight = 0.8;
+  // The learned estimate on two fixed tasks every other generation (validation.csv).
+  ts.validationEvery = 2;
+  ts.validationTasks.resize(2);
+  ts.validationTasks[0].strideLength = 0.1;
+  ts.validationTasks[1].strideLength = 0.2;
+  ts.validationTasks[1].turningRate = 0.45;
   return learn::Trainer<optim::CmaEs<>, Env, Pol>(std::move(es), learn::Curriculum(learn::TaskGrid{}, {}), ts);
 }
 
@@ -107,13 +114,44 @@ std::string tempDir(const std::string& name) {
 void requireSameRun(const std::string& a, const std::string& b, long generations) {
   CHECK(readFile(a + "/rollouts.csv") == readFile(b + "/rollouts.csv"));
   CHECK(withoutSeconds(readFile(a + "/generations.csv")) == withoutSeconds(readFile(b + "/generations.csv")));
+  CHECK(readFile(a + "/validation.csv") == readFile(b + "/validation.csv"));
   for (long g = 1; g <= generations; ++g) {
-    const std::string f = "/theta/gen_" + std::to_string(g) + ".csv";
-    INFO(f);
-    CHECK(!readFile(a + f).empty());
-    CHECK(readFile(a + f) == readFile(b + f));
+    for (const std::string kind : {"gen_", "mean_"}) {
+      const std::string f = "/theta/" + kind + std::to_string(g) + ".csv";
+      INFO(f);
+      CHECK(!readFile(a + f).empty());
+      CHECK(readFile(a + f) == readFile(b + f));
+    }
   }
   CHECK(readFile(a + "/theta/best.csv") == readFile(b + "/theta/best.csv"));
+  CHECK(readFile(a + "/theta/mean.csv") == readFile(b + "/theta/mean.csv"));
+}
+
+// Copies a run folder file by file, in a random order with random pauses, while the run
+// may still be writing it: the kind of copy a `git add` or `cp -r` of a live folder makes.
+void copyLive(const std::string& from, const std::string& to, Rng& rng) {
+  std::vector<fs::path> files;
+  std::error_code ec;
+  for (auto it = fs::recursive_directory_iterator(from, ec); !ec && it != fs::recursive_directory_iterator();
+       it.increment(ec))
+    if (it->is_regular_file(ec)) files.push_back(it->path());
+  for (std::size_t i = files.size(); i > 1; --i) std::swap(files[i - 1], files[rng.below(i)]);
+  for (const fs::path& f : files) {
+    const fs::path dst = fs::path(to) / fs::relative(f, from, ec);
+    fs::create_directories(dst.parent_path(), ec);
+    fs::copy_file(f, dst, fs::copy_options::overwrite_existing, ec);  // gone meanwhile: left out
+    std::this_thread::sleep_for(std::chrono::milliseconds(rng.below(120)));
+  }
+}
+
+// Resumes a folder and trains it to `generations`; "" or the error's message.
+std::string resumeAndTrain(const std::string& dir, long generations) {
+  try {
+    runTraining({dir, 1, generations, 6});
+    return {};
+  } catch (const std::exception& e) {
+    return e.what();
+  }
 }
 
 }  // namespace
@@ -281,6 +319,128 @@ TEST_CASE("training: a run killed with SIGKILL and resumed equals an uninterrupt
   fs::remove_all(ref);
 }
 
+TEST_CASE("training: copies of a live run folder taken at random moments resume to the same run", "[train][sim]") {
+  const std::string ref = tempDir("copyref");
+  runTraining({ref, 1, 3, 6});
+  const std::string live = tempDir("live");
+  const pid_t pid = ::fork();
+  REQUIRE(pid >= 0);
+  if (pid == 0) {
+    runTraining({live, 1, 3, 6});
+    ::_exit(0);
+  }
+  Rng rng(77);
+  std::vector<std::string> copies;
+  for (int k = 0; k < 4; ++k) {
+    std::this_thread::sleep_for(std::chrono::duration<double>(rng.uniform(0.3, 2.5)));
+    copies.push_back(tempDir("copy" + std::to_string(k)));
+    copyLive(live, copies.back(), rng);
+  }
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  REQUIRE(WIFEXITED(status));
+  for (const std::string& c : copies) {
+    INFO("copy " << c);
+    const std::string why = resumeAndTrain(c, 3);
+    INFO(why);
+    REQUIRE(why.empty());
+    requireSameRun(ref, c, 3);
+    fs::remove_all(c);
+  }
+  fs::remove_all(live);
+  fs::remove_all(ref);
+}
+
+TEST_CASE("training: truncated logs and flipped checkpoint bytes resume identically or are refused", "[train][sim]") {
+  const std::string ref = tempDir("damref");
+  runTraining({ref, 1, 3, 6});
+  Rng rng(5);
+  int resumed = 0, refused = 0;
+  for (int k = 0; k < 6; ++k) {
+    const std::string d = tempDir("dam" + std::to_string(k));
+    fs::copy(ref, d, fs::copy_options::recursive);
+    fs::remove(d + "/.lock");
+    const char* log = k % 3 == 0 ? "/generations.csv" : k % 3 == 1 ? "/rollouts.csv" : "/validation.csv";
+    const auto size = fs::file_size(d + log);
+    fs::resize_file(d + log, rng.below(size + 1));
+    if (k % 2 == 0) {  // and a flipped byte in the newest checkpoint
+      std::fstream f(d + "/checkpoint/state.bin", std::ios::in | std::ios::out | std::ios::binary);
+      const auto n = static_cast<std::streamoff>(fs::file_size(d + "/checkpoint/state.bin"));
+      const std::streamoff at = static_cast<std::streamoff>(rng.below(static_cast<std::uint64_t>(n)));
+      f.seekg(at);
+      char c = 0;
+      f.get(c);
+      f.seekp(at);
+      f.put(static_cast<char>(c ^ 0x5a));
+    }
+    const std::string why = resumeAndTrain(d, 3);
+    INFO(log << ": " << why);
+    if (why.empty()) {
+      requireSameRun(ref, d, 3);
+      ++resumed;
+    } else {
+      CHECK(why.find("no usable checkpoint") != std::string::npos);  // says what is wrong
+      CHECK(why.find("shorter") != std::string::npos);
+      ++refused;
+    }
+    fs::remove_all(d);
+  }
+  INFO("resumed " << resumed << ", refused " << refused);
+  CHECK(resumed + refused == 6);
+  fs::remove_all(ref);
+}
+
+TEST_CASE("training: one process at a time writes a run folder", "[train]") {
+  const std::string dir = tempDir("locked");
+  auto first = makeTrainer({dir, 1, 1, 6});
+  first.resume();
+  auto second = makeTrainer({dir, 1, 1, 6});
+  CHECK_THROWS_AS(second.resume(), learn::RunLockedError);
+  CHECK_THROWS_WITH(second.resume(), Catch::Contains("PID " + std::to_string(::getpid())));
+  fs::remove_all(dir);
+}
+
+TEST_CASE("training: logs of several generations without a checkpoint are refused, never overwritten", "[train]") {
+  const std::string dir = tempDir("nockpt");
+  fs::create_directories(dir);
+  {
+    std::ofstream f(dir + "/generations.csv");
+    f << "generation,best_return\n1,70\n2,71\n3,72\n";
+  }
+  auto trainer = makeTrainer({dir, 1, 1, 6});
+  CHECK_THROWS_WITH(trainer.resume(), Catch::Contains("no checkpoint"));
+  CHECK(readFile(dir + "/generations.csv").find("3,72") != std::string::npos);
+  fs::remove_all(dir);
+}
+
+TEST_CASE("training: a write that fails (a full disk) keeps the last checkpoint and says why", "[train][sim]") {
+  const std::string ref = tempDir("fullref");
+  runTraining({ref, 1, 3, 6});
+  const std::string dir = tempDir("full");
+  runTraining({dir, 1, 2, 6});
+  const pid_t pid = ::fork();
+  REQUIRE(pid >= 0);
+  if (pid == 0) {
+    // The file-size limit stands in for a full disk: the next append to rollouts.csv fails.
+    std::signal(SIGXFSZ, SIG_IGN);
+    rlimit lim{};
+    lim.rlim_cur = lim.rlim_max = static_cast<rlim_t>(fs::file_size(dir + "/rollouts.csv") + 64);
+    ::setrlimit(RLIMIT_FSIZE, &lim);
+    const std::string why = resumeAndTrain(dir, 3);
+    ::_exit(why.find("cannot write") != std::string::npos ? 7 : 1);
+  }
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  REQUIRE(WIFEXITED(status));
+  CHECK(WEXITSTATUS(status) == 7);  // the write failed with a message naming the file
+  const std::string why = resumeAndTrain(dir, 3);
+  INFO(why);
+  REQUIRE(why.empty());
+  requireSameRun(ref, dir, 3);
+  fs::remove_all(dir);
+  fs::remove_all(ref);
+}
+
 TEST_CASE("training: a damaged checkpoint is a clear error, not a crash", "[train]") {
   const std::string dir = tempDir("bad");
   fs::create_directories(dir + "/checkpoint");
@@ -290,5 +450,6 @@ TEST_CASE("training: a damaged checkpoint is a clear error, not a crash", "[trai
   }
   auto trainer = makeTrainer({dir, 1, 1, 6});
   CHECK_THROWS_WITH(trainer.resume(), Catch::Contains("not a romrl trainer checkpoint"));
+  CHECK_THROWS_WITH(trainer.resume(), Catch::Contains("no usable checkpoint"));
   fs::remove_all(dir);
 }
