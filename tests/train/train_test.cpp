@@ -227,43 +227,53 @@ TEST_CASE("environment: a scored episode, the observation and a policy that is n
   }
 }
 
-TEST_CASE("rollouts: 200 random, NaN and huge θ end in a defined outcome", "[train][sim]") {
+TEST_CASE("rollouts: 1000 random, NaN, infinite, huge and box-edge θ end in a defined outcome", "[train][sim]") {
   WalkOptions o;
   o.warmup = 0.0;
-  o.duration = 0.5;
+  o.duration = 1.5;  // long enough for a bad plan to topple the robot
   auto workers = makeWorkers(2, o);
   learn::ThreadedEvaluator evaluator(2, std::ref(workers));
   Rng rng(11);
   const int n = Rom::kParameters;
-  Eigen::MatrixXd th(n, 200);
-  for (int k = 0; k < 200; ++k) {
+  constexpr int kCount = 1000;
+  const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
+  Eigen::MatrixXd th(n, kCount);
+  for (int k = 0; k < kCount; ++k) {
     Eigen::VectorXd t = Rom::lipTheta();
-    switch (k % 4) {
+    // σ from 1e-3 to 10 around the LIP, log-uniformly.
+    const double sigma = std::pow(10.0, rng.uniform(-3.0, 1.0));
+    switch (k % 8) {
       case 0: for (int i = 0; i < n; ++i) t[i] = rng.uniform(-2.0, 2.0); break;
-      case 1: t[static_cast<int>(rng.below(n))] = std::numeric_limits<double>::quiet_NaN(); break;
+      case 1: t[static_cast<int>(rng.below(n))] = nan; break;
       case 2: for (int i = 0; i < n; ++i) t[i] = rng.uniform() < 0.5 ? 1e6 : -1e6; break;
-      default: t += 1e-1 * Eigen::VectorXd::NullaryExpr(n, [&] { return rng.normal(); });
+      case 3: t[static_cast<int>(rng.below(n))] = rng.uniform() < 0.5 ? inf : -inf; break;
+      case 4: for (int i = 0; i < n; ++i) t[i] = rng.uniform() < 0.5 ? 2.0 : -2.0; break;  // the box's corners
+      case 5: t[static_cast<int>(rng.below(n))] = rng.uniform() < 0.5 ? 2.0 : -2.0; break;  // one entry on an edge
+      case 6: t.setConstant(rng.uniform() < 0.5 ? nan : inf); break;
+      default: t += sigma * Eigen::VectorXd::NullaryExpr(n, [&] { return rng.normal(); });
     }
     th.col(k) = t;
   }
   std::vector<PlannerTask> tasks(1);
   tasks[0].strideLength = 0.2;
   tasks[0].comHeight = 0.8;
-  std::vector<learn::RolloutResult> res(200);
+  std::vector<learn::RolloutResult> res(kCount);
   const auto t0 = std::chrono::steady_clock::now();
   evaluator.evaluate(th, tasks, res);
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  int success = 0;
+  int counts[3] = {0, 0, 0};
   for (const auto& r : res) {
     CHECK(std::isfinite(r.ret));
     CHECK(r.outcome >= 0);
     CHECK(r.outcome <= 2);
-    CHECK(r.simulated <= 0.5 + 1e-9);
-    success += r.outcome == 0;
+    CHECK(r.simulated <= 1.5 + 1e-9);
+    if (r.outcome >= 0 && r.outcome <= 2) ++counts[r.outcome];
   }
-  CHECK(secs < 300.0);  // bounded: no rollout can stall (a generous ceiling, not a speed target)
-  INFO("successes " << success);
-  CHECK(success > 0);
+  CHECK(secs < 900.0);  // bounded: no rollout can stall (a generous ceiling, not a speed target)
+  INFO("success " << counts[0] << ", fallen " << counts[1] << ", diverged " << counts[2] << " in " << secs << " s");
+  CHECK(counts[0] + counts[1] + counts[2] == kCount);
+  CHECK(counts[0] > 0);
+  CHECK(counts[1] > 0);  // falls are seen and end the episode
 }
 
 TEST_CASE("training: the same seed gives the same run for 1 and 2 workers", "[train][sim]") {
