@@ -1,0 +1,16 @@
+set terminal pngcairo size 1400,1000 font ',11'
+set output 'sigma0_study.png'
+set datafile separator ','
+set datafile columnheaders
+set multiplot layout 2,2 title 'sigma0 study: the paper settings, 3 step sizes x 2 seeds (solid seed 1, dashed seed 2)'
+set grid; set key bottom right font ',9'; set xlabel 'generation'
+set ylabel 'J, mean of the candidates (10-generation running mean)'
+plot 'sigma4e-3_seed1/J10.csv' using 1:2 with lines lw 2 dt 1 lc rgb '#1f77b4' title 'sigma4e-3 seed1', 'sigma4e-3_seed2/J10.csv' using 1:2 with lines lw 2 dt 2 lc rgb '#1f77b4' title 'sigma4e-3 seed2', 'sigma1e-2_seed1/J10.csv' using 1:2 with lines lw 2 dt 1 lc rgb '#2ca02c' title 'sigma1e-2 seed1', 'sigma1e-2_seed2/J10.csv' using 1:2 with lines lw 2 dt 2 lc rgb '#2ca02c' title 'sigma1e-2 seed2', 'sigma3e-2_seed1/J10.csv' using 1:2 with lines lw 2 dt 1 lc rgb '#d62728' title 'sigma3e-2 seed1', 'sigma3e-2_seed2/J10.csv' using 1:2 with lines lw 2 dt 2 lc rgb '#d62728' title 'sigma3e-2 seed2'
+set ylabel 'sigma'; set logscale y; set format y '%.0e'
+plot 'sigma4e-3_seed1/generations.csv' using 1:5 with lines lw 2 dt 1 lc rgb '#1f77b4' title 'sigma4e-3 seed1', 'sigma4e-3_seed2/generations.csv' using 1:5 with lines lw 2 dt 2 lc rgb '#1f77b4' title 'sigma4e-3 seed2', 'sigma1e-2_seed1/generations.csv' using 1:5 with lines lw 2 dt 1 lc rgb '#2ca02c' title 'sigma1e-2 seed1', 'sigma1e-2_seed2/generations.csv' using 1:5 with lines lw 2 dt 2 lc rgb '#2ca02c' title 'sigma1e-2 seed2', 'sigma3e-2_seed1/generations.csv' using 1:5 with lines lw 2 dt 1 lc rgb '#d62728' title 'sigma3e-2 seed1', 'sigma3e-2_seed2/generations.csv' using 1:5 with lines lw 2 dt 2 lc rgb '#d62728' title 'sigma3e-2 seed2'
+unset logscale y; set format y '%g'
+set ylabel '|m - theta0| (CMA-ES mean)'
+plot 'sigma4e-3_seed1/generations.csv' using 1:10 with lines lw 2 dt 1 lc rgb '#1f77b4' title 'sigma4e-3 seed1', 'sigma4e-3_seed2/generations.csv' using 1:10 with lines lw 2 dt 2 lc rgb '#1f77b4' title 'sigma4e-3 seed2', 'sigma1e-2_seed1/generations.csv' using 1:10 with lines lw 2 dt 1 lc rgb '#2ca02c' title 'sigma1e-2 seed1', 'sigma1e-2_seed2/generations.csv' using 1:10 with lines lw 2 dt 2 lc rgb '#2ca02c' title 'sigma1e-2 seed2', 'sigma3e-2_seed1/generations.csv' using 1:10 with lines lw 2 dt 1 lc rgb '#d62728' title 'sigma3e-2 seed1', 'sigma3e-2_seed2/generations.csv' using 1:10 with lines lw 2 dt 2 lc rgb '#d62728' title 'sigma3e-2 seed2'
+set ylabel 'validation return of the mean (9 fixed tasks)'
+plot 'sigma4e-3_seed1/validation.csv' using 1:2 with linespoints pointtype 7 pointsize 0.6 lw 2 dt 1 lc rgb '#1f77b4' title 'sigma4e-3 seed1', 'sigma4e-3_seed2/validation.csv' using 1:2 with linespoints pointtype 7 pointsize 0.6 lw 2 dt 2 lc rgb '#1f77b4' title 'sigma4e-3 seed2', 'sigma1e-2_seed1/validation.csv' using 1:2 with linespoints pointtype 7 pointsize 0.6 lw 2 dt 1 lc rgb '#2ca02c' title 'sigma1e-2 seed1', 'sigma1e-2_seed2/validation.csv' using 1:2 with linespoints pointtype 7 pointsize 0.6 lw 2 dt 2 lc rgb '#2ca02c' title 'sigma1e-2 seed2', 'sigma3e-2_seed1/validation.csv' using 1:2 with linespoints pointtype 7 pointsize 0.6 lw 2 dt 1 lc rgb '#d62728' title 'sigma3e-2 seed1', 'sigma3e-2_seed2/validation.csv' using 1:2 with linespoints pointtype 7 pointsize 0.6 lw 2 dt 2 lc rgb '#d62728' title 'sigma3e-2 seed2'
+unset multiplot
