@@ -45,30 +45,29 @@ int parse(int argc, char** argv, Args& a) {
                "Exit status: 0 reached --ftarget, 1 stopped before it, 2 bad arguments or checkpoint.",
                "cmaes_example"};
   romrl::examples::useDefaults(app);
-  const auto finite = romrl::examples::finite();
   app.add_option("--function", a.function, "test function")
       ->check(CLI::IsMember({"sphere", "elli", "rosen", "cigar", "tablet", "diffpow", "rastrigin"}));
-  app.add_option("--dim", a.dim, "dimension n")->check(romrl::examples::range(1, 100000));
-  app.add_option("--seed", a.seed, "random seed")->check(romrl::examples::range(0.0, romrl::examples::kInf));
+  app.add_option("--dim", a.dim, "dimension n")->check(romrl::examples::integer(1, 100000));
+  app.add_option("--seed", a.seed, "random seed")->check(romrl::examples::nonNegative<std::uint64_t>());
   app.add_option("--threads", a.threads, "threads evaluating each generation's candidates (0 = all cores)")
-      ->check(romrl::examples::range(0, 1024));
+      ->check(romrl::examples::integer(0, 1024));
   app.add_option("--sigma0", a.sigma0, "initial step size (relative to the box with --normalize)")
-      ->check(romrl::examples::above(0.0));
-  app.add_option("--lambda", a.lambda, "population size (0 = 4 + floor(3 ln n))")->check(romrl::examples::range(0, 1000000));
-  app.add_option("--ftarget", a.ftarget, "stop when f <= this")->check(finite);
-  app.add_option("--maxfevals", a.maxfevals, "evaluation budget (0 = none)")->check(romrl::examples::range(0.0, romrl::examples::kInf));
+      ->check(romrl::examples::above(0.0, 1e6));
+  app.add_option("--lambda", a.lambda, "population size (0 = 4 + floor(3 ln n))")->check(romrl::examples::integer(0, 1000000));
+  app.add_option("--ftarget", a.ftarget, "stop when f <= this")->check(romrl::examples::range(-1e30, 1e30));
+  app.add_option("--maxfevals", a.maxfevals, "evaluation budget (0 = none)")->check(romrl::examples::nonNegative<long long>());
   std::vector<double> box;
   app.add_option("--box", box, "lower and upper bound of every coordinate (default: unbounded)")
       ->type_name("LO,HI")
       ->delimiter(',')
       ->expected(2)
-      ->check(finite)
+      ->check(romrl::examples::range(-1e30, 1e30))
       ->default_str("unbounded");
   app.add_flag("--normalize", a.normalize, "run in the box mapped to [0,1]^n, as Optuna does (needs --box)");
   app.add_flag("--ipop", a.ipop, "IPOP restarts with growing population");
   app.add_option("--every", a.every, "print every K-th generation (0 = none)")
       ->type_name("K")
-      ->check(romrl::examples::range(0.0, romrl::examples::kInf));
+      ->check(romrl::examples::nonNegative<std::uint64_t>());
   auto* ckpt = app.add_option("--checkpoint", a.checkpoint, "save the whole state here (atomically) every generation")
                    ->type_name("FILE");
   app.add_flag("--resume", a.resume, "continue bit-identically from --checkpoint FILE if it exists")->needs(ckpt);

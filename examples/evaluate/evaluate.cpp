@@ -63,7 +63,7 @@ std::string stemName(const std::string& path) { return std::filesystem::path(pat
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"evaluate: closed-loop cost landscapes of a θ over the task grid, and A against B"};
+  CLI::App app{"evaluate: closed-loop cost landscapes of a θ over the task grid, and A against B", "evaluate"};
   std::string thetaA, thetaB, grid = "paper", plane = "both", out;
   std::size_t workers = 0, maxCells = 0, progressEvery = 0;
   double duration = 10.0, settle = 6.0, strideTol = 0.05, turningTol = 0.10, turningFloor = 0.05;
@@ -76,42 +76,44 @@ int main(int argc, char** argv) {
   app.add_option("--plane", plane, "planes: stride-turning (incline 0), stride-incline (turning 0) or both")
       ->capture_default_str()
       ->check(CLI::IsMember({"stride-turning", "stride-incline", "both"}));
-  app.add_option("--workers", workers, "parallel rollouts (0 = all cores)")->capture_default_str();
+  app.add_option("--workers", workers, "parallel rollouts (0 = all cores)")
+      ->capture_default_str()
+      ->check(examples::integer(0, 1024));
   app.add_option("--out", out, "output folder (created; rerunning resumes)")->required();
-  app.add_option("--duration", duration, "simulated seconds per rollout")->capture_default_str()->check(CLI::Range(0.5, 600.0));
+  app.add_option("--duration", duration, "simulated seconds per rollout")->capture_default_str()->check(examples::range(0.5, 600.0));
   app.add_option("--settle", settle, "seconds before periodic windows and the cost count")
       ->capture_default_str()
-      ->check(CLI::Range(0.0, 600.0));
-  app.add_option("--max-cells", maxCells, "run only the first N cells of the grid (0 = all)")->capture_default_str();
-  app.add_option("--stride-values", strideValues, "comma-separated strides (m) replacing the grid's");
-  app.add_option("--turning-values", turningValues, "comma-separated turning rates (rad/s) replacing the grid's");
-  app.add_option("--incline-values", inclineValues, "comma-separated inclines (rad) replacing the grid's");
+      ->check(examples::range(0.0, 600.0));
+  app.add_option("--max-cells", maxCells, "run only the first N cells of the grid (0 = all)")
+      ->capture_default_str()
+      ->check(examples::nonNegative<std::size_t>());
+  app.add_option("--stride-values", strideValues, "comma-separated strides (m) replacing the grid's")
+      ->check(examples::numberList(examples::kStrideRange));
+  app.add_option("--turning-values", turningValues, "comma-separated turning rates (rad/s) replacing the grid's")
+      ->check(examples::numberList(examples::kTurningRange));
+  app.add_option("--incline-values", inclineValues, "comma-separated inclines (rad) replacing the grid's")
+      ->check(examples::numberList(examples::kInclineRange));
   app.add_option("--stride-tol", strideTol, "viable: |achieved − commanded stride| ≤ this (m)")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->check(examples::range(0.0, 10.0));
   app.add_option("--turning-tol", turningTol, "viable: turning-rate error ≤ this fraction of the commanded rate")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->check(examples::range(0.0, 100.0));
   app.add_option("--turning-floor", turningFloor, "viable: ... or ≤ this (rad/s), whichever is larger")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->check(examples::range(0.0, 10.0));
   app.add_option("--name-a", nameA, "label of A in figures and summary (default: file stem)");
   app.add_option("--name-b", nameB, "label of B (default: file stem)");
   app.add_option("--replay-cell", replayCell,
-                 "run only this cell of A (STRIDE,TURNING,INCLINE: m, rad/s, rad) and write its HTML replay");
+                 "run only this cell of A (STRIDE,TURNING,INCLINE: m, rad/s, rad) and write its HTML replay")
+      ->check(examples::taskList());
   app.add_option("--replay", replayFile, "the replay file of --replay-cell (default DIR/replay_<cell>.html)");
   LandscapeOptions o;
   examples::addSimulatorOption(app, o.simulator);
   app.add_option("--progress-every", progressEvery, "progress line every N cells when not a terminal (0 = about 20 lines)")
-      ->capture_default_str();
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    std::fprintf(stderr, "evaluate: %s (see --help)\n", e.what());
-    return 2;
-  }
+      ->capture_default_str()
+      ->check(examples::nonNegative<std::size_t>());
+  if (const int rc = examples::parse(app, argc, argv); rc >= 0) return rc;
 
   o.grid = grid == "coarse" ? TaskGrid::coarse() : TaskGrid::paper();
   std::string err;

@@ -38,7 +38,6 @@ int parse(int argc, char** argv, Args& a) {
                "Exit status: 0 planned, 1 the planner fell back, 2 bad arguments.",
                "plan_once"};
   examples::useDefaults(app);
-  const auto finite = examples::finite();
   examples::addThetaOption(app, a.theta,
                            {ReducedOrderModel<LipMonomial2>::kParameters, ReducedOrderModel<FixedLipMonomial1>::kParameters},
                            "CSV of 90 numbers (LIP + monomials <= 2, the paper's model) or 27 (fixed-height LIP + "
@@ -48,25 +47,28 @@ int parse(int argc, char** argv, Args& a) {
       ->type_name("x,y,z,xd,yd,zd")
       ->delimiter(',')
       ->expected(6)
-      ->check(finite);
+      ->check(examples::range(-10.0, 10.0));
   app.add_option("--phase", a.state.phase, "elapsed fraction of the stance mode, in [0, 1)")
       ->check(examples::range(0.0, 1.0, true));
   std::string stance = "left";
   app.add_option("--stance", stance, "stance foot")->check(CLI::IsMember({"left", "right"}));
-  app.add_option("--stride", a.task.strideLength, "stride length, m per step")->check(finite);
-  app.add_option("--turn", a.task.turningRate, "turning rate, rad/s (positive = left)")->check(finite);
-  app.add_option("--incline", a.task.groundIncline, "ground incline, rad (positive = downhill)")->check(finite);
+  app.add_option("--stride", a.task.strideLength, "stride length, m per step")
+      ->check(examples::intervalValidator(examples::kStrideRange));
+  app.add_option("--turn", a.task.turningRate, "turning rate, rad/s (positive = left)")
+      ->check(examples::intervalValidator(examples::kTurningRange));
+  app.add_option("--incline", a.task.groundIncline, "ground incline, rad (positive = downhill)")
+      ->check(examples::intervalValidator(examples::kInclineRange));
   double duration = a.task.stepDuration;
   auto* durationOpt = app.add_option("--duration", duration, "single-support duration of a step, s (0.35 with --fixed-spring)")
                           ->check(examples::range(0.05, 2.0));
   app.add_option("--height", a.task.comHeight, "desired CoM height, m")->check(examples::range(0.5, 1.1));
-  app.add_option("--n-step", a.options.nStep, "modes (steps) in the horizon")->check(examples::range(1, 10));
-  app.add_option("--knots", a.options.knotsPerMode, "knots per full mode")->check(examples::range(2, 40));
+  app.add_option("--n-step", a.options.nStep, "modes (steps) in the horizon")->check(examples::integer(1, 10));
+  app.add_option("--knots", a.options.knotsPerMode, "knots per full mode")->check(examples::integer(2, 40));
   bool fixedSpring = false;
   app.add_flag("--fixed-spring", fixedSpring, "the reference's fixed-spring timing (0.35 s steps, no double support) and weights");
   app.add_option("--repeat", a.repeat, "solve R more times, warm-started along the plan at 20 Hz, and report the timing")
       ->type_name("R")
-      ->check(examples::range(0, 1000000));
+      ->check(examples::integer(0, 1000000));
   if (const int rc = examples::parse(app, argc, argv); rc >= 0) return rc;
 
   a.state.y = Eigen::Vector3d(state[0], state[1], state[2]);

@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <string>
 
+#include "../common/cli.hpp"
 #include "romrl/env.hpp"
 #include "romrl/rom.hpp"
 #include "romrl/viz/replay.hpp"
@@ -27,26 +28,19 @@ int main(int argc, char** argv) {
   std::string thetaFile, out = "replay.html";
   viz::RecorderOptions ro;
 
-  CLI::App app{"Walk Cassie on one task and write a self-contained HTML replay of the rollout"};
+  CLI::App app{"Walk Cassie on one task and write a self-contained HTML replay of the rollout", "replay"};
   task.comHeight = 0.0;   // the reference's, computed from the model below
-  app.add_option("--stride", task.strideLength, "stride length, m")->capture_default_str()->check(CLI::Range(-1.0, 1.0));
-  app.add_option("--turn", task.turningRate, "turning rate, rad/s")->capture_default_str()->check(CLI::Range(-3.0, 3.0));
+  app.add_option("--stride", task.strideLength, "stride length, m")->capture_default_str()->check(examples::intervalValidator(examples::kStrideRange));
+  app.add_option("--turn", task.turningRate, "turning rate, rad/s")->capture_default_str()->check(examples::intervalValidator(examples::kTurningRange));
   app.add_option("--incline", task.groundIncline, "ground incline, rad (positive: downhill)")
-      ->capture_default_str()->check(CLI::Range(-PlannerTask::kMaxIncline, PlannerTask::kMaxIncline));
+      ->capture_default_str()->check(examples::intervalValidator(examples::kInclineRange));
   app.add_option("--height", task.comHeight, "CoM-height task, m (0 = the reference's, from the standing pose)")
-      ->capture_default_str()->check(CLI::Range(0.0, 1.1));
-  app.add_option("--duration", walk.duration, "simulated seconds")->capture_default_str()->check(CLI::Range(0.0, 600.0));
+      ->capture_default_str()->check(examples::range(0.0, 1.1));
+  app.add_option("--duration", walk.duration, "simulated seconds")->capture_default_str()->check(examples::range(0.0, 600.0));
   app.add_option("--theta", thetaFile, "CSV of the 90 ROM parameters (default: the LIP, theta0)");
-  app.add_option("--fps", ro.fps, "frames per simulated second")->capture_default_str()->check(CLI::Range(1.0, 1000.0));
+  app.add_option("--fps", ro.fps, "frames per simulated second")->capture_default_str()->check(examples::range(1.0, 1000.0));
   app.add_option("--out", out, "the HTML file to write")->capture_default_str();
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    std::fprintf(stderr, "replay: %s\n", e.what());
-    return 2;
-  }
+  if (const int rc = examples::parse(app, argc, argv); rc >= 0) return rc;
 
   Eigen::VectorXd theta = ReducedOrderModel<Approx>::lipTheta();
   if (!thetaFile.empty()) {

@@ -92,7 +92,7 @@ int main(int argc, char** argv) {
   app.add_option("--rate", a.rate, "CSV rows per simulated second, Hz")->check(romrl::examples::range(0.1, 1e6));
   app.add_option("--law", a.law, "contact law: kv (stiffness-velocity) or hc (Hunt-Crossley)")
       ->check(CLI::IsMember({"kv", "hc"}));
-  app.add_option("--vt", a.vt, "contact friction transition velocity, m/s")->check(romrl::examples::above(0.0));
+  app.add_option("--vt", a.vt, "contact friction transition velocity, m/s")->check(romrl::examples::above(0.0, 10.0));
   app.add_flag("--fixed-spring", a.fixedSpring, "the fixed-spring Cassie (springs welded) instead of the springed one");
   if (const int rc = romrl::examples::parse(app, argc, argv); rc >= 0) return rc;
   return a.fixedSpring ? run<romrl::FixedSpring>(a) : run<romrl::Springed>(a);

@@ -384,54 +384,58 @@ int main(int argc, char** argv) {
   run.out = "train_out";
   std::string resumeDir, configFile;
   bool paper = false;
-  CLI::App app{"train: learn a reduced-order model's θ by CMA-ES over closed-loop Cassie walking (Algorithms 1-2)"};
+  CLI::App app{"train: learn a reduced-order model's θ by CMA-ES over closed-loop Cassie walking (Algorithms 1-2)", "train"};
   app.option_defaults()->always_capture_default();
   app.add_option("--out", run.out, "output folder (created)");
   app.add_option("--resume", resumeDir, "continue the run in this folder (its config.json; --generations may extend it)");
   app.add_option("--config", configFile, "read the settings from a config.json (flags given after it override)")
       ->check(CLI::ExistingFile);
   app.add_flag("--paper", paper, "the paper's experiment: 1857 generations, every other setting the paper's default");
-  auto* gen = app.add_option("--generations", cfg.generations, "generations to run (in total)")->check(CLI::Range(0L, 10000000L));
-  auto* wrk = app.add_option("--workers", run.workers, "rollout threads per process (0 = all cores)")->check(CLI::Range(0, 1024));
-  auto* seed = app.add_option("--seed", cfg.seed, "seed of the optimizer and the task sampling");
+  auto* gen = app.add_option("--generations", cfg.generations, "generations to run (in total)")->check(examples::integer(0, 10000000));
+  auto* wrk = app.add_option("--workers", run.workers, "rollout threads per process (0 = all cores)")->check(examples::integer(0, 1024));
+  auto* seed = app.add_option("--seed", cfg.seed, "seed of the optimizer and the task sampling")
+      ->check(examples::nonNegative<std::uint64_t>());
   auto* rom = app.add_option("--rom", cfg.rom, "the ROM: lip-monomial2 (θ ∈ R^90, the paper's) or fixed-lip-monomial1 (R^27)")
       ->check(CLI::IsMember({"lip-monomial2", "fixed-lip-monomial1"}));
   auto* steps = app.add_option("--episode-steps", cfg.episodeSteps, "T: scored policy steps per episode (20 Hz)")
-      ->check(CLI::Range(1, 100000));
-  auto* warm = app.add_option("--warmup", cfg.warmup, "s of walking before the reward counts")->check(CLI::Range(0.0, 600.0));
-  auto* sig = app.add_option("--sigma0", cfg.sigma0, "initial CMA-ES step size, in θ units")->check(CLI::PositiveNumber);
+      ->check(examples::integer(1, 100000));
+  auto* warm = app.add_option("--warmup", cfg.warmup, "s of walking before the reward counts")->check(examples::range(0.0, 600.0));
+  auto* sig = app.add_option("--sigma0", cfg.sigma0, "initial CMA-ES step size, in θ units")->check(examples::above(0.0, 1e6));
   auto* sn = app.add_flag("--sigma-normalized", cfg.sigmaNormalized, "σ0 relative to the box (Optuna >= 3.2's reading)");
-  auto* pop = app.add_option("--population", cfg.population, "λ (0 = 4 + floor(3 ln n))")->check(CLI::Range(0, 100000));
-  auto* bnd = app.add_option("--bound", cfg.bound, "box [-bound, bound] on every θ entry")->check(CLI::PositiveNumber);
+  auto* pop = app.add_option("--population", cfg.population, "λ (0 = 4 + floor(3 ln n))")->check(examples::integer(0, 100000));
+  auto* bnd = app.add_option("--bound", cfg.bound, "box [-bound, bound] on every θ entry")->check(examples::above(0.0, 1e6));
   auto* com = app.add_option("--com-height", cfg.comHeight, "m, the CoM-height task (0 = the reference's standing pose at 0.85 m)")
-      ->check(CLI::Range(0.0, 1.2));
+      ->check(examples::range(0.0, 1.2));
   auto* den = app.add_option("--density", cfg.density, "ρ: tasks per generation = max(min-tasks, floor(ρ |active|))")
-      ->check(CLI::Range(0.0, 1.0));
-  auto* mt = app.add_option("--min-tasks", cfg.minTasks, "at least this many tasks per generation")->check(CLI::Range(1, 1000));
-  auto* ge = app.add_option("--grow-every", cfg.growEvery, "N_c: generations between curriculum growths")->check(CLI::Range(1, 1000000));
+      ->check(examples::range(0.0, 1.0));
+  auto* mt = app.add_option("--min-tasks", cfg.minTasks, "at least this many tasks per generation")->check(examples::integer(1, 1000));
+  auto* ge = app.add_option("--grow-every", cfg.growEvery, "N_c: generations between curriculum growths")->check(examples::integer(1, 1000000));
   auto* th0 = app.add_option("--theta0", cfg.theta0, "start from this θ file (default: the LIP)");
   auto* ve = app.add_option("--validate-every", cfg.validateEvery,
                             "run the learned estimate (the CMA-ES mean) on the validation tasks every N generations (0 = never)")
-      ->check(CLI::Range(0, 1000000));
+      ->check(examples::integer(0, 1000000));
   std::string validationTasks;
   auto* vt = app.add_option("--validation-tasks", validationTasks,
-                            "the fixed validation tasks: STRIDE,TURNING,INCLINE;... (default: 9 tasks, see config.json)");
+                            "the fixed validation tasks: STRIDE,TURNING,INCLINE;... (default: 9 tasks, see config.json)")
+      ->check(examples::taskList(';'));
   app.add_flag("--quiet", run.quiet, "no per-generation lines");
   bool noCompare = false;
   app.add_flag("--no-compare", noCompare, "skip the final learned-vs-θ0 rollouts");
   auto* rg = app.add_option("--replay-generation", run.replayGeneration,
                              "with --resume DIR: write an HTML replay of generation G's best θ (DIR/theta/gen_G.csv) "
-                             "walking --replay-task for one episode, and exit");
+                             "walking --replay-task for one episode, and exit")
+      ->check(examples::integer(0, std::numeric_limits<int>::max()));
   std::string replayTask = "0.1,0,0";
-  app.add_option("--replay-task", replayTask, "the replay's task: STRIDE,TURNING,INCLINE (m, rad/s, rad)");
+  app.add_option("--replay-task", replayTask, "the replay's task: STRIDE,TURNING,INCLINE (m, rad/s, rad)")
+      ->check(examples::taskList());
   app.add_option("--replay", run.replayFile, "the replay file (default DIR/replay/gen_<G>.html)");
   app.add_flag("--warmup-study", run.warmupStudy, "print the LIP's returns on the initial tasks for warm-ups of 1, 2, 3, 5 s and exit");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     if (rank != 0) return e.get_exit_code() == 0 ? 0 : 2;
-    const int code = app.exit(e);
-    return code == 0 ? 0 : 2;
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help
+    return examples::usageError(app, e.what());      // one line, naming the flag and its range
   }
   run.compare = !noCompare;
 

@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "../common/cli.hpp"
 #include "romrl/env.hpp"
 #include "romrl/rom.hpp"
 
@@ -81,25 +82,19 @@ Report walkTurned(const std::string& name, const Eigen::VectorXd& theta, const P
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"turned_pelvis: walk forward with the pelvis turned from the walking direction, θ against the LIP"};
+  CLI::App app{"turned_pelvis: walk forward with the pelvis turned from the walking direction, θ against the LIP",
+               "turned_pelvis"};
   std::string thetaFile, csv;
   double offset = 0.5, stride = 0.2, duration = 10.0, settle = 4.0;
   app.add_option("--theta", thetaFile, "θ file (90 values); without it only the LIP walks");
-  app.add_option("--offset", offset, "pelvis yaw from the walking direction (rad)")->capture_default_str()->check(CLI::Range(-1.5, 1.5));
+  app.add_option("--offset", offset, "pelvis yaw from the walking direction (rad)")->capture_default_str()->check(examples::range(-1.5, 1.5));
   app.add_option("--stride", stride, "stride task (m per step, along the walking direction)")
       ->capture_default_str()
-      ->check(CLI::Range(-0.5, 0.8));
-  app.add_option("--duration", duration, "simulated seconds")->capture_default_str()->check(CLI::Range(1.0, 600.0));
-  app.add_option("--settle", settle, "seconds left out of the measures")->capture_default_str()->check(CLI::Range(0.0, 600.0));
+      ->check(examples::range(-0.5, 0.8));
+  app.add_option("--duration", duration, "simulated seconds")->capture_default_str()->check(examples::range(1.0, 600.0));
+  app.add_option("--settle", settle, "seconds left out of the measures")->capture_default_str()->check(examples::range(0.0, 600.0));
   app.add_option("--csv", csv, "write one row per model to this CSV");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    std::fprintf(stderr, "turned_pelvis: %s (see --help)\n", e.what());
-    return 2;
-  }
+  if (const int rc = examples::parse(app, argc, argv); rc >= 0) return rc;
   if (settle >= duration - 0.5) {
     std::fprintf(stderr, "turned_pelvis: --settle must be at least 0.5 s below --duration\n");
     return 2;

@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
                "walk"};
   WalkArgs a;
   addWalkOptions(app, a);
+  boundWalkTaskFlags(app);  // --stride, --turn, --yaw-offset in the task ranges (common/cli.hpp)
   if (const int rc = parse(app, argc, argv); rc >= 0) return rc;
   const romrl::Cassie model;               // simulated: the springed Cassie
   const romrl::CassieFixedSpring qpModel;  // the controller's QP model (springs welded)

@@ -11,6 +11,7 @@
 //
 // e.g. the project's simulator with fourth-order Runge-Kutta at 50 µs against its default:
 //   walk_lab --stride 0.1 --height 0.8 --duration 4 --sim-integrator rk4 --sim-step 5e-5
+#include <cmath>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -35,6 +36,8 @@ void setGain(control::WalkingSettings& s, const std::string& spec) {
   std::vector<double> v;
   if (!examples::parseNumberList(spec.substr(eq + 1), v) || v.size() != 9)
     throw CLI::ValidationError("--gain", name + " needs 9 comma-separated numbers (W, Kp, Kd per axis)");
+  for (double x : v)
+    if (!(x >= 0.0 && x <= 1e9)) throw CLI::ValidationError("--gain", name + ": every weight and gain must be in [0, 1e+09]");
   t->W = Eigen::Vector3d(v[0], v[1], v[2]);
   t->Kp = Eigen::Vector3d(v[3], v[4], v[5]);
   t->Kd = Eigen::Vector3d(v[6], v[7], v[8]);
@@ -56,6 +59,14 @@ void setOption(control::WalkingSettings& s, PlannerWeights& w, SolverSettings& s
   if (!examples::parseNumberList(spec.substr(eq + 1), parsed) || parsed.size() != 1)
     throw CLI::ValidationError("--set", key + ": '" + spec.substr(eq + 1) + "' is not a finite number");
   const double v = parsed[0];
+  // The 0/1 switches take 0 or 1, plan_maxeval a count, every other key a number within ±1e9.
+  const bool isSwitch = key == "swingworld" || key == "unload" || key == "romfrozen" || key == "plan_dense";
+  if (isSwitch && v != 0.0 && v != 1.0)
+    throw CLI::ValidationError("--set", key + ": '" + spec.substr(eq + 1) + "' is not 0 or 1");
+  if (key == "plan_maxeval" && !(v == std::floor(v) && v >= 1.0 && v <= 1e9))
+    throw CLI::ValidationError("--set", key + ": '" + spec.substr(eq + 1) + "' is not an integer in [1, 1000000000]");
+  if (!(std::abs(v) <= 1e9))
+    throw CLI::ValidationError("--set", key + ": '" + spec.substr(eq + 1) + "' is not in [-1e+09, 1e+09]");
   if (key == "wsoft") s.osc.wSoftContact = v;
   else if (key == "waccel") s.osc.wAccel = v;
   else if (key == "winput") s.osc.wInput = v;
@@ -168,6 +179,7 @@ int main(int argc, char** argv) {
                "walk_lab"};
   WalkArgs a;
   addWalkOptions(app, a);
+  boundWalkTaskFlags(app);  // --stride, --turn, --yaw-offset in the task ranges (common/cli.hpp)
   WalkSettings s = WalkSettings::defaults();
   Tracer tracer;
 
@@ -195,7 +207,7 @@ int main(int argc, char** argv) {
   const std::string tracing = "Tracing";
   app.add_option("--trace", tracer.every, "print the controller's state every S seconds of simulated time (0 = off)")
       ->type_name("S")
-      ->check(range(0.0, kInf))
+      ->check(range(0.0, 3600.0))
       ->group(tracing);
   app.add_flag("--trace-plan", tracer.plan, "print each plan's initial ROM state and footsteps every 50 ticks")->group(tracing);
   app.add_flag("--trace-feet", tracer.feet,
@@ -224,14 +236,14 @@ int main(int argc, char** argv) {
       ->group(numerics);
   ContactParams& contact = a.walk.sim.contact;  // simbody-like takes the same law
   app.add_option("--contact-stiffness", contact.stiffness, "project and simbody-like: contact normal stiffness k, N/m")
-      ->check(above(0.0))
+      ->check(above(0.0, 1e10))
       ->group(numerics);
   app.add_option("--contact-damping", contact.damping, "project and simbody-like: contact normal damping b, N·s/m")
-      ->check(range(0.0, kInf))
+      ->check(range(0.0, 1e8))
       ->group(numerics);
   app.add_option("--friction-transition", contact.transitionVelocity,
                  "project and simbody-like: v_t0, m/s, the slip speed below which friction is viscous")
-      ->check(above(0.0))
+      ->check(above(0.0, 10.0))
       ->group(numerics);
   std::string simUrdf;
   app.add_option("--sim-urdf", simUrdf,
