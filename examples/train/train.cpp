@@ -16,6 +16,8 @@
 #include <array>
 #include <atomic>
 #include <csignal>
+#include <cstdarg>
+#include <ctime>
 #include <cstdlib>
 #include <cstdio>
 #include <filesystem>
@@ -32,6 +34,7 @@
 #include "romrl_build_id.h"
 #include "romrl/env.hpp"
 #include "romrl/learn/learning_curve.hpp"
+#include "romrl/learn/train_config_json.hpp"
 #include "romrl/learn/rollout_evaluator.hpp"
 #include "romrl/learn/rollout_workers.hpp"
 #include "romrl/learn/trainer.hpp"
@@ -46,33 +49,25 @@ using namespace romrl;
 
 namespace {
 
-// Every setting of a run: written to DIR/config.json, read back by --config and --resume.
-struct TrainConfig {
-  std::string rom = "lip-monomial2";
-  long generations = 30;
-  std::uint64_t seed = 1;
-  int episodeSteps = 100;     // T: scored policy steps (20 Hz)
-  double warmup = 1.0;        // s before scoring starts (docs/learning.md: chosen by measurement)
-  double sigma0 = 1e-3;
-  bool sigmaNormalized = false;  // σ0 relative to the [−bound, bound] box (Optuna ≥ 3.2's reading)
-  int population = 0;         // 0 = 4 + ⌊3 ln n⌋
-  double bound = 2.0;         // box [−bound, bound] on every θ entry
-  double comHeight = 0.0;     // m; 0 = the reference's (standing pose with the pelvis at 0.85 m)
-  double density = 0.1;       // ρ: N_γ = max(minTasks, ⌊ρ·|Γ_d|⌋)
-  int minTasks = 3;
-  int growEvery = 30;         // N_c
-  std::string theta0;         // θ0 file; empty = the LIP
-  // The learned estimate (the CMA-ES mean) on fixed tasks every validateEvery generations
-  // (0 = never): stride m, turning rad/s, incline rad. Straight flat strides of the initial
-  // curriculum and the first tasks it grows into, so the LIP walks them all.
-  int validateEvery = 10;
-  std::vector<std::array<double, 3>> validationTasks = {
-      {-0.1, 0, 0}, {0, 0, 0}, {0.1, 0, 0}, {0.2, 0, 0}, {0.3, 0, 0},
-      {0.2, -0.45, 0}, {0.2, 0.45, 0}, {0.2, 0, -0.1}, {0.2, 0, 0.1}};
-};
-NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(TrainConfig, rom, generations, seed, episodeSteps, warmup, sigma0,
-                                                sigmaNormalized, population, bound, comHeight, density, minTasks,
-                                                growEvery, theta0, validateEvery, validationTasks)
+// Every setting of a run (learn/train_config.hpp): written to DIR/config.json, read back by
+// --config and --resume.
+using learn::TrainConfig;
+
+// The console's lines also go to DIR/train.log (appended), so a run's folder keeps its log.
+std::FILE* gLog = nullptr;
+[[gnu::format(printf, 1, 2)]] void say(const char* fmt, ...) {
+  std::va_list a, b;
+  va_start(a, fmt);
+  va_copy(b, a);
+  std::vprintf(fmt, a);
+  std::fflush(stdout);
+  if (gLog) {
+    std::vfprintf(gLog, fmt, b);
+    std::fflush(gLog);
+  }
+  va_end(b);
+  va_end(a);
+}
 
 std::atomic<bool> gStop{false};
 
@@ -114,13 +109,12 @@ struct Progress {
     const double per = (el - startElapsed) / static_cast<double>(std::max(1L, r.generation - startGeneration));
     char val[48] = "";
     if (std::isfinite(r.validationReturn)) std::snprintf(val, sizeof val, "  validation %8.3f", r.validationReturn);
-    std::printf("gen %4ld/%ld  best %8.3f  mean %8.3f  median %8.3f  sigma %.2e  |m-θ0| %.3f%s  tasks %3d (N=%d)  "
+    say("gen %4ld/%ld  best %8.3f  mean %8.3f  median %8.3f  sigma %.2e  |m-θ0| %.3f%s  tasks %3d (N=%d)  "
                 "success %5.1f%%  %5.1f rollouts/s  elapsed %s  ETA %s\n",
                 r.generation, target, r.best, r.mean, r.median, r.sigma, r.meanDistance, val, r.activeTasks,
                 r.sampledTasks, 100.0 * r.successRate,
                 r.seconds > 0 ? static_cast<double>(r.rollouts) / r.seconds : 0.0, duration(el).c_str(),
                 duration(per * static_cast<double>(target - r.generation)).c_str());
-    std::fflush(stdout);
   }
 };
 
@@ -229,9 +223,9 @@ int train(const Run& run, int ranks, bool useMpi) {
         }
         return t;
       }();
-      std::printf("warm-up study: θ %s, %zu initial tasks, T = %d scored steps\n",
+      say("warm-up study: θ %s, %zu initial tasks, T = %d scored steps\n",
                   cfg.theta0.empty() ? "= the LIP (θ0)" : cfg.theta0.c_str(), tasks.size(), cfg.episodeSteps);
-      std::printf("%8s %12s %s\n", "warmup", "mean return", "per task");
+      say("%8s %12s %s\n", "warmup", "mean return", "per task");
       for (double w : {1.0, 2.0, 3.0, 5.0}) {
         for (int k = 0; k < workers.size(); ++k) {
           workers.environment(k).options().warmup = w;
@@ -243,11 +237,11 @@ int train(const Run& run, int ranks, bool useMpi) {
         evaluator.evaluate(th, tasks, res);
         double s = 0;
         for (const auto& r : res) s += r.ret;
-        std::printf("%7.1fs %12.4f", w, s / static_cast<double>(tasks.size()));
+        say("%7.1fs %12.4f", w, s / static_cast<double>(tasks.size()));
         for (std::size_t i = 0; i < tasks.size(); ++i)
-          std::printf("  %+.1f m: %.3f (%s)", tasks[i].strideLength, res[i].ret,
+          say("  %+.1f m: %.3f (%s)", tasks[i].strideLength, res[i].ret,
                       toString(static_cast<learn::EpisodeOutcome>(res[i].outcome)));
-        std::printf("\n");
+        say("\n");
       }
       return 0;
     }
@@ -283,14 +277,23 @@ int train(const Run& run, int ranks, bool useMpi) {
       std::fprintf(stderr, "train: %s\n", e.what());
       return 2;
     }
-    if (!trainer.resumeNote().empty()) std::printf("train: %s\n", trainer.resumeNote().c_str());
-    files::writeDurably(run.out + "/config.json", nlohmann::json(cfg).dump(2) + '\n');
-    std::printf("train: %s, θ ∈ R^%d (%s), λ = %d, σ0 = %g%s, seed %llu, %d worker%s%s\n",
+    if (!trainer.resumeNote().empty()) say("train: %s\n", trainer.resumeNote().c_str());
+    files::writeDurably(run.out + "/config.json", learn::trainConfigJson(cfg));
+    gLog = std::fopen((run.out + "/train.log").c_str(), "a");  // the console log beside the run (best effort)
+    if (gLog) {
+      std::fprintf(gLog, "# %s: train, build %s\n", [] {
+        char b[32];
+        const std::time_t t = std::time(nullptr);
+        std::strftime(b, sizeof b, "%Y-%m-%d %H:%M:%S UTC", std::gmtime(&t));
+        return std::string(b);
+      }().c_str(), ROMRL_BUILD_ID);
+    }
+    say("train: %s, θ ∈ R^%d (%s), λ = %d, σ0 = %g%s, seed %llu, %d worker%s%s\n",
                 resumed ? ("resuming at generation " + std::to_string(trainer.generation())).c_str() : "new run", n,
                 cfg.rom.c_str(), trainer.optimizer().populationSize(), cfg.sigma0,
                 cfg.sigmaNormalized ? " (box-normalized)" : "", static_cast<unsigned long long>(cfg.seed), nWorkers,
                 nWorkers == 1 ? "" : "s", ranks > 1 ? (" × " + std::to_string(ranks) + " MPI ranks").c_str() : "");
-    std::printf("episode: %.1f s warm-up + %d scored steps at 20 Hz; CoM height task %.4f m; output %s\n", cfg.warmup,
+    say("episode: %.1f s warm-up + %d scored steps at 20 Hz; CoM height task %.4f m; output %s\n", cfg.warmup,
                 cfg.episodeSteps, taskTemplate.comHeight, run.out.c_str());
     std::fflush(stdout);
 
@@ -305,11 +308,11 @@ int train(const Run& run, int ranks, bool useMpi) {
     const PlotResult curve = learn::renderLearningCurve(run.out);
     if (!curve.rendered) std::fprintf(stderr, "train: %s\n", curve.message.c_str());
     if (res.interrupted) {
-      std::printf("interrupted after generation %ld (checkpointed); resume with: train --resume %s\n", res.generations,
+      say("interrupted after generation %ld (checkpointed); resume with: train --resume %s\n", res.generations,
                   run.out.c_str());
       return 0;
     }
-    std::printf("done: %ld generations, %ld rollouts, %s of training; best J = %.4f\n", res.generations,
+    say("done: %ld generations, %ld rollouts, %s of training; best J = %.4f\n", res.generations,
                 trainer.rollouts(), duration(trainer.elapsedSeconds()).c_str(), res.bestReturn);
 
     if (run.compare && res.learnedTheta.size() == theta0.size()) {
@@ -327,13 +330,13 @@ int train(const Run& run, int ranks, bool useMpi) {
       if (gStop.load()) return 0;
       std::ofstream csv(run.out + "/comparison.csv");
       csv << "stride,turning,incline,return_theta0,outcome_theta0,return_learned,outcome_learned\n";
-      std::printf("learned = the CMA-ES mean after generation %ld (theta/mean.csv)\n", res.generations);
-      std::printf("%8s %8s %8s %14s %14s\n", "stride", "turning", "incline", "return θ0", "return learned");
+      say("learned = the CMA-ES mean after generation %ld (theta/mean.csv)\n", res.generations);
+      say("%8s %8s %8s %14s %14s\n", "stride", "turning", "incline", "return θ0", "return learned");
       const std::size_t nt = tasks.size();
       for (std::size_t i = 0; i < nt; ++i) {
         const auto& a = r[i];
         const auto& b = r[nt + i];
-        std::printf("%+8.2f %+8.2f %+8.2f %14.4f %14.4f%s\n", tasks[i].strideLength, tasks[i].turningRate,
+        say("%+8.2f %+8.2f %+8.2f %14.4f %14.4f%s\n", tasks[i].strideLength, tasks[i].turningRate,
                     tasks[i].groundIncline, a.ret, b.ret,
                     b.outcome != 0 || a.outcome != 0 ? "  (a fall cut an episode short)" : "");
         csv << tasks[i].strideLength << ',' << tasks[i].turningRate << ',' << tasks[i].groundIncline << ',' << a.ret
@@ -341,10 +344,10 @@ int train(const Run& run, int ranks, bool useMpi) {
             << toString(static_cast<learn::EpisodeOutcome>(b.outcome)) << '\n';
       }
       const double m0 = meanReturn(r, 0, nt), m1 = meanReturn(r, 1, nt);
-      std::printf("mean return on the initial tasks: θ0 %.4f, learned %.4f (%+.4f, %+.3f%%)\n", m0, m1, m1 - m0,
+      say("mean return on the initial tasks: θ0 %.4f, learned %.4f (%+.4f, %+.3f%%)\n", m0, m1, m1 - m0,
                   m0 != 0 ? 100.0 * (m1 - m0) / m0 : 0.0);
     }
-    std::printf("files: %s/{generations.csv, rollouts.csv, validation.csv, theta/mean.csv, theta/mean_<g>.csv, "
+    say("files: %s/{generations.csv, rollouts.csv, validation.csv, theta/mean.csv, theta/mean_<g>.csv, "
                 "theta/gen_<g>.csv, theta/best.csv, learning_curve.png, config.json, comparison.csv}\n",
                 run.out.c_str());
     return 0;
@@ -459,7 +462,7 @@ int main(int argc, char** argv) {
   // Settings: defaults ← --paper ← --config / the resumed run's config.json ← flags.
   const TrainConfig fromFlags = cfg;
   TrainConfig base;
-  if (paper) base.generations = 1857;
+  if (paper) base = TrainConfig::paper();
   std::string cfgPath = configFile;
   if (!resumeDir.empty()) {
     run.out = resumeDir;
@@ -473,12 +476,13 @@ int main(int argc, char** argv) {
     if (app.get_option("--out")->count()) return fail("--resume DIR writes into DIR: leave out --out");
   }
   if (!cfgPath.empty()) {
-    try {
-      std::ifstream in(cfgPath);
-      base = nlohmann::json::parse(in).get<TrainConfig>();
-    } catch (const std::exception& e) {
-      return fail(cfgPath + ": " + e.what());
-    }
+    std::ifstream in(cfgPath, std::ios::binary);
+    std::stringstream text;
+    text << in.rdbuf();
+    if (!in) return fail(cfgPath + ": cannot read");
+    const learn::TrainConfigParse parsed = learn::parseTrainConfig(text.str());
+    if (!parsed.ok()) return fail(cfgPath + ": " + parsed.error);
+    base = parsed.config;
   }
   cfg = base;
   auto take = [&](CLI::Option* o, auto& field, const auto& value) {
@@ -511,20 +515,7 @@ int main(int argc, char** argv) {
     }
   }
   (void)wrk;
-  if (cfg.rom != "lip-monomial2" && cfg.rom != "fixed-lip-monomial1") return fail("unknown --rom " + cfg.rom);
-  if (cfg.validateEvery < 0) return fail("config: validateEvery must be >= 0");
-  if (cfg.validateEvery > 0 && cfg.validationTasks.empty()) return fail("config: validateEvery > 0 needs validation tasks");
-  for (const auto& v : cfg.validationTasks) {
-    PlannerTask t;
-    t.strideLength = v[0];
-    t.turningRate = v[1];
-    t.groundIncline = v[2];
-    if (const std::string why = validateTask(t); !why.empty())
-      return fail("validation task (" + std::to_string(v[0]) + ", " + std::to_string(v[1]) + ", " +
-                  std::to_string(v[2]) + "): " + why);
-  }
-  if (!(cfg.sigma0 > 0) || !(cfg.bound > 0) || cfg.episodeSteps < 1 || !(cfg.warmup >= 0))
-    return fail("config: sigma0 and bound must be positive, episodeSteps >= 1, warmup >= 0");
+  if (const std::string why = learn::checkTrainConfig(cfg); !why.empty()) return fail("config: " + why);
   if (!run.resume && !run.warmupStudy && std::filesystem::exists(run.out + "/checkpoint/state.bin"))
     return fail(run.out + " holds a run already: resume it with --resume " + run.out + " or choose another --out");
   if (!cfg.theta0.empty()) {

@@ -21,7 +21,8 @@ for sigma in 4e-3 1e-2 3e-2; do
       args=(--paper --generations "$generations" --sigma0 "$sigma" --seed "$seed" --out "$dir")
     fi
     echo "\$ train ${args[*]} --workers 1 --no-compare" >> "$dir/train.log"
-    nice -n 19 "$exe" "${args[@]}" --workers 1 --no-compare >> "$dir/train.log" 2>&1 &
+    # train appends its console lines to DIR/train.log itself; its errors go there too.
+    nice -n 19 "$exe" "${args[@]}" --workers 1 --no-compare > /dev/null 2>> "$dir/train.log" &
     pids+=($!)
     echo "sigma0 $sigma seed $seed: PID $! -> $dir/train.log"
   done

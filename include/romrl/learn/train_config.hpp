@@ -1,0 +1,102 @@
+#pragma once
+// Every setting of a training run as one value: what `train` writes to DIR/config.json and
+// reads back for --config and --resume, and the checks that keep a run from starting (or
+// resuming) with a value that would waste it. The JSON form is in train_config_json.hpp
+// (it needs nlohmann-json); this header needs nothing but the standard library.
+//
+//   TrainConfig c = TrainConfig::paper();   // the paper's experiment
+//   if (std::string why = checkTrainConfig(c); !why.empty()) … refuse, saying why
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace romrl::learn {
+
+struct TrainConfig {
+  std::string rom = "lip-monomial2";  // lip-monomial2 (θ ∈ R^90) or fixed-lip-monomial1 (R^27)
+  long generations = 30;
+  std::uint64_t seed = 1;
+  int episodeSteps = 100;        // T: scored policy steps (20 Hz)
+  double warmup = 1.0;           // s before scoring starts (docs/learning.md: chosen by measurement)
+  double sigma0 = 1e-3;
+  bool sigmaNormalized = false;  // σ0 relative to the [−bound, bound] box (Optuna ≥ 3.2's reading)
+  int population = 0;            // 0 = 4 + ⌊3 ln n⌋
+  double bound = 2.0;            // box [−bound, bound] on every θ entry
+  double comHeight = 0.0;        // m; 0 = the reference's (standing pose with the pelvis at 0.85 m)
+  double density = 0.1;          // ρ: N_γ = max(minTasks, ⌊ρ·|Γ_d|⌋)
+  int minTasks = 3;
+  int growEvery = 30;            // N_c
+  std::string theta0;            // θ0 file; empty = the LIP
+  // The learned estimate (the CMA-ES mean) on fixed tasks every validateEvery generations
+  // (0 = never): stride m, turning rad/s, incline rad. The initial curriculum's strides and
+  // the first tasks it grows into, so the LIP walks them all.
+  int validateEvery = 10;
+  std::vector<std::array<double, 3>> validationTasks = {
+      {-0.1, 0, 0}, {0, 0, 0}, {0.1, 0, 0}, {0.2, 0, 0}, {0.3, 0, 0},
+      {0.2, -0.45, 0}, {0.2, 0.45, 0}, {0.2, 0, -0.1}, {0.2, 0, 0.1}};
+
+  // The paper's experiment: 1857 generations, every other setting as above.
+  static TrainConfig paper() {
+    TrainConfig c;
+    c.generations = 1857;
+    return c;
+  }
+};
+
+// The ranges a setting may take (also the flags' ranges in `train`).
+struct TrainConfigLimits {
+  static constexpr long kMaxGenerations = 10000000;
+  static constexpr int kMaxEpisodeSteps = 100000;
+  static constexpr double kMaxWarmup = 600.0;
+  static constexpr double kMaxSigma0 = 1e6, kMaxBound = 1e6;
+  static constexpr int kMaxPopulation = 100000;
+  static constexpr double kMaxComHeight = 1.2;
+  static constexpr int kMaxMinTasks = 1000, kMaxGrowEvery = 1000000, kMaxValidateEvery = 1000000;
+  static constexpr std::size_t kMaxValidationTasks = 1000;
+  static constexpr double kMaxStride = 1.0, kMaxTurning = 3.0, kMaxIncline = 0.7;  // as validateTask's
+};
+
+// "" if every setting is in its range, else one line naming the first that is not.
+inline std::string checkTrainConfig(const TrainConfig& c) {
+  using L = TrainConfigLimits;
+  auto num = [](double x) {
+    std::ostringstream o;
+    o << x;
+    return o.str();
+  };
+  auto in = [&](const char* name, double v, double lo, double hi, bool openLow = false) -> std::string {
+    if (!std::isfinite(v)) return std::string(name) + " is " + num(v) + ", not a finite number";
+    if (v < lo || v > hi || (openLow && v == lo))
+      return std::string(name) + " = " + num(v) + " is not in " + (openLow ? "(" : "[") + num(lo) + ", " + num(hi) + "]";
+    return {};
+  };
+  if (c.rom != "lip-monomial2" && c.rom != "fixed-lip-monomial1")
+    return "rom '" + c.rom + "' is not lip-monomial2 or fixed-lip-monomial1";
+  for (const std::string& why :
+       {in("generations", static_cast<double>(c.generations), 0, static_cast<double>(L::kMaxGenerations)),
+        in("episodeSteps", c.episodeSteps, 1, L::kMaxEpisodeSteps), in("warmup", c.warmup, 0, L::kMaxWarmup),
+        in("sigma0", c.sigma0, 0, L::kMaxSigma0, true), in("population", c.population, 0, L::kMaxPopulation),
+        in("bound", c.bound, 0, L::kMaxBound, true), in("comHeight", c.comHeight, 0, L::kMaxComHeight),
+        in("density", c.density, 0, 1), in("minTasks", c.minTasks, 1, L::kMaxMinTasks),
+        in("growEvery", c.growEvery, 1, L::kMaxGrowEvery), in("validateEvery", c.validateEvery, 0, L::kMaxValidateEvery)})
+    if (!why.empty()) return why;
+  if (c.population == 1) return "population = 1 is too small for CMA-ES (0 = the default, or at least 2)";
+  if (c.validateEvery > 0 && c.validationTasks.empty()) return "validateEvery > 0 needs at least one validation task";
+  if (c.validationTasks.size() > L::kMaxValidationTasks)
+    return "validationTasks holds " + std::to_string(c.validationTasks.size()) + " tasks, at most " +
+           std::to_string(L::kMaxValidationTasks);
+  for (std::size_t i = 0; i < c.validationTasks.size(); ++i) {
+    const auto& t = c.validationTasks[i];
+    const std::string at = "validationTasks[" + std::to_string(i) + "]";
+    for (const std::string& why : {in((at + " stride").c_str(), t[0], -L::kMaxStride, L::kMaxStride),
+                                   in((at + " turning").c_str(), t[1], -L::kMaxTurning, L::kMaxTurning),
+                                   in((at + " incline").c_str(), t[2], -L::kMaxIncline, L::kMaxIncline)})
+      if (!why.empty()) return why;
+  }
+  return {};
+}
+
+}  // namespace romrl::learn
