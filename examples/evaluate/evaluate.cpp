@@ -32,6 +32,7 @@
 
 #include "common/cli.hpp"
 #include "common/simulator_option.hpp"
+#include "romrl/core/file_lock.hpp"
 #include "romrl/eval/compare.hpp"
 #include "romrl/eval/landscape.hpp"
 #include "romrl/viz/replay.hpp"
@@ -251,6 +252,36 @@ int main(int argc, char** argv) {
     };
     return runLandscape<Approx>(theta, dir, oo);
   };
+
+  // The tolerances judge every cell's task_ok and viable, and are not part of a cell's key:
+  // cells judged with other tolerances must not be mixed with new ones in one folder.
+  {
+    std::error_code ec;
+    fs::create_directories(out, ec);
+    const std::string judging = (fs::path(out) / "judging.txt").string();
+    char mine[256];
+    std::snprintf(mine, sizeof mine, "stride_tol %.17g\nturning_tol %.17g\nturning_floor %.17g\n", strideTol,
+                  turningTol, turningFloor);
+    std::ifstream in(judging);
+    if (in) {
+      std::stringstream have;
+      have << in.rdbuf();
+      if (have.str() != mine) {
+        std::fprintf(stderr,
+                     "evaluate: %s holds cells judged with other tolerances (%s has\n%s), not\n%s"
+                     "rerun with those flags (--stride-tol, --turning-tol, --turning-floor) or choose another --out\n",
+                     out.c_str(), judging.c_str(), have.str().c_str(), mine);
+        return 2;
+      }
+    } else {
+      try {
+        files::writeDurably(judging, mine);
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "evaluate: %s\n", e.what());
+        return 1;
+      }
+    }
+  }
 
   const LandscapeRun ra = runOne(a.values, out, nameA);
   if (!ra.ok()) {

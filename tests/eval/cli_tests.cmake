@@ -18,3 +18,9 @@ if(TARGET evaluate)
                    -P ${PROJECT_SOURCE_DIR}/tests/support/expect_exit.cmake)
   set_tests_properties(evaluate_cli_replay_cell PROPERTIES TIMEOUT 300 LABELS eval)
 endif()
+if(TARGET evaluate)
+  add_test(NAME evaluate_cli_other_tolerances_refused
+           COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:evaluate> -DTHETA=${PROJECT_SOURCE_DIR}/data/theta/theta0_lip_monomial2.csv
+                   -DOUT=${CMAKE_CURRENT_BINARY_DIR}/evaluate_judging -P ${PROJECT_SOURCE_DIR}/tests/eval/judging_folder.cmake)
+  set_tests_properties(evaluate_cli_other_tolerances_refused PROPERTIES TIMEOUT 300 LABELS eval)
+endif()
