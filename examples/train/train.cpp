@@ -146,6 +146,7 @@ struct Run {
   bool quiet = false;
   bool compare = true;
   bool warmupStudy = false;
+  bool check = false;                           // --check: say whether --resume would work, change nothing
   int replayGeneration = -1;                    // ≥ 0: write that generation's replay and exit
   std::vector<double> replayTask{0.1, 0.0, 0.0};  // stride, turning rate, incline
   std::string replayFile;                       // default OUT/replay/gen_<g>.html
@@ -270,6 +271,18 @@ int train(const Run& run, int ranks, bool useMpi) {
     ts.buildId = ROMRL_BUILD_ID;
     learn::Trainer<optim::CmaEs<>, Env, Pol> trainer(std::move(es), std::move(curriculum), ts);
     trainer.setStopFlag(&gStop);
+    if (run.check) {
+      // Reads the folder as a resume would and says what it found; writes nothing.
+      if (!trainer.check()) {
+        std::fprintf(stderr, "train: %s has no checkpoint (a resume would start the run anew)\n", run.out.c_str());
+        return 1;
+      }
+      std::printf("%s: resumes at generation %ld of %ld (%ld rollouts, %s of training; last validation %.4f)%s%s\n",
+                  run.out.c_str(), trainer.generation(), cfg.generations, trainer.rollouts(),
+                  duration(trainer.elapsedSeconds()).c_str(), trainer.lastValidationReturn(),
+                  trainer.resumeNote().empty() ? "" : "\n  ", trainer.resumeNote().c_str());
+      return 0;
+    }
     bool resumed = false;
     try {
       resumed = trainer.resume();
@@ -432,6 +445,9 @@ int main(int argc, char** argv) {
   app.add_option("--replay-task", replayTask, "the replay's task: STRIDE,TURNING,INCLINE (m, rad/s, rad)")
       ->check(examples::taskList());
   app.add_option("--replay", run.replayFile, "the replay file (default DIR/replay/gen_<G>.html)");
+  app.add_flag("--check", run.check,
+               "with --resume DIR: read DIR's checkpoint and logs as a resume would, say at which generation it "
+               "resumes (exit 0) or what is wrong (exit 1), and change nothing");
   app.add_flag("--warmup-study", run.warmupStudy, "print the LIP's returns on the initial tasks for warm-ups of 1, 2, 3, 5 s and exit");
   try {
     app.parse(argc, argv);
@@ -516,6 +532,7 @@ int main(int argc, char** argv) {
   }
   (void)wrk;
   if (const std::string why = learn::checkTrainConfig(cfg); !why.empty()) return fail("config: " + why);
+  if (run.check && !run.resume) return fail("--check needs --resume DIR (the run to check)");
   if (!run.resume && !run.warmupStudy && std::filesystem::exists(run.out + "/checkpoint/state.bin"))
     return fail(run.out + " holds a run already: resume it with --resume " + run.out + " or choose another --out");
   if (!cfg.theta0.empty()) {

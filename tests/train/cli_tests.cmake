@@ -10,7 +10,14 @@ if(TARGET train)
       "missing_theta|--theta0|${_d}/no_such_file.csv|cannot open"
       "bad_generations|--generations|many|generations"
       "bad_rom|--rom|rbf|rom"
-      "resume_nothing|--resume|${CMAKE_CURRENT_BINARY_DIR}/no_such_run|config.json")
+      "resume_nothing|--resume|${CMAKE_CURRENT_BINARY_DIR}/no_such_run|config.json"
+      "check_without_resume|--check|--out|${CMAKE_CURRENT_BINARY_DIR}/no_such_run|needs --resume")
+
+  # The committed runs (data/training/*/) stay resumable by every later build.
+  add_test(NAME train_committed_runs_resume
+           COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:train> -DROOT=${PROJECT_SOURCE_DIR}/data/training
+                   -P ${_here}/check_committed_runs.cmake)
+  set_tests_properties(train_committed_runs_resume PROPERTIES TIMEOUT 600 LABELS train)
 
   # A generation's best θ as an HTML replay (one real 1 s episode).
   add_test(NAME train_cli_replay_generation

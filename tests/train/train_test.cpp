@@ -400,6 +400,25 @@ TEST_CASE("training: truncated logs and flipped checkpoint bytes resume identica
   fs::remove_all(ref);
 }
 
+TEST_CASE("training: check() reads a folder as resume() would and changes nothing", "[train][sim]") {
+  const std::string dir = tempDir("check");
+  runTraining({dir, 1, 2, 6});
+  auto busy = makeTrainer({dir, 1, 3, 6});
+  busy.resume();  // holds the lock: check() does not need it
+  {
+    std::ofstream f(dir + "/generations.csv", std::ios::app);
+    f << "3,partial";  // a generation being written
+  }
+  const std::string before = readFile(dir + "/generations.csv");
+  auto t = makeTrainer({dir, 1, 3, 6});
+  REQUIRE(t.check());
+  CHECK(t.generation() == 2);
+  CHECK(readFile(dir + "/generations.csv") == before);
+  fs::remove_all(dir);
+  auto none = makeTrainer({tempDir("check_none"), 1, 1, 6});
+  CHECK_FALSE(none.check());
+}
+
 TEST_CASE("training: one process at a time writes a run folder", "[train]") {
   const std::string dir = tempDir("locked");
   auto first = makeTrainer({dir, 1, 1, 6});

@@ -125,7 +125,12 @@ class Trainer {
   // wrong with each checkpoint, when none is usable, and when the folder holds logs of
   // several generations but no checkpoint.
   bool resume();
-  // What resume() did, for the program to print ("" for a new run).
+  // Reads the folder as resume() would — the newest usable checkpoint and the optimizer
+  // state — without the lock and without touching any file: whether it would resume, and at
+  // which generation (generation()). Throws as resume() does; false for a folder with no
+  // checkpoint.
+  bool check();
+  // What resume() or check() did, for the program to print ("" for a new run).
   const std::string& resumeNote() const noexcept { return resumeNote_; }
 
   // Trains until settings.generations, the optimizer's own stop, a callback's stop or
@@ -161,6 +166,7 @@ class Trainer {
   bool validating() const noexcept;
   void openLogs(bool fresh);
   bool loadCheckpoint(const std::string& path, std::string& why);
+  bool loadNewest(bool writable);
   template <class Evaluator>
   bool validate(Evaluator& evaluator, const Eigen::VectorXd& theta, long generation, std::string& row);
   void writeGeneration(const GenerationRecord& rec, const Eigen::MatrixXd& thetas, const std::vector<double>& J,

@@ -219,12 +219,20 @@ bool Trainer<O, Env, Pol>::loadCheckpoint(const std::string& path, std::string& 
 }
 
 template <optim::Optimizer O, class Env, class Pol>
-bool Trainer<O, Env, Pol>::resume() {
+bool Trainer<O, Env, Pol>::resume() { return loadNewest(true); }
+
+template <optim::Optimizer O, class Env, class Pol>
+bool Trainer<O, Env, Pol>::check() { return loadNewest(false); }
+
+template <optim::Optimizer O, class Env, class Pol>
+bool Trainer<O, Env, Pol>::loadNewest(bool writable) {
   namespace fs = std::filesystem;
   const std::string& d = settings_.outDir;
-  fs::create_directories(d + "/theta");
-  fs::create_directories(d + "/checkpoint");
-  if (!lock_) {
+  if (writable) {
+    fs::create_directories(d + "/theta");
+    fs::create_directories(d + "/checkpoint");
+  }
+  if (writable && !lock_) {
     auto lock = std::make_shared<FileLock>(d + "/.lock");
     if (!lock->held())
       throw RunLockedError(d + " is in use by another process (PID " + lock->holder() +
@@ -257,7 +265,7 @@ bool Trainer<O, Env, Pol>::resume() {
       throw std::runtime_error(d + "/generations.csv holds " + std::to_string(rows) +
                                " generations but there is no checkpoint (checkpoint/state*.bin): restore checkpoint/ "
                                "from the copy the logs came from, or start anew in another folder");
-    openLogs(true);
+    if (writable) openLogs(true);
     return false;
   }
   std::sort(found.begin(), found.end(), [](const Candidate& a, const Candidate& b) { return a.generation > b.generation; });
@@ -269,7 +277,7 @@ bool Trainer<O, Env, Pol>::resume() {
       if (!reasons.empty())
         resumeNote_ = "resumed from " + name + " (generation " + std::to_string(generation_) +
                       "): newer checkpoints were not usable:" + reasons;
-      openLogs(false);
+      if (writable) openLogs(false);
       return true;
     }
     reasons += "\n  " + name + ": " + why;

@@ -1,0 +1,27 @@
+# Every training run committed under data/training/ (the paper's experiment, the σ0 study)
+# must stay resumable by this build: `train --resume DIR --check` reads its checkpoint and
+# logs as a resume would, and changes nothing.
+# cmake -DEXE=<train> -DROOT=<data/training> -P check_committed_runs.cmake
+file(GLOB_RECURSE _all LIST_DIRECTORIES false "${ROOT}/state.bin")
+set(_states "")
+foreach(_s ${_all})
+  if(_s MATCHES "/checkpoint/state\\.bin$")
+    list(APPEND _states "${_s}")
+  endif()
+endforeach()
+set(_n 0)
+foreach(_s ${_states})
+  get_filename_component(_ck "${_s}" DIRECTORY)
+  get_filename_component(_dir "${_ck}" DIRECTORY)
+  execute_process(COMMAND ${EXE} --resume ${_dir} --check RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err
+                  TIMEOUT 120)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "${_dir} would not resume (exit ${rc}):\n${out}${err}")
+  endif()
+  message(STATUS "${out}")
+  math(EXPR _n "${_n} + 1")
+endforeach()
+if(_n EQUAL 0)
+  message(FATAL_ERROR "no committed run found under ${ROOT} (*/checkpoint/state.bin)")
+endif()
+message(STATUS "${_n} committed runs resume")
