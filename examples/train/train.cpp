@@ -103,6 +103,8 @@ struct Progress {
   template <class T>
   void onGeneration(const T& tr, const learn::GenerationRecord& r) {
     generation = r.generation;
+    // A long run's curve stays current (every 10 generations; gnuplot takes a fraction of a second).
+    if (r.generation % 10 == 0) (void)learn::renderLearningCurve(tr.settings().outDir);
     if (quiet) return;
     if (tty) std::fprintf(stderr, "\r%60s\r", "");
     const double el = tr.elapsedSeconds();
