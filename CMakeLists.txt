@@ -19,6 +19,9 @@ include(CMakePackageConfigHelpers)
 option(ROMRL_BUILD_TESTS "Build the test suite" ${PROJECT_IS_TOP_LEVEL})
 option(ROMRL_BUILD_EXAMPLES "Build the example programs" ${PROJECT_IS_TOP_LEVEL})
 option(ROMRL_BUILD_BENCHMARKS "Build the Google Benchmark microbenchmarks" ${PROJECT_IS_TOP_LEVEL})
+# The libFuzzer binaries of the file readers (tests/fuzz/README.md; clang only, needs
+# ROMRL_BUILD_TESTS). Off: only the replay of their committed corpus is built, as a test.
+option(ROMRL_BUILD_FUZZERS "Build the libFuzzer targets in tests/fuzz (CMAKE_CXX_COMPILER=clang++)" OFF)
 # Compile the standard configuration once for the project's own Simbody programs (see
 # romrl/core/explicit_instantiation.hpp); off = every program header-only, as consumers
 # use it by default. Results do not depend on it, only build time.

@@ -313,3 +313,36 @@ TEST_CASE("theta CSV files: round trip, shipped theta0, and clear errors", "[rom
   REQUIRE(readThetaCsv(tmp).status == ThetaFileStatus::Empty);
   std::remove(tmp.c_str());
 }
+
+TEST_CASE("theta CSV files: non-finite values are malformed, naming the line and the token", "[rom]") {
+  const std::string tmp = "romrl_theta_nonfinite_test.csv";
+  for (const std::string tok : {"nan", "NaN", "-nan", "inf", "-Inf", "infinity", "1e999", "-1e400"}) {
+    INFO(tok);
+    {
+      std::ofstream f(tmp);
+      f << "0.5, 1\n2 " << tok << " 3\n";
+    }
+    const ThetaFile t = readThetaCsv(tmp);
+    REQUIRE(t.status == ThetaFileStatus::Malformed);
+    CHECK(!t.ok());
+    CHECK(t.message.find(tmp + ":2:") != std::string::npos);
+    CHECK(t.message.find("'" + tok + "'") != std::string::npos);
+    CHECK(t.message.find("finite") != std::string::npos);
+  }
+  // Below the double range is no error: subnormals and underflow to zero read as strtod
+  // rounds them, so every double writeThetaCsv writes reads back.
+  Eigen::VectorXd tiny(3);
+  tiny << 4.9406564584124654e-324, -1e-310, 2.2250738585072014e-308;
+  REQUIRE(writeThetaCsv(tmp, tiny));
+  const ThetaFile back = readThetaCsv(tmp);
+  REQUIRE(back.ok());
+  CHECK((back.values - tiny).norm() == 0.0);
+  {
+    std::ofstream f(tmp);
+    f << "1e-400\n";
+  }
+  const ThetaFile zero = readThetaCsv(tmp);
+  REQUIRE(zero.ok());
+  CHECK(zero.values[0] == 0.0);
+  std::remove(tmp.c_str());
+}

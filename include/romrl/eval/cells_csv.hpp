@@ -7,12 +7,14 @@
 // so a key read back from the CSV equals the key of the grid cell it came from.
 #include <Eigen/Core>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -178,19 +180,24 @@ inline bool parseCellsCsvRow(const std::string& line, CellResult& c) {
     b = s == "yes";
     return true;
   };
-  double steps = 0, ws = 0;
+  // A count: a whole number 0 … INT_MAX (anything else, NaN included, would not fit an int).
+  auto count = [&num](const std::string& s, int& v) {
+    double d = 0;
+    if (!num(s, d) || !(d >= 0 && d <= static_cast<double>(std::numeric_limits<int>::max())) || d != std::floor(d))
+      return false;
+    v = static_cast<int>(d);
+    return true;
+  };
   bool periodic = false;
   if (!parsePlane(f[0], c.task.plane) || !num(f[1], c.task.stride) || !num(f[2], c.task.turning) ||
       !num(f[3], c.task.incline) || f[4].empty() || !num(f[5], c.duration) || !num(f[6], c.settle) ||
-      !parseOutcome(f[7], c.outcome) || !num(f[8], c.time) || !num(f[9], steps) || !yesno(f[10], periodic) ||
+      !parseOutcome(f[7], c.outcome) || !num(f[8], c.time) || !count(f[9], c.steps) || !yesno(f[10], periodic) ||
       !num(f[12], c.variation.stride) || !num(f[13], c.variation.sideStep) ||
-      !num(f[14], c.variation.pelvisHeight) || !num(f[15], c.variation.yaw) || !num(f[16], ws) ||
+      !num(f[14], c.variation.pelvisHeight) || !num(f[15], c.variation.yaw) || !count(f[16], c.windowSteps) ||
       !num(f[17], c.stride) || !num(f[18], c.sideStep) || !num(f[19], c.pelvisHeight) || !num(f[20], c.yawRate) ||
       !num(f[21], c.cost) || !yesno(f[22], c.taskOk) || !yesno(f[23], c.viable))
     return false;
   c.thetaHash = f[4];
-  c.steps = static_cast<int>(steps);
-  c.windowSteps = static_cast<int>(ws);
   if (periodic) c.check = GaitCheck::Periodic;
   else if (!parseGaitCheck(f[11], c.check) || c.check == GaitCheck::Periodic) return false;
   c.message = f[24];

@@ -6,6 +6,7 @@
 // the previous checkpoint intact.
 #include <Eigen/Core>
 #include <cerrno>
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
@@ -143,10 +144,15 @@ class Reader {
       v.reset();
     }
   }
+  // xoshiro256** never leaves the all-zero state (it would draw 0 forever, and a normal
+  // draw loop forever), and a kept normal draw is a number.
   void operator()(RngState& s) {
     for (auto& w : s.words) (*this)(w);
     (*this)(s.spareNormal);
     (*this)(s.hasSpare);
+    if (s.words[0] == 0 && s.words[1] == 0 && s.words[2] == 0 && s.words[3] == 0)
+      fail("the random generator's state is all zero");
+    if (s.hasSpare && !std::isfinite(s.spareNormal)) fail("the random generator's kept normal draw is not finite");
   }
   void operator()(bool& b) {
     unsigned char c = 0;
@@ -162,6 +168,7 @@ class Reader {
  private:
   void raw(void* p, std::size_t n) {
     if (n > remaining()) fail("ends early");
+    if (n == 0) return;  // an empty matrix: no bytes, and its data() may be null (memcpy's is UB)
     std::memcpy(p, data_ + pos_, n);
     pos_ += n;
   }

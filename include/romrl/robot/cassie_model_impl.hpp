@@ -120,12 +120,18 @@ inline int requireInUrdf(const std::string& urdfPath, const char* kind, int idx,
 }
 }  // namespace detail
 
+// Simbody checks the system as it is built and throws its own exceptions; a description
+// it refuses is a UrdfError like any other.
 template <class V>
 CassieModel<V>::CassieModel(const std::string& urdfPath, KinematicsSource kinematics) : kinematics_(kinematics) {
-  auto sys = buildSystem(urdfPath);
-  sys_ = sys;
-  locateBodies(*sys, urdfPath);
-  setJointParameters(*sys, urdfPath);
+  try {
+    auto sys = buildSystem(urdfPath);
+    sys_ = sys;
+    locateBodies(*sys, urdfPath);
+    setJointParameters(*sys, urdfPath);
+  } catch (const SimTK::Exception::Base& e) {
+    throw UrdfError(urdfPath, "", std::string("Simbody rejects the model: ") + e.getMessage());
+  }
 }
 
 // The Simbody system of the URDF (spring joints welded for the fixed-spring variant) and

@@ -1,9 +1,8 @@
 #pragma once
-// Reading and writing θ as CSV: numbers separated by commas, whitespace or newlines
+// Reading and writing θ as CSV: finite numbers separated by commas, whitespace or newlines
 // (the reference writes one value per line). Errors are returned, never thrown.
 #include <Eigen/Core>
 
-#include <cerrno>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -42,12 +41,19 @@ inline ThetaFile readThetaCsv(const std::string& path, const std::vector<int>& e
     std::istringstream tokens(line);
     std::string tok;
     while (tokens >> tok) {
-      errno = 0;
       char* end = nullptr;
       const double d = std::strtod(tok.c_str(), &end);
-      if (end == tok.c_str() || *end != '\0' || errno == ERANGE) {
+      if (end == tok.c_str() || *end != '\0') {
         out.status = ThetaFileStatus::Malformed;
         out.message = path + ":" + std::to_string(lineNo) + ": not a number: '" + tok + "'";
+        return out;
+      }
+      // "nan", "inf" and numbers beyond the double range (ERANGE, ±HUGE_VAL) are no θ; a
+      // number below it (ERANGE, a subnormal or 0) reads as strtod rounds it, so every
+      // double writeThetaCsv writes reads back.
+      if (!std::isfinite(d)) {
+        out.status = ThetaFileStatus::Malformed;
+        out.message = path + ":" + std::to_string(lineNo) + ": not a finite number: '" + tok + "'";
         return out;
       }
       v.push_back(d);

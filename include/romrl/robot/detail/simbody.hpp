@@ -80,6 +80,22 @@
     static size_type max_size() { return std::numeric_limits<int>::max(); }                             \
   };
 
+// Clang (the fuzz build, tests/fuzz) reads two simmath headers romrl never uses, and that
+// it cannot take here, skipped (their include guards defined; everything else of Simbody
+// is read as usual):
+//  - MultibodyGraphMaker.h: inline members over std::vectors of its own incomplete types,
+//    which clang instantiates, and rejects, under C++20's constexpr std::vector;
+//  - LinearAlgebra.h: its class SimTK::Eigen makes `Eigen::` ambiguous in romrl's
+//    functions that say `using namespace SimTK;` (GCC does not diagnose it).
+// With clang, a program gets neither header's classes (SimTK::FactorLU & co.) through romrl.
+#if defined(__clang__)
+#ifndef SimTK_SIMMATH_MULTIBODY_GRAPH_MAKER_H_
+#define SimTK_SIMMATH_MULTIBODY_GRAPH_MAKER_H_
+#endif
+#ifndef SimTK_LINEAR_ALGEBRA_H_
+#define SimTK_LINEAR_ALGEBRA_H_
+#endif
+#endif
 #include <Simbody.h>
 #pragma pop_macro("NDEBUG")
 #include <cassert>

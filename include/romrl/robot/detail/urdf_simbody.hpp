@@ -12,16 +12,19 @@
 #include <console_bridge/console.h>
 #include <urdf_parser/urdf_parser.h>
 
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <map>
 #include <mutex>
-#include <regex>
 #include <set>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "romrl/robot/detail/urdf_prescan.hpp"
 #include "romrl/robot/urdf_error.hpp"
 
 namespace romrl::detail {
@@ -84,41 +87,17 @@ inline std::mutex& parseMutex() {
   return m;
 }
 
-// The element ("link [x]" / "joint [y]") that encloses position pos of the text.
-inline std::string enclosingElement(const std::string& text, std::size_t pos) {
-  static const std::regex open(R"(<(link|joint)\s+[^>]*name\s*=\s*"([^"]*)\")");
-  std::string best;
-  for (auto it = std::sregex_iterator(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(pos), open);
-       it != std::sregex_iterator(); ++it)
-    best = (*it)[1].str() + " [" + (*it)[2].str() + "]";
-  return best;
-}
-
-// Every numeric attribute must be a complete number (urdfdom silently accepts "0.0.045").
-inline void checkNumbers(const std::string& file, const std::string& text) {
-  static const std::regex attr(
-      R"(\b(xyz|rpy|value|ixx|ixy|ixz|iyy|iyz|izz|lower|upper|effort|velocity|damping|friction)\s*=\s*"([^"]*)\")");
-  for (auto it = std::sregex_iterator(text.begin(), text.end(), attr); it != std::sregex_iterator(); ++it) {
-    const std::string name = (*it)[1].str(), val = (*it)[2].str();
-    std::istringstream tokens(val);
-    std::string tok;
-    int count = 0;
-    bool ok = true;
-    while (tokens >> tok) {
-      char* end = nullptr;
-      std::strtod(tok.c_str(), &end);
-      if (end == tok.c_str() || *end != '\0') ok = false;
-      ++count;
-    }
-    const int expected = (name == "xyz" || name == "rpy") ? 3 : 1;
-    if (!ok || count != expected) {
-      const auto pos = static_cast<std::size_t>(it->position());
-      const auto line = 1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(pos), '\n');
-      throw UrdfError(file, enclosingElement(text, pos),
-                      "line " + std::to_string(line) + ": attribute " + name + "=\"" + val +
-                          "\" is not " + (expected == 3 ? "three numbers" : "a number"));
-    }
-  }
+// A link's inertia (about its CoM, in the inertial frame) is physical: finite, principal
+// moments not negative and each at most the sum of the other two. Returns the reason if not.
+inline std::string inertiaProblem(const Eigen::Matrix3d& I) {
+  if (!I.allFinite()) return "inertia is not finite";
+  const Eigen::Vector3d m = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(I, Eigen::EigenvaluesOnly).eigenvalues();
+  const double tol = 1e-12 * std::max(m.cwiseAbs().maxCoeff(), 1e-300);
+  char buf[160];
+  std::snprintf(buf, sizeof buf, " (principal moments %g, %g, %g)", m[0], m[1], m[2]);
+  if (m.minCoeff() < -tol) return std::string("inertia is not positive semidefinite") + buf;
+  if (m[0] + m[1] < m[2] - tol) return std::string("inertia violates the triangle inequality") + buf;
+  return "";
 }
 
 inline SimTK::Transform toTransform(const urdf::Pose& p) {
@@ -138,6 +117,10 @@ inline UrdfTree buildUrdfTree(const std::string& file, const std::set<std::strin
   std::stringstream buf;
   buf << in.rdbuf();
   const std::string text = buf.str();
+  if (text.size() > kMaxUrdfBytes)
+    throw UrdfError(file, "", std::to_string(text.size()) + " bytes: larger than any robot description (" +
+                                  std::to_string(kMaxUrdfBytes) + " at most)");
+  checkStructure(file, text);
   checkNumbers(file, text);
 
   urdf::ModelInterfaceSharedPtr model;
@@ -157,13 +140,22 @@ inline UrdfTree buildUrdfTree(const std::string& file, const std::set<std::strin
   if (!errors.empty() || !model) {
     std::string msg = errors.empty() ? std::string("urdfdom could not parse the model") : errors.front();
     for (std::size_t i = 1; i < errors.size(); ++i) msg += "; " + errors[i];
-    // urdfdom's messages name the element in brackets ("joint [x]", "Link [y]").
-    static const std::regex named(R"((joint|Joint|link|Link|Inertial)[^\[]*\[([^\]]*)\])");
-    std::smatch m;
-    std::string element;
-    if (std::regex_search(msg, m, named)) element = m[1].str() + " [" + m[2].str() + "]";
-    throw UrdfError(file, element, msg);
+    throw UrdfError(file, elementNamedIn(msg), msg);
   }
+  // urdfdom's links hold their children by shared pointers: unlinked when this returns, so
+  // nothing of the model outlives the call whatever its graph (checkStructure keeps loops
+  // from urdfdom; this is the second guard).
+  struct ReleaseLinks {
+    const urdf::ModelInterfaceSharedPtr& model;
+    ~ReleaseLinks() {
+      for (auto& [name, link] : model->links_)
+        if (link) {
+          link->child_links.clear();
+          link->child_joints.clear();
+          link->parent_joint.reset();
+        }
+    }
+  } releaseLinks{model};
   // urdfdom keeps the last parent when a link is the child of two joints (a kinematic
   // loop through a second parent) without a word.
   for (const auto& [name, j] : model->joints_) {
@@ -216,9 +208,12 @@ inline UrdfTree buildUrdfTree(const std::string& file, const std::set<std::strin
     if (link->inertial) {
       const auto& in = *link->inertial;
       if (!(in.mass >= 0.0)) throw UrdfError(file, "link [" + link->name + "]", "negative mass");
+      if (!std::isfinite(in.mass)) throw UrdfError(file, "link [" + link->name + "]", "mass is not finite");
       const SimTK::Transform X_LI = toTransform(in.origin);
       Eigen::Matrix3d I_I;
       I_I << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
+      if (const std::string why = inertiaProblem(I_I); !why.empty())
+        throw UrdfError(file, "link [" + link->name + "]", why);
       const SimTK::Rotation R_BI = X_BL.R() * X_LI.R();
       // SimTK::Mat33 stores its 9 elements column-major, as Eigen does.
       const Eigen::Matrix3d R = Eigen::Map<const Eigen::Matrix3d>(reinterpret_cast<const double*>(&R_BI));
@@ -247,51 +242,65 @@ inline UrdfTree buildUrdfTree(const std::string& file, const std::set<std::strin
       stack.push_back({child, j, mobod, X_PJ});
     }
   }
+  if (tree.links.size() != model->links_.size())
+    for (const auto& [name, link] : model->links_)
+      if (tree.linkIndex(name) < 0)
+        throw UrdfError(file, "link [" + name + "]", "not connected to the root link [" + root->name + "]");
   // Pass 2: create the mobilized bodies; plan order is topological (parents first).
+  // Simbody checks what it is given and throws its own exceptions: they become UrdfErrors
+  // naming the body's link.
   tree.mobods.reserve(plan.size());
   for (std::size_t b = 0; b < plan.size(); ++b) {
     const auto& bp = plan[b];
-    if (!(bp.mass > 0.0)) throw UrdfError(file, "link [" + bp.link + "]", "a moving body without mass");
+    const std::string element = "link [" + bp.link + "]";
+    if (!(bp.mass > 0.0)) throw UrdfError(file, element, "a moving body without mass");
     const Eigen::Vector3d c = bp.mc / bp.mass;
     const Eigen::Matrix3d Icom = bp.I - bp.mass * (c.squaredNorm() * Eigen::Matrix3d::Identity() - c * c.transpose());
+    if (!std::isfinite(bp.mass) || !c.allFinite() || !bp.I.allFinite() || !Icom.allFinite())
+      throw UrdfError(file, element, "the body's mass properties overflow");
     const SimTK::Vec3 com(c.x(), c.y(), c.z());
-    const SimTK::Inertia Io(SimTK::Vec3(bp.I(0, 0), bp.I(1, 1), bp.I(2, 2)),
-                            SimTK::Vec3(bp.I(0, 1), bp.I(0, 2), bp.I(1, 2)));
-    const SimTK::Body::Rigid body(SimTK::MassProperties(bp.mass, com, Io));
-    tree.mass.push_back(bp.mass);
-    tree.com.push_back(com);
-    tree.inertiaAboutCom.push_back(Icom);
-    if (bp.parent < 0) {
-      tree.mobods.push_back(SimTK::MobilizedBody::Free(matter.Ground(), SimTK::Transform(), body, SimTK::Transform()));
-      tree.parent.push_back(-1);
-      tree.joint.push_back(-1);
-      tree.axis.push_back(SimTK::Vec3(0));
-      continue;
-    }
-    const auto& j = *bp.joint;
-    const SimTK::UnitVec3 axis(SimTK::Vec3(j.axis.x, j.axis.y, j.axis.z));
-    const SimTK::Rotation R_JM(axis, SimTK::ZAxis);  // Pin turns about M's z
-    tree.mobods.push_back(SimTK::MobilizedBody::Pin(tree.mobods[static_cast<std::size_t>(bp.parent)],
-                                                    SimTK::Transform(bp.X_PJ.R() * R_JM, bp.X_PJ.p()), body,
-                                                    SimTK::Transform(R_JM, SimTK::Vec3(0))));
-    tree.parent.push_back(bp.parent);
-    UrdfJoint info;
-    info.name = j.name;
-    info.mobod = static_cast<int>(b);
-    if (j.limits) {
-      info.effort = j.limits->effort;
-      if (j.type == urdf::Joint::REVOLUTE) {
-        info.lower = j.limits->lower;
-        info.upper = j.limits->upper;
-        info.hasLimits = true;
-        if (!(info.lower <= info.upper))
-          throw UrdfError(file, "joint [" + j.name + "]", "lower limit above upper limit");
+    try {
+      const SimTK::Inertia Io(SimTK::Vec3(bp.I(0, 0), bp.I(1, 1), bp.I(2, 2)),
+                              SimTK::Vec3(bp.I(0, 1), bp.I(0, 2), bp.I(1, 2)));
+      const SimTK::Body::Rigid body(SimTK::MassProperties(bp.mass, com, Io));
+      tree.mass.push_back(bp.mass);
+      tree.com.push_back(com);
+      tree.inertiaAboutCom.push_back(Icom);
+      if (bp.parent < 0) {
+        tree.mobods.push_back(SimTK::MobilizedBody::Free(matter.Ground(), SimTK::Transform(), body, SimTK::Transform()));
+        tree.parent.push_back(-1);
+        tree.joint.push_back(-1);
+        tree.axis.push_back(SimTK::Vec3(0));
+        continue;
       }
+      const auto& j = *bp.joint;
+      const SimTK::UnitVec3 axis(SimTK::Vec3(j.axis.x, j.axis.y, j.axis.z));
+      const SimTK::Rotation R_JM(axis, SimTK::ZAxis);  // Pin turns about M's z
+      tree.mobods.push_back(SimTK::MobilizedBody::Pin(tree.mobods[static_cast<std::size_t>(bp.parent)],
+                                                      SimTK::Transform(bp.X_PJ.R() * R_JM, bp.X_PJ.p()), body,
+                                                      SimTK::Transform(R_JM, SimTK::Vec3(0))));
+      tree.parent.push_back(bp.parent);
+      UrdfJoint info;
+      info.name = j.name;
+      info.mobod = static_cast<int>(b);
+      if (j.limits) {
+        info.effort = j.limits->effort;
+        if (j.type == urdf::Joint::REVOLUTE) {
+          info.lower = j.limits->lower;
+          info.upper = j.limits->upper;
+          info.hasLimits = true;
+          if (!(info.lower <= info.upper))
+            throw UrdfError(file, "joint [" + j.name + "]", "lower limit above upper limit");
+        }
+      }
+      if (j.dynamics) info.damping = j.dynamics->damping;
+      if (!(info.damping >= 0.0)) throw UrdfError(file, "joint [" + j.name + "]", "negative damping");
+      tree.joint.push_back(static_cast<int>(tree.joints.size()));
+      tree.joints.push_back(info);
+      tree.axis.push_back(SimTK::Vec3(axis));
+    } catch (const SimTK::Exception::Base& e) {
+      throw UrdfError(file, element, std::string("Simbody rejects the body: ") + e.getMessage());
     }
-    if (j.dynamics) info.damping = j.dynamics->damping;
-    tree.joint.push_back(static_cast<int>(tree.joints.size()));
-    tree.joints.push_back(info);
-    tree.axis.push_back(SimTK::Vec3(axis));
   }
   return tree;
 }
