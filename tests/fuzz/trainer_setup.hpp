@@ -1,0 +1,106 @@
+#pragma once
+// The trainer the checkpoint fuzz target resumes (and tools/make_seeds writes the seed
+// run of): CMA-ES over 3 parameters, population 4, the paper's task grid, validation on
+// two fixed tasks every other generation. The environment and the policy are the least
+// that satisfies romrl::Environment and romrl::ParametricPolicy: resume() never runs a
+// rollout, and the seed run's rollouts come from a formula (SerialEvaluator).
+#include <Eigen/Core>
+
+#include <cmath>
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "romrl/env/environment.hpp"
+#include "romrl/learn/curriculum.hpp"
+#include "romrl/learn/rollout_evaluator.hpp"
+#include "romrl/learn/trainer.hpp"
+#include "romrl/optim/cmaes.hpp"
+#include "romrl/planner/types.hpp"
+
+namespace romrl::fuzz {
+
+struct NullEnv {
+  using Task = PlannerTask;
+  using Observation = Eigen::VectorXd;
+  using Action = Eigen::VectorXd;
+  const Observation& reset(const Task& t) {
+    task_ = t;
+    return obs_;
+  }
+  StepResult step(const Action&) { return {0.0, false, true, true}; }
+  const Observation& observation() const { return obs_; }
+  const Task& task() const { return task_; }
+  bool done() const { return true; }
+  double time() const { return 0.0; }
+
+ private:
+  Task task_{};
+  Observation obs_ = Eigen::VectorXd::Zero(1);
+};
+
+struct NullPolicy {
+  const Eigen::VectorXd& act(const Eigen::VectorXd&, const PlannerTask&) { return action_; }
+  void reset() {}
+  int parameterCount() const { return static_cast<int>(theta_.size()); }
+  void setParameters(const Eigen::VectorXd& t) { theta_ = t; }
+  const Eigen::VectorXd& parameters() const { return theta_; }
+
+ private:
+  Eigen::VectorXd theta_ = Eigen::VectorXd::Zero(3), action_ = Eigen::VectorXd::Zero(1);
+};
+
+static_assert(Environment<NullEnv>);
+static_assert(ParametricPolicy<NullPolicy, NullEnv>);
+
+using FuzzTrainer = learn::Trainer<optim::CmaEs<>, NullEnv, NullPolicy>;
+inline constexpr int kTrainerDimension = 3;
+
+inline FuzzTrainer makeTrainer(const std::string& dir, long generations) {
+  optim::CmaEsOptions eo;
+  eo.populationSize = 4;
+  eo.seed = 3;
+  eo.termination = optim::TerminationOptions::none();
+  optim::CmaEs<> es(Eigen::VectorXd::Constant(kTrainerDimension, 0.5), 0.1, eo,
+                    optim::Box<>::uniform(kTrainerDimension, -2.0, 2.0));
+  learn::TrainerSettings ts;
+  ts.outDir = dir;
+  ts.generations = generations;
+  ts.seed = 5;
+  ts.validationEvery = 2;
+  ts.validationTasks.resize(2);
+  ts.validationTasks[0].strideLength = 0.1;
+  ts.validationTasks[1].strideLength = 0.2;
+  ts.validationTasks[1].turningRate = 0.45;
+  return FuzzTrainer(std::move(es), learn::Curriculum(learn::TaskGrid{}, {}), ts);
+}
+
+// Rollouts by formula, one after another: the return falls off with the distance of θ from
+// a point that depends on the task; a task succeeds when the return is high enough.
+struct SerialEvaluator {
+  int workers() const { return 1; }
+  template <class Progress>
+  void evaluate(const Eigen::MatrixXd& thetas, const std::vector<PlannerTask>& tasks,
+                std::vector<learn::RolloutResult>& out, Progress&& progress) {
+    out.assign(static_cast<std::size_t>(thetas.cols()) * tasks.size(), learn::RolloutResult{});
+    std::size_t j = 0;
+    for (Eigen::Index k = 0; k < thetas.cols(); ++k)
+      for (const PlannerTask& t : tasks) {
+        Eigen::VectorXd target = Eigen::VectorXd::Constant(thetas.rows(), t.strideLength);
+        target[0] += t.turningRate;
+        learn::RolloutResult& r = out[j++];
+        r.ret = 10.0 - (thetas.col(k) - target).squaredNorm();
+        r.outcome = r.ret > 9.5 ? static_cast<int>(learn::EpisodeOutcome::Success) : 1;
+        r.steps = 10;
+        r.simulated = 1.0;
+        progress(j, out.size());
+      }
+  }
+  void evaluate(const Eigen::MatrixXd& thetas, const std::vector<PlannerTask>& tasks,
+                std::vector<learn::RolloutResult>& out) {
+    evaluate(thetas, tasks, out, [](std::size_t, std::size_t) {});
+  }
+};
+static_assert(learn::RolloutEvaluator<SerialEvaluator>);
+
+}  // namespace romrl::fuzz
