@@ -21,7 +21,7 @@ set(train_NUMERIC
   "--validate-every|int" "--replay-generation|int"
   "--validation-tasks|0.1,0,nan|0.1,inf,0|1e308,0,0|0.1,0,0.9"
   "--replay-task|0.1,nan,0|-inf,0,0|0,1e308,0|0.1,0")
-set(train_OTHER --help --out --resume --config --paper --rom --sigma-normalized --theta0 --quiet --no-compare
+set(train_OTHER --help --out --resume --config --paper --rom --sigma-normalized --theta0 --quiet --no-compare --check
   --replay --warmup-study)
 
 set(evaluate_ARGS --theta @THETA@ --out out)

@@ -197,6 +197,13 @@ bool Trainer<O, Env, Pol>::loadCheckpoint(const std::string& path, std::string& 
     optim::checkpoint::Reader r(payload.data(), payload.size(), path);
     serializeState(r, h.formatVersion);
     if (r.remaining() != 0) r.fail("unread bytes at the end");
+    // Counts a run can reach (found by fuzzing: negative ones, or ones that overflow later).
+    constexpr long kMaxCount = 1L << 40;
+    if (generation_ < 0 || generation_ > kMaxCount || rollouts_ < 0 || rollouts_ > kMaxCount ||
+        !(elapsed_ >= 0.0) || generationsBytes_ > (1ULL << 50) || rolloutsBytes_ > (1ULL << 50) ||
+        validationBytes_ > (1ULL << 50))
+      r.fail("a count out of range (generation " + std::to_string(generation_) + ", rollouts " +
+             std::to_string(rollouts_) + ")");
     if (h.dimension != static_cast<std::uint64_t>(opt_.dimension()))
       throw std::runtime_error("it is of a " + std::to_string(h.dimension) + "-parameter run, this one has " +
                                std::to_string(opt_.dimension()));
