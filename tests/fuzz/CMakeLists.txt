@@ -43,6 +43,8 @@ romrl_add_fuzz_target(cells_csv LIBS romrl::sim)
 romrl_add_fuzz_target(cmaes_checkpoint)
 romrl_add_fuzz_target(trainer_checkpoint)
 romrl_add_fuzz_target(urdf LIBS romrl::sim)
+find_package(nlohmann_json 3.11 CONFIG REQUIRED)
+romrl_add_fuzz_target(train_config LIBS nlohmann_json::nlohmann_json)
 
 # Writes the seed inputs of the checkpoint targets (real files of a short run); not built
 # by default: cmake --build <dir> --target fuzz_make_seeds, then run it with the corpus root.
