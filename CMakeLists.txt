@@ -74,6 +74,23 @@ else()
   message(STATUS "romrl: MPI (C++) not found: romrl::mpi and its tests are not built (Debian: libopenmpi-dev openmpi-bin)")
 endif()
 
+# romrl::mujoco: adds MujocoSimulator (romrl/sim/mujoco.hpp), the Cassie in MuJoCo; optional,
+# built when MuJoCo is found (cmake/romrlMujoco.cmake). Its users get ROMRL_HAVE_MUJOCO, which
+# adds `mujoco` to SimulatorKind's runnable simulators (walk/evaluate --simulator mujoco).
+include(romrlMujoco)
+if(romrl_mujoco_FOUND)
+  set(ROMRL_HAS_MUJOCO ON)
+  add_library(romrl_mujoco INTERFACE)
+  add_library(romrl::mujoco ALIAS romrl_mujoco)
+  set_target_properties(romrl_mujoco PROPERTIES EXPORT_NAME mujoco)
+  target_link_libraries(romrl_mujoco INTERFACE romrl_sim mujoco::mujoco)
+  target_compile_definitions(romrl_mujoco INTERFACE ROMRL_HAVE_MUJOCO)
+  install(TARGETS romrl_mujoco EXPORT romrlTargets)
+else()
+  set(ROMRL_HAS_MUJOCO OFF)
+  message(STATUS "romrl: MuJoCo not found: romrl::mujoco and its tests are not built (Debian: libmujoco-dev)")
+endif()
+
 # Warnings apply to what this project builds, never to consumers of the targets.
 add_library(romrl_warnings INTERFACE)
 target_compile_options(romrl_warnings INTERFACE -Wall -Wextra -Wpedantic)
@@ -105,6 +122,7 @@ install(FILES "${CMAKE_CURRENT_BINARY_DIR}/romrlConfig.cmake"
               "${CMAKE_CURRENT_BINARY_DIR}/romrlConfigVersion.cmake"
               cmake/romrlDependencies.cmake
               cmake/romrlInstances.cmake
+              cmake/romrlMujoco.cmake
         DESTINATION ${ROMRL_CMAKE_DIR})
 
 # --- tests, examples, benchmarks ---------------------------------------------
