@@ -44,6 +44,11 @@ struct WalkSettings {
   PlannerWeights weights;
   SolverSettings solver;
   double nativeAccuracy = 1.0e-3;  // RungeKuttaMerson accuracy of the simbody simulators
+#ifdef ROMRL_HAVE_MUJOCO
+  // The mujoco simulator's physics (walk_lab --mujoco); the ground and the control period
+  // come from the walk, as for the other simulators.
+  MujocoOptions mujoco = mujocoOptionsFor(SimulatorOptions{});
+#endif
   static WalkSettings defaults() {
     const PlannerOptions po = walkingPlannerOptions();
     WalkSettings s;
@@ -143,7 +148,7 @@ inline void printWalkReport(const WalkResult& r, double settleTime, bool quiet) 
     std::printf("time: %.3f s, nothing simulated\n", st.total);
 }
 
-// The walk on simulator Sim (romrl::Simulator or SimbodyNativeSimulator) with its options.
+// The walk on simulator Sim (romrl::Simulator, SimbodyNativeSimulator or MujocoSimulator) with its options.
 template <class Sim, class Tracer>
 int walkOn(const char* program, const WalkArgs& a, const WalkSettings& s, const Cassie& model,
            const CassieFixedSpring& qpModel, const Eigen::VectorXd& theta, typename Sim::Options simOptions,
@@ -213,6 +218,14 @@ int runWalk(const char* program, WalkArgs& a, const WalkSettings& s, const Cassi
               "theta %s\n",
               a.task.strideLength, a.task.turningRate, a.task.groundIncline, a.task.yawOffset, a.task.comHeight,
               a.walk.duration, a.theta.path.empty() ? "LIP (theta0)" : a.theta.path.c_str());
+#ifdef ROMRL_HAVE_MUJOCO
+  if (a.simulator == SimulatorKind::Mujoco) {
+    MujocoOptions o = s.mujoco;
+    o.incline = a.walk.sim.incline;
+    o.controlPeriod = a.walk.sim.controlPeriod;
+    return walkOn<MujocoSimulator<Springed>>(program, a, s, model, qpModel, theta, o, tracer);
+  }
+#endif
   return withSimulator(a.simulator, a.walk.sim, s.nativeAccuracy, [&]<class Sim>(std::type_identity<Sim>, const auto& o) {
     return walkOn<Sim>(program, a, s, model, qpModel, theta, o, tracer);
   });

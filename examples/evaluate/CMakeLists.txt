@@ -4,3 +4,6 @@ target_include_directories(evaluate PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)  # c
 if(ROMRL_BUILD_TESTS)
   include(${PROJECT_SOURCE_DIR}/tests/eval/cli_tests.cmake)
 endif()
+if(TARGET romrl_mujoco)
+  target_link_libraries(evaluate PRIVATE romrl::mujoco)  # --simulator mujoco
+endif()

@@ -4,3 +4,6 @@ target_include_directories(walk PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)  # commo
 if(ROMRL_BUILD_TESTS)
   include(${PROJECT_SOURCE_DIR}/tests/env/walk_cli_tests.cmake)
 endif()
+if(TARGET romrl_mujoco)
+  target_link_libraries(walk PRIVATE romrl::mujoco)  # --simulator mujoco
+endif()

@@ -39,7 +39,8 @@ set(walk_lab_NUMERIC ${walk_NUMERIC}
   "--set|norange|wsoft=nan|depth=inf|plan_pos=-inf|wforce=1e308|plan_maxeval=1.5|plan_maxeval=1e308|unload=2|apex="
   "--gain|norange|rom=1,2,3,4,5,6,7,8,nan|rom=1,2,3,4,5,6,7,8,inf|rom=1,2,3,4,5,6,7,8,-1|rom=1,2,3,4,5,6,7,8,1e308"
   "--trace" "--sim-step" "--spring-implicitness" "--native-accuracy" "--contact-stiffness" "--contact-damping"
-  "--friction-transition")
+  "--friction-transition"
+  "--mujoco|norange|step=nan|rod_tc=inf|contact_d0=-1|iterations=1e308|cone=1.5|radius=|bogus=1")
 set(walk_lab_OTHER ${walk_OTHER} --planner-state-from-sim --trace-plan --trace-feet --trace-qp --sim-integrator
   --sim-urdf --kinematics)
 

@@ -6,7 +6,7 @@ if(TARGET walk)
       "missing_theta|--theta|${_d}/no_such_file.csv|cannot open"
       "text_theta|--theta|${_d}/theta_text.csv|not a number"
       "short_theta|--theta|${_d}/theta_89.csv|89 numbers"
-      "bad_simulator|--simulator|mujoco|simulator"
+      "bad_simulator|--simulator|gazebo|simulator"
       "bad_height|--height|2|height"
       "steep|--incline|0.75|incline"
       "tuning_is_walk_lab|--set|wsoft=1|not expected"

@@ -6,6 +6,10 @@ if(NOT TARGET romrl_mujoco)
 endif()
 romrl_add_test(test_mujoco SOURCES mujoco_test.cpp LIBS romrl::sim romrl::mujoco LABELS mujoco sim TIMEOUT 300)
 
+# The closed loop (controller, planner, walking loop) on MuJoCo beside the project's: its
+# own executable, the heavy translation unit.
+romrl_add_test(test_mujoco_walk SOURCES mujoco_walk_test.cpp LIBS romrl::sim romrl::mujoco LABELS mujoco walk TIMEOUT 600)
+
 # The installed package's mujoco component: find_package(romrl COMPONENTS mujoco) and
 # romrl::mujoco in an outside project, built against the moved install tree.
 add_test(NAME install_consumer_mujoco

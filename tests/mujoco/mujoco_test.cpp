@@ -237,12 +237,12 @@ TEST_CASE("MuJoCo Cassie: one 1 ms tick in the air against the project's RK4 ref
   MujocoSimulator<> sim(m, inTheAir());
   REQUIRE(sim.setState(q, v) == Outcome::Running);
   REQUIRE(sim.stepTo(1e-3, hold) == Outcome::Running);
-  CHECK(sim.steps() == 1);
+  CHECK(sim.steps() == 2);  // two 0.5 ms MuJoCo steps per tick
   CHECK(sim.time() == Approx(1e-3));
   const double eMj = (sim.v() - ref.v()).cwiseAbs().maxCoeff();
   const double eProject = (project.v() - ref.v()).cwiseAbs().maxCoeff();
   INFO("max |v - v_ref|: MuJoCo " << eMj << " rad/s, project " << eProject << " rad/s");
-  // Both are first-order 1 ms steps; MuJoCo's soft rods add their own share.
+  // Both are first-order steps (MuJoCo's two of 0.5 ms); MuJoCo's soft rods add their own share.
   CHECK(eMj < 0.5);
   CHECK((sim.q() - ref.q()).cwiseAbs().maxCoeff() < 1e-3);
 }

@@ -4,3 +4,6 @@ target_include_directories(walk_lab PRIVATE ${PROJECT_SOURCE_DIR}/examples)  # c
 if(ROMRL_BUILD_TESTS)
   include(${PROJECT_SOURCE_DIR}/tests/env/walk_lab_cli_tests.cmake)
 endif()
+if(TARGET romrl_mujoco)
+  target_link_libraries(walk_lab PRIVATE romrl::mujoco)  # --simulator mujoco, --mujoco KEY=VALUE
+endif()

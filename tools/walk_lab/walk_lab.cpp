@@ -7,7 +7,7 @@
 //            [--trace S] [--trace-plan] [--trace-feet] [--trace-qp]
 //            [--sim-step S] [--sim-integrator euler|rk4] [--spring-implicitness θ] [--native-accuracy A]
 //            [--contact-stiffness K] [--contact-damping B] [--friction-transition V] [--sim-urdf FILE]
-//            [--kinematics recursive|simbody]
+//            [--kinematics recursive|simbody] [--mujoco KEY=VALUE]...
 //
 // e.g. the project's simulator with fourth-order Runge-Kutta at 50 µs against its default:
 //   walk_lab --stride 0.1 --height 0.8 --duration 4 --sim-integrator rk4 --sim-step 5e-5
@@ -169,6 +169,56 @@ struct Tracer {
   }
 };
 
+constexpr const char* kMujocoKeys =
+    "KEY=VALUE, repeatable (with --simulator mujoco; docs/sim.md, \"MuJoCo\"): step (s, a divisor of 1 ms), "
+    "integrator (0 Euler, 1 implicit, 2 RK4), cone (0 pyramidal, 1 elliptic), iterations, radius (toe spheres, m), "
+    "friction (mu, < 0: 0.8 flat / 1.5 inclined), contact_tc, contact_dr (contact solref), contact_d0, contact_d1, "
+    "contact_width (solimp), rod_tc, rod_dr, rod_d0, rod_d1 (the rods' equality), limit_tc, limit_dr (joint limits), "
+    "refsafe (0/1), rod_tol (m)";
+
+#ifdef ROMRL_HAVE_MUJOCO
+// --mujoco KEY=VALUE (keys in kMujocoKeys).
+void setMujoco(MujocoOptions& o, const std::string& spec) {
+  const auto eq = spec.find('=');
+  if (eq == std::string::npos) throw CLI::ValidationError("--mujoco", "needs KEY=VALUE, got '" + spec + "'");
+  const std::string key = spec.substr(0, eq);
+  std::vector<double> parsed;
+  if (!examples::parseNumberList(spec.substr(eq + 1), parsed) || parsed.size() != 1 || !std::isfinite(parsed[0]))
+    throw CLI::ValidationError("--mujoco", key + ": '" + spec.substr(eq + 1) + "' is not a finite number");
+  const double x = parsed[0];
+  auto in = [&](double lo, double hi) {
+    if (!(x >= lo && x <= hi))
+      throw CLI::ValidationError("--mujoco", key + " must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    return x;
+  };
+  auto choice = [&](int n) {
+    if (x != std::round(x) || x < 0 || x >= n)
+      throw CLI::ValidationError("--mujoco", key + " must be an integer in [0, " + std::to_string(n - 1) + "]");
+    return static_cast<int>(x);
+  };
+  if (key == "step") o.timeStep = in(1e-6, 1e-3);
+  else if (key == "integrator") o.integrator = static_cast<MujocoIntegrator>(choice(3));
+  else if (key == "cone") o.cone = choice(2) == 1 ? MujocoCone::Elliptic : MujocoCone::Pyramidal;
+  else if (key == "iterations") o.iterations = static_cast<int>(in(1, 10000));
+  else if (key == "radius") o.contactRadius = in(1e-4, 0.1);
+  else if (key == "friction") o.friction = in(-1, 10);
+  else if (key == "contact_tc") o.solrefContact[0] = in(1e-5, 1);
+  else if (key == "contact_dr") o.solrefContact[1] = in(0.01, 100);
+  else if (key == "contact_d0") o.solimpContact[0] = in(1e-4, 0.9999);
+  else if (key == "contact_d1") o.solimpContact[1] = in(1e-4, 0.9999);
+  else if (key == "contact_width") o.solimpContact[2] = in(0, 1);
+  else if (key == "rod_tc") o.solrefRod[0] = in(1e-5, 1);
+  else if (key == "rod_dr") o.solrefRod[1] = in(0.01, 100);
+  else if (key == "rod_d0") o.solimpRod[0] = in(1e-4, 0.9999);
+  else if (key == "rod_d1") o.solimpRod[1] = in(1e-4, 0.9999);
+  else if (key == "limit_tc") o.solrefLimit[0] = in(1e-5, 1);
+  else if (key == "limit_dr") o.solrefLimit[1] = in(0.01, 100);
+  else if (key == "refsafe") o.refsafe = choice(2) == 1;
+  else if (key == "rod_tol") o.rodTolerance = in(1e-9, 1);
+  else throw CLI::ValidationError("--mujoco", "unknown key '" + key + "' (" + kMujocoKeys + ")");
+}
+#endif
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -257,7 +307,19 @@ int main(int argc, char** argv) {
                  "position and velocity stages; same numbers to rounding, slower)")
       ->check(CLI::IsMember({"recursive", "simbody"}))
       ->group(numerics);
+#ifdef ROMRL_HAVE_MUJOCO
+  app.add_option_function<std::string>(
+         "--mujoco", [&](const std::string& v) { setMujoco(s.mujoco, v); }, kMujocoKeys)
+      ->type_name("KEY=VALUE")
+      ->allow_extra_args(false)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
+      ->trigger_on_parse()
+      ->group(numerics);
+#endif
   if (const int rc = parse(app, argc, argv); rc >= 0) return rc;
+#ifdef ROMRL_HAVE_MUJOCO
+  if (const std::string why = s.mujoco.validate(); !why.empty()) return usageError(app, "--mujoco: " + why);
+#endif
   const KinematicsSource source = kinematics == "simbody" ? KinematicsSource::Simbody : KinematicsSource::Recursive;
   a.walk.sim.integrator = integrator == "rk4" ? Integrator::RungeKutta4 : Integrator::LinearlyImplicitEuler;
   if (const std::string why = a.walk.sim.validate(); !why.empty()) return usageError(app, why);  // e.g. --sim-step

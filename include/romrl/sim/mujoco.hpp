@@ -47,19 +47,25 @@ const char* toString(MujocoCone c);
 struct MujocoOptions {
   double incline = 0.0;           // rad, as SimulatorOptions::incline
   double controlPeriod = 1.0e-3;  // s (1 kHz zero-order hold)
-  double timeStep = 1.0e-3;       // s, MuJoCo's timestep; must divide controlPeriod (substeps)
+  // s, MuJoCo's timestep; must divide controlPeriod (substeps). 0.5 ms: two steps per tick,
+  // so the rods can be as stiff as solrefRod below (at 1 ms they stretch past 1 mm in a walk).
+  double timeStep = 5.0e-4;
   MujocoIntegrator integrator = MujocoIntegrator::Euler;  // semi-implicit: damping and armature implicit
   MujocoCone cone = MujocoCone::Elliptic;
   int iterations = 100;           // Newton solver iterations per step
   double tolerance = 1.0e-10;     // Newton solver tolerance
   double contactRadius = 0.005;   // m, the sphere at each toe point
   double friction = -1.0;         // μ; < 0: 0.8 flat, 1.5 inclined (as romrl::Simulator)
-  double solrefContact[2] = {0.005, 1.0};         // (time constant s, damping ratio)
+  // (time constant s, damping ratio): the period of romrl::Simulator's Kelvin–Voigt contact
+  // (k = 1e5 N/m, b = 2e3 N·s/m, a quarter of the robot on each point: ω ≈ 110 rad/s,
+  // ζ ≈ 1.1), τ = 1/(d·ω); MuJoCo's default 0.005 walks the turns 3–5 cm apart (docs/sim.md).
+  double solrefContact[2] = {0.01, 1.0};
   double solimpContact[3] = {0.9, 0.95, 0.001};   // MuJoCo's defaults
-  double solrefRod[2] = {0.002, 1.0};             // the stiffest MuJoCo allows at 1 ms (2·timestep)
+  double solrefRod[2] = {0.001, 1.0};             // the stiffest refsafe allows at 0.5 ms (2·timeStep)
   double solimpRod[3] = {0.99, 0.999, 0.001};
   double solrefLimit[2] = {0.005, 1.0};
   double solimpLimit[3] = {0.9, 0.95, 0.001};
+  bool refsafe = true;            // MuJoCo's guard: every time constant ≥ 2·timeStep (mjDSBL_REFSAFE off)
   bool contactEnabled = true;
   bool jointLimits = true;
   bool jointDamping = true;

@@ -4,30 +4,40 @@
 //   project       romrl::Simulator, the project's 1 ms linearly implicit step (the default)
 //   simbody       SimbodyNativeSimulator with Simbody's own force elements (SimbodyNativeOptions{})
 //   simbody-like  SimbodyNativeSimulator with the project's physics (SimbodyNativeOptions::likeForLike)
+//   mujoco        MujocoSimulator (MujocoOptions{} with the project's incline and control period);
+//                 only where romrl::mujoco is linked (ROMRL_HAVE_MUJOCO): elsewhere the name still
+//                 parses (a cells.csv row stays readable) but simulatorAvailable() is false and
+//                 withSimulator refuses it
 // Code that is generic over a RobotSimulator calls withSimulator, which hands it the
 // simulator type and its options:
 //   withSimulator(kind, simOptions, 1e-3, [&]<class Sim>(std::type_identity<Sim>, const typename Sim::Options& o) {...});
 #include <string_view>
 #include <type_traits>
 
+#include <stdexcept>
+
 #include "romrl/sim/simbody_native.hpp"
 #include "romrl/sim/simulator.hpp"
+#ifdef ROMRL_HAVE_MUJOCO
+#include "romrl/sim/mujoco.hpp"
+#endif
 
 namespace romrl {
 
-enum class SimulatorKind { Project, Simbody, SimbodyLike };
+enum class SimulatorKind { Project, Simbody, SimbodyLike, Mujoco };
 
 constexpr const char* toString(SimulatorKind k) noexcept {
   switch (k) {
     case SimulatorKind::Project: return "project";
     case SimulatorKind::Simbody: return "simbody";
     case SimulatorKind::SimbodyLike: return "simbody-like";
+    case SimulatorKind::Mujoco: return "mujoco";
   }
   return "?";
 }
 
 inline bool parseSimulatorKind(std::string_view s, SimulatorKind& k) noexcept {
-  for (SimulatorKind c : {SimulatorKind::Project, SimulatorKind::Simbody, SimulatorKind::SimbodyLike})
+  for (SimulatorKind c : {SimulatorKind::Project, SimulatorKind::Simbody, SimulatorKind::SimbodyLike, SimulatorKind::Mujoco})
     if (s == toString(c)) {
       k = c;
       return true;
@@ -35,9 +45,39 @@ inline bool parseSimulatorKind(std::string_view s, SimulatorKind& k) noexcept {
   return false;
 }
 
+// Whether this program can run `k` (mujoco: only when built with romrl::mujoco).
+constexpr bool simulatorAvailable([[maybe_unused]] SimulatorKind k) noexcept {
+#ifdef ROMRL_HAVE_MUJOCO
+  return true;
+#else
+  return k != SimulatorKind::Mujoco;
+#endif
+}
+
+#ifdef ROMRL_HAVE_MUJOCO
+// MuJoCo's options for a walk set up with the project's: the ground and the control
+// period (MuJoCo's own physics otherwise, docs/sim.md "MuJoCo").
+inline MujocoOptions mujocoOptionsFor(const SimulatorOptions& project) {
+  MujocoOptions o;
+  o.incline = project.incline;
+  o.controlPeriod = project.controlPeriod;
+  o.gravity = project.gravity;
+  o.saturate = project.saturate;
+  o.jointDamping = project.jointDamping;
+  o.jointLimits = project.jointLimits;
+  o.contactEnabled = project.contactEnabled;
+  o.fallHeight = project.fallHeight;
+  o.stopOnFall = project.stopOnFall;
+  o.maxSpeed = project.maxSpeed;
+  return o;
+}
+#endif
+
 // Calls f(std::type_identity<Sim>{}, options) with the simulator of `kind`: romrl::Simulator
 // with `project`, or SimbodyNativeSimulator with its default options or with the project's
-// physics under `project` (likeForLike), at RungeKuttaMerson accuracy `nativeAccuracy`.
+// physics under `project` (likeForLike), at RungeKuttaMerson accuracy `nativeAccuracy`, or
+// MujocoSimulator (mujocoOptionsFor). Throws std::invalid_argument for a kind this program
+// was built without (check simulatorAvailable first).
 template <class Variant = Springed, class F>
 decltype(auto) withSimulator(SimulatorKind kind, const SimulatorOptions& project, double nativeAccuracy, F&& f) {
   using Native = SimbodyNativeSimulator<Variant>;
@@ -50,6 +90,13 @@ decltype(auto) withSimulator(SimulatorKind kind, const SimulatorOptions& project
   }
   if (kind == SimulatorKind::SimbodyLike)
     return f(std::type_identity<Native>{}, SimbodyNativeOptions::likeForLike(project, nativeAccuracy));
+  if (kind == SimulatorKind::Mujoco) {
+#ifdef ROMRL_HAVE_MUJOCO
+    return f(std::type_identity<MujocoSimulator<Variant>>{}, mujocoOptionsFor(project));
+#else
+    throw std::invalid_argument("simulator mujoco: this program was built without MuJoCo (romrl::mujoco)");
+#endif
+  }
   return f(std::type_identity<Simulator<Variant>>{}, project);
 }
 

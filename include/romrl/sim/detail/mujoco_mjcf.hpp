@@ -144,7 +144,7 @@ MujocoMjcf generateMujocoMjcf(const Model& model, const O& o, const std::string&
     << "<option timestep=\"" << num(o.timeStep) << "\" integrator=\"" << integ[static_cast<int>(o.integrator)]
     << "\" cone=\"" << (o.cone == MujocoCone::Elliptic ? "elliptic" : "pyramidal") << "\" solver=\"Newton\" iterations=\""
     << o.iterations << "\" tolerance=\"" << num(o.tolerance) << "\" gravity=\"0 0 " << (o.gravity ? "-9.81" : "0")
-    << "\"/>\n"
+    << "\">\n<flag refsafe=\"" << (o.refsafe ? "enable" : "disable") << "\"/>\n</option>\n"
     << "<worldbody>\n"
     // The plane through −r·n, so a sphere's distance is its centre's (the point's) height.
     << "<geom name=\"ground\" type=\"plane\" size=\"0 0 1\" pos=\"" << vec(Eigen::Vector3d(-r * n)) << "\" quat=\""
