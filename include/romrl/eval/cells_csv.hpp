@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "romrl/core/file_lock.hpp"
 #include "romrl/eval/periodic.hpp"
 #include "romrl/sim/simulator_kind.hpp"
 
@@ -252,18 +253,17 @@ inline CellsFile readCellsCsv(const std::string& path) {
 }
 
 // Writes a whole cells file (header + rows) atomically: to PATH.tmp, then renamed.
+// Replaces the file durably (files::writeDurably: a synced temporary file renamed over it,
+// then the folder synced), so a power loss leaves either the old file or the new one.
 inline bool writeCellsCsv(const std::string& path, const std::vector<CellResult>& cells) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) return false;
-    out << cellsCsvHeader() << '\n';
-    for (const CellResult& c : cells) out << cellsCsvRow(c);
-    if (!out) return false;
+  std::string text = std::string(cellsCsvHeader()) + '\n';
+  for (const CellResult& c : cells) text += cellsCsvRow(c);
+  try {
+    files::writeDurably(path, text);
+  } catch (const std::exception&) {
+    return false;
   }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  return !ec;
+  return true;
 }
 
 }  // namespace romrl::eval
