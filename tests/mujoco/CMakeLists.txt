@@ -4,7 +4,7 @@ if(NOT TARGET romrl_mujoco)
   message(STATUS "romrl: MuJoCo not found, test_mujoco and install_consumer_mujoco are not built")
   return()
 endif()
-romrl_add_test(test_mujoco SOURCES mujoco_test.cpp LIBS romrl::sim romrl::mujoco LABELS mujoco sim TIMEOUT 300)
+romrl_add_test(test_mujoco SOURCES mujoco_test.cpp LIBS romrl::sim romrl::mujoco romrl_alloc_counter LABELS mujoco sim TIMEOUT 300)
 
 # The closed loop (controller, planner, walking loop) on MuJoCo beside the project's: its
 # own executable, the heavy translation unit.

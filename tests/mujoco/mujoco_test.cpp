@@ -7,6 +7,7 @@
 
 #include "romrl/sim.hpp"
 #include "romrl/sim/mujoco.hpp"
+#include "support/alloc_counter.hpp"
 #include "support/cassie_models.hpp"
 
 using namespace romrl;
@@ -265,6 +266,17 @@ TEST_CASE("MuJoCo Cassie stands 2 s under the stand controller", "[mujoco]") {
     CHECK(f.row(2).sum() == Approx(9.81 * m.totalMass()).epsilon(0.05));
     CHECK(std::abs(sim.q()[m.positionIndex("base_z")] - start.pose.q[m.positionIndex("base_z")]) < 0.03);
   }
+}
+
+TEST_CASE("MuJoCo Cassie: no allocation per control tick", "[mujoco]") {
+  const Cassie& m = springed();
+  MujocoSimulator<> sim(m);
+  StandingStart<> start(m);
+  REQUIRE(start.start(sim) == Outcome::Running);
+  REQUIRE(sim.stepTo(0.05, start.ctrl) == Outcome::Running);  // warm: first contacts made
+  romrl::test::AllocationScope scope;
+  REQUIRE(sim.stepTo(0.25, start.ctrl) == Outcome::Running);
+  CHECK(scope.count() == 0);
 }
 
 TEST_CASE("MuJoCo Cassie: bad input and a throwing controller give defined outcomes", "[mujoco]") {
