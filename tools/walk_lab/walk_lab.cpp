@@ -307,15 +307,22 @@ int main(int argc, char** argv) {
                  "position and velocity stages; same numbers to rounding, slower)")
       ->check(CLI::IsMember({"recursive", "simbody"}))
       ->group(numerics);
-#ifdef ROMRL_HAVE_MUJOCO
+  // Present in every build (one flags table in tests/cli); without MuJoCo it only refuses.
   app.add_option_function<std::string>(
-         "--mujoco", [&](const std::string& v) { setMujoco(s.mujoco, v); }, kMujocoKeys)
+         "--mujoco",
+         [&](const std::string& v) {
+#ifdef ROMRL_HAVE_MUJOCO
+           setMujoco(s.mujoco, v);
+#else
+           throw CLI::ValidationError("--mujoco", "'" + v + "': this walk_lab was built without MuJoCo (romrl::mujoco)");
+#endif
+         },
+         kMujocoKeys)
       ->type_name("KEY=VALUE")
       ->allow_extra_args(false)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
       ->trigger_on_parse()
       ->group(numerics);
-#endif
   if (const int rc = parse(app, argc, argv); rc >= 0) return rc;
 #ifdef ROMRL_HAVE_MUJOCO
   if (const std::string why = s.mujoco.validate(); !why.empty()) return usageError(app, "--mujoco: " + why);
