@@ -4,7 +4,7 @@
 // independent of Simbody and of romrl::Simulator's contact law and integrator, to check a
 // controller in the engine most robotics users run (docs/sim.md, "MuJoCo").
 //
-// The MuJoCo model is generated (MJCF, mujocoMjcf()) from romrl's own Cassie description:
+// The MuJoCo model is generated (MJCF, mjcf()) from romrl's own Cassie description:
 // the URDF tree the CassieModel is built from (same bodies, lumped masses, inertias, joint
 // frames and axes) plus the model's constants:
 //   free base        a free joint on the pelvis
@@ -56,7 +56,7 @@ struct MujocoOptions {
   double tolerance = 1.0e-10;     // Newton solver tolerance
   double contactRadius = 0.005;   // m, the sphere at each toe point
   double friction = -1.0;         // μ; < 0: 0.8 flat, 1.5 inclined (as romrl::Simulator)
-  // (time constant s, damping ratio): the period of romrl::Simulator's Kelvin–Voigt contact
+  // (time constant s, damping ratio): the time constant of romrl::Simulator's Kelvin–Voigt contact
   // (k = 1e5 N/m, b = 2e3 N·s/m, a quarter of the robot on each point: ω ≈ 110 rad/s,
   // ζ ≈ 1.1), τ = 1/(d·ω); MuJoCo's default 0.005 walks the turns 3–5 cm apart (docs/sim.md).
   double solrefContact[2] = {0.01, 1.0};

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <mutex>
 #include <set>
 #include <stdexcept>
 
@@ -49,7 +50,7 @@ struct MujocoSystem {
   int rod[2] = {-1, -1};       // tendon ids
   int toeGeom[4] = {-1, -1, -1, -1};
   int pelvis = -1, toe[2] = {-1, -1};
-  std::vector<std::pair<int, SimTK::Vec3>> checkPoints;  // non-foot link origins: body id, offset
+  std::vector<int> checkBodies;  // non-foot bodies whose origins must stay above the ground
   int badAccWarnings = 0;
   Eigen::MatrixXd Mmj, T;      // nv × nv
   Eigen::VectorXd h;
@@ -60,8 +61,12 @@ struct MujocoSystem {
   }
 };
 
-// Compiles MJCF text through MuJoCo's virtual file system (no file on disk).
+// Compiles MJCF text through MuJoCo's virtual file system (no file on disk). MuJoCo's XML
+// compiler keeps global state (the last model, for mj_saveLastXML): one compile at a time,
+// as the environments of a threaded evaluation build their simulators concurrently.
 inline mjModel* compileMjcf(const std::string& xml) {
+  static std::mutex mutex;
+  const std::lock_guard<std::mutex> lock(mutex);
   auto vfs = std::make_unique<mjVFS>();  // ~2 MB of fixed arrays: on the heap
   mj_defaultVFS(vfs.get());
   const char* name = "romrl_cassie.xml";
@@ -110,7 +115,7 @@ MujocoSimulator<V>::MujocoSimulator(const Model& model, const MujocoOptions& opt
                           "knee_left", "knee_right", "shin_left", "shin_right", "tarsus_left", "tarsus_right"};
   for (const char* b : bodies) {
     const int id = mj_name2id(s.m, mjOBJ_BODY, b);
-    if (id >= 0) s.checkPoints.push_back({id, SimTK::Vec3(0)});
+    if (id >= 0) s.checkBodies.push_back(id);
   }
   mu_ = opt_.friction >= 0 ? opt_.friction : (opt_.incline == 0.0 ? cassie::kFrictionFlat : cassie::kFrictionIncline);
   s.Mmj.resize(kNv, kNv);
@@ -234,7 +239,7 @@ Outcome MujocoSimulator<V>::checkOutcome() {
     if (opt_.stopOnFall && zp - d->xpos[3 * s.toe[k] + 2] < opt_.fallHeight)
       return fail(Outcome::Fallen, "pelvis too close to a toe");
   if (opt_.contactEnabled && opt_.stopOnFall)
-    for (const auto& [b, p] : s.checkPoints)
+    for (int b : s.checkBodies)
       if (height(d->xpos + 3 * b) < 0) return fail(Outcome::Fallen, std::string("body ") + mj_id2name(s.m, mjOBJ_BODY, b) + " touches the ground");
   return Outcome::Running;
 }
