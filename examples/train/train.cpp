@@ -243,7 +243,7 @@ int train(const Run& run, int ranks, bool useMpi) {
         say("%7.1fs %12.4f", w, s / static_cast<double>(tasks.size()));
         for (std::size_t i = 0; i < tasks.size(); ++i)
           say("  %+.1f m: %.3f (%s)", tasks[i].strideLength, res[i].ret,
-                      toString(static_cast<learn::EpisodeOutcome>(res[i].outcome)));
+                      toString(res[i].outcome));
         say("\n");
       }
       return 0;
@@ -353,10 +353,10 @@ int train(const Run& run, int ranks, bool useMpi) {
         const auto& b = r[nt + i];
         say("%+8.2f %+8.2f %+8.2f %14.4f %14.4f%s\n", tasks[i].strideLength, tasks[i].turningRate,
                     tasks[i].groundIncline, a.ret, b.ret,
-                    b.outcome != 0 || a.outcome != 0 ? "  (a fall cut an episode short)" : "");
+                    b.outcome != EpisodeOutcome::Success || a.outcome != EpisodeOutcome::Success ? "  (a fall cut an episode short)" : "");
         csv << tasks[i].strideLength << ',' << tasks[i].turningRate << ',' << tasks[i].groundIncline << ',' << a.ret
-            << ',' << toString(static_cast<learn::EpisodeOutcome>(a.outcome)) << ',' << b.ret << ','
-            << toString(static_cast<learn::EpisodeOutcome>(b.outcome)) << '\n';
+            << ',' << toString(a.outcome) << ',' << b.ret << ','
+            << toString(b.outcome) << '\n';
       }
       const double m0 = meanReturn(r, 0, nt), m1 = meanReturn(r, 1, nt);
       say("mean return on the initial tasks: θ0 %.4f, learned %.4f (%+.4f, %+.3f%%)\n", m0, m1, m1 - m0,

@@ -9,6 +9,6 @@
 #include "romrl/sim/stand_controller.hpp"
 #include "romrl/sim/standing_pose.hpp"
 #include "romrl/control.hpp"  // the OSC runs on the Cassie model
-#include "romrl/sim/cassie_controllers.hpp"
+#include "romrl/control/cassie_controllers.hpp"
 
 static_assert(romrl::RobotSimulator<romrl::Simulator<romrl::Springed>>, "romrl::Simulator must model romrl::RobotSimulator");

@@ -90,7 +90,7 @@ struct SerialEvaluator {
         target[0] += t.turningRate;
         learn::RolloutResult& r = out[j++];
         r.ret = 10.0 - (thetas.col(k) - target).squaredNorm();
-        r.outcome = r.ret > 9.5 ? static_cast<int>(learn::EpisodeOutcome::Success) : 1;
+        r.outcome = r.ret > 9.5 ? learn::EpisodeOutcome::Success : learn::EpisodeOutcome::Fallen;
         r.steps = 10;
         r.simulated = 1.0;
         progress(j, out.size());

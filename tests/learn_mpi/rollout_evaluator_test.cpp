@@ -33,7 +33,7 @@ TEST_CASE("the synthetic rollouts differ a lot in length and some fall", "[learn
   for (int k = 0; k < thetas.cols(); ++k)
     for (const auto& t : tasks) {
       const RolloutResult r = syntheticRollout(thetas.col(k), t);
-      falls += r.outcome == kFell;
+      falls += r.outcome == romrl::EpisodeOutcome::Fallen;
       shortest = std::min(shortest, r.steps);
       longest = std::max(longest, r.steps);
     }
@@ -99,7 +99,7 @@ TEST_CASE("dynamic scheduling: while one worker is stuck in a long job the other
     } else {
       ++othersDone;
     }
-    return RolloutResult{static_cast<double>(job), 0, 1, 0.0, 0.0};
+    return RolloutResult{static_cast<double>(job), romrl::EpisodeOutcome::Success, 1, 0.0, 0.0};
   };
   Eigen::MatrixXd thetas(1, 4);
   thetas << 0, 1, 2, 3;

@@ -13,19 +13,18 @@
 
 namespace romrl::learn::testing {
 
-enum SyntheticOutcome { kCompleted = 0, kFell = 1 };
 
 inline RolloutResult syntheticRollout(const Eigen::VectorXd& theta, const PlannerTask& task) {
   const int horizon = 200 + static_cast<int>(std::abs(std::sin(7.0 * theta(0) + 13.0 * task.turningRate)) * 20000.0);
   double x = 0.1 * theta.sum() + task.strideLength;
   RolloutResult r;
-  r.outcome = kCompleted;
+  r.outcome = EpisodeOutcome::Success;
   for (r.steps = 0; r.steps < horizon;) {
     x = std::sin(3.7 * x + theta(r.steps % theta.size())) + 0.5 * task.groundIncline;
     r.ret += 1.0 - x * x;
     ++r.steps;
     if (x > 0.9995) {
-      r.outcome = kFell;
+      r.outcome = EpisodeOutcome::Fallen;
       break;
     }
   }

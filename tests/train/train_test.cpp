@@ -264,10 +264,11 @@ TEST_CASE("rollouts: 1000 random, NaN, infinite, huge and box-edge θ end in a d
   int counts[3] = {0, 0, 0};
   for (const auto& r : res) {
     CHECK(std::isfinite(r.ret));
-    CHECK(r.outcome >= 0);
-    CHECK(r.outcome <= 2);
+    const int code = static_cast<int>(r.outcome);
+    CHECK(code >= 0);
+    CHECK(code <= 2);
     CHECK(r.simulated <= 1.5 + 1e-9);
-    if (r.outcome >= 0 && r.outcome <= 2) ++counts[r.outcome];
+    if (code >= 0 && code <= 2) ++counts[code];
   }
   CHECK(secs < 900.0);  // bounded: no rollout can stall (a generous ceiling, not a speed target)
   INFO("success " << counts[0] << ", fallen " << counts[1] << ", diverged " << counts[2] << " in " << secs << " s");

@@ -30,13 +30,14 @@
 #include <vector>
 
 #include "romrl/core/explicit_instantiation.hpp"
+#include "romrl/control/cassie_controllers.hpp"  // the controller's instantiation mode
 #include "romrl/control/walking/walking_controller.hpp"
 #include "romrl/env/environment.hpp"
+#include "romrl/env/episode_outcome.hpp"
 #include "romrl/env/observation.hpp"
 #include "romrl/env/walk_options.hpp"
 #include "romrl/robot/state_map.hpp"
 #include "romrl/rom/embedding.hpp"
-#include "romrl/sim/cassie_controllers.hpp"  // the controller's instantiation mode
 #include "romrl/sim/rollout_log.hpp"
 #include "romrl/sim/simbody_native.hpp"  // the second simulator's standard loop below
 #include "romrl/sim/simulator.hpp"
@@ -75,6 +76,11 @@ class CassieWalkingEnv {
   const Observation& observation() const noexcept { return obs_; }
   bool done() const noexcept { return done_; }
   Outcome outcome() const noexcept { return outcome_; }  // Running = no fall so far
+  // How a terminated episode ended, for the learning layer: a fall is Fallen, anything else
+  // (a diverged simulation, a refused setup) Diverged.
+  EpisodeOutcome episodeOutcome() const noexcept {
+    return outcome_ == Outcome::Fallen ? EpisodeOutcome::Fallen : EpisodeOutcome::Diverged;
+  }
   const std::string& message() const noexcept { return message_; }
   double time() const noexcept { return sim_ ? sim_->time() : 0.0; }  // simulated time reached
   const Task& task() const noexcept { return task_; }

@@ -6,25 +6,12 @@
 #include <cstdint>
 
 #include "romrl/env/environment.hpp"
+#include "romrl/env/episode_outcome.hpp"
 
 namespace romrl::learn {
 
-// How an episode ended; the numbers are the rollouts.csv codes.
-enum class EpisodeOutcome : int {
-  Success = 0,    // reached its time limit (the paper's truncated)
-  Fallen = 1,     // the robot fell (pelvis below 0.2 m over a toe)
-  Diverged = 2,   // the simulation failed or the setup was refused
-  Cancelled = 3,  // stopped from outside (a signal) before its end
-};
-inline const char* toString(EpisodeOutcome o) {
-  switch (o) {
-    case EpisodeOutcome::Success: return "success";
-    case EpisodeOutcome::Fallen: return "fallen";
-    case EpisodeOutcome::Diverged: return "diverged";
-    case EpisodeOutcome::Cancelled: return "cancelled";
-  }
-  return "?";
-}
+// EpisodeOutcome is the environment layer's (env/episode_outcome.hpp); learn:: names it too.
+using ::romrl::EpisodeOutcome;
 
 struct EpisodeResult {
   double ret = 0.0;        // Σ of the scored rewards

@@ -29,6 +29,7 @@
 #endif
 
 #include "romrl/core/timer.hpp"
+#include "romrl/env/episode_outcome.hpp"
 #include "romrl/planner/types.hpp"
 
 namespace romrl::learn {
@@ -40,7 +41,7 @@ struct RolloutJob {
 
 struct RolloutResult {
   double ret = 0.0;        // episode return
-  int outcome = 0;         // a code chosen by the caller (e.g. success, fell, planner failure)
+  EpisodeOutcome outcome = EpisodeOutcome::Success;  // how the episode ended
   int steps = 0;           // scored policy steps
   double simulated = 0.0;  // s of simulated time
   double seconds = 0.0;    // wall time of the rollout, set by the evaluator (the only non-deterministic field)

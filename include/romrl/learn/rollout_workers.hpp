@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 
 #include <atomic>
+#include <concepts>
 #include <functional>
 #include <memory>
 #include <stdexcept>
@@ -16,16 +17,15 @@
 #include "romrl/env/environment.hpp"
 #include "romrl/learn/episode.hpp"
 #include "romrl/learn/rollout_evaluator.hpp"
-#include "romrl/sim/simulator.hpp"  // Outcome
 
 namespace romrl::learn {
 
-// Maps a terminated episode to Fallen or Diverged: environments that report a
-// romrl::Outcome (the Cassie walking environment) say which; others count as fallen.
+// Maps a terminated episode to Fallen or Diverged: an environment that knows which says so
+// through episodeOutcome() (the Cassie walking environment); others count as fallen.
 template <class Env>
 EpisodeOutcome terminationOf(const Env& env) {
-  if constexpr (requires { { env.outcome() } -> std::convertible_to<Outcome>; }) {
-    return env.outcome() == Outcome::Fallen ? EpisodeOutcome::Fallen : EpisodeOutcome::Diverged;
+  if constexpr (requires { { env.episodeOutcome() } -> std::same_as<EpisodeOutcome>; }) {
+    return env.episodeOutcome();
   } else {
     return EpisodeOutcome::Fallen;
   }
@@ -63,7 +63,7 @@ class RolloutWorkers {
     const EpisodeResult e = runEpisode(env, pol, task, [](const Env& en) { return terminationOf(en); }, stop_);
     RolloutResult r;
     r.ret = e.ret;
-    r.outcome = static_cast<int>(e.outcome);
+    r.outcome = e.outcome;
     r.steps = e.scoredSteps;
     r.simulated = e.simulated;
     r.seconds = sw.seconds();

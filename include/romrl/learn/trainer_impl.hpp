@@ -347,7 +347,7 @@ bool Trainer<O, Env, Pol>::validate(Evaluator& evaluator, const Eigen::VectorXd&
   std::string returns;
   for (const RolloutResult& r : res) {
     sum += std::isfinite(r.ret) ? r.ret : 0.0;
-    ok += r.outcome == static_cast<int>(EpisodeOutcome::Success);
+    ok += r.outcome == EpisodeOutcome::Success;
     returns += ',' + detail::g17(r.ret);
   }
   lastValidation_ = sum / static_cast<double>(tasks.size());
@@ -369,7 +369,7 @@ void Trainer<O, Env, Pol>::writeGeneration(const GenerationRecord& rec, const Ei
       const RolloutResult& r = results[k * nt + i];
       rows += std::to_string(rec.generation) + ',' + std::to_string(k) + ',' + std::to_string(rec.tasks[i]) + ',' +
               g17(tasks[i].strideLength) + ',' + g17(tasks[i].turningRate) + ',' + g17(tasks[i].groundIncline) +
-              ',' + g17(r.ret) + ',' + toString(static_cast<EpisodeOutcome>(r.outcome)) + ',' +
+              ',' + g17(r.ret) + ',' + toString(r.outcome) + ',' +
               std::to_string(r.steps) + '\n';
     }
   detail::appendFile(d + "/rollouts.csv", rows);
@@ -458,7 +458,7 @@ TrainResult Trainer<O, Env, Pol>::train(Evaluator& evaluator, Callbacks&&... cal
       for (std::size_t i = 0; i < nt; ++i) {
         const RolloutResult& r = results[k * nt + i];
         sum += std::isfinite(r.ret) ? r.ret : 0.0;
-        const bool ok = r.outcome == static_cast<int>(EpisodeOutcome::Success);
+        const bool ok = r.outcome == EpisodeOutcome::Success;
         successes += ok;
         outcomes.emplace_back(ids[i], ok);
       }

@@ -6,7 +6,7 @@
 int main(int argc, char** argv) {
   romrl::learn::MpiSession mpi(argc, argv);
   auto f = [](int, const Eigen::VectorXd& theta, const romrl::PlannerTask& task) {
-    return romrl::learn::RolloutResult{theta.sum() + task.strideLength, 0, 1, 0.0, 0.0};
+    return romrl::learn::RolloutResult{theta.sum() + task.strideLength, romrl::EpisodeOutcome::Success, 1, 0.0, 0.0};
   };
   romrl::learn::MpiEvaluator eval(1, f);
   static_assert(romrl::learn::RolloutEvaluator<decltype(eval)>);

@@ -272,7 +272,11 @@ void MpiEvaluator<F>::evaluate(const Eigen::MatrixXd& thetas, const std::vector<
           throw std::runtime_error("romrl::learn::MpiEvaluator: a result for an unknown job " + std::to_string(job) +
                                    " from rank " + std::to_string(src));
         RolloutResult& slot = out[static_cast<std::size_t>(job)];
-        slot.outcome = rd.get<std::int32_t>();
+        const int outcome = rd.get<std::int32_t>();
+        if (outcome < 0 || outcome >= kEpisodeOutcomeCount)
+          throw std::runtime_error("romrl::learn::MpiEvaluator: rank " + std::to_string(src) + " sent outcome code " +
+                                   std::to_string(outcome));
+        slot.outcome = static_cast<EpisodeOutcome>(outcome);
         slot.steps = rd.get<std::int32_t>();
         slot.ret = rd.get<double>();
         slot.simulated = rd.get<double>();

@@ -1,7 +1,8 @@
 #pragma once
 // The controllers over the Cassie models that programs share: in the explicit-instantiation
 // mode (romrl/core/explicit_instantiation.hpp) they are compiled once, in romrl_instances.
-// Here rather than in the controllers' headers, which do not know the Cassie model.
+// Here rather than in the controllers' headers, which are generic over the model; in
+// control/, which may include robot/, rather than in sim/, which may not include control/.
 #include "romrl/control/osc/osc.hpp"
 #include "romrl/control/walking/walking_controller.hpp"
 #include "romrl/core/explicit_instantiation.hpp"
