@@ -93,7 +93,7 @@ void BM_Workers(benchmark::State& state) { runBatch(state, static_cast<int>(stat
 
 // One generation of the paper's settings (λ = 17) at N_γ tasks, all cores.
 void BM_Generation(benchmark::State& state) {
-  const int workers = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int workers = romrl::availableCores();
   runBatch(state, workers, 17, static_cast<int>(state.range(0)));
 }
 
@@ -102,7 +102,7 @@ void BM_Generation(benchmark::State& state) {
 // (the fastest growth Algorithm 2 allows: every rollout succeeds), at the rate measured
 // here for the default episode on all cores.
 void BM_ProjectedPaperExperiment(benchmark::State& state) {
-  const int workers = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int workers = romrl::availableCores();
   double rate = 0.0;
   for (auto _ : state) {
     auto pool = learn::RolloutWorkers<Env, Pol>(

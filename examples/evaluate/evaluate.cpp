@@ -33,6 +33,7 @@
 #include "common/cli.hpp"
 #include "common/simulator_option.hpp"
 #include "romrl/core/file_lock.hpp"
+#include "romrl/core/workers.hpp"
 #include "romrl/eval/compare.hpp"
 #include "romrl/eval/landscape.hpp"
 #include "romrl/viz/replay.hpp"
@@ -233,7 +234,7 @@ int main(int argc, char** argv) {
   std::printf("evaluate: %zu cells per model (%s grid, %s), %.1f s rollouts on the %s simulator, cost after %.1f s, %zu "
               "workers\n",
               cellsPerModel, grid.c_str(), plane.c_str(), duration, toString(o.simulator), settle,
-              workers ? workers : static_cast<std::size_t>(std::max(1u, std::thread::hardware_concurrency())));
+              workers ? workers : static_cast<std::size_t>(availableCores()));
   std::fflush(stdout);
 
   auto runOne = [&](const Eigen::VectorXd& theta, const std::string& dir, const std::string& label) {

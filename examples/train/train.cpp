@@ -31,6 +31,7 @@
 
 #include "common/cli.hpp"
 #include "romrl/core/file_lock.hpp"
+#include "romrl/core/workers.hpp"
 #include "romrl_build_id.h"
 #include "romrl/env.hpp"
 #include "romrl/learn/learning_curve.hpp"
@@ -195,7 +196,7 @@ int train(const Run& run, int ranks, bool useMpi) {
   wo.warmup = cfg.warmup;
   wo.duration = cfg.warmup + cfg.episodeSteps * wo.plannerPeriod;
   if (run.replayGeneration >= 0) return writeGenerationReplay<A>(run, wo, taskTemplate);
-  const int nWorkers = run.workers > 0 ? run.workers : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int nWorkers = resolveWorkers(run.workers, "train");
   learn::RolloutWorkers<Env, Pol> workers(
       nWorkers, [&] { return std::make_unique<Env>(model, qpModel, wo); },
       [&] { return std::make_unique<Pol>(walkingPlannerOptions(wo.controller)); });

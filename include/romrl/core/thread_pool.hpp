@@ -13,13 +13,15 @@
 #include <thread>
 #include <vector>
 
+#include "romrl/core/workers.hpp"
+
 namespace romrl {
 
 class ThreadPool {
  public:
-  // threads = total workers including the calling thread; 0 = hardware concurrency.
+  // threads = total workers including the calling thread; 0 = all cores (availableCores()).
   explicit ThreadPool(std::size_t threads = 1) {
-    if (threads == 0) threads = std::max<std::size_t>(1, std::thread::hardware_concurrency());
+    if (threads == 0) threads = static_cast<std::size_t>(availableCores());
     size_ = threads;
     workers_.reserve(threads - 1);
     for (std::size_t w = 1; w < threads; ++w) workers_.emplace_back([this, w] { workerLoop(w); });

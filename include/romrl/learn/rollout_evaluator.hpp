@@ -24,11 +24,8 @@
 #include <utility>
 #include <vector>
 
-#ifdef __linux__
-#include <sched.h>
-#endif
-
 #include "romrl/core/timer.hpp"
+#include "romrl/core/workers.hpp"
 #include "romrl/env/episode_outcome.hpp"
 #include "romrl/planner/types.hpp"
 
@@ -70,22 +67,6 @@ concept RolloutEvaluator = requires(E& e, const Eigen::MatrixXd& thetas, const s
 };
 
 namespace detail {
-
-// Cores this process may run on: its CPU affinity where the OS tells (taskset, a container,
-// an MPI launcher that binds ranks), else the hardware's thread count.
-inline int availableCores() {
-#ifdef __linux__
-  cpu_set_t set;
-  CPU_ZERO(&set);
-  if (sched_getaffinity(0, sizeof(set), &set) == 0 && CPU_COUNT(&set) > 0) return CPU_COUNT(&set);
-#endif
-  return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-}
-
-inline int resolveWorkers(int workers, const char* who) {
-  if (workers < 0) throw std::invalid_argument(std::string(who) + ": workers must be >= 0 (0 = all cores), got " + std::to_string(workers));
-  return workers == 0 ? availableCores() : workers;
-}
 
 // Checks a generation's shape and returns the number of jobs.
 inline int rolloutJobCount(const Eigen::MatrixXd& thetas, const std::vector<PlannerTask>& tasks, const char* who) {
@@ -284,7 +265,7 @@ class ThreadedEvaluator {
  public:
   // workers = threads that run rollouts (0 = all cores); the calling thread only waits.
   explicit ThreadedEvaluator(int workers, F f)
-      : f_(std::move(f)), pool_(detail::resolveWorkers(workers, "romrl::learn::ThreadedEvaluator")) {}
+      : f_(std::move(f)), pool_(resolveWorkers(workers, "romrl::learn::ThreadedEvaluator")) {}
 
   int workers() const noexcept { return pool_.size(); }
 

@@ -109,7 +109,7 @@ struct RemoteError {
 
 template <class F>
 MpiEvaluator<F>::MpiEvaluator(int workers, F f, MPI_Comm comm)
-    : f_(std::move(f)), pool_(detail::resolveWorkers(workers, "romrl::learn::MpiEvaluator")) {
+    : f_(std::move(f)), pool_(resolveWorkers(workers, "romrl::learn::MpiEvaluator")) {
   int initialized = 0;
   MPI_Initialized(&initialized);
   if (!initialized) throw std::logic_error("romrl::learn::MpiEvaluator: MPI is not initialized (construct an MpiSession first)");
@@ -149,7 +149,7 @@ MpiEvaluator<F>::MpiEvaluator(int workers, F f, MPI_Comm comm)
   }
   // OpenMPI binds each rank to one core by default when it starts ≤ 2 ranks: its threads would
   // then share that core. Say so once, since results stay right and only speed suffers.
-  if (const int cores = detail::availableCores(); pool_.size() > cores)
+  if (const int cores = availableCores(); pool_.size() > cores)
     std::fprintf(stderr,
                  "romrl::learn::MpiEvaluator: rank %d runs %d rollout threads on %d allowed core(s); start mpirun with "
                  "--bind-to none (or --map-by <unit>:PE=%d) to give each rank its cores\n",
