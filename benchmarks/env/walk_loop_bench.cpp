@@ -29,9 +29,9 @@ void BM_WalkLoop(benchmark::State& state) {
   const double stride = static_cast<double>(state.range(0)) / 100.0;
   WalkOptions o;
   o.duration = 10.0;
+  o.recordQpTimes = true;
   RomPlanner<Rom> planner(ReducedOrderModel<Rom>{}, walkingPlannerOptions(o.controller));
   WalkingLoop<RomPlanner<Rom>> loop(simModel, qpModel, planner, o);
-  loop.recordQpTimes = true;
   PlannerTask task;
   task.strideLength = stride;
   WalkResult r;

@@ -232,8 +232,7 @@ int train(const Run& run, int ranks, bool useMpi) {
       say("%8s %12s %s\n", "warmup", "mean return", "per task");
       for (double w : {1.0, 2.0, 3.0, 5.0}) {
         for (int k = 0; k < workers.size(); ++k) {
-          workers.environment(k).options().warmup = w;
-          workers.environment(k).options().duration = w + cfg.episodeSteps * wo.plannerPeriod;
+          workers.environment(k).setEpisodeLength(w + cfg.episodeSteps * wo.plannerPeriod, w);
         }
         std::vector<learn::RolloutResult> res(tasks.size());
         Eigen::MatrixXd th(theta0.size(), 1);

@@ -85,7 +85,13 @@ class CassieWalkingEnv {
   double time() const noexcept { return sim_ ? sim_->time() : 0.0; }  // simulated time reached
   const Task& task() const noexcept { return task_; }
   const Options& options() const noexcept { return options_; }
-  Options& options() noexcept { return options_; }  // takes effect at the next reset()
+  // The episode's length from the next reset() on: time limit and unscored warm-up, s. The
+  // rest of the options is fixed at construction (the state map and the embedding are built
+  // from it, and a walk's records are read against it).
+  void setEpisodeLength(double duration, double warmup) noexcept {
+    options_.duration = duration;
+    options_.warmup = warmup;
+  }
 
   // Episode records.
   const std::vector<StepRecord>& steps() const noexcept { return steps_; }

@@ -17,16 +17,14 @@
 
 namespace romrl {
 
-// SimOptions: the simulator's options type (SimulatorOptions for romrl::Simulator,
-// SimbodyNativeOptions for SimbodyNativeSimulator).
-template <class SimOptions>
-struct BasicWalkOptions {
+// A walk's settings but the simulator's options: one piece, so that a conversion to another
+// simulator's options (withSimulatorOptions) copies every field, a new one included.
+struct WalkOptionsBase {
   double duration = 10.0;       // s of simulated time: the episode's time limit
   double plannerPeriod = 0.05;  // s (20 Hz): one environment step
   double plannerDelay = 0.0;    // s from the planner's input state to the plan's first use (< period)
   double warmup = 0.0;          // s: rewards of steps that end before it are not scored
   control::WalkingSettings controller{};
-  SimOptions sim{};             // its incline is taken from the task
   double settleTime = 2.0;      // s: steps before it are left out of the summary statistics
   bool standAtTaskHeight = true;  // start from a standing pose with the CoM at the task's height
   // With a fixed-spring QP model: fold the springed robot's knee-spring deflection into
@@ -39,6 +37,13 @@ struct BasicWalkOptions {
   bool plannerStateFromSimulatedModel = false;
   RewardWeights reward{};
   bool recordQpTimes = false;   // keep every tick's QP solve time (WalkResult::qpSolveSeconds)
+};
+
+// SimOptions: the simulator's options type (SimulatorOptions for romrl::Simulator,
+// SimbodyNativeOptions for SimbodyNativeSimulator).
+template <class SimOptions>
+struct BasicWalkOptions : WalkOptionsBase {
+  SimOptions sim{};             // its incline is taken from the task
 
   // Why the options cannot be used, or empty.
   std::string validate() const {
@@ -54,24 +59,25 @@ struct BasicWalkOptions {
 
 using WalkOptions = BasicWalkOptions<SimulatorOptions>;
 
+namespace detail {
+// BasicWalkOptions as it must stay: the common part and `sim`, nothing else.
+template <class SimOptions>
+struct WalkOptionsLayout : WalkOptionsBase {
+  SimOptions sim{};
+};
+}  // namespace detail
+
 // The same walk settings with another simulator's options (e.g. a walk on
 // SimbodyNativeSimulator with the settings of a WalkOptions); the control period is kept.
 template <class ToSim, class FromSim>
 BasicWalkOptions<ToSim> withSimulatorOptions(const BasicWalkOptions<FromSim>& from, ToSim sim) {
+  static_assert(sizeof(BasicWalkOptions<ToSim>) == sizeof(detail::WalkOptionsLayout<ToSim>) &&
+                    sizeof(BasicWalkOptions<FromSim>) == sizeof(detail::WalkOptionsLayout<FromSim>),
+                "a walk setting belongs in WalkOptionsBase: one added to BasicWalkOptions would be dropped here");
   BasicWalkOptions<ToSim> to;
-  to.duration = from.duration;
-  to.plannerPeriod = from.plannerPeriod;
-  to.plannerDelay = from.plannerDelay;
-  to.warmup = from.warmup;
-  to.controller = from.controller;
+  static_cast<WalkOptionsBase&>(to) = static_cast<const WalkOptionsBase&>(from);
   to.sim = std::move(sim);
   to.sim.controlPeriod = from.sim.controlPeriod;
-  to.settleTime = from.settleTime;
-  to.standAtTaskHeight = from.standAtTaskHeight;
-  to.foldKneeSprings = from.foldKneeSprings;
-  to.plannerStateFromSimulatedModel = from.plannerStateFromSimulatedModel;
-  to.reward = from.reward;
-  to.recordQpTimes = from.recordQpTimes;
   return to;
 }
 

@@ -43,7 +43,7 @@ struct WalkResult {
   long ticks = 0, qpFailures = 0;
   int plannerCalls = 0;
   std::array<int, kPlanStatusCount> plannerStatus{};   // counts by PlanStatus
-  std::vector<double> qpSolveSeconds;    // per tick (when WalkLoop::recordQpTimes)
+  std::vector<double> qpSolveSeconds;    // per tick (when options().recordQpTimes)
   bool walked() const { return outcome == Outcome::Running; }
 };
 
@@ -81,7 +81,6 @@ class WalkingLoop {
   WalkResult run(const PlannerTask& task, const Eigen::Ref<const Eigen::VectorXd>& theta, RolloutLog* log,
                  Observer&& observer);
 
-  bool recordQpTimes = false;
   const Options& options() const { return env_.options(); }
   Env& environment() { return env_; }
 

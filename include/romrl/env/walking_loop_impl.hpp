@@ -19,7 +19,6 @@ WalkResult WalkingLoop<P, SimVariant, ControlVariant, Sim>::run(const PlannerTas
                   std::to_string(planner_.thetaSize());
     return res;
   }
-  env_.options().recordQpTimes = recordQpTimes;
   const WalkingObservation* obs = &env_.reset(task);
   if (env_.done() && env_.outcome() != Outcome::Running) {
     res.outcome = env_.outcome();
@@ -51,7 +50,7 @@ WalkResult WalkingLoop<P, SimVariant, ControlVariant, Sim>::run(const PlannerTas
   res.times.simulation = et.simulation;
   res.times.model = et.model;
   res.times.qp = et.qp;
-  if (recordQpTimes) res.qpSolveSeconds = env_.qpSolveSeconds();
+  if (env_.options().recordQpTimes) res.qpSolveSeconds = env_.qpSolveSeconds();
   res.summary = summarizeSteps(res.steps, env_.options().settleTime);
   return res;
 }

@@ -145,7 +145,6 @@ class Trainer {
   const O& optimizer() const noexcept { return opt_; }
   const Curriculum& curriculum() const noexcept { return curriculum_; }
   const TrainerSettings& settings() const noexcept { return settings_; }
-  TrainerSettings& settings() noexcept { return settings_; }
   long generation() const noexcept { return generation_; }  // completed
   long rollouts() const noexcept { return rollouts_; }
   double elapsedSeconds() const noexcept { return elapsed_; }
