@@ -213,7 +213,7 @@ int runWalk(const char* program, WalkArgs& a, const WalkSettings& s, const Cassi
   }
   Eigen::VectorXd theta = ReducedOrderModel<WalkApprox>::lipTheta();
   if (!a.theta.path.empty()) theta = a.theta.file.values;
-  if (a.task.comHeight == 0.0) a.task.comHeight = referenceComHeight(model);
+  a.task.comHeight = comHeightOrReference(a.task.comHeight, model);
   std::printf("task: stride %.3f m, turning %.3f rad/s, incline %.3f rad, yaw offset %.3f rad, CoM height %.4f m, %.1f s; "
               "theta %s\n",
               a.task.strideLength, a.task.turningRate, a.task.groundIncline, a.task.yawOffset, a.task.comHeight,

@@ -188,7 +188,7 @@ int main(int argc, char** argv) {
     std::filesystem::create_directories(out, ec);
     const Cassie model;
     const CassieFixedSpring qpModel;
-    if (!(o.comHeight > 0.0)) o.comHeight = referenceComHeight(model);  // once, for the page and the walk
+    o.comHeight = comHeightOrReference(o.comHeight, model);  // once, for the page and the walk
     viz::RolloutRecorder<Cassie> rec(model);
     rec.setTitle("Cassie, " + (nameA.empty() ? stemName(thetaA) : nameA) + ", one landscape cell");
     rec.setTask(cellPlannerTask(cell, o.comHeight));

@@ -53,7 +53,7 @@ int main(int argc, char** argv) {
   }
   const Cassie model;
   const CassieFixedSpring qpModel;
-  if (task.comHeight == 0.0) task.comHeight = referenceComHeight(model);
+  task.comHeight = comHeightOrReference(task.comHeight, model);
   RomPlanner<Approx> planner(ReducedOrderModel<Approx>{}, walkingPlannerOptions(walk.controller));
   WalkingLoop<RomPlanner<Approx>> loop(model, qpModel, planner, walk);
 

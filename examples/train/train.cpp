@@ -187,7 +187,7 @@ int train(const Run& run, int ranks, bool useMpi) {
   const Cassie model;
   const CassieFixedSpring qpModel;
   PlannerTask taskTemplate;
-  taskTemplate.comHeight = cfg.comHeight > 0.0 ? cfg.comHeight : referenceComHeight(model);
+  taskTemplate.comHeight = comHeightOrReference(cfg.comHeight, model);
   if (!std::isfinite(taskTemplate.comHeight)) {
     std::fprintf(stderr, "train: no standing pose for the reference CoM height\n");
     return 1;

@@ -83,7 +83,7 @@ class CassieWalkingEnv {
   }
   const std::string& message() const noexcept { return message_; }
   double time() const noexcept { return sim_ ? sim_->time() : 0.0; }  // simulated time reached
-  const Task& task() const noexcept { return task_; }
+  const Task& task() const noexcept { return task_; }  // as the episode runs it: walkTask(reset's task)
   const Options& options() const noexcept { return options_; }
   // The episode's length from the next reset() on: time limit and unscored warm-up, s. The
   // rest of the options is fixed at construction (the state map and the embedding are built

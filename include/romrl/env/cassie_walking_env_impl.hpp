@@ -47,8 +47,7 @@ const typename CassieWalkingEnv<Sim, CV>::Observation& CassieWalkingEnv<Sim, CV>
   stepCost_ = stepStart_ = torqueCost_ = controllerSeconds_ = 0.0;
   lastReward_ = RewardTerms{};
   lastState_ = o.controller.initialState;
-  task_ = taskIn;
-  task_.stepDuration = o.controller.timing.singleSupport;
+  task_ = walkTask(taskIn, o.controller);
   obs_.time = 0.0;
   obs_.task = task_;
   obs_.u.setZero();

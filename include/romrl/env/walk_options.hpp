@@ -81,6 +81,14 @@ BasicWalkOptions<ToSim> withSimulatorOptions(const BasicWalkOptions<FromSim>& fr
   return to;
 }
 
+// The task as a walk runs it, and as its planner and controller are given it: the task's
+// command with the gait's timing. A walk's steps last what the walking controller's state
+// machine says, so its single-support duration replaces the task's stepDuration (here only).
+inline PlannerTask walkTask(PlannerTask task, const control::WalkingSettings& controller) {
+  task.stepDuration = controller.timing.singleSupport;
+  return task;
+}
+
 // Why a task cannot be walked, or empty (the incline limit is PlannerTask::kMaxIncline).
 inline std::string validateTask(const PlannerTask& t) {
   if (!std::isfinite(t.strideLength) || !std::isfinite(t.turningRate) || !std::isfinite(t.groundIncline) ||

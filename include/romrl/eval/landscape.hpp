@@ -130,7 +130,7 @@ CellResult runCell(const Cassie& model, const CassieFixedSpring& qpModel, const 
                    WalkResult* walk = nullptr) {
   WalkOptions w = opt.walk;
   w.settleTime = opt.viability.settleTime;
-  const double comHeight = opt.comHeight > 0.0 ? opt.comHeight : referenceComHeight(model);
+  const double comHeight = comHeightOrReference(opt.comHeight, model);
   const WalkResult r = withSimulator(opt.simulator, w.sim, opt.nativeAccuracy,
                                      [&]<class Sim>(std::type_identity<Sim>, const typename Sim::Options& so) {
     RomPlanner<Approx> planner(ReducedOrderModel<Approx>{}, walkingPlannerOptions(w.controller));
@@ -196,7 +196,7 @@ LandscapeRun runLandscape(const Eigen::VectorXd& theta, const std::string& dir, 
     prog.total = todo.size();
     prog.skipped = run.skipped;
     const auto t0 = std::chrono::steady_clock::now();
-    const double comHeight = opt.comHeight > 0.0 ? opt.comHeight : referenceComHeight(model);
+    const double comHeight = comHeightOrReference(opt.comHeight, model);
     withSimulator(opt.simulator, walk.sim, opt.nativeAccuracy,
                   [&]<class Sim>(std::type_identity<Sim>, const typename Sim::Options& so) {
       const BasicWalkOptions<typename Sim::Options> simWalk = withSimulatorOptions(walk, so);

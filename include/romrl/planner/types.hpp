@@ -17,7 +17,7 @@ struct PlannerTask {
   double strideLength = 0.0;    // m per step, along the heading
   double turningRate = 0.0;     // rad/s, positive = turning left (counter-clockwise)
   double groundIncline = 0.0;   // rad, positive = walking downhill (the reference's sign)
-  double stepDuration = 0.30;   // s, single-support duration of one step
+  double stepDuration = 0.30;   // s, single-support duration of one step (a walk sets it: env's walkTask)
   double comHeight = 0.80;      // m, desired CoM height above the stance contact point
   double yawOffset = 0.0;       // rad, extra heading change at the first touchdown (0 = none)
   // rad: the pelvis turned by this much from the walking direction (the turned-pelvis task
