@@ -72,7 +72,7 @@ void runBatch(benchmark::State& state, int workers, int lambda, int tasks) {
     evaluator.evaluate(th, ts, res);
     for (const auto& r : res) {
       simulated += r.simulated;
-      success += r.outcome == 0;
+      success += r.outcome == EpisodeOutcome::Success;
     }
   }
   const double n = static_cast<double>(state.iterations()) * static_cast<double>(res.size());
