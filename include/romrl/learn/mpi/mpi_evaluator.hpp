@@ -57,6 +57,7 @@
 namespace romrl::learn {
 
 namespace detail {
+struct RemoteError;  // mpi_evaluator_impl.hpp
 
 // Exponential backoff for the polling waits: 10 µs doubling up to 1 ms.
 class PollBackoff {
@@ -140,6 +141,11 @@ class MpiEvaluator {
   void requireMainThread(const char* who) const;
   void waitRequest(MPI_Request& request);
   void serveGeneration(const std::vector<char>& message);
+  // evaluate()'s steps (rank 0).
+  void broadcastGeneration(const Eigen::MatrixXd& thetas, const std::vector<PlannerTask>& tasks);
+  void sendJob(int rank, int job);
+  int receiveResults(std::vector<RolloutResult>& out, int jobs, detail::RemoteError& remoteError);
+  void refillRanks(int jobs, bool& exhausted);
 
   F f_;
   detail::RolloutPool pool_;

@@ -201,6 +201,85 @@ void MpiEvaluator<F>::shutdown() {
   sends_.drain();
 }
 
+// evaluate()'s steps on rank 0.
+
+// Sends the generation (the θ matrix and the tasks) to every other rank.
+template <class F>
+void MpiEvaluator<F>::broadcastGeneration(const Eigen::MatrixXd& thetas, const std::vector<PlannerTask>& tasks) {
+  if (size_ <= 1) return;
+  detail::ByteWriter w;
+  w.put(static_cast<std::int32_t>(thetas.rows()));
+  w.put(static_cast<std::int32_t>(thetas.cols()));
+  w.put(static_cast<std::int32_t>(tasks.size()));
+  w.putBytes(reinterpret_cast<const char*>(thetas.data()), static_cast<std::size_t>(thetas.size()) * sizeof(double));
+  for (const PlannerTask& t : tasks)
+    for (double v : {t.strideLength, t.turningRate, t.groundIncline, t.stepDuration, t.comHeight, t.yawOffset,
+                     t.pelvisYawOffset})
+      w.put(v);
+  const auto message = detail::messageOf(std::move(w));
+  for (int r = 1; r < size_; ++r) sends_.post(comm_, r, kTagGeneration, message);
+}
+
+// Hands job `job` to rank r.
+template <class F>
+void MpiEvaluator<F>::sendJob(int r, int job) {
+  detail::ByteWriter w;
+  w.put(static_cast<std::int32_t>(job));
+  sends_.post(comm_, r, kTagJob, detail::messageOf(std::move(w)));
+  ++inFlight_[static_cast<std::size_t>(r)];
+}
+
+// Takes in every result the other ranks have sent so far (the lowest failed job's error is
+// kept in remoteError); returns how many came.
+template <class F>
+int MpiEvaluator<F>::receiveResults(std::vector<RolloutResult>& out, int jobs, detail::RemoteError& remoteError) {
+  int received = 0;
+  for (;;) {
+    int flag = 0;
+    MPI_Status status;
+    detail::mpiCheck(MPI_Iprobe(MPI_ANY_SOURCE, kTagResult, comm_, &flag, &status), "MPI_Iprobe");
+    if (!flag) break;
+    const std::vector<char> bytes = detail::receiveProbed(comm_, status);
+    detail::ByteReader rd(bytes);
+    const int job = rd.get<std::int32_t>();
+    const int failed = rd.get<std::int32_t>();
+    const int src = status.MPI_SOURCE;
+    if (job < 0 || job >= jobs || src <= 0 || src >= size_)
+      throw std::runtime_error("romrl::learn::MpiEvaluator: a result for an unknown job " + std::to_string(job) +
+                               " from rank " + std::to_string(src));
+    RolloutResult& slot = out[static_cast<std::size_t>(job)];
+    const int outcome = rd.get<std::int32_t>();
+    if (outcome < 0 || outcome >= kEpisodeOutcomeCount)
+      throw std::runtime_error("romrl::learn::MpiEvaluator: rank " + std::to_string(src) + " sent outcome code " +
+                               std::to_string(outcome));
+    slot.outcome = static_cast<EpisodeOutcome>(outcome);
+    slot.steps = rd.get<std::int32_t>();
+    slot.ret = rd.get<double>();
+    slot.simulated = rd.get<double>();
+    slot.seconds = rd.get<double>();
+    if (failed && job < remoteError.job) remoteError = {job, src, rd.rest()};
+    --inFlight_[static_cast<std::size_t>(src)];
+    ++jobsPerRank_[static_cast<std::size_t>(src)];
+    ++received;
+  }
+  return received;
+}
+
+// Each free slot on another rank takes the next unclaimed job; `exhausted` once none is left.
+template <class F>
+void MpiEvaluator<F>::refillRanks(int jobs, bool& exhausted) {
+  for (int r = 1; r < size_ && !exhausted; ++r) {
+    while (inFlight_[static_cast<std::size_t>(r)] < rankWorkers_[static_cast<std::size_t>(r)]) {
+      const int job = pool_.claim();
+      if (job >= jobs) {
+        exhausted = true;
+        break;
+      }
+      sendJob(r, job);
+    }
+  }
+}
+
 template <class F>
 template <class Progress>
 void MpiEvaluator<F>::evaluate(const Eigen::MatrixXd& thetas, const std::vector<PlannerTask>& tasks,
@@ -215,29 +294,11 @@ void MpiEvaluator<F>::evaluate(const Eigen::MatrixXd& thetas, const std::vector<
   const int nTasks = static_cast<int>(tasks.size());
   detail::splitColumns(thetas, columns_);
 
-  if (size_ > 1) {
-    detail::ByteWriter w;
-    w.put(static_cast<std::int32_t>(thetas.rows()));
-    w.put(static_cast<std::int32_t>(thetas.cols()));
-    w.put(static_cast<std::int32_t>(nTasks));
-    w.putBytes(reinterpret_cast<const char*>(thetas.data()), static_cast<std::size_t>(thetas.size()) * sizeof(double));
-    for (const PlannerTask& t : tasks)
-      for (double v : {t.strideLength, t.turningRate, t.groundIncline, t.stepDuration, t.comHeight, t.yawOffset,
-                       t.pelvisYawOffset})
-        w.put(v);
-    const auto message = detail::messageOf(std::move(w));
-    for (int r = 1; r < size_; ++r) sends_.post(comm_, r, kTagGeneration, message);
-  }
+  broadcastGeneration(thetas, tasks);
 
   // The first jobs go to the other ranks before the local threads start, so every rank gets work.
   int next = 0;
   std::fill(inFlight_.begin(), inFlight_.end(), 0);
-  auto sendJob = [&](int r, int job) {
-    detail::ByteWriter w;
-    w.put(static_cast<std::int32_t>(job));
-    sends_.post(comm_, r, kTagJob, detail::messageOf(std::move(w)));
-    ++inFlight_[static_cast<std::size_t>(r)];
-  };
   for (int r = 1; r < size_; ++r)
     for (int c = 0; c < rankWorkers_[static_cast<std::size_t>(r)] && next < jobs; ++c) sendJob(r, next++);
 
@@ -257,46 +318,8 @@ void MpiEvaluator<F>::evaluate(const Eigen::MatrixXd& thetas, const std::vector<
   try {
     while (done < jobs) {
       const int before = done;
-      // Results from the other ranks.
-      for (;;) {
-        int flag = 0;
-        MPI_Status status;
-        detail::mpiCheck(MPI_Iprobe(MPI_ANY_SOURCE, kTagResult, comm_, &flag, &status), "MPI_Iprobe");
-        if (!flag) break;
-        const std::vector<char> bytes = detail::receiveProbed(comm_, status);
-        detail::ByteReader rd(bytes);
-        const int job = rd.get<std::int32_t>();
-        const int failed = rd.get<std::int32_t>();
-        const int src = status.MPI_SOURCE;
-        if (job < 0 || job >= jobs || src <= 0 || src >= size_)
-          throw std::runtime_error("romrl::learn::MpiEvaluator: a result for an unknown job " + std::to_string(job) +
-                                   " from rank " + std::to_string(src));
-        RolloutResult& slot = out[static_cast<std::size_t>(job)];
-        const int outcome = rd.get<std::int32_t>();
-        if (outcome < 0 || outcome >= kEpisodeOutcomeCount)
-          throw std::runtime_error("romrl::learn::MpiEvaluator: rank " + std::to_string(src) + " sent outcome code " +
-                                   std::to_string(outcome));
-        slot.outcome = static_cast<EpisodeOutcome>(outcome);
-        slot.steps = rd.get<std::int32_t>();
-        slot.ret = rd.get<double>();
-        slot.simulated = rd.get<double>();
-        slot.seconds = rd.get<double>();
-        if (failed && job < remoteError.job) remoteError = {job, src, rd.rest()};
-        --inFlight_[static_cast<std::size_t>(src)];
-        ++jobsPerRank_[static_cast<std::size_t>(src)];
-        ++done;
-      }
-      // Each free slot on another rank takes the next unclaimed job.
-      for (int r = 1; r < size_ && !exhausted; ++r) {
-        while (inFlight_[static_cast<std::size_t>(r)] < rankWorkers_[static_cast<std::size_t>(r)]) {
-          const int job = pool_.claim();
-          if (job >= jobs) {
-            exhausted = true;
-            break;
-          }
-          sendJob(r, job);
-        }
-      }
+      done += receiveResults(out, jobs, remoteError);
+      refillRanks(jobs, exhausted);
       sends_.poll();
       // Local results; the wait is cut short by the first one.
       pool_.collect(finished_, done > before ? std::chrono::microseconds(0) : backoff_.next());
