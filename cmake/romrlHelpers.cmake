@@ -12,6 +12,10 @@ function(romrl_add_test name)
   if(NOT A_TIMEOUT)
     set(A_TIMEOUT 600)
   endif()
+  # Budgets are for the Release build; a sanitizer build (the asan preset) runs 3–5× slower.
+  if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=")
+    math(EXPR A_TIMEOUT "${A_TIMEOUT} * 6")
+  endif()
   set_tests_properties(${name} PROPERTIES TIMEOUT ${A_TIMEOUT} LABELS "${A_LABELS}")
 endfunction()
 

@@ -5,3 +5,4 @@ romrl_add_test(test_control_qp SOURCES qp_test.cpp qp_status_test.cpp qp_example
 romrl_add_test(test_control_qp_alloc SOURCES qp_alloc_test.cpp LIBS romrl_alloc_counter LABELS control qp TIMEOUT 60)
 # Walking state machine and swing-foot spline.
 romrl_add_test(test_control_gait SOURCES gait_test.cpp LIBS romrl_alloc_counter LABELS control TIMEOUT 60)
+romrl_asan_subset(TESTS test_control_qp test_control_qp_alloc test_control_gait)

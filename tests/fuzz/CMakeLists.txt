@@ -51,3 +51,7 @@ romrl_add_fuzz_target(train_config LIBS nlohmann_json::nlohmann_json)
 add_executable(fuzz_make_seeds EXCLUDE_FROM_ALL make_seeds.cpp)
 target_link_libraries(fuzz_make_seeds PRIVATE romrl::romrl romrl_warnings)
 target_include_directories(fuzz_make_seeds PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+
+# Every reader's corpus under the sanitizers too (the asan preset's quick subset).
+romrl_asan_subset(TESTS fuzz_replay_theta_csv fuzz_replay_cells_csv fuzz_replay_cmaes_checkpoint
+                        fuzz_replay_trainer_checkpoint fuzz_replay_urdf fuzz_replay_train_config)

@@ -3,3 +3,4 @@ romrl_add_test(test_curriculum
   SOURCES curriculum_test.cpp learning_curve_test.cpp
   LABELS learn
   TIMEOUT 60)
+romrl_asan_subset(TESTS test_curriculum)

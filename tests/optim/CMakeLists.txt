@@ -6,3 +6,4 @@ romrl_add_test(test_optim
   LIBS romrl_alloc_counter
   LABELS optim
   TIMEOUT 400)
+romrl_asan_subset(TESTS test_optim)

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cstring>
 #include <mutex>
+#include <utility>
 #include <vector>
 
 #include "optim/functions.hpp"
@@ -95,6 +96,31 @@ TEST_CASE("a monotone transformation of f gives the identical trajectory", "[opt
   }
   REQUIRE(a.internalMean() == b.internalMean());
   REQUIRE(a.sigma() == b.sigma());
+  REQUIRE(a.covariance() == b.covariance());
+}
+
+// Regression (the asan preset, UBSan): the optimizer used to preallocate its eigensolver by
+// assigning Eigen's size-constructed SelfAdjointEigenSolver, whose info() Eigen 3.4 leaves
+// uninitialized, so constructing, copying or loading an optimizer read an invalid enum.
+TEST_CASE("a fresh optimizer copies and moves; the copies run identically", "[optim][determinism]") {
+  const TestFunction elli(Fn::Ellipsoid, 6);
+  CmaEsOptions o;
+  o.seed = 11;
+  const CmaEs<> fresh(Eigen::VectorXd::Ones(6), 0.5, o);
+  CmaEs<> a = fresh;  // copy
+  CmaEs<> tmp = fresh;
+  CmaEs<> b = std::move(tmp);  // move
+  Eigen::VectorXd fa(a.populationSize()), fb(b.populationSize());
+  for (int g = 0; g < 40; ++g) {
+    const auto& ba = a.ask();
+    const auto& bb = b.ask();
+    REQUIRE(ba.x == bb.x);
+    for (int k = 0; k < ba.x.cols(); ++k) fa[k] = fb[k] = elli(ba.x.col(k));
+    a.tell(ba, fa);
+    b.tell(bb, fb);
+  }
+  REQUIRE(a.eigendecompositions() > 0);
+  REQUIRE(a.internalMean() == b.internalMean());
   REQUIRE(a.covariance() == b.covariance());
 }
 

@@ -3,6 +3,29 @@
 #include <cstdlib>
 #include <new>
 
+#if defined(__SANITIZE_ADDRESS__)
+// Under AddressSanitizer (the asan preset, CMakePresets.json) the heap belongs to ASan's
+// allocator: interposing malloc here would take every allocation away from its checks
+// (and hand memory ASan allocated, e.g. by strdup, to glibc's free). Its allocation hook
+// instead sees every allocation (malloc family, operator new) of the thread that makes it,
+// so the counts, and the "no allocation in hot loops" checks, are the same.
+extern "C" int __sanitizer_install_malloc_and_free_hooks(void (*)(const volatile void*, std::size_t),
+                                                         void (*)(const volatile void*));
+
+namespace {
+thread_local std::size_t gAllocations = 0;
+void onMalloc(const volatile void*, std::size_t) { ++gAllocations; }
+void onFree(const volatile void*) {}
+// Installed before main; without them every count would read 0 and every check pass.
+[[maybe_unused]] const bool gHooksInstalled = [] {
+  if (__sanitizer_install_malloc_and_free_hooks(onMalloc, onFree) == 0) std::abort();
+  return true;
+}();
+}  // namespace
+
+std::size_t romrl::test::allocationCount() noexcept { return gAllocations; }
+#else
+
 // Every heap allocation is counted where it reaches the C allocator: the malloc family is
 // interposed here (forwarding to glibc's own entry points), so Eigen's and Simbody's
 // allocations, which call std::malloc directly, count as well as operator new's (below,
@@ -78,3 +101,4 @@ void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
 void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
 void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+#endif  // __SANITIZE_ADDRESS__

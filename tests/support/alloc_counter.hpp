@@ -4,7 +4,8 @@
 // Simbody's count too (they call std::malloc).
 // Usage: { romrl::test::AllocationScope scope; hot_call(); REQUIRE(scope.count() == 0); }
 // Requires linking the romrl_alloc_counter object library, which replaces operator new
-// and interposes the malloc family (glibc).
+// and interposes the malloc family (glibc); under AddressSanitizer it counts through
+// ASan's allocation hook instead (alloc_counter.cpp), with the same counts.
 #include <atomic>
 #include <cstddef>
 

@@ -23,6 +23,7 @@
 #include <string>
 #include <vector>
 
+#include "romrl/core/preallocated.hpp"
 #include "romrl/core/rng.hpp"
 #include "romrl/optim/bounds.hpp"
 #include "romrl/optim/checkpoint.hpp"

@@ -139,7 +139,7 @@ void BasicCmaEs<S, D>::buildSegments() {
 template <typename S, int D>
 void BasicCmaEs<S, D>::allocateScratch() {
   const int n = params_.n, lambda = params_.lambda;
-  if constexpr (Dim == Eigen::Dynamic) eigenSolver_ = Eigen::SelfAdjointEigenSolver<Matrix>(n);  // preallocate
+  if constexpr (Dim == Eigen::Dynamic) eigenSolver_ = preallocated<Eigen::SelfAdjointEigenSolver<Matrix>>(n);  // no allocation later
   order_.assign(static_cast<std::size_t>(lambda), 0);
   scaledSorted_.resize(n, lambda);
   sorted_.resize(n, lambda);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <exception>
 
+#include "romrl/core/preallocated.hpp"
 #include "romrl/sim/detail/control_tick.hpp"
 #include "romrl/sim/simulator.hpp"
 
@@ -49,7 +50,7 @@ Simulator<V>::Simulator(const Model& model, const SimulatorOptions& options)
   for (auto& J : Jc_) J = Eigen::MatrixXd::Zero(3, kNv);
   JcStack_ = WJcStack_ = Eigen::MatrixXd::Zero(3 * kNc, kNv);
   fcStack_ = Eigen::VectorXd::Zero(3 * kNc);
-  llt_ = Eigen::LLT<Eigen::MatrixXd>(kNv);
+  llt_ = preallocated<Eigen::LLT<Eigen::MatrixXd>>(kNv);
   fc_.setZero();
   fc0_.setZero();
   kJoint_ = cJoint_ = Eigen::VectorXd::Zero(kNv);

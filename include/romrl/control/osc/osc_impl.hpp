@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "romrl/core/preallocated.hpp"
 #include "romrl/core/timer.hpp"
 
 namespace romrl::control {
@@ -43,7 +44,7 @@ OperationalSpaceController<Model>::OperationalSpaceController(const Model& model
       solver_(osc_detail::qpCapacity(settings_.formulation, nv_, nu_, nl_, nc_).n,
               osc_detail::qpCapacity(settings_.formulation, nv_, nu_, nl_, nc_).neq,
               osc_detail::qpCapacity(settings_.formulation, nv_, nu_, nl_, nc_).nin, settings_.qp),
-      llt_(model.nv()),
+      llt_(preallocated<Eigen::LLT<Eigen::MatrixXd>>(model.nv())),
       lastActive_(contacts_.size(), 0) {
   const auto cap = osc_detail::qpCapacity(settings_.formulation, nv_, nu_, nl_, nc_);
   H_ = Eigen::MatrixXd::Zero(cap.n, cap.n);
@@ -75,7 +76,7 @@ OperationalSpaceController<Model>::OperationalSpaceController(const Model& model
   Kh_ = Eigen::MatrixXd::Zero(nl_, nzMax);
   kh0_ = Eigen::VectorXd::Zero(nl_);
   Sh_ = Eigen::MatrixXd::Zero(nl_, nl_);
-  lltS_ = Eigen::LLT<Eigen::MatrixXd>(nl_);
+  lltS_ = preallocated<Eigen::LLT<Eigen::MatrixXd>>(nl_);
   lltS_.compute(Eigen::MatrixXd::Identity(nl_, nl_));  // sized here: no allocation per tick
   HvA_ = Eigen::MatrixXd::Zero(nv_, nzMax);
   scale_ = Eigen::VectorXd::Ones(nzMax);
