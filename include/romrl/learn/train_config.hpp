@@ -38,10 +38,14 @@ struct TrainConfig {
       {-0.1, 0, 0}, {0, 0, 0}, {0.1, 0, 0}, {0.2, 0, 0}, {0.3, 0, 0},
       {0.2, -0.45, 0}, {0.2, 0.45, 0}, {0.2, 0, -0.1}, {0.2, 0, 0.1}};
 
-  // The paper's experiment: 1857 generations, every other setting as above.
+  // The paper's experiment: 1857 generations at σ0 = 4e-3 (θ units), every other setting
+  // as above. 4e-3 is the paper's σ0 = 1e-3 read as Optuna ≥ 3.2 reads it (relative to the
+  // box's width 4), and the step size the σ0 study chose: of 4e-3, 1e-2 and 3e-2, the one
+  // whose learned model lost no viable cells (docs/learning.md, "The step size σ0").
   static TrainConfig paper() {
     TrainConfig c;
     c.generations = 1857;
+    c.sigma0 = 4e-3;
     return c;
   }
 };
