@@ -301,8 +301,11 @@ TEST_CASE("cells CSV: the simulator is the last column and part of the key; rows
   REQUIRE(parseCellsCsvRow(oldRow, back));
   CHECK(back.simulator == SimulatorKind::Project);
   CHECK(cellKey(back) == cellKey(project));
-  // An unknown simulator name is a malformed row.
-  CHECK_FALSE(parseCellsCsvRow(oldRow + ",mujoco", back));
+  // An unknown simulator name is a malformed row; mujoco is a known one (in every build,
+  // so a file written with MuJoCo reads anywhere).
+  CHECK_FALSE(parseCellsCsvRow(oldRow + ",gazebo", back));
+  REQUIRE(parseCellsCsvRow(oldRow + ",mujoco", back));
+  CHECK(back.simulator == SimulatorKind::Mujoco);
 }
 
 namespace {
