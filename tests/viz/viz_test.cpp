@@ -233,6 +233,7 @@ TEST_CASE("replay: bad input gives clear errors", "[viz]") {
   viz::Recording empty;
   CHECK_THROWS_AS(viz::replayHtml(empty), std::invalid_argument);
   viz::Recording broken = walked().recording;
+  REQUIRE_FALSE(broken.pose.empty());
   broken.pose.pop_back();
   CHECK_THROWS_AS(viz::replayHtml(broken), std::invalid_argument);
   CHECK_THROWS_AS(viz::writeReplayHtml("/nonexistent-dir/x.html", walked().recording), std::runtime_error);

@@ -15,7 +15,10 @@ namespace romrl {
 template <class Decomposition>
 Decomposition preallocated(Eigen::Index n) {
   struct WithInfo : Decomposition {
-    explicit WithInfo(Eigen::Index size) : Decomposition(size) { this->m_info = Eigen::InvalidInput; }
+    explicit WithInfo(Eigen::Index size) : Decomposition(size) {
+      this->m_info = Eigen::InvalidInput;
+      if constexpr (requires { this->m_l1_norm; }) this->m_l1_norm = 0;  // LLT's, also left uninitialized
+    }
   };
   return WithInfo(n);  // moved into a plain Decomposition; its info() is now defined
 }
