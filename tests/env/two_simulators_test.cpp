@@ -9,31 +9,16 @@
 #include "romrl/rom.hpp"
 #include "romrl/sim/simulator_kind.hpp"
 #include "support/cassie_models.hpp"
+#include "support/short_walk.hpp"
 
 using namespace romrl;
 
 namespace {
 
-using romrl::testing::fixedSpring;
-using romrl::testing::springed;
-
-// The stride-0.1 task at CoM height 0.80 m, 1.3 s: the standing start and three
-// touchdowns (0.4, 0.8, 1.2 s). Both sides take friction viscous below 5 cm/s instead of
-// 1 mm/s, which keeps Simbody's error-controlled steps affordable (about 20 s here instead
-// of 10 min); the 1 mm/s walks are docs/sim.md's table.
-template <class Sim>
-WalkResult shortWalk(const typename Sim::Options& simOptions) {
-  WalkOptions w;
-  w.duration = 1.3;
-  w.settleTime = 0.0;
-  RomPlanner<LipMonomial2> planner(ReducedOrderModel<LipMonomial2>{}, walkingPlannerOptions(w.controller));
-  WalkingLoop<RomPlanner<LipMonomial2>, Springed, FixedSpring, Sim> loop(springed(), fixedSpring(), planner,
-                                                                         withSimulatorOptions(w, simOptions));
-  PlannerTask task;
-  task.strideLength = 0.1;
-  task.comHeight = 0.8;
-  return loop.run(task, ReducedOrderModel<LipMonomial2>::lipTheta());
-}
+// The short walk of support/short_walk.hpp. Both sides take friction viscous below 5 cm/s
+// instead of 1 mm/s, which keeps Simbody's error-controlled steps affordable (about 20 s
+// here instead of 10 min); the 1 mm/s walks are docs/sim.md's table.
+using romrl::testing::shortWalk;
 
 }  // namespace
 

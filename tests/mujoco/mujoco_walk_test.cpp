@@ -11,26 +11,13 @@
 #include "romrl/sim/mujoco.hpp"
 #include "romrl/sim/simulator_kind.hpp"
 #include "support/cassie_models.hpp"
+#include "support/short_walk.hpp"
 
 using namespace romrl;
 
 namespace {
 
-// The stride-0.1 task at CoM height 0.80 m, 1.3 s: the standing start and three
-// touchdowns (0.4, 0.8, 1.2 s), as test_two_simulators.
-template <class Sim>
-WalkResult shortWalk(const typename Sim::Options& simOptions) {
-  WalkOptions w;
-  w.duration = 1.3;
-  w.settleTime = 0.0;
-  RomPlanner<LipMonomial2> planner(ReducedOrderModel<LipMonomial2>{}, walkingPlannerOptions(w.controller));
-  WalkingLoop<RomPlanner<LipMonomial2>, Springed, FixedSpring, Sim> loop(
-      romrl::testing::springed(), romrl::testing::fixedSpring(), planner, withSimulatorOptions(w, simOptions));
-  PlannerTask task;
-  task.strideLength = 0.1;
-  task.comHeight = 0.8;
-  return loop.run(task, ReducedOrderModel<LipMonomial2>::lipTheta());
-}
+using romrl::testing::shortWalk;
 
 }  // namespace
 
