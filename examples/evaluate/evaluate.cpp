@@ -20,6 +20,7 @@
 #include <CLI/CLI.hpp>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -54,8 +55,13 @@ std::string clock(double s) {
   return b;
 }
 
+// A --*-values list, sorted and without repeats (a grid axis increases strictly).
 bool parseList(const std::string& s, std::vector<double>& out, std::string& err) {
-  if (examples::parseNumberList(s, out)) return true;
+  if (examples::parseNumberList(s, out)) {
+    std::sort(out.begin(), out.end());
+    out.erase(std::unique(out.begin(), out.end()), out.end());
+    return true;
+  }
   err = "not a comma-separated list of finite numbers: '" + s + "'";
   return false;
 }
@@ -117,7 +123,7 @@ int main(int argc, char** argv) {
       ->check(examples::nonNegative<std::size_t>());
   if (const int rc = examples::parse(app, argc, argv); rc >= 0) return rc;
 
-  o.grid = grid == "coarse" ? TaskGrid::coarse() : TaskGrid::paper();
+  o.grid = grid == "coarse" ? TaskGridAxes::training() : TaskGridAxes::paperEvaluation();
   std::string err;
   if (!strideValues.empty() && !parseList(strideValues, o.grid.stride, err)) {
     std::fprintf(stderr, "evaluate: --stride-values: %s\n", err.c_str());

@@ -166,9 +166,7 @@ int writeGenerationReplay(const Run& run, const WalkOptions& wo, PlannerTask tas
     std::fprintf(stderr, "train: --replay-generation: %s\n", tf.message.c_str());
     return 2;
   }
-  task.strideLength = run.replayTask[0];
-  task.turningRate = run.replayTask[1];
-  task.groundIncline = run.replayTask[2];
+  task = withCoordinates(task, run.replayTask[0], run.replayTask[1], run.replayTask[2]);
   const std::string path = run.replayFile.empty() ? run.out + "/replay/gen_" + g + ".html" : run.replayFile;
   std::error_code ec;
   if (const auto dir = std::filesystem::path(path).parent_path(); !dir.empty()) std::filesystem::create_directories(dir, ec);
@@ -218,12 +216,7 @@ int train(const Run& run, int ranks, bool useMpi) {
       const std::vector<PlannerTask> tasks = [&] {
         std::vector<PlannerTask> t;
         for (int id : uniqueTasks(curriculum.grid(), curriculum.active())) {
-          PlannerTask k = taskTemplate;
-          const PlannerTask g = curriculum.grid().task(id);
-          k.strideLength = g.strideLength;
-          k.turningRate = g.turningRate;
-          k.groundIncline = g.groundIncline;
-          t.push_back(k);
+          t.push_back(curriculum.grid().task(id, taskTemplate));
         }
         return t;
       }();
@@ -264,11 +257,7 @@ int train(const Run& run, int ranks, bool useMpi) {
     ts.taskTemplate = taskTemplate;
     ts.validationEvery = cfg.validateEvery;
     for (const auto& v : cfg.validationTasks) {
-      PlannerTask t;
-      t.strideLength = v[0];
-      t.turningRate = v[1];
-      t.groundIncline = v[2];
-      ts.validationTasks.push_back(t);
+      ts.validationTasks.push_back(withCoordinates(PlannerTask{}, v[0], v[1], v[2]));
     }
     ts.buildId = ROMRL_BUILD_ID;
     learn::Trainer<optim::CmaEs<>, Env, Pol> trainer(std::move(es), std::move(curriculum), ts);
@@ -470,10 +459,7 @@ int main(int argc, char** argv) {
     std::vector<double> v;
     if (!examples::parseNumberList(replayTask, v) || v.size() != 3)
       return fail("--replay-task '" + replayTask + "': give STRIDE,TURNING,INCLINE (three numbers)");
-    PlannerTask t;
-    t.strideLength = v[0];
-    t.turningRate = v[1];
-    t.groundIncline = v[2];
+    const PlannerTask t = withCoordinates(PlannerTask{}, v[0], v[1], v[2]);
     if (const std::string why = validateTask(t); !why.empty()) return fail("--replay-task '" + replayTask + "': " + why);
     run.replayTask = v;
   }

@@ -1,6 +1,7 @@
 // TaskGrid ids and neighbours, Curriculum growth, N_γ, sampling and checkpoints.
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <set>
 #include <vector>
 
@@ -141,12 +142,73 @@ TEST_CASE("TaskGrid: configurable axes, checked", "[learn][grid]") {
   const TaskGrid g(a);
   CHECK(g.size() == 2 * 2 + 2 * 3);
   CHECK(g.neighbours(0) == ids({1, 2, }));  // stride 0 turning 0 in plane 1: stride +1, turning +1
+  // An axis without 0: the other plane lies off it (index −1, value 0), no task is straight
+  // flat; without duplicates the planes must meet, so it is refused.
   a.turning = {-0.5, 0.5};
+  const TaskGrid off(a);
+  CHECK(off.size() == 2 * 2 + 2 * 3);
+  CHECK(off.zeroTurningIndex() == -1);
+  for (int id = 4; id < off.size(); ++id) {
+    CHECK(off.at(id).turningIndex == -1);
+    CHECK(off.at(id).turning == 0.0);
+    CHECK_FALSE(off.at(id).straightFlat);
+    CHECK(off.find(TaskPlane::StrideIncline, off.at(id).strideIndex, off.at(id).inclineIndex, -1) == id);
+    CHECK(off.twin(id) == -1);
+  }
+  a.sharedTasksTwice = false;
   CHECK_THROWS_AS(TaskGrid(a), std::invalid_argument);
+  a.sharedTasksTwice = true;
   a.turning = {0.5, 0.0};
   CHECK_THROWS_AS(TaskGrid(a), std::invalid_argument);
   a.turning = {};
   CHECK_THROWS_AS(TaskGrid(a), std::invalid_argument);
+}
+
+TEST_CASE("TaskGrid: axis values are exact", "[learn][grid]") {
+  // The double nearest to each decimal value, not lo + k·step.
+  CHECK(exactAxis(-0.1, 0.6, 8) == std::vector<double>{-0.1, 0.0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6});
+  CHECK(exactAxis(-1.8, 1.8, 9) == std::vector<double>{-1.8, -1.35, -0.9, -0.45, 0.0, 0.45, 0.9, 1.35, 1.8});
+  const std::vector<double> incline = exactAxis(-0.6, 0.6, 13);
+  for (int k = 0; k < 13; ++k) CHECK(incline[static_cast<std::size_t>(k)] == (k - 6) / 10.0);
+  CHECK(-0.1 + 3 * 0.1 != 0.2);  // what the former lo + k·step gave
+  CHECK_FALSE(std::signbit(incline[6]));  // +0
+  // The evaluation grid: symmetric to the bit, 0 where the count is odd, none where even.
+  const TaskGridAxes e = TaskGridAxes::paperEvaluation();
+  REQUIRE(e.stride.size() == 25u);
+  REQUIRE(e.incline.size() == 35u);
+  REQUIRE(e.turning.size() == 30u);
+  CHECK(e.stride.front() == -0.2);
+  CHECK(e.stride[8] == 0.1);  // −0.2 + 8 · 0.0375
+  CHECK(e.stride.back() == 0.7);
+  for (std::size_t i = 0; i < 35; ++i) CHECK(e.incline[i] == -e.incline[34 - i]);
+  for (std::size_t i = 0; i < 30; ++i) CHECK(e.turning[i] == -e.turning[29 - i]);
+  CHECK(e.incline[17] == 0.0);
+  const TaskGrid eg(e);
+  CHECK(eg.size() == 25 * 30 + 25 * 35);
+  CHECK(eg.zeroTurningIndex() == -1);
+  CHECK(eg.zeroInclineIndex() == 17);
+  // The evaluation's order: stride outermost.
+  const std::vector<int> st = eg.planeStrideMajor(TaskPlane::StrideTurning);
+  REQUIRE(st.size() == 750u);
+  CHECK(eg.at(st[1]).stride == -0.2);
+  CHECK(eg.at(st[1]).turning == e.turning[1]);
+  CHECK(eg.at(st[30]).stride == e.stride[1]);
+  const std::vector<int> si = eg.planeStrideMajor(TaskPlane::StrideIncline);
+  REQUIRE(si.size() == 875u);
+  CHECK(eg.at(si[36]).incline == e.incline[1]);
+  CHECK(eg.at(si[36]).stride == e.stride[1]);
+  // The three coordinates on a planner task, the rest kept.
+  PlannerTask base;
+  base.comHeight = 0.7;
+  base.stepDuration = 0.35;
+  const PlannerTask p = TaskGrid{}.task(35, base);
+  CHECK(p.strideLength == 0.2);
+  CHECK(p.comHeight == 0.7);
+  CHECK(p.stepDuration == 0.35);
+  // Out of range: refused.
+  CHECK_THROWS_AS(exactAxis(0.0, 1.0, 0), std::invalid_argument);
+  CHECK_THROWS_AS(exactAxis(0.0, NAN, 3), std::invalid_argument);
+  CHECK_THROWS_AS(exactAxis(-1e3, 1.0, 3), std::invalid_argument);
 }
 
 TEST_CASE("Curriculum: initial set, N_gamma and growth on a synthetic success pattern", "[learn][curriculum]") {
@@ -296,6 +358,35 @@ TEST_CASE("Curriculum: serialize round-trips bit for bit and continues identical
   optim::checkpoint::readFile(path, 1, 8, payload);
   CHECK(payload == bytes);
   std::remove(path.c_str());
+
+  // A run started before the axes were exact (lo + k·step, e.g. 0.20000000000000004) goes
+  // on with its own values: a resume reproduces it to the bit.
+  {
+    auto legacy = [](double lo, double step, int n) {
+      std::vector<double> v;
+      for (int k = 0; k < n; ++k) {
+        const double x = lo + k * step;
+        v.push_back(std::abs(x) < 1e-12 ? 0.0 : x);
+      }
+      return v;
+    };
+    const TaskGridAxes old{legacy(-0.1, 0.1, 8), legacy(-0.6, 0.1, 13), legacy(-1.8, 0.45, 9), true};
+    REQUIRE(old.stride != TaskGridAxes{}.stride);
+    Curriculum before{TaskGrid(old)};
+    for (int gen = 1; gen <= 35; ++gen) step(before, gen);
+    const std::vector<char> oldBytes = save(before);
+    Curriculum resumed;  // the current, exact grid
+    load(resumed, oldBytes);
+    CHECK(resumed.grid().axes().stride == old.stride);
+    CHECK(resumed.grid().at(35).stride == -0.1 + 3 * 0.1);
+    CHECK(resumed.active() == before.active());
+    CHECK(save(resumed) == oldBytes);
+    // Values off by more than rounding are another grid.
+    TaskGridAxes shifted = old;
+    shifted.stride[3] += 1e-6;
+    Curriculum s{TaskGrid(shifted)};
+    CHECK_THROWS_AS(load(s, save(resumed)), optim::CheckpointError);
+  }
 
   // Another grid, a truncated or a corrupted payload: a clear error.
   Curriculum other{uniqueGrid()};

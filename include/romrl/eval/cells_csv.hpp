@@ -20,51 +20,34 @@
 #include <vector>
 
 #include "romrl/core/file_lock.hpp"
+#include "romrl/env/task_grid.hpp"
 #include "romrl/eval/periodic.hpp"
 #include "romrl/sim/simulator_kind.hpp"
 
 namespace romrl::eval {
 
-enum class Plane { StrideTurning, StrideIncline };
+// The grid is env's TaskGrid (env/task_grid.hpp), the training tasks' type: the evaluation
+// runs the cells of its planes, TaskGridAxes::paperEvaluation() or training().
+using Plane = TaskPlane;
 
-constexpr const char* toString(Plane p) noexcept {
-  return p == Plane::StrideTurning ? "stride-turning" : "stride-incline";
-}
-inline bool parsePlane(const std::string& s, Plane& p) noexcept {
-  if (s == "stride-turning") p = Plane::StrideTurning;
-  else if (s == "stride-incline") p = Plane::StrideIncline;
-  else return false;
-  return true;
-}
-
-inline std::vector<double> linspace(double a, double b, int n) {
-  std::vector<double> v(static_cast<std::size_t>(std::max(n, 0)));
-  for (int i = 0; i < n; ++i) v[static_cast<std::size_t>(i)] = n == 1 ? a : a + (b - a) * i / (n - 1);
-  return v;
-}
-
-struct TaskGrid {
-  std::vector<double> stride, turning, incline;
-  // The paper's closed-loop evaluation grid: 25 × 30 (turning) and 25 × 35 (incline) cells.
-  static TaskGrid paper() { return {linspace(-0.2, 0.7, 25), linspace(-1.8, 1.8, 30), linspace(-0.7, 0.7, 35)}; }
-  // The training tasks: 8 × 9 and 8 × 13 = 176 cells (a quick look).
-  static TaskGrid coarse() { return {linspace(-0.1, 0.6, 8), linspace(-1.8, 1.8, 9), linspace(-0.6, 0.6, 13)}; }
-};
-
+// One cell's task as the CSV keys it (a grid task without its indices).
 struct CellTask {
   Plane plane = Plane::StrideTurning;
   double stride = 0.0, turning = 0.0, incline = 0.0;
 };
 
-// The cells of the chosen planes, stride-turning first, stride outermost.
-inline std::vector<CellTask> gridCells(const TaskGrid& g, bool strideTurning = true, bool strideIncline = true) {
+// The cells of the chosen planes, stride-turning first, stride outermost. Throws
+// std::invalid_argument for axes TaskGrid refuses (empty, not increasing, not finite).
+inline std::vector<CellTask> gridCells(const TaskGridAxes& axes, bool strideTurning = true, bool strideIncline = true) {
+  const TaskGrid grid(axes);
   std::vector<CellTask> out;
-  if (strideTurning)
-    for (double s : g.stride)
-      for (double t : g.turning) out.push_back({Plane::StrideTurning, s, t, 0.0});
-  if (strideIncline)
-    for (double s : g.stride)
-      for (double i : g.incline) out.push_back({Plane::StrideIncline, s, 0.0, i});
+  for (Plane p : {Plane::StrideTurning, Plane::StrideIncline}) {
+    if (!(p == Plane::StrideTurning ? strideTurning : strideIncline)) continue;
+    for (int id : grid.planeStrideMajor(p)) {
+      const GridTask& g = grid.at(id);
+      out.push_back({p, g.stride, g.turning, g.incline});
+    }
+  }
   return out;
 }
 

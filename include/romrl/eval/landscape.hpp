@@ -49,7 +49,7 @@ struct LandscapeProgress {
 };
 
 struct LandscapeOptions {
-  TaskGrid grid = TaskGrid::paper();
+  TaskGridAxes grid = TaskGridAxes::paperEvaluation();
   bool strideTurning = true, strideIncline = true;
   WalkOptions walk = defaultWalk();  // duration 10 s; its settleTime is set from viability
   ViabilityCriteria viability{};     // settle 6 s, tolerances
@@ -89,10 +89,7 @@ inline CellResult makeCellResult(const CellTask& t, const std::string& hash, con
   out.thetaHash = hash;
   out.duration = duration;
   out.settle = c.settleTime;
-  PlannerTask task;
-  task.strideLength = t.stride;
-  task.turningRate = t.turning;
-  task.groundIncline = t.incline;
+  const PlannerTask task = withCoordinates(PlannerTask{}, t.stride, t.turning, t.incline);
   const CellVerdict v = judgeRollout(r, task, c);
   out.outcome = r.outcome;
   out.time = r.time;
@@ -113,10 +110,7 @@ inline CellResult makeCellResult(const CellTask& t, const std::string& hash, con
 
 // The planner task of a cell: its stride, turning rate and incline at the CoM height.
 inline PlannerTask cellPlannerTask(const CellTask& c, double comHeight) {
-  PlannerTask task;
-  task.strideLength = c.stride;
-  task.turningRate = c.turning;
-  task.groundIncline = c.incline;
+  PlannerTask task = withCoordinates(PlannerTask{}, c.stride, c.turning, c.incline);
   task.comHeight = comHeight;
   return task;
 }

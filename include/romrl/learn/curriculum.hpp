@@ -1,25 +1,8 @@
 #pragma once
 // The training tasks and the curriculum of the paper (§IV-D, Algorithm 2).
 //
-// TaskGrid: the discretized task domain Γ_d in two planes, stride × turning at incline 0
-// and stride × incline at turning 0 (a nonzero incline is never combined with a nonzero
-// turning rate). Paper values: stride −0.1…0.6 m by 0.1 (8), incline −0.6…0.6 rad by 0.1
-// (13, positive = downhill), turning −1.8…1.8 rad/s by 0.45 (9).
-//
-// 176 or 168 tasks. The reference lists the two planes one after the other, 72 + 104 = 176
-// entries, and uses 176 as "every task" (density = max_n_rollouts / 176; PIPELINE.md §1.5),
-// so its list holds the 8 straight flat tasks (incline 0, turning 0) twice, once per plane.
-// TaskGrid does the same by default (`sharedTasksTwice = true`): the two copies are two ids,
-// each with the neighbours of its own plane, so |Γ_d|, N_γ and the growth match the
-// reference's numbers. `twin(id)` names the other copy. With `sharedTasksTwice = false` each
-// straight flat task is one id (168 in all) whose neighbours are those of both planes.
-//
-// Ids (stable; stride varies fastest):
-//   plane StrideTurning: id = t·nS + s                    (t = turning index, s = stride index)
-//   plane StrideIncline: id = nS·nT + g'·nS + s           (g' = incline index g; without the
-//                         duplicates the incline-0 row is left out, so g' = g − [g > g0])
-// With the paper's axes: 0…71 stride × turning (turning 0 = ids 32…39), 72…175 stride ×
-// incline (incline 0 = ids 120…127); without duplicates 72…167 and no incline-0 row.
+// The task domain Γ_d is TaskGrid (env/task_grid.hpp): the training grid's two planes,
+// 176 ids (the straight flat tasks twice, as the reference) or 168 unique.
 //
 // Curriculum (Algorithm 2): the active set starts as the grid tasks inside a box (default:
 // stride ∈ {−0.1, 0, 0.1, 0.2} straight on flat ground); each generation samples
@@ -34,169 +17,16 @@
 #include <vector>
 
 #include "romrl/core/rng.hpp"
+#include "romrl/env/task_grid.hpp"
 #include "romrl/planner/types.hpp"
 
 namespace romrl::learn {
 
-// count values lo, lo + step, …, computed as lo + k·step (a value within 1e-12 of 0 is 0).
-inline std::vector<double> gridAxis(double lo, double step, int count) {
-  std::vector<double> v;
-  v.reserve(static_cast<std::size_t>(std::max(count, 0)));
-  for (int k = 0; k < count; ++k) {
-    const double x = lo + k * step;
-    v.push_back(std::abs(x) < 1e-12 ? 0.0 : x);
-  }
-  return v;
-}
-
-struct TaskGridAxes {
-  std::vector<double> stride = gridAxis(-0.1, 0.1, 8);    // m per step
-  std::vector<double> incline = gridAxis(-0.6, 0.1, 13);  // rad, positive = downhill; must hold 0
-  std::vector<double> turning = gridAxis(-1.8, 0.45, 9);  // rad/s; must hold 0
-  bool sharedTasksTwice = true;  // the reference's 176 (true) or 168 unique tasks (false)
-};
-
-enum class TaskPlane : std::uint8_t { StrideTurning, StrideIncline };
-
-struct GridTask {
-  TaskPlane plane = TaskPlane::StrideTurning;
-  int strideIndex = 0, inclineIndex = 0, turningIndex = 0;  // indices into the axes
-  double stride = 0.0, incline = 0.0, turning = 0.0;
-  bool straightFlat = false;  // incline 0 and turning 0: in both planes
-};
-
-class TaskGrid {
- public:
-  explicit TaskGrid(TaskGridAxes axes = {}) : axes_(std::move(axes)) {
-    checkAxis(axes_.stride, "stride");
-    checkAxis(axes_.incline, "incline");
-    checkAxis(axes_.turning, "turning");
-    g0_ = zeroIndex(axes_.incline, "incline");
-    t0_ = zeroIndex(axes_.turning, "turning");
-    const int nS = strideCount(), nG = inclineCount(), nT = turningCount();
-    for (int t = 0; t < nT; ++t)
-      for (int s = 0; s < nS; ++s) add(TaskPlane::StrideTurning, s, g0_, t);
-    for (int g = 0; g < nG; ++g) {
-      if (g == g0_ && !axes_.sharedTasksTwice) continue;
-      for (int s = 0; s < nS; ++s) add(TaskPlane::StrideIncline, s, g, t0_);
-    }
-  }
-
-  const TaskGridAxes& axes() const noexcept { return axes_; }
-  int size() const noexcept { return static_cast<int>(tasks_.size()); }
-  int strideCount() const noexcept { return static_cast<int>(axes_.stride.size()); }
-  int inclineCount() const noexcept { return static_cast<int>(axes_.incline.size()); }
-  int turningCount() const noexcept { return static_cast<int>(axes_.turning.size()); }
-  int zeroInclineIndex() const noexcept { return g0_; }
-  int zeroTurningIndex() const noexcept { return t0_; }
-
-  const GridTask& at(int id) const {
-    checkId(id);
-    return tasks_[static_cast<std::size_t>(id)];
-  }
-
-  // The planner task of an id: stride, turning and incline set; stepDuration, comHeight
-  // and yawOffset keep the PlannerTask defaults (the caller fills them).
-  PlannerTask task(int id) const {
-    const GridTask& g = at(id);
-    PlannerTask p;
-    p.strideLength = g.stride;
-    p.turningRate = g.turning;
-    p.groundIncline = g.incline;
-    return p;
-  }
-
-  // The id at these indices in this plane, or −1 if the point is outside the grid or the
-  // plane. Without duplicates the straight flat tasks are found from either plane.
-  int find(TaskPlane plane, int s, int g, int t) const noexcept {
-    const int nS = strideCount();
-    if (s < 0 || s >= nS || g < 0 || g >= inclineCount() || t < 0 || t >= turningCount()) return -1;
-    if (plane == TaskPlane::StrideTurning) {
-      if (g != g0_) return -1;
-      return t * nS + s;
-    }
-    if (t != t0_) return -1;
-    if (!axes_.sharedTasksTwice) {
-      if (g == g0_) return t0_ * nS + s;
-      if (g > g0_) --g;
-    }
-    return nS * turningCount() + g * nS + s;
-  }
-
-  // The other copy of a straight flat task (duplicates kept), else −1.
-  int twin(int id) const {
-    const GridTask& g = at(id);
-    if (!g.straightFlat || !axes_.sharedTasksTwice) return -1;
-    const TaskPlane other = g.plane == TaskPlane::StrideTurning ? TaskPlane::StrideIncline : TaskPlane::StrideTurning;
-    return find(other, g.strideIndex, g.inclineIndex, g.turningIndex);
-  }
-
-  // ±1 index along each dimension of the task's own plane (both planes for a straight flat
-  // task without duplicates), inside the grid; ascending ids.
-  std::vector<int> neighbours(int id) const {
-    const GridTask& g = at(id);
-    std::vector<int> out;
-    auto push = [&](TaskPlane p, int s, int gi, int t) {
-      const int n = find(p, s, gi, t);
-      if (n >= 0 && n != id) out.push_back(n);
-    };
-    const bool both = g.straightFlat && !axes_.sharedTasksTwice;
-    const int s = g.strideIndex, gi = g.inclineIndex, t = g.turningIndex;
-    if (g.plane == TaskPlane::StrideTurning || both) {
-      push(TaskPlane::StrideTurning, s - 1, gi, t);
-      push(TaskPlane::StrideTurning, s + 1, gi, t);
-      push(TaskPlane::StrideTurning, s, gi, t - 1);
-      push(TaskPlane::StrideTurning, s, gi, t + 1);
-    }
-    if (g.plane == TaskPlane::StrideIncline || both) {
-      push(TaskPlane::StrideIncline, s - 1, gi, t);
-      push(TaskPlane::StrideIncline, s + 1, gi, t);
-      push(TaskPlane::StrideIncline, s, gi - 1, t);
-      push(TaskPlane::StrideIncline, s, gi + 1, t);
-    }
-    std::sort(out.begin(), out.end());
-    out.erase(std::unique(out.begin(), out.end()), out.end());
-    return out;
-  }
-
- private:
-  static void checkAxis(const std::vector<double>& v, const char* name) {
-    if (v.empty()) throw std::invalid_argument(std::string("romrl TaskGrid: the ") + name + " axis is empty");
-    for (std::size_t i = 0; i < v.size(); ++i) {
-      if (!std::isfinite(v[i]))
-        throw std::invalid_argument(std::string("romrl TaskGrid: the ") + name + " axis has a non-finite value");
-      if (i > 0 && !(v[i] > v[i - 1]))
-        throw std::invalid_argument(std::string("romrl TaskGrid: the ") + name + " axis is not strictly increasing");
-    }
-  }
-  static int zeroIndex(const std::vector<double>& v, const char* name) {
-    for (std::size_t i = 0; i < v.size(); ++i)
-      if (std::abs(v[i]) <= 1e-12) return static_cast<int>(i);
-    throw std::invalid_argument(std::string("romrl TaskGrid: the ") + name +
-                                " axis must contain 0 (the planes meet there)");
-  }
-  void checkId(int id) const {
-    if (id < 0 || id >= size())
-      throw std::out_of_range("romrl TaskGrid: task id " + std::to_string(id) + " is not in 0.." +
-                              std::to_string(size() - 1));
-  }
-  void add(TaskPlane p, int s, int g, int t) {
-    GridTask k;
-    k.plane = p;
-    k.strideIndex = s;
-    k.inclineIndex = g;
-    k.turningIndex = t;
-    k.stride = axes_.stride[static_cast<std::size_t>(s)];
-    k.incline = axes_.incline[static_cast<std::size_t>(g)];
-    k.turning = axes_.turning[static_cast<std::size_t>(t)];
-    k.straightFlat = g == g0_ && t == t0_;
-    tasks_.push_back(k);
-  }
-
-  TaskGridAxes axes_;
-  int g0_ = 0, t0_ = 0;
-  std::vector<GridTask> tasks_;
-};
+// The task grid is env's (env/task_grid.hpp), one type for training and evaluation.
+using romrl::GridTask;
+using romrl::TaskGrid;
+using romrl::TaskGridAxes;
+using romrl::TaskPlane;
 
 // A closed box in task space; grid tasks inside it are active from the start.
 struct TaskBox {
@@ -318,9 +148,14 @@ class Curriculum {
     ar(gen);
     if constexpr (Archive::kLoading) {
       if (version != 1) fail(ar, "curriculum format version " + std::to_string(version) + " is not supported");
-      if (s != grid_.axes().stride || g != grid_.axes().incline || t != grid_.axes().turning ||
-          twice != grid_.axes().sharedTasksTwice)
+      if (!sameGrid(s, grid_.axes().stride) || !sameGrid(g, grid_.axes().incline) ||
+          !sameGrid(t, grid_.axes().turning) || twice != grid_.axes().sharedTasksTwice)
         fail(ar, "the curriculum was saved for another task grid");
+      // The same grid, its values rounded otherwise (a run started before the axes were
+      // exact holds lo + k·step, e.g. 0.20000000000000004): the run goes on with the values
+      // it started with, so that a resume reproduces it to the bit.
+      if (s != grid_.axes().stride || g != grid_.axes().incline || t != grid_.axes().turning)
+        grid_ = TaskGrid(TaskGridAxes{std::move(s), std::move(g), std::move(t), twice});
       std::vector<std::uint8_t> act, win;
       ar(act);
       ar(win);
@@ -344,6 +179,13 @@ class Curriculum {
   [[noreturn]] static void fail(Archive& ar, const std::string& what) {
     if constexpr (requires { ar.fail(what); }) ar.fail(what);
     throw std::runtime_error("romrl Curriculum: " + what);
+  }
+  // Two axes of one grid: the same length and values within 1e-9 of each other.
+  static bool sameGrid(const std::vector<double>& a, const std::vector<double>& b) noexcept {
+    if (a.size() != b.size()) return false;
+    for (std::size_t i = 0; i < a.size(); ++i)
+      if (!(std::abs(a[i] - b[i]) <= 1e-9)) return false;
+    return true;
   }
   void rebuildActiveList() {
     activeList_.clear();

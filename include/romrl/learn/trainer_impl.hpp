@@ -139,17 +139,13 @@ template <optim::Optimizer O, class Env, class Pol>
 std::vector<PlannerTask> Trainer<O, Env, Pol>::tasksOf(const std::vector<int>& ids) const {
   std::vector<PlannerTask> tasks;
   tasks.reserve(ids.size());
-  for (int id : ids) tasks.push_back(withTemplate(curriculum_.grid().task(id)));
+  for (int id : ids) tasks.push_back(curriculum_.grid().task(id, settings_.taskTemplate));
   return tasks;
 }
 
 template <optim::Optimizer O, class Env, class Pol>
 PlannerTask Trainer<O, Env, Pol>::withTemplate(const PlannerTask& g) const {
-  PlannerTask t = settings_.taskTemplate;
-  t.strideLength = g.strideLength;
-  t.turningRate = g.turningRate;
-  t.groundIncline = g.groundIncline;
-  return t;
+  return withCoordinates(settings_.taskTemplate, g.strideLength, g.turningRate, g.groundIncline);
 }
 
 template <optim::Optimizer O, class Env, class Pol>
