@@ -61,3 +61,22 @@ TEST_CASE("ROMRL_ASSERT evaluates its condition only in checked builds", "[core]
   CHECK(evaluated == 1);
 #endif
 }
+
+namespace {
+struct FieldCountInner {
+  double a = 0.0, b = 0.0;
+};
+struct FieldCountOuter {
+  int n = 0;
+  FieldCountInner inner{};  // an aggregate member counts once
+  bool flag = false;
+  double values[2] = {};    // an array counts once per element (brace elision)
+};
+}  // namespace
+
+TEST_CASE("fieldCount counts an aggregate's members at compile time", "[core]") {
+  STATIC_REQUIRE(romrl::fieldCount<FieldCountInner>() == 2);
+  STATIC_REQUIRE(romrl::fieldCount<FieldCountOuter>() == 5);
+  // (sim/simulator_kind.hpp asserts SimulatorOptions' and ContactParams' counts where it
+  // converts them, so a new field stops the build there.)
+}

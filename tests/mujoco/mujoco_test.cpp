@@ -7,6 +7,7 @@
 
 #include "romrl/sim.hpp"
 #include "romrl/sim/mujoco.hpp"
+#include "romrl/sim/simulator_kind.hpp"
 #include "support/alloc_counter.hpp"
 #include "support/cassie_models.hpp"
 
@@ -300,4 +301,35 @@ TEST_CASE("MuJoCo Cassie: bad input and a throwing controller give defined outco
   auto limp = [](double, const Eigen::VectorXd&, const Eigen::VectorXd&, Eigen::Ref<Eigen::VectorXd> u) { u.setZero(); };
   CHECK(sim.stepTo(3.0, limp) != Outcome::Running);
   CHECK(sim.time() < 3.0);
+}
+
+TEST_CASE("MuJoCo: mujocoOptionsFor carries the project's ground, period, switches and bounds", "[mujoco]") {
+  SimulatorOptions p;
+  p.incline = -0.15;
+  p.controlPeriod = 2.0e-3;
+  p.contact.friction = 0.9;
+  p.contactEnabled = false;
+  p.jointLimits = false;
+  p.jointDamping = false;
+  p.gravity = false;
+  p.saturate = false;
+  p.rodTolerance = 2.5e-3;
+  p.stopOnFall = false;
+  p.fallHeight = 0.3;
+  p.maxSpeed = 500.0;
+  const MujocoOptions m = mujocoOptionsFor(p);
+  CHECK(m.incline == p.incline);
+  CHECK(m.controlPeriod == p.controlPeriod);
+  CHECK(m.friction == 0.9);
+  CHECK_FALSE(m.contactEnabled);
+  CHECK_FALSE(m.jointLimits);
+  CHECK_FALSE(m.jointDamping);
+  CHECK_FALSE(m.gravity);
+  CHECK_FALSE(m.saturate);
+  CHECK(m.rodTolerance == 2.5e-3);
+  CHECK_FALSE(m.stopOnFall);
+  CHECK(m.fallHeight == 0.3);
+  CHECK(m.maxSpeed == 500.0);
+  // MuJoCo's own step stays its own.
+  CHECK(m.timeStep == MujocoOptions{}.timeStep);
 }

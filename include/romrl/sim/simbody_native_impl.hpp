@@ -5,6 +5,7 @@
 #include <set>
 #include <stdexcept>
 
+#include "romrl/core/field_count.hpp"
 #include "romrl/robot/detail/urdf_simbody.hpp"
 #include "romrl/sim/detail/control_tick.hpp"
 #include "romrl/sim/detail/simbody_project_forces.hpp"
@@ -24,6 +25,13 @@ inline const char* toString(SimbodyIntegrator i) {
 }
 
 inline SimbodyNativeOptions SimbodyNativeOptions::likeForLike(const SimulatorOptions& sim, double accuracy) {
+  // Every field of SimulatorOptions is copied below or named here with the reason it is not:
+  // timeStep, integrator, springImplicitness and rodProjectionThreshold belong to the
+  // project's own step (Simbody integrates with RungeKuttaMerson at `accuracy`); stopOnFall:
+  // a Simbody rollout always ends at a fall.
+  static_assert(fieldCount<SimulatorOptions>() == 18,
+                "SimulatorOptions gained or lost a field: copy it in likeForLike (and mujocoOptionsFor, "
+                "sim/simulator_kind.hpp), or say there why it is not");
   SimbodyNativeOptions o;
   o.incline = sim.incline;
   o.controlPeriod = sim.controlPeriod;

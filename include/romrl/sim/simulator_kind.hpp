@@ -16,6 +16,7 @@
 
 #include <stdexcept>
 
+#include "romrl/core/field_count.hpp"
 #include "romrl/sim/simbody_native.hpp"
 #include "romrl/sim/simulator.hpp"
 #ifdef ROMRL_HAVE_MUJOCO
@@ -58,16 +59,29 @@ constexpr bool simulatorAvailable([[maybe_unused]] SimulatorKind k) noexcept {
 // MuJoCo's options for a walk set up with the project's: the ground and the control
 // period (MuJoCo's own physics otherwise, docs/sim.md "MuJoCo").
 inline MujocoOptions mujocoOptionsFor(const SimulatorOptions& project) {
+  // Every field of SimulatorOptions is copied below or named here with the reason it is not:
+  // timeStep, integrator, springImplicitness and rodProjectionThreshold belong to the
+  // project's own step (MuJoCo has its own: MujocoOptions::timeStep, integrator); contact's
+  // law, stiffness, damping and transitionVelocity are the project's penalty law, which
+  // MuJoCo's soft constraints replace (solrefContact is matched to its time constant);
+  // limitStiffness and limitDamping likewise (solrefLimit).
+  static_assert(fieldCount<SimulatorOptions>() == 18,
+                "SimulatorOptions gained or lost a field: copy it in mujocoOptionsFor (and "
+                "SimbodyNativeOptions::likeForLike), or say there why it is not");
+  static_assert(fieldCount<ContactParams>() == 5,
+                "ContactParams gained or lost a field: copy it in mujocoOptionsFor, or say why not");
   MujocoOptions o;
   o.incline = project.incline;
   o.controlPeriod = project.controlPeriod;
+  o.friction = project.contact.friction;
+  o.contactEnabled = project.contactEnabled;
+  o.jointLimits = project.jointLimits;
+  o.jointDamping = project.jointDamping;
   o.gravity = project.gravity;
   o.saturate = project.saturate;
-  o.jointDamping = project.jointDamping;
-  o.jointLimits = project.jointLimits;
-  o.contactEnabled = project.contactEnabled;
-  o.fallHeight = project.fallHeight;
+  o.rodTolerance = project.rodTolerance;
   o.stopOnFall = project.stopOnFall;
+  o.fallHeight = project.fallHeight;
   o.maxSpeed = project.maxSpeed;
   return o;
 }
