@@ -25,5 +25,17 @@ function(romrl_asan_subset)
   add_dependencies(asan_tests ${A_TARGETS})
 endfunction()
 
+# docs/architecture.md's layering rule over include/romrl/ (tools/check_layers.sh), and
+# that the check finds a break (a fixture tree whose core/ includes env/).
+find_program(ROMRL_BASH bash)
+if(ROMRL_BASH)
+  add_test(NAME check_layers COMMAND ${ROMRL_BASH} ${PROJECT_SOURCE_DIR}/tools/check_layers.sh ${PROJECT_SOURCE_DIR})
+  add_test(NAME check_layers_finds_a_break
+           COMMAND ${ROMRL_BASH} ${PROJECT_SOURCE_DIR}/tools/check_layers.sh ${CMAKE_CURRENT_SOURCE_DIR}/support/layers_fixture)
+  set_tests_properties(check_layers check_layers_finds_a_break PROPERTIES LABELS "layers" TIMEOUT 60)
+  set_tests_properties(check_layers_finds_a_break PROPERTIES
+                       PASS_REGULAR_EXPRESSION "core/breaks_the_rule.hpp includes romrl/env/")
+endif()
+
 # One folder per component (tests/<component>/CMakeLists.txt), plus the install test.
 romrl_add_subdirectories()

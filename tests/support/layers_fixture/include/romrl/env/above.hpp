@@ -1,0 +1,3 @@
+#pragma once
+// A fixture for the check_layers_finds_a_break test: a header of a higher layer.
+#include "romrl/core/fine.hpp"
