@@ -105,13 +105,9 @@ inline SimTK::Transform toTransform(const urdf::Pose& p) {
   return SimTK::Transform(SimTK::Rotation(quat), SimTK::Vec3(p.position.x, p.position.y, p.position.z));
 }
 
-}  // namespace urdf_internal
-
-// Parses `file` and adds its tree to `matter`. Joints named in `weld` are treated as
-// fixed. Throws UrdfError naming the file and element on any defect.
-inline UrdfTree buildUrdfTree(const std::string& file, const std::set<std::string>& weld,
-                              SimTK::SimbodyMatterSubsystem& matter) {
-  using namespace urdf_internal;
+// The file's text, after the checks that run before urdfdom sees it (size, structure,
+// numbers: urdf_prescan.hpp).
+inline std::string readCheckedUrdfText(const std::string& file) {
   std::ifstream in(file);
   if (!in) throw UrdfError(file, "", "cannot open the file");
   std::stringstream buf;
@@ -122,7 +118,11 @@ inline UrdfTree buildUrdfTree(const std::string& file, const std::set<std::strin
                                   std::to_string(kMaxUrdfBytes) + " at most)");
   checkStructure(file, text);
   checkNumbers(file, text);
+  return text;
+}
 
+// urdfdom's model of `text`; its errors (collected, never printed) become one UrdfError.
+inline urdf::ModelInterfaceSharedPtr parseUrdfModel(const std::string& file, const std::string& text) {
   urdf::ModelInterfaceSharedPtr model;
   std::vector<std::string> errors;
   {
@@ -142,52 +142,44 @@ inline UrdfTree buildUrdfTree(const std::string& file, const std::set<std::strin
     for (std::size_t i = 1; i < errors.size(); ++i) msg += "; " + errors[i];
     throw UrdfError(file, elementNamedIn(msg), msg);
   }
-  // urdfdom's links hold their children by shared pointers: unlinked when this returns, so
-  // nothing of the model outlives the call whatever its graph (checkStructure keeps loops
-  // from urdfdom; this is the second guard).
-  struct ReleaseLinks {
-    const urdf::ModelInterfaceSharedPtr& model;
-    ~ReleaseLinks() {
-      for (auto& [name, link] : model->links_)
-        if (link) {
-          link->child_links.clear();
-          link->child_joints.clear();
-          link->parent_joint.reset();
-        }
-    }
-  } releaseLinks{model};
-  // urdfdom keeps the last parent when a link is the child of two joints (a kinematic
-  // loop through a second parent) without a word.
-  for (const auto& [name, j] : model->joints_) {
-    const auto child = model->getLink(j->child_link_name);
+  return model;
+}
+
+// urdfdom keeps the last parent when a link is the child of two joints (a kinematic loop
+// through a second parent) without a word: refused here.
+inline void checkSingleParents(const std::string& file, const urdf::ModelInterface& model) {
+  for (const auto& [name, j] : model.joints_) {
+    const auto child = model.getLink(j->child_link_name);
     if (child && child->parent_joint && child->parent_joint->name != name)
       throw UrdfError(file, "joint [" + name + "]",
                       "closes a kinematic loop: link [" + j->child_link_name + "] already has parent joint [" +
                           child->parent_joint->name + "]");
   }
-  const auto root = model->getRoot();
-  if (!root) throw UrdfError(file, "", "no root link");
+}
 
-  UrdfTree tree;
-  tree.file = file;
+// One body to create: links merged across fixed joints, their mass lumped.
+struct BodyPlan {
+  int parent;
+  std::string link;                 // the link whose frame is the body frame
+  urdf::JointConstSharedPtr joint;  // null for the root
+  SimTK::Transform X_PJ;            // joint frame in the parent body frame
+  double mass = 0;
+  Eigen::Vector3d mc = Eigen::Vector3d::Zero();  // mass-weighted CoM sum (body frame)
+  Eigen::Matrix3d I = Eigen::Matrix3d::Zero();   // inertia about the body origin
+};
+// A link waiting on planBodies' depth-first stack.
+struct Pending {
+  urdf::LinkConstSharedPtr link;
+  urdf::JointConstSharedPtr joint;  // non-null: starts a new body moved by this joint
+  int mobod;                        // new body: the parent body; merged: its body
+  SimTK::Transform X;               // new body: X_PJ; merged: X_BL
+};
 
-  // Pass 1 (depth first, children in urdfdom's order): assign links to bodies, merging
-  // across fixed joints, and lump their mass properties.
-  struct BodyPlan {
-    int parent;
-    std::string link;                 // the link whose frame is the body frame
-    urdf::JointConstSharedPtr joint;  // null for the root
-    SimTK::Transform X_PJ;            // joint frame in the parent body frame
-    double mass = 0;
-    Eigen::Vector3d mc = Eigen::Vector3d::Zero();  // mass-weighted CoM sum (body frame)
-    Eigen::Matrix3d I = Eigen::Matrix3d::Zero();   // inertia about the body origin
-  };
-  struct Pending {
-    urdf::LinkConstSharedPtr link;
-    urdf::JointConstSharedPtr joint;  // non-null: starts a new body moved by this joint
-    int mobod;                        // new body: the parent body; merged: its body
-    SimTK::Transform X;               // new body: X_PJ; merged: X_BL
-  };
+// Pass 1 (depth first, children in urdfdom's order): assigns links to bodies, merging
+// across fixed joints, lumps their mass properties, and records each link in tree.links.
+inline std::vector<BodyPlan> planBodies(const std::string& file, const urdf::ModelInterface& model,
+                                        const urdf::LinkConstSharedPtr& root, const std::set<std::string>& weld,
+                                        UrdfTree& tree) {
   std::vector<BodyPlan> plan;
   std::vector<Pending> stack{{root, nullptr, -1, SimTK::Transform()}};
   while (!stack.empty()) {
@@ -229,7 +221,7 @@ inline UrdfTree buildUrdfTree(const std::string& file, const std::set<std::strin
     tree.links.push_back(info);
     for (auto it = link->child_joints.rbegin(); it != link->child_joints.rend(); ++it) {
       const auto& j = *it;
-      const auto child = model->getLink(j->child_link_name);
+      const auto child = model.getLink(j->child_link_name);
       const SimTK::Transform X_PJ = X_BL * toTransform(j->parent_to_joint_origin_transform);
       if (j->type == urdf::Joint::FIXED || weld.count(j->name) > 0) {
         stack.push_back({child, nullptr, mobod, X_PJ});
@@ -242,13 +234,18 @@ inline UrdfTree buildUrdfTree(const std::string& file, const std::set<std::strin
       stack.push_back({child, j, mobod, X_PJ});
     }
   }
-  if (tree.links.size() != model->links_.size())
-    for (const auto& [name, link] : model->links_)
+  if (tree.links.size() != model.links_.size())
+    for (const auto& [name, link] : model.links_)
       if (tree.linkIndex(name) < 0)
         throw UrdfError(file, "link [" + name + "]", "not connected to the root link [" + root->name + "]");
-  // Pass 2: create the mobilized bodies; plan order is topological (parents first).
-  // Simbody checks what it is given and throws its own exceptions: they become UrdfErrors
-  // naming the body's link.
+  return plan;
+}
+
+// Pass 2: creates the mobilized bodies; plan order is topological (parents first).
+// Simbody checks what it is given and throws its own exceptions: they become UrdfErrors
+// naming the body's link.
+inline void addMobilizedBodies(const std::string& file, const std::vector<BodyPlan>& plan,
+                               SimTK::SimbodyMatterSubsystem& matter, UrdfTree& tree) {
   tree.mobods.reserve(plan.size());
   for (std::size_t b = 0; b < plan.size(); ++b) {
     const auto& bp = plan[b];
@@ -302,6 +299,38 @@ inline UrdfTree buildUrdfTree(const std::string& file, const std::set<std::strin
       throw UrdfError(file, element, std::string("Simbody rejects the body: ") + e.getMessage());
     }
   }
+}
+
+}  // namespace urdf_internal
+
+// Parses `file` and adds its tree to `matter`. Joints named in `weld` are treated as
+// fixed. Throws UrdfError naming the file and element on any defect.
+inline UrdfTree buildUrdfTree(const std::string& file, const std::set<std::string>& weld,
+                              SimTK::SimbodyMatterSubsystem& matter) {
+  using namespace urdf_internal;
+  const std::string text = readCheckedUrdfText(file);
+  const urdf::ModelInterfaceSharedPtr model = parseUrdfModel(file, text);
+  // urdfdom's links hold their children by shared pointers: unlinked when this returns, so
+  // nothing of the model outlives the call whatever its graph (checkStructure keeps loops
+  // from urdfdom; this is the second guard).
+  struct ReleaseLinks {
+    const urdf::ModelInterfaceSharedPtr& model;
+    ~ReleaseLinks() {
+      for (auto& [name, link] : model->links_)
+        if (link) {
+          link->child_links.clear();
+          link->child_joints.clear();
+          link->parent_joint.reset();
+        }
+    }
+  } releaseLinks{model};
+  checkSingleParents(file, *model);
+  const auto root = model->getRoot();
+  if (!root) throw UrdfError(file, "", "no root link");
+  UrdfTree tree;
+  tree.file = file;
+  const std::vector<BodyPlan> plan = planBodies(file, *model, root, weld, tree);
+  addMobilizedBodies(file, plan, matter, tree);
   return tree;
 }
 
