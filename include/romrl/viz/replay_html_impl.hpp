@@ -88,9 +88,9 @@ void jsonVec(std::string& out, const V& v, int n) {
   out.push_back(']');
 }
 
-}  // namespace detail
 
-inline std::string replayHtml(const Recording& r, const ReplayOptions& o) {
+// Throws std::invalid_argument for a recording replayHtml cannot draw.
+inline void checkRecording(const Recording& r) {
   const int F = r.frames(), NB = r.bodies(), NC = static_cast<int>(r.contacts.size());
   if (F == 0) throw std::invalid_argument("replayHtml: the recording has no frames");
   if (r.pose.size() != std::size_t(F) * NB * 7 || r.com.size() != std::size_t(F) * 3 ||
@@ -104,8 +104,15 @@ inline std::string replayHtml(const Recording& r, const ReplayOptions& o) {
   for (const Rod& d : r.rods)
     if (d.bodyA < 0 || d.bodyA >= NB || d.bodyB < 0 || d.bodyB >= NB)
       throw std::invalid_argument("replayHtml: a rod's body index is out of range");
+}
 
-  // Only the bodies something is drawn on travel.
+// The bodies something is drawn on (only they travel): `used` lists them in order, and
+// slot[b] is body b's index among them (−1: not drawn).
+struct DrawnBodies {
+  std::vector<int> slot, used;
+};
+inline DrawnBodies drawnBodies(const Recording& r) {
+  const int NB = r.bodies();
   std::vector<int> slot(std::size_t(NB), -1), used;
   auto use = [&](int b) {
     if (slot[std::size_t(b)] < 0) slot[std::size_t(b)] = 0;
@@ -122,9 +129,17 @@ inline std::string replayHtml(const Recording& r, const ReplayOptions& o) {
       slot[std::size_t(b)] = static_cast<int>(used.size());
       used.push_back(b);
     }
-  const int nu = static_cast<int>(used.size());
+  return {std::move(slot), std::move(used)};
+}
 
-  // The position grid: centre and half-range of every recorded position (bodies and CoM).
+// The 16-bit position grid: the centre of every recorded position (drawn bodies and CoM)
+// and the step that spans the largest half-range in ±32000.
+struct PositionGrid {
+  double offset[3];
+  double scale;
+};
+inline PositionGrid positionGrid(const Recording& r, const std::vector<int>& used) {
+  const int F = r.frames(), NB = r.bodies();
   double lo[3], hi[3];
   for (int k = 0; k < 3; ++k) lo[k] = std::numeric_limits<double>::infinity(), hi[k] = -lo[k];
   auto extend = [&](const float* p) {
@@ -141,10 +156,24 @@ inline std::string replayHtml(const Recording& r, const ReplayOptions& o) {
     offset[k] = 0.5 * (lo[k] + hi[k]);
     half = std::max(half, 0.5 * (hi[k] - lo[k]));
   }
-  const double scale = half / 32000.0;
+  PositionGrid g{};
+  for (int k = 0; k < 3; ++k) g.offset[k] = offset[k];
+  g.scale = half / 32000.0;
+  return g;
+}
 
-  detail::Bytes time, pos, quat, com, plans;
-  std::vector<unsigned char> touch(r.touching.begin(), r.touching.end());
+// The frames as the page's base64 streams.
+struct FrameStreams {
+  Bytes time, pos, quat, com, plans;
+  std::vector<unsigned char> touch;
+};
+inline FrameStreams encodeFrames(const Recording& r, const std::vector<int>& used, const PositionGrid& g) {
+  const int F = r.frames(), NB = r.bodies();
+  const double* offset = g.offset;
+  const double scale = g.scale;
+  FrameStreams st;
+  Bytes &time = st.time, &pos = st.pos, &quat = st.quat, &com = st.com, &plans = st.plans;
+  st.touch.assign(r.touching.begin(), r.touching.end());
   for (int f = 0; f < F; ++f) {
     time.f32(r.time[std::size_t(f)]);
     for (int b : used) {
@@ -161,33 +190,45 @@ inline std::string replayHtml(const Recording& r, const ReplayOptions& o) {
     for (const auto& p : pl.footsteps) plans.f32(p.x()), plans.f32(p.y()), plans.f32(p.z());
     for (const auto& p : pl.com) plans.f32(p.x()), plans.f32(p.y()), plans.f32(p.z());
   }
+  return st;
+}
 
+// The page's metadata (JSON): what is drawn, the grid, the view and the streams.
+inline std::string replayMeta(const Recording& r, const ReplayOptions& o, const DrawnBodies& d, const PositionGrid& g,
+                              const FrameStreams& st) {
+  const int F = r.frames(), nu = static_cast<int>(d.used.size());
+  const std::vector<int>& slot = d.slot;
+  const std::vector<int>& used = d.used;
+  const double* offset = g.offset;
+  const double scale = g.scale;
+  const Bytes &time = st.time, &pos = st.pos, &quat = st.quat, &com = st.com, &plans = st.plans;
+  const std::vector<unsigned char>& touch = st.touch;
   std::string m;
   m += "{\"title\":";
-  detail::jsonString(m, r.title);
+  jsonString(m, r.title);
   m += ",\"info\":[";
   for (std::size_t i = 0; i < r.info.size(); ++i) {
     if (i) m += ',';
     m += '[';
-    detail::jsonString(m, r.info[i].first);
+    jsonString(m, r.info[i].first);
     m += ',';
-    detail::jsonString(m, r.info[i].second);
+    jsonString(m, r.info[i].second);
     m += ']';
   }
   m += "],\"bodies\":[";
   for (int i = 0; i < nu; ++i) {
     if (i) m += ',';
-    detail::jsonString(m, r.bodyNames[std::size_t(used[std::size_t(i)])]);
+    jsonString(m, r.bodyNames[std::size_t(used[std::size_t(i)])]);
   }
   m += "],\"follow\":" + std::to_string(slot[std::size_t(r.followBody)]);
   m += ",\"frames\":" + std::to_string(F) + ",\"incline\":";
-  detail::jsonNumber(m, r.incline, "%.9g");
+  jsonNumber(m, r.incline, "%.9g");
   m += ",\"scale\":";
-  detail::jsonNumber(m, scale, "%.9g");
+  jsonNumber(m, scale, "%.9g");
   m += ",\"offset\":[";
   for (int k = 0; k < 3; ++k) {
     if (k) m += ',';
-    detail::jsonNumber(m, offset[k], "%.9g");
+    jsonNumber(m, offset[k], "%.9g");
   }
   m += "],\"shapes\":[";
   for (std::size_t i = 0; i < r.shapes.size(); ++i) {
@@ -195,16 +236,16 @@ inline std::string replayHtml(const Recording& r, const ReplayOptions& o) {
     if (i) m += ',';
     m += "{\"k\":" + std::to_string(s.kind == Shape::Kind::Box ? 1 : 0) + ",\"b\":" + std::to_string(slot[std::size_t(s.body)]);
     m += ",\"a\":";
-    detail::jsonVec(m, s.a, 3);
+    jsonVec(m, s.a, 3);
     m += ",\"e\":";
-    detail::jsonVec(m, s.b, 3);
+    jsonVec(m, s.b, 3);
     m += ",\"r\":";
-    detail::jsonNumber(m, s.radius);
+    jsonNumber(m, s.radius);
     m += ",\"h\":";
-    detail::jsonVec(m, s.half, 3);
+    jsonVec(m, s.half, 3);
     const float q[4] = {s.rotation.w(), s.rotation.x(), s.rotation.y(), s.rotation.z()};
     m += ",\"q\":";
-    detail::jsonVec(m, q, 4);
+    jsonVec(m, q, 4);
     m += ",\"c\":" + std::to_string(s.colour & 0xffffffu) + "}";
   }
   m += "],\"contacts\":[";
@@ -212,9 +253,9 @@ inline std::string replayHtml(const Recording& r, const ReplayOptions& o) {
     const ContactPointDef& c = r.contacts[i];
     if (i) m += ',';
     m += "{\"b\":" + std::to_string(slot[std::size_t(c.body)]) + ",\"p\":";
-    detail::jsonVec(m, c.point, 3);
+    jsonVec(m, c.point, 3);
     m += ",\"n\":";
-    detail::jsonString(m, c.name);
+    jsonString(m, c.name);
     m += '}';
   }
   m += "],\"rods\":[";
@@ -223,31 +264,41 @@ inline std::string replayHtml(const Recording& r, const ReplayOptions& o) {
     if (i) m += ',';
     m += "{\"ba\":" + std::to_string(slot[std::size_t(d.bodyA)]) + ",\"bb\":" + std::to_string(slot[std::size_t(d.bodyB)]);
     m += ",\"a\":";
-    detail::jsonVec(m, d.a, 3);
+    jsonVec(m, d.a, 3);
     m += ",\"e\":";
-    detail::jsonVec(m, d.b, 3);
+    jsonVec(m, d.b, 3);
     m += ",\"r\":";
-    detail::jsonNumber(m, d.radius);
+    jsonNumber(m, d.radius);
     m += ",\"c\":" + std::to_string(d.colour & 0xffffffu) + "}";
   }
   m += "],\"planCount\":" + std::to_string(r.plans.size());
   m += ",\"view\":{\"autoplay\":" + std::string(o.autoplay ? "true" : "false");
   m += ",\"follow\":" + std::string(o.follow ? "true" : "false");
   m += ",\"plan\":" + std::string(o.showPlan ? "true" : "false") + ",\"speed\":";
-  detail::jsonNumber(m, o.speed);
+  jsonNumber(m, o.speed);
   m += ",\"az\":";
-  detail::jsonNumber(m, o.azimuth);
+  jsonNumber(m, o.azimuth);
   m += ",\"el\":";
-  detail::jsonNumber(m, o.elevation);
+  jsonNumber(m, o.elevation);
   m += ",\"dist\":";
-  detail::jsonNumber(m, o.distance);
+  jsonNumber(m, o.distance);
   m += "},\"time\":\"" + time.str() + "\",\"pos\":\"" + pos.str() + "\",\"quat\":\"" + quat.str() + "\",\"com\":\"" +
-       com.str() + "\",\"touch\":\"" + detail::base64(touch.data(), touch.size()) + "\",\"plans\":\"" + plans.str() +
+       com.str() + "\",\"touch\":\"" + base64(touch.data(), touch.size()) + "\",\"plans\":\"" + plans.str() +
        "\"}";
 
+  return m;
+}
+
+}  // namespace detail
+
+inline std::string replayHtml(const Recording& r, const ReplayOptions& o) {
+  detail::checkRecording(r);
+  const detail::DrawnBodies drawn = detail::drawnBodies(r);
+  const detail::PositionGrid grid = detail::positionGrid(r, drawn.used);
+  const detail::FrameStreams streams = detail::encodeFrames(r, drawn.used, grid);
   std::string html = detail::kReplayHead;
   html += "<script id=\"meta\" type=\"application/json\">";
-  html += m;
+  html += detail::replayMeta(r, o, drawn, grid, streams);
   html += "</script>\n";
   html += detail::kReplayScript;
   return html;
