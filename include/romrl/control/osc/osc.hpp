@@ -123,6 +123,13 @@ class OperationalSpaceController {
   Objective& objective(int i) { return *objectives_[static_cast<std::size_t>(i)]; }
 
  private:
+  // solve()'s steps, in order. layOutVariables: the active contacts and the variable
+  // layout of the formulation; true when the active set is the previous tick's (warm start).
+  bool layOutVariables() noexcept;
+  void evaluateModel(typename Model::Data& data) noexcept;       // M, h, Jh, J̇h v, Jc, J̇c v
+  void poseAccelerationCost(typename Model::Data& data) noexcept;  // Hv, gv: the tracking cost on v̇
+  void poseFrictionAndTorqueBounds() noexcept;                   // C_, cl_, cu_, xl_, xu_
+  void recoverSolution() noexcept;                               // xSol_ from the QP's x (optimal)
   // Poses the QP of the chosen formulation into H_, g_, Aeq_, beq_, C_, bounds (after the
   // shared part of solve() has filled the model quantities and the v̇ cost).
   void poseFull();

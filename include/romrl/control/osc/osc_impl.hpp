@@ -126,8 +126,7 @@ Eigen::Vector3d OperationalSpaceController<Model>::contactForce(int i) const {
 }
 
 template <DynamicModel Model>
-QpStatus OperationalSpaceController<Model>::solve(typename Model::Data& data) noexcept {
-  constexpr double kInf = std::numeric_limits<double>::infinity();
+bool OperationalSpaceController<Model>::layOutVariables() noexcept {
   const bool full = settings_.formulation == OscFormulation::Full;
   bool sameContacts = true;
   nac_ = 0;
@@ -154,8 +153,11 @@ QpStatus OperationalSpaceController<Model>::solve(typename Model::Data& data) no
     neq_ = 0;
   }
   nin_ = 5 * nac_;
+  return sameContacts;
+}
 
-  // Model quantities of this tick.
+template <DynamicModel Model>
+void OperationalSpaceController<Model>::evaluateModel(typename Model::Data& data) noexcept {
   model_.massMatrix(data, M_);
   model_.biasForces(data, h_);
   model_.loopConstraintJacobian(data, Jh_);
@@ -168,7 +170,11 @@ QpStatus OperationalSpaceController<Model>::solve(typename Model::Data& data) no
     model_.pointJacobian(data, c.body, c.offset, Jci);
     Jcdv_.segment<3>(3 * s) = model_.pointJdotV(data, c.body, c.offset);
   }
+}
 
+template <DynamicModel Model>
+void OperationalSpaceController<Model>::poseAccelerationCost(typename Model::Data& data) noexcept {
+  const bool full = settings_.formulation == OscFormulation::Full;
   // Cost on v̇, ½v̇ᵀHv v̇ + gvᵀv̇: Σ ‖J v̇ + J̇v − ÿ_cmd‖²_W over the tracking objectives and,
   // in the reduced form (its slack substituted), w_soft ‖Jc v̇ + J̇c v‖², plus w_accel ‖v̇‖².
   // With every row stacked, Hv = 2 JᵀWJ and gv = 2 (WJ)ᵀ(J̇v − ÿ_cmd): one product each
@@ -206,7 +212,11 @@ QpStatus OperationalSpaceController<Model>::solve(typename Model::Data& data) no
     gv_.setZero();
   }
   Hv_.diagonal().array() += 2.0 * settings_.wAccel;
+}
 
+template <DynamicModel Model>
+void OperationalSpaceController<Model>::poseFrictionAndTorqueBounds() noexcept {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
   // Friction pyramid rows on each λcᵢ, and the torque bounds on u (both formulations).
   auto C = C_.topLeftCorner(nin_, n_);
   C.setZero();
@@ -228,7 +238,31 @@ QpStatus OperationalSpaceController<Model>::solve(typename Model::Data& data) no
   xu_.head(n_).setConstant(kInf);
   xl_.segment(iu_, nu_) = -tauMax_;
   xu_.segment(iu_, nu_) = tauMax_;
+}
 
+template <DynamicModel Model>
+void OperationalSpaceController<Model>::recoverSolution() noexcept {
+  const bool full = settings_.formulation == OscFormulation::Full;
+  xSol_.head(n_) = solver_.x();
+  if (!full) {
+    // z = D z̃ (kept with w for v̇ = A z + a₀), then λc = T w.
+    xSol_.head(n_).array() *= scale_.head(n_).array();
+    zw_.head(n_) = xSol_.head(n_);
+    xSol_.segment(ih_, nl_) = kh0_;  // λh = k_h0 − K_h z
+    xSol_.segment(ih_, nl_).noalias() -= Kh_.leftCols(n_) * zw_.head(n_);
+    const int nlc = 3 * nac_;
+    tmp_.head(nlc).noalias() = basis_[static_cast<std::size_t>(nac_)].T * xSol_.segment(il_, nlc);
+    xSol_.segment(il_, nlc) = tmp_.head(nlc);
+  }
+}
+
+template <DynamicModel Model>
+QpStatus OperationalSpaceController<Model>::solve(typename Model::Data& data) noexcept {
+  const bool full = settings_.formulation == OscFormulation::Full;
+  const bool sameContacts = layOutVariables();
+  evaluateModel(data);
+  poseAccelerationCost(data);
+  poseFrictionAndTorqueBounds();
   if (full) {
     poseFull();
   } else if (!poseReduced(data)) {
@@ -241,7 +275,7 @@ QpStatus OperationalSpaceController<Model>::solve(typename Model::Data& data) no
   }
 
   const QpProblem problem{H_.topLeftCorner(n_, n_),     g_.head(n_),   Aeq_.topLeftCorner(neq_, n_),
-                          beq_.head(neq_),              C,             cl_.head(nin_),
+                          beq_.head(neq_),              C_.topLeftCorner(nin_, n_), cl_.head(nin_),
                           cu_.head(nin_),               xl_.head(n_),  xu_.head(n_)};
   QpSolveOptions options;
   options.warmStart = haveWarm_ && sameContacts;
@@ -250,17 +284,7 @@ QpStatus OperationalSpaceController<Model>::solve(typename Model::Data& data) no
   solveSeconds_ = sw.seconds();
   status_ = info.status;
   if (status_ == QpStatus::Optimal) {
-    xSol_.head(n_) = solver_.x();
-    if (!full) {
-      // z = D z̃ (kept with w for v̇ = A z + a₀), then λc = T w.
-      xSol_.head(n_).array() *= scale_.head(n_).array();
-      zw_.head(n_) = xSol_.head(n_);
-      xSol_.segment(ih_, nl_) = kh0_;  // λh = k_h0 − K_h z
-      xSol_.segment(ih_, nl_).noalias() -= Kh_.leftCols(n_) * zw_.head(n_);
-      const int nlc = 3 * nac_;
-      tmp_.head(nlc).noalias() = basis_[static_cast<std::size_t>(nac_)].T * xSol_.segment(il_, nlc);
-      xSol_.segment(il_, nlc) = tmp_.head(nlc);
-    }
+    recoverSolution();
     storeSolution();
     haveWarm_ = true;
   } else {
