@@ -149,6 +149,14 @@ class Simulator {
   Outcome checkOutcome();
   void contactTerms(bool implicit);  // fills fc0_, K_, C_ (adds), f_
   void accelerationRK(const Eigen::VectorXd& q, const Eigen::VectorXd& v, Eigen::VectorXd& a);
+  // step()'s two integrators. RungeKutta4: the explicit reference. LinearlyImplicitEuler in
+  // three parts: A Δv = rhs assembled (forces, implicit joint springs, limits, contact);
+  // solved with the rod rows (false: A is not positive definite); then v, q advanced and the
+  // applied contact forces recorded.
+  void stepRungeKutta4(double dt);
+  void assembleLinearlyImplicitStep(double dt);
+  bool solveLinearlyImplicitStep(double dt);
+  void advanceLinearlyImplicitStep(double dt);
 
   const Model& model_;
   SimulatorOptions opt_;

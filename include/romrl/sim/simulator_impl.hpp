@@ -178,122 +178,143 @@ void Simulator<V>::contactTerms(bool implicit) {
 }
 
 template <class V>
+void Simulator<V>::stepRungeKutta4(double dt) {
+  accelerationRK(q_, v_, k1v_);
+  model_.integrate(q_, v_, 0.5 * dt, qs_);
+  vs_ = v_ + 0.5 * dt * k1v_;
+  k2q_ = vs_;
+  accelerationRK(qs_, vs_, k2v_);
+  model_.integrate(q_, vs_, 0.5 * dt, qs_);
+  vs_ = v_ + 0.5 * dt * k2v_;
+  k3q_ = vs_;
+  accelerationRK(qs_, vs_, k3v_);
+  model_.integrate(q_, vs_, dt, qs_);
+  vs_ = v_ + dt * k3v_;
+  k4q_ = vs_;
+  accelerationRK(qs_, vs_, k4v_);
+  tmpV_ = (v_ + 2.0 * k2q_ + 2.0 * k3q_ + k4q_) / 6.0;
+  model_.integrate(q_, tmpV_, dt, qNext_);
+  v_ += (dt / 6.0) * (k1v_ + 2.0 * k2v_ + 2.0 * k3v_ + k4v_);
+  q_ = qNext_;
+  model_.setState(data_, q_, v_);
+  contactTerms(false);
+  fc_ = fc0_;
+}
+
+template <class V>
+void Simulator<V>::assembleLinearlyImplicitStep(double dt) {
+  // Forces at (q, v): f = B u − h (+ damping back if disabled) + limits + contact.
+  M_ = model_.massMatrix(data_);
+  model_.biasForces(data_, h_);
+  f_.noalias() = B_ * u_;
+  f_ -= h_;
+  if (!opt_.jointDamping) f_ += model_.jointDamping().cwiseProduct(v_);
+  if (!opt_.gravity) {
+    model_.gravityForces(data_, tmpV_);
+    f_ += tmpV_;
+  }
+  A_ = M_;
+  // Implicit joint springs and dampers (diagonal).
+  kJoint_ = opt_.springImplicitness * model_.jointStiffness();
+  // (Not a ?: of the two: its common type is a temporary VectorXd, one allocation a step.)
+  if (opt_.jointDamping)
+    cJoint_ = model_.jointDamping();
+  else
+    cJoint_.setZero();
+  if (opt_.jointLimits) {
+    const auto& lo = model_.lowerLimits();
+    const auto& hi = model_.upperLimits();
+    for (int j = 6; j < kNv; ++j) {
+      const double qj = q_[j + 1];
+      if (qj < lo[j]) {
+        f_[j] += opt_.limitStiffness * (lo[j] - qj) - opt_.limitDamping * std::min(v_[j], 0.0);
+        kJoint_[j] += opt_.limitStiffness;
+        cJoint_[j] += v_[j] < 0 ? opt_.limitDamping : 0.0;
+      } else if (qj > hi[j]) {
+        f_[j] += opt_.limitStiffness * (hi[j] - qj) - opt_.limitDamping * std::max(v_[j], 0.0);
+        kJoint_[j] += opt_.limitStiffness;
+        cJoint_[j] += v_[j] > 0 ? opt_.limitDamping : 0.0;
+      }
+    }
+  }
+  A_.diagonal() += dt * cJoint_ + dt * dt * kJoint_;
+  rhs_ = f_ - dt * kJoint_.cwiseProduct(v_);
+  contactTerms(true);
+  // A += Σ Jcᵢᵀ Wᵢ Jcᵢ (Wᵢ = h·Cᵢ + h²·Kᵢ) and rhs += Σ Jcᵢᵀ (fᵢ − h·Kᵢ Jcᵢ v) over the
+  // touching points, their rows stacked so that each is one product.
+  int rows = 0;
+  for (int i = 0; i < kNc; ++i) {
+    if (fc0_.col(i).isZero(0.0)) continue;
+    const Eigen::Matrix3d W = dt * Cc_[i] + dt * dt * Kc_[i];
+    JcStack_.middleRows<3>(rows) = Jc_[i];
+    WJcStack_.middleRows<3>(rows).noalias() = W * Jc_[i];
+    const Eigen::Vector3d pv = Jc_[i] * v_;
+    fcStack_.segment<3>(rows) = fc0_.col(i) - dt * (Kc_[i] * pv);
+    rows += 3;
+  }
+  if (rows > 0) {
+    // Only the lower triangle: the Cholesky factorization (solveLinearlyImplicitStep) reads nothing else, and
+    // as dot products it costs less than the blocked matrix product at these sizes.
+    A_.triangularView<Eigen::Lower>() += JcStack_.topRows(rows).transpose().lazyProduct(WJcStack_.topRows(rows));
+    rhs_.noalias() += JcStack_.topRows(rows).transpose() * fcStack_.head(rows);
+  }
+  rhs_ *= dt;
+}
+
+template <class V>
+bool Simulator<V>::solveLinearlyImplicitStep(double dt) {
+  llt_.compute(A_);
+  if (llt_.info() != Eigen::Success) return false;
+  // Rod rows: G (v + Δv) = −φ/h.
+  model_.loopConstraintJacobian(data_, G_);
+  const Eigen::Vector2d phi = model_.loopConstraintError(data_);
+  // A dynamic-size product inside a larger expression is evaluated into a heap
+  // temporary: each is evaluated into fixed-size storage first.
+  gb_.noalias() = G_ * v_;
+  gb_ = -phi / dt - gb_;
+  AinvGt_ = G_.transpose();
+  sim_detail::solveColumns(llt_, AinvGt_);
+  dv_ = llt_.solve(rhs_);
+  S_ = G_.lazyProduct(AinvGt_);
+  Eigen::Vector2d rodRhs;
+  rodRhs.noalias() = G_ * dv_;
+  rodRhs -= gb_;
+  lam_ = S_.ldlt().solve(rodRhs);
+  dv_.noalias() -= AinvGt_ * lam_;
+  return true;
+}
+
+template <class V>
+void Simulator<V>::advanceLinearlyImplicitStep(double dt) {
+  // Applied contact forces at v⁺ (for reporting).
+  tmpV_ = v_ + dv_;
+  for (int i = 0; i < kNc; ++i) {
+    if (fc0_.col(i).isZero(0.0)) {
+      fc_.col(i).setZero();
+      continue;
+    }
+    const Eigen::Vector3d pvNew = Jc_[i] * tmpV_, pvOld = Jc_[i] * v_;
+    fc_.col(i) = fc0_.col(i) - Kc_[i] * (dt * pvNew) - Cc_[i] * (pvNew - pvOld);
+  }
+  v_ = tmpV_;
+  model_.integrate(q_, v_, dt, qNext_);
+  q_ = qNext_;
+  // The projection reads positions only and usually moves q: Simbody's velocity stage
+  // waits for the first query that needs it (the next step's bias forces).
+  model_.setStateLazy(data_, q_, v_);
+}
+
+template <class V>
 Outcome Simulator<V>::step() {
   if (outcome_ != Outcome::Running) return outcome_;
   try {
     const double dt = opt_.timeStep;
     if (opt_.integrator == Integrator::RungeKutta4) {
-      accelerationRK(q_, v_, k1v_);
-      model_.integrate(q_, v_, 0.5 * dt, qs_);
-      vs_ = v_ + 0.5 * dt * k1v_;
-      k2q_ = vs_;
-      accelerationRK(qs_, vs_, k2v_);
-      model_.integrate(q_, vs_, 0.5 * dt, qs_);
-      vs_ = v_ + 0.5 * dt * k2v_;
-      k3q_ = vs_;
-      accelerationRK(qs_, vs_, k3v_);
-      model_.integrate(q_, vs_, dt, qs_);
-      vs_ = v_ + dt * k3v_;
-      k4q_ = vs_;
-      accelerationRK(qs_, vs_, k4v_);
-      tmpV_ = (v_ + 2.0 * k2q_ + 2.0 * k3q_ + k4q_) / 6.0;
-      model_.integrate(q_, tmpV_, dt, qNext_);
-      v_ += (dt / 6.0) * (k1v_ + 2.0 * k2v_ + 2.0 * k3v_ + k4v_);
-      q_ = qNext_;
-      model_.setState(data_, q_, v_);
-      contactTerms(false);
-      fc_ = fc0_;
+      stepRungeKutta4(dt);
     } else {
-      // Forces at (q, v): f = B u − h (+ damping back if disabled) + limits + contact.
-      M_ = model_.massMatrix(data_);
-      model_.biasForces(data_, h_);
-      f_.noalias() = B_ * u_;
-      f_ -= h_;
-      if (!opt_.jointDamping) f_ += model_.jointDamping().cwiseProduct(v_);
-      if (!opt_.gravity) {
-        model_.gravityForces(data_, tmpV_);
-        f_ += tmpV_;
-      }
-      A_ = M_;
-      // Implicit joint springs and dampers (diagonal).
-      kJoint_ = opt_.springImplicitness * model_.jointStiffness();
-      // (Not a ?: of the two: its common type is a temporary VectorXd, one allocation a step.)
-      if (opt_.jointDamping)
-        cJoint_ = model_.jointDamping();
-      else
-        cJoint_.setZero();
-      if (opt_.jointLimits) {
-        const auto& lo = model_.lowerLimits();
-        const auto& hi = model_.upperLimits();
-        for (int j = 6; j < kNv; ++j) {
-          const double qj = q_[j + 1];
-          if (qj < lo[j]) {
-            f_[j] += opt_.limitStiffness * (lo[j] - qj) - opt_.limitDamping * std::min(v_[j], 0.0);
-            kJoint_[j] += opt_.limitStiffness;
-            cJoint_[j] += v_[j] < 0 ? opt_.limitDamping : 0.0;
-          } else if (qj > hi[j]) {
-            f_[j] += opt_.limitStiffness * (hi[j] - qj) - opt_.limitDamping * std::max(v_[j], 0.0);
-            kJoint_[j] += opt_.limitStiffness;
-            cJoint_[j] += v_[j] > 0 ? opt_.limitDamping : 0.0;
-          }
-        }
-      }
-      A_.diagonal() += dt * cJoint_ + dt * dt * kJoint_;
-      rhs_ = f_ - dt * kJoint_.cwiseProduct(v_);
-      contactTerms(true);
-      // A += Σ Jcᵢᵀ Wᵢ Jcᵢ (Wᵢ = h·Cᵢ + h²·Kᵢ) and rhs += Σ Jcᵢᵀ (fᵢ − h·Kᵢ Jcᵢ v) over the
-      // touching points, their rows stacked so that each is one product.
-      int rows = 0;
-      for (int i = 0; i < kNc; ++i) {
-        if (fc0_.col(i).isZero(0.0)) continue;
-        const Eigen::Matrix3d W = dt * Cc_[i] + dt * dt * Kc_[i];
-        JcStack_.middleRows<3>(rows) = Jc_[i];
-        WJcStack_.middleRows<3>(rows).noalias() = W * Jc_[i];
-        const Eigen::Vector3d pv = Jc_[i] * v_;
-        fcStack_.segment<3>(rows) = fc0_.col(i) - dt * (Kc_[i] * pv);
-        rows += 3;
-      }
-      if (rows > 0) {
-        // Only the lower triangle: the Cholesky factorization below reads nothing else, and
-        // as dot products it costs less than the blocked matrix product at these sizes.
-        A_.triangularView<Eigen::Lower>() += JcStack_.topRows(rows).transpose().lazyProduct(WJcStack_.topRows(rows));
-        rhs_.noalias() += JcStack_.topRows(rows).transpose() * fcStack_.head(rows);
-      }
-      rhs_ *= dt;
-      llt_.compute(A_);
-      if (llt_.info() != Eigen::Success) return fail(Outcome::Diverged, "step matrix is not positive definite");
-      // Rod rows: G (v + Δv) = −φ/h.
-      model_.loopConstraintJacobian(data_, G_);
-      const Eigen::Vector2d phi = model_.loopConstraintError(data_);
-      // A dynamic-size product inside a larger expression is evaluated into a heap
-      // temporary: each is evaluated into fixed-size storage first.
-      gb_.noalias() = G_ * v_;
-      gb_ = -phi / dt - gb_;
-      AinvGt_ = G_.transpose();
-      sim_detail::solveColumns(llt_, AinvGt_);
-      dv_ = llt_.solve(rhs_);
-      S_ = G_.lazyProduct(AinvGt_);
-      Eigen::Vector2d rodRhs;
-      rodRhs.noalias() = G_ * dv_;
-      rodRhs -= gb_;
-      lam_ = S_.ldlt().solve(rodRhs);
-      dv_.noalias() -= AinvGt_ * lam_;
-      // Applied contact forces at v⁺ (for reporting).
-      tmpV_ = v_ + dv_;
-      for (int i = 0; i < kNc; ++i) {
-        if (fc0_.col(i).isZero(0.0)) {
-          fc_.col(i).setZero();
-          continue;
-        }
-        const Eigen::Vector3d pvNew = Jc_[i] * tmpV_, pvOld = Jc_[i] * v_;
-        fc_.col(i) = fc0_.col(i) - Kc_[i] * (dt * pvNew) - Cc_[i] * (pvNew - pvOld);
-      }
-      v_ = tmpV_;
-      model_.integrate(q_, v_, dt, qNext_);
-      q_ = qNext_;
-      // The projection reads positions only and usually moves q: Simbody's velocity stage
-      // waits for the first query that needs it (the next step's bias forces).
-      model_.setStateLazy(data_, q_, v_);
+      assembleLinearlyImplicitStep(dt);
+      if (!solveLinearlyImplicitStep(dt)) return fail(Outcome::Diverged, "step matrix is not positive definite");
+      advanceLinearlyImplicitStep(dt);
     }
     t_ += dt;
     ++steps_;
