@@ -189,7 +189,7 @@ TEST_CASE("environment: a scored episode, the observation and a policy that is n
   task.comHeight = 0.8;
   SECTION("RomPolicy with θ0") {
     Pol pol(walkingPlannerOptions());
-    const learn::EpisodeResult e = learn::runEpisode(env, pol, task, [](const Env& en) { return learn::terminationOf(en); });
+    const learn::EpisodeResult e = learn::runEpisode(env, pol, task);
     CHECK(e.outcome == learn::EpisodeOutcome::Success);
     CHECK(e.steps == 20);
     CHECK(e.scoredSteps == 10);
@@ -206,7 +206,7 @@ TEST_CASE("environment: a scored episode, the observation and a policy that is n
   }
   SECTION("HeuristicLipPolicy plugs into the same episode") {
     HeuristicLipPolicy<> pol;
-    const learn::EpisodeResult e = learn::runEpisode(env, pol, task, [](const Env& en) { return learn::terminationOf(en); });
+    const learn::EpisodeResult e = learn::runEpisode(env, pol, task);
     CHECK(e.steps >= 1);
     CHECK(std::isfinite(e.ret));
     CHECK(e.outcome != learn::EpisodeOutcome::Diverged);

@@ -20,17 +20,6 @@
 
 namespace romrl::learn {
 
-// Maps a terminated episode to Fallen or Diverged: an environment that knows which says so
-// through episodeOutcome() (the Cassie walking environment); others count as fallen.
-template <class Env>
-EpisodeOutcome terminationOf(const Env& env) {
-  if constexpr (requires { { env.episodeOutcome() } -> std::same_as<EpisodeOutcome>; }) {
-    return env.episodeOutcome();
-  } else {
-    return EpisodeOutcome::Fallen;
-  }
-}
-
 template <class Env, class Pol>
   requires Environment<Env> && ParametricPolicy<Pol, Env>
 class RolloutWorkers {
@@ -60,7 +49,8 @@ class RolloutWorkers {
     Env& env = environment(w);
     Pol& pol = policy(w);
     pol.setParameters(theta);
-    const EpisodeResult e = runEpisode(env, pol, task, [](const Env& en) { return terminationOf(en); }, stop_);
+    StopFlag stop{stop_};
+    const EpisodeResult e = runEpisode(env, pol, task, stop);
     RolloutResult r;
     r.ret = e.ret;
     r.outcome = e.outcome;
