@@ -21,10 +21,6 @@ using romrl::testing::fixedSpring;
 
 using Rom = LipMonomial2;
 using Loop = WalkingLoop<RomPlanner<Rom>>;
-// run() without an observer must hand the environment its own NoObserver: step() skips
-// setting the simulated model's state on every tick only for that type (a look-alike
-// struct of the loop's own once cost a kinematics pass per tick, unseen).
-static_assert(std::is_same_v<Loop::NoObserver, Loop::Env::NoObserver>);
 
 WalkResult walk(PlannerTask task, double duration, WalkOptions o = {}) {
   o.duration = duration;

@@ -10,10 +10,15 @@
 //
 // Deterministic: the same task and actions give the same rollout on any machine (the
 // loop is paced by simulated time only). Never throws from reset/step: a bad task, a
-// fall or a diverging simulation ends the episode (terminated) with a message. Per
-// touchdown it records the achieved stride, side step, pelvis height and yaw against the
-// task and the torque cost; per stage it measures CPU-side wall time (simulation, model
-// queries + QP setup, QP solve), in the manner of MuJoCo MPC's testspeed.
+// fall or a diverging simulation ends the episode (terminated) with a message. It holds
+// only what the dynamics and the reward need; what a walk records (touchdown records, the
+// 100 Hz log, the replay, stage times) are observers of the episode driver
+// (env/episode.hpp, env/walk_observers.hpp), which step(action, observers) calls:
+//
+//   void onTickStart(const Env&)                        at the start of every control tick
+//   void onControlTick(const Env&, const ControlTick&)  after the controller's tick
+//   void onTouchdown(const Env&, const Touchdown&)      at the end of every single support
+//   RolloutLog* rolloutLog()                            where the simulator writes its rows
 //
 // Sim is any RobotSimulator (romrl::Simulator by default, SimbodyNativeSimulator for a
 // second opinion). The controller's QP uses ControlVariant's model with the simulated
@@ -33,6 +38,7 @@
 #include "romrl/control/cassie_controllers.hpp"  // the controller's instantiation mode
 #include "romrl/control/walking/walking_controller.hpp"
 #include "romrl/env/environment.hpp"
+#include "romrl/env/episode.hpp"
 #include "romrl/env/episode_outcome.hpp"
 #include "romrl/env/observation.hpp"
 #include "romrl/env/walk_options.hpp"
@@ -65,13 +71,39 @@ class CassieWalkingEnv {
   // episode is over at once (outcome() Diverged, message() says why).
   const Observation& reset(const Task& task);
   // One policy step with `action`. After a terminal step, further steps do nothing.
-  StepResult step(const Action& action) { return step(action, nullptr, NoObserver{}); }
-  // The same, recording the simulator's rows into `log` (when the simulator supports a
-  // log) and calling observer(t, simData, controller) after every control tick (for
-  // traces and replays; it must not throw; it makes the loop evaluate the simulated
-  // model at every tick).
-  template <class Observer>
-  StepResult step(const Action& action, RolloutLog* log, Observer&& observer);
+  StepResult step(const Action& action) {
+    ObserverSet<> none;
+    return step(action, none);
+  }
+  // The same, calling the observers' events (above) as the control ticks run. An observer
+  // must not throw. The simulated model is evaluated at a tick's state only when an
+  // observer asks for it (ControlTick::simData(); a touchdown's).
+  template <class... Os>
+  StepResult step(const Action& action, ObserverSet<Os...>& observers);
+
+  // What onControlTick sees: the tick's state, the controller's command (the simulator
+  // saturates it: the torques the robot receives are observation().u after the step) and
+  // the controller with its model at this state.
+  struct ControlTick {
+    double t;
+    const Eigen::VectorXd& q;
+    const Eigen::VectorXd& v;
+    const Eigen::Ref<Eigen::VectorXd>& u;
+    control::QpStatus status;
+    const Controller& controller;
+    const ControlModel& controlModel;
+    typename ControlModel::Data& controlData;  // non-const: queries fill its caches
+    // The simulated model at the tick's state (set on the first call of the tick).
+    typename SimModel::Data& simData() const { return env.simStateAt(q, v); }
+    CassieWalkingEnv& env;
+  };
+  // What onTouchdown sees: the end of a single support on `stance`.
+  struct Touchdown {
+    double t;
+    Side stance;
+    typename SimModel::Data& simData;  // the simulated model at the tick's state
+    const Controller& controller;
+  };
 
   const Observation& observation() const noexcept { return obs_; }
   bool done() const noexcept { return done_; }
@@ -93,13 +125,7 @@ class CassieWalkingEnv {
     options_.warmup = warmup;
   }
 
-  // Episode records.
-  const std::vector<StepRecord>& steps() const noexcept { return steps_; }
-  double torqueCost() const noexcept { return torqueCost_; }  // ∫ uᵀu dt, N²m²s
-  long ticks() const noexcept { return tick_; }
-  long qpFailures() const noexcept { return qpFailures_; }
-  const StageTimes& times() const noexcept { return times_; }  // simulation, model, qp
-  const std::vector<double>& qpSolveSeconds() const noexcept { return qpSeconds_; }
+  long ticks() const noexcept { return tick_; }  // control ticks run
   const RewardTerms& lastReward() const noexcept { return lastReward_; }
 
   const SimModel& simModel() const noexcept { return simModel_; }
@@ -108,21 +134,16 @@ class CassieWalkingEnv {
   Sim& simulator() { return *sim_; }
   Controller& controller() { return *ctrl_; }
   const Controller& controller() const { return *ctrl_; }
-
-  // The observer that observes nothing: step() recognizes it by type and then sets the
-  // simulated model's state only on the ticks that read it (touchdowns), not every tick.
-  // Wrappers that forward "no observer" (WalkingLoop) must pass this type, not their own.
-  struct NoObserver {
-    void operator()(double, typename SimModel::Data&, const Controller&) const noexcept {}
-  };
+  // The ROM embedding on the simulated model (feet, for the touchdown records).
+  const RomEmbedding<SimModel>& embedding() const noexcept { return embedding_; }
 
  private:
   void end(Outcome o, std::string why);
   void observe();  // fills obs_ from the simulator's current state
-  template <class Observer>
+  template <class... Os>
   void controlTick(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v, Eigen::Ref<Eigen::VectorXd> u,
-                   Observer& observer);
-  void recordTouchdown(double t, typename SimModel::Data& sd, Side stance);
+                   ObserverSet<Os...>& observers);
+  typename SimModel::Data& simStateAt(const Eigen::VectorXd& q, const Eigen::VectorXd& v);
 
   const SimModel& simModel_;
   const ControlModel& controlModel_;
@@ -142,16 +163,10 @@ class CassieWalkingEnv {
   Outcome outcome_ = Outcome::Diverged;
   std::string message_ = "reset() not called";
   bool done_ = true;
-  long tick_ = 0, plannerEvery_ = 50, delayTicks_ = 0, pendingDue_ = -1, qpFailures_ = 0;
+  long tick_ = 0, plannerEvery_ = 50, delayTicks_ = 0, pendingDue_ = -1;
   Plan pending_;
-  double yaw0_ = 0.0, yawPrev_ = 0.0, yawUnwrapped_ = 0.0;  // the pelvis yaw, continuous over turns
-  bool haveYaw0_ = false;
-  control::GaitState lastState_{};
-  double stepCost_ = 0.0, stepStart_ = 0.0, torqueCost_ = 0.0, controllerSeconds_ = 0.0;
-  bool simSet_ = false;  // simData_ holds this tick's state
-  std::vector<StepRecord> steps_;
-  StageTimes times_{};
-  std::vector<double> qpSeconds_;
+  control::GaitState lastState_{};  // the gait state of the last tick (touchdowns)
+  bool simSet_ = false;             // simData_ holds this tick's state
   RewardTerms lastReward_{};
 };
 
@@ -161,14 +176,12 @@ static_assert(Environment<CassieWalkingEnv<>>, "CassieWalkingEnv must model romr
 ROMRL_EXTERN_TEMPLATE(class RomEmbedding<CassieModel<Springed>>)
 ROMRL_EXTERN_TEMPLATE(class RomEmbedding<CassieModel<FixedSpring>>)
 ROMRL_EXTERN_TEMPLATE(class CassieWalkingEnv<Simulator<Springed>, FixedSpring>)
-ROMRL_EXTERN_TEMPLATE(StepResult CassieWalkingEnv<romrl::Simulator<Springed>, FixedSpring>::step(
-    const Plan&, RolloutLog*, CassieWalkingEnv<romrl::Simulator<Springed>, FixedSpring>::NoObserver&&))
+ROMRL_EXTERN_TEMPLATE(StepResult CassieWalkingEnv<romrl::Simulator<Springed>, FixedSpring>::step(const Plan&, ObserverSet<>&))
 // The same loop on Simbody's own integrators (SimulatorKind::SimbodyNative), which every
 // program with a --simulator choice instantiates too.
 ROMRL_EXTERN_TEMPLATE(class SimbodyNativeSimulator<Springed>)
 ROMRL_EXTERN_TEMPLATE(class CassieWalkingEnv<SimbodyNativeSimulator<Springed>, FixedSpring>)
-ROMRL_EXTERN_TEMPLATE(StepResult CassieWalkingEnv<SimbodyNativeSimulator<Springed>, FixedSpring>::step(
-    const Plan&, RolloutLog*, CassieWalkingEnv<SimbodyNativeSimulator<Springed>, FixedSpring>::NoObserver&&))
+ROMRL_EXTERN_TEMPLATE(StepResult CassieWalkingEnv<SimbodyNativeSimulator<Springed>, FixedSpring>::step(const Plan&, ObserverSet<>&))
 
 }  // namespace romrl
 

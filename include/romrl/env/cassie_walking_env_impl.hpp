@@ -3,9 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <exception>
-#include <numbers>
+#include <utility>
 
-#include "romrl/core/timer.hpp"
 
 namespace romrl {
 
@@ -36,15 +35,8 @@ const typename CassieWalkingEnv<Sim, CV>::Observation& CassieWalkingEnv<Sim, CV>
   done_ = false;
   outcome_ = Outcome::Running;
   message_.clear();
-  steps_.clear();
-  qpSeconds_.clear();
-  times_ = StageTimes{};
   tick_ = 0;
   pendingDue_ = -1;
-  qpFailures_ = 0;
-  haveYaw0_ = false;
-  yaw0_ = yawPrev_ = yawUnwrapped_ = 0.0;
-  stepCost_ = stepStart_ = torqueCost_ = controllerSeconds_ = 0.0;
   lastReward_ = RewardTerms{};
   lastState_ = o.controller.initialState;
   task_ = walkTask(taskIn, o.controller);
@@ -88,8 +80,6 @@ const typename CassieWalkingEnv<Sim, CV>::Observation& CassieWalkingEnv<Sim, CV>
   }
   plannerEvery_ = std::max(1L, std::lround(o.plannerPeriod / o.sim.controlPeriod));
   delayTicks_ = std::lround(o.plannerDelay / o.sim.controlPeriod);
-  steps_.reserve(static_cast<std::size_t>(o.duration / o.controller.timing.singleSupport) + 4);
-  if (o.recordQpTimes) qpSeconds_.reserve(static_cast<std::size_t>(o.duration / o.sim.controlPeriod) + 4);
   observe();
   if (!(o.duration > 0.0)) {
     done_ = true;  // nothing to simulate: the episode is over before it starts
@@ -125,9 +115,32 @@ void CassieWalkingEnv<Sim, CV>::observe() {
   obs_.desiredVelocity = period > 0.0 ? std::clamp(task_.strideLength, -w.maxStride, w.maxStride) / period : 0.0;
 }
 
+namespace walk_env_detail {
+template <class O, class Env> concept ObservesTickStart = requires(O& o, const Env& e) { o.onTickStart(e); };
+template <class O, class Env>
+concept ObservesControlTick = requires(O& o, const Env& e, const typename Env::ControlTick& k) { o.onControlTick(e, k); };
+template <class O, class Env>
+concept ObservesTouchdown = requires(O& o, const Env& e, const typename Env::Touchdown& d) { o.onTouchdown(e, d); };
+template <class O> concept KeepsLog = requires(O& o) { { o.rolloutLog() } -> std::convertible_to<RolloutLog*>; };
+template <class O> concept NamesOnTickStart = requires { &O::onTickStart; };
+template <class O> concept NamesOnControlTick = requires { &O::onControlTick; };
+template <class O> concept NamesOnTouchdown = requires { &O::onTouchdown; };
+
+template <class O, class Env>
+constexpr void checkObserver() {
+  static_assert(!NamesOnTickStart<O> || ObservesTickStart<O, Env>,
+                "walking observer: onTickStart must be callable as onTickStart(const Env&)");
+  static_assert(!NamesOnControlTick<O> || ObservesControlTick<O, Env>,
+                "walking observer: onControlTick must be callable as onControlTick(const Env&, const Env::ControlTick&)");
+  static_assert(!NamesOnTouchdown<O> || ObservesTouchdown<O, Env>,
+                "walking observer: onTouchdown must be callable as onTouchdown(const Env&, const Env::Touchdown&)");
+}
+}  // namespace walk_env_detail
+
 template <RobotSimulator Sim, class CV>
-template <class Observer>
-StepResult CassieWalkingEnv<Sim, CV>::step(const Action& action, RolloutLog* log, Observer&& observer) {
+template <class... Os>
+StepResult CassieWalkingEnv<Sim, CV>::step(const Action& action, ObserverSet<Os...>& observers) {
+  (walk_env_detail::checkObserver<Os, CassieWalkingEnv>(), ...);
   StepResult r;
   if (done_) {
     r.terminated = outcome_ != Outcome::Running;
@@ -148,10 +161,13 @@ StepResult CassieWalkingEnv<Sim, CV>::step(const Action& action, RolloutLog* log
   const long ticks = std::min(plannerEvery_, std::max(0L, endTick - tick_));
   const bool last = tick_ + ticks >= endTick;
   auto callback = [&](double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v, Eigen::Ref<Eigen::VectorXd> u) {
-    controlTick(t, q, v, u, observer);
+    controlTick(t, q, v, u, observers);
   };
-  const double controllerBefore = controllerSeconds_;
-  Stopwatch sw;
+  RolloutLog* log = nullptr;
+  observers.forEach([&](auto& ob) {
+    if constexpr (walk_env_detail::KeepsLog<std::decay_t<decltype(ob)>>)
+      if (!log) log = ob.rolloutLog();
+  });
   Outcome out;
   const double tEnd = sim.time() + static_cast<double>(ticks) * dt;
   if constexpr (requires { sim.stepTo(tEnd, callback, log, false); }) {
@@ -160,9 +176,8 @@ StepResult CassieWalkingEnv<Sim, CV>::step(const Action& action, RolloutLog* log
   } else {
     out = sim.stepTo(tEnd, callback);
   }
-  const double stepSeconds = sw.seconds();
-  times_.simulation += stepSeconds - (controllerSeconds_ - controllerBefore);
-  times_.total += stepSeconds;
+  // The torques the robot received over the last tick: the simulator's (saturated there).
+  obs_.u = sim.u();
   if (out != Outcome::Running) {
     end(out, sim.message());
     r.terminated = true;
@@ -184,95 +199,51 @@ StepResult CassieWalkingEnv<Sim, CV>::step(const Action& action, RolloutLog* log
 }
 
 template <RobotSimulator Sim, class CV>
-template <class Observer>
+typename CassieWalkingEnv<Sim, CV>::SimModel::Data& CassieWalkingEnv<Sim, CV>::simStateAt(const Eigen::VectorXd& q,
+                                                                                          const Eigen::VectorXd& v) {
+  if (!simSet_) simModel_.setStateLazy(simData_, q, v);  // touchdowns read positions only
+  simSet_ = true;
+  return simData_;
+}
+
+template <RobotSimulator Sim, class CV>
+template <class... Os>
 void CassieWalkingEnv<Sim, CV>::controlTick(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
-                                            Eigen::Ref<Eigen::VectorXd> u, Observer& observer) {
-  Stopwatch sw;
+                                            Eigen::Ref<Eigen::VectorXd> u, ObserverSet<Os...>& observers) {
+  using namespace walk_env_detail;
+  observers.forEach([&](auto& ob) {
+    if constexpr (ObservesTickStart<std::decay_t<decltype(ob)>, CassieWalkingEnv>) ob.onTickStart(std::as_const(*this));
+  });
   Controller& ctrl = *ctrl_;
   simSet_ = false;
-  auto simState = [&]() -> typename SimModel::Data& {
-    if (!simSet_) simModel_.setStateLazy(simData_, q, v);  // touchdowns read positions only
-    simSet_ = true;
-    return simData_;
-  };
   map_.map(q, v, qc_, vc_);
   controlModel_.setState(controlData_, qc_, vc_);
-  {
-    // The floating base is the same coordinates in both models.
-    const double yawNow = control::yawOf(controlModel_.bodyRotation(controlData_, controlModel_.pelvisBody()));
-    if (!haveYaw0_) {
-      yaw0_ = yawPrev_ = yawUnwrapped_ = yawNow;
-      haveYaw0_ = true;
-    }
-    yawUnwrapped_ += std::remainder(yawNow - yawPrev_, 2.0 * std::numbers::pi);
-    yawPrev_ = yawNow;
-  }
   if (pendingDue_ == tick_) {
     ctrl.setPlan(pending_);
     pendingDue_ = -1;
   }
   const control::QpStatus st = ctrl.update(t, controlData_);
-  if (st != control::QpStatus::Optimal) ++qpFailures_;
-  const double qpSec = ctrl.osc().lastSolveSeconds();
-  times_.qp += qpSec;
-  if (options_.recordQpTimes) qpSeconds_.push_back(qpSec);
   u = ctrl.u();
-
-  // Touchdown bookkeeping: the end of a single support.
-  const control::GaitPhase& g = ctrl.lastTick().gait;
-  const bool wasSingle =
-      lastState_ == control::GaitState::LeftSupport || lastState_ == control::GaitState::RightSupport;
-  if (g.state != lastState_ && wasSingle && tick_ > 0)
-    recordTouchdown(t, simState(), lastState_ == control::GaitState::LeftSupport ? Side::Left : Side::Right);
-  lastState_ = g.state;
-  if constexpr (!std::is_same_v<std::decay_t<Observer>, NoObserver>) observer(t, simState(), ctrl);
-  // The torques the robot receives over this tick (what the simulator holds).
-  const Eigen::VectorXd& lim = simModel_.torqueLimits();
-  for (int i = 0; i < obs_.u.size(); ++i) {
-    const double ui = std::isfinite(u[i]) ? u[i] : 0.0;
-    obs_.u[i] = options_.sim.saturate ? std::clamp(ui, -lim[i], lim[i]) : ui;
+  if constexpr (!ObserverSet<Os...>::empty) {
+    const ControlTick k{t, q, v, u, st, ctrl, controlModel_, controlData_, *this};
+    observers.forEach([&](auto& ob) {
+      if constexpr (ObservesControlTick<std::decay_t<decltype(ob)>, CassieWalkingEnv>) ob.onControlTick(std::as_const(*this), k);
+    });
   }
-  const double uu = u.squaredNorm() * options_.sim.controlPeriod;
-  stepCost_ += uu;
-  torqueCost_ += uu;
-  ++tick_;
-  const double sec = sw.seconds();
-  controllerSeconds_ += sec;
-  times_.model += sec - qpSec;
-}
-
-template <RobotSimulator Sim, class CV>
-void CassieWalkingEnv<Sim, CV>::recordTouchdown(double t, typename SimModel::Data& sd, Side stance) {
-  const Eigen::Vector3d ps = embedding_.footPosition(sd, stance);
-  const Eigen::Vector3d pn = embedding_.footPosition(sd, opposite(stance));
-  const double yaw = control::yawOf(simModel_.bodyRotation(sd, simModel_.pelvisBody()));
-  const Eigen::Vector3d d = control::yawRotation(yaw).transpose() * (pn - ps);
-  StepRecord r;
-  r.index = static_cast<int>(steps_.size());
-  r.time = t;
-  r.stance = stance;
-  r.stride = d.x();
-  r.sideStep = std::abs(d.y());
-  r.strideDesired = task_.strideLength;
-  const Plan& pl = ctrl_->plan();
-  int mode = 0;
-  for (int i = 0; i < pl.nModes; ++i)
-    if (pl.modes[static_cast<std::size_t>(i)].stance == stance) {
-      mode = i;
-      break;
+  // A touchdown: the end of a single support.
+  const control::GaitState gs = ctrl.lastTick().gait.state;
+  if constexpr ((ObservesTouchdown<Os, CassieWalkingEnv> || ...)) {
+    const bool wasSingle =
+        lastState_ == control::GaitState::LeftSupport || lastState_ == control::GaitState::RightSupport;
+    if (gs != lastState_ && wasSingle && tick_ > 0) {
+      const Touchdown d{t, lastState_ == control::GaitState::LeftSupport ? Side::Left : Side::Right, simStateAt(q, v), ctrl};
+      observers.forEach([&](auto& ob) {
+        if constexpr (ObservesTouchdown<std::decay_t<decltype(ob)>, CassieWalkingEnv>) ob.onTouchdown(std::as_const(*this), d);
+      });
     }
-  if (pl.usable()) r.stridePlanned = pl.footstepsLocal[static_cast<std::size_t>(mode)].x();
-  const Eigen::Vector3d pelvis = simModel_.pointPosition(sd, simModel_.pelvisBody(), Eigen::Vector3d::Zero());
-  const double incline = task_.groundIncline;
-  const Eigen::Vector3d n(std::sin(incline), 0.0, std::cos(incline));
-  r.pelvisHeight = pelvis.z() + (n.x() * pelvis.x()) / n.z();
-  r.yaw = yawUnwrapped_;
-  r.yawDesired = yaw0_ + task_.turningRate * t;
-  r.torqueCost = stepCost_;
-  r.meanTorqueSq = t > stepStart_ ? stepCost_ / (t - stepStart_) : 0.0;
-  steps_.push_back(r);
-  stepCost_ = 0.0;
-  stepStart_ = t;
+  }
+  lastState_ = gs;
+  ++tick_;
 }
 
 }  // namespace romrl

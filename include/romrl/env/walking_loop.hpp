@@ -12,10 +12,12 @@
 //   every 1 ms              : u = controller.update(t, q, v)        → simulator.step(u)
 //
 // The rollout ends at the requested duration or when the simulator reports a fall or a
-// divergence; it never throws. Per touchdown it records the achieved stride, side step,
-// pelvis height and yaw against the task, and the torque cost; per stage it measures
-// CPU-side wall time (simulation, model queries + QP setup, QP solve, planner), in the
-// manner of MuJoCo MPC's testspeed.
+// divergence; it never throws. It is the episode driver (env/episode.hpp, the one training
+// uses) with the walk's observers (env/walk_observers.hpp): per touchdown the achieved
+// stride, side step, pelvis height and yaw against the task, and the torque cost
+// (StepRecorder); planner and QP counts (WalkCounts); per stage the CPU-side wall time
+// (simulation, model queries + QP setup, QP solve, planner; StageTimer), in the manner of
+// MuJoCo MPC's testspeed; the simulator's rows (SimulatorLog).
 #include <Eigen/Core>
 
 #include <array>
@@ -25,7 +27,9 @@
 
 #include "romrl/core/explicit_instantiation.hpp"
 #include "romrl/env/cassie_walking_env.hpp"
+#include "romrl/env/episode.hpp"
 #include "romrl/env/policies.hpp"
+#include "romrl/env/walk_observers.hpp"
 #include "romrl/env/walk_options.hpp"
 #include "romrl/planner/types.hpp"
 #include "romrl/sim/rollout_log.hpp"
@@ -74,9 +78,11 @@ class WalkingLoop {
   WalkResult run(const PlannerTask& task, const Eigen::Ref<const Eigen::VectorXd>& theta, RolloutLog* log = nullptr) {
     return run(task, theta, log, NoObserver{});
   }
-  // The same with an observer called after every control tick as
+  // The same with one more observer: an observer of the episode driver and of the
+  // environment (e.g. viz::RolloutRecorder; see CassieWalkingEnv for the events), or a
+  // callable called after every control tick as
   //   observer(t, simData, controller)   (simData: the simulated model at the tick's state)
-  // for traces and custom metrics; it must not throw.
+  // for traces and custom metrics. It must not throw.
   template <class Observer>
   WalkResult run(const PlannerTask& task, const Eigen::Ref<const Eigen::VectorXd>& theta, RolloutLog* log,
                  Observer&& observer);
@@ -84,11 +90,10 @@ class WalkingLoop {
   const Options& options() const { return env_.options(); }
   Env& environment() { return env_; }
 
-  // Without an observer the simulated model's state is only set on the ticks that read it
-  // (touchdowns; planner ticks with plannerStateFromSimulatedModel): one kinematics pass per
-  // tick saved. The environment recognizes its own NoObserver type only, so run() without
-  // an observer passes exactly that one.
-  using NoObserver = typename Env::NoObserver;
+  // The observer that observes nothing (run() without one). The simulated model's state
+  // is set only on the ticks that read it (touchdowns; planner ticks with
+  // plannerStateFromSimulatedModel; an observer's ControlTick::simData()).
+  struct NoObserver {};
 
  private:
   Env env_;

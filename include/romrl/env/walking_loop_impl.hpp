@@ -1,11 +1,18 @@
 #pragma once
 // Definitions of WalkingLoop (included by walking_loop.hpp).
 #include <string>
+#include <type_traits>
 #include <utility>
 
-#include "romrl/core/timer.hpp"
-
 namespace romrl {
+
+namespace walking_loop_detail {
+// Whether O is an observer of the driver or of the walking environment (rather than a callable).
+template <class O, class Env>
+concept WalkObserver = requires(O& o, const Env& e, const typename Env::ControlTick& k) { o.onControlTick(e, k); } ||
+                       requires(O& o, const Env& e) { o.onReset(e); } ||
+                       requires(O& o, const Env& e, const typename Env::Touchdown& d) { o.onTouchdown(e, d); };
+}  // namespace walking_loop_detail
 
 template <class P, class SimVariant, class ControlVariant, RobotSimulator Sim>
 template <class Observer>
@@ -19,38 +26,35 @@ WalkResult WalkingLoop<P, SimVariant, ControlVariant, Sim>::run(const PlannerTas
                   std::to_string(planner_.thetaSize());
     return res;
   }
-  const WalkingObservation* obs = &env_.reset(task);
-  if (env_.done() && env_.outcome() != Outcome::Running) {
-    res.outcome = env_.outcome();
-    res.message = env_.message();
-    return res;
-  }
-  planner_.reset();
   PlannerPolicy<P> policy(planner_, theta);
-  Stopwatch loop;
-  while (!env_.done()) {
-    Stopwatch ps;
-    const Plan& plan = policy.act(*obs, obs->task);
-    ++res.plannerCalls;
-    ++res.plannerStatus[static_cast<std::size_t>(plan.status)];
-    res.times.planner += ps.seconds();
-    env_.step(plan, log, observer);
-    obs = &env_.observation();
-  }
-  res.times.total = loop.seconds();
+  WalkCounts counts;
+  StepRecorder steps;
+  SimulatorLog simLog{log};
+  StageTimer timer;
+  using O = std::remove_reference_t<Observer>;
+  const EpisodeResult e = [&] {
+    if constexpr (std::is_same_v<std::remove_cv_t<O>, NoObserver>) {
+      return runEpisode(env_, policy, task, counts, steps, simLog, timer);
+    } else if constexpr (walking_loop_detail::WalkObserver<O, Env>) {
+      return runEpisode(env_, policy, task, counts, steps, simLog, observer, timer);
+    } else {
+      TickCallback<O> callback{observer};
+      return runEpisode(env_, policy, task, counts, steps, simLog, callback, timer);
+    }
+  }();
   res.outcome = env_.outcome();
   res.message = env_.message();
+  if (e.steps == 0 && res.outcome != Outcome::Running) return res;  // refused at reset(): nothing ran
   if (res.outcome == Outcome::Running) res.message.clear();
   res.time = env_.time();
   res.ticks = env_.ticks();
-  res.qpFailures = env_.qpFailures();
-  res.steps = env_.steps();
-  res.torqueCost = env_.torqueCost();
-  const StageTimes& et = env_.times();
-  res.times.simulation = et.simulation;
-  res.times.model = et.model;
-  res.times.qp = et.qp;
-  if (env_.options().recordQpTimes) res.qpSolveSeconds = env_.qpSolveSeconds();
+  res.qpFailures = counts.qpFailures;
+  res.plannerCalls = counts.plannerCalls;
+  res.plannerStatus = counts.plannerStatus;
+  res.steps = steps.takeSteps();
+  res.torqueCost = steps.torqueCost();
+  res.times = timer.times();
+  if (env_.options().recordQpTimes) res.qpSolveSeconds = timer.takeQpSolveSeconds();
   res.summary = summarizeSteps(res.steps, env_.options().settleTime);
   return res;
 }

@@ -12,7 +12,7 @@ namespace romrl {
 using StandardEnv = CassieWalkingEnv<Simulator<Springed>, FixedSpring>;
 using StandardLoop = WalkingLoop<RomPlanner<LipMonomial2>>;
 template class CassieWalkingEnv<Simulator<Springed>, FixedSpring>;
-template StepResult StandardEnv::step(const Plan&, RolloutLog*, StandardEnv::NoObserver&&);
+template StepResult StandardEnv::step(const Plan&, ObserverSet<>&);
 template class WalkingLoop<RomPlanner<LipMonomial2>>;
 template WalkResult StandardLoop::run(const PlannerTask&, const Eigen::Ref<const Eigen::VectorXd>&, RolloutLog*,
                                       StandardLoop::NoObserver&&);

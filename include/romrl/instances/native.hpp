@@ -14,7 +14,7 @@ using NativeEnv = CassieWalkingEnv<SimbodyNativeSimulator<Springed>, FixedSpring
 using NativeLoop = WalkingLoop<RomPlanner<LipMonomial2>, Springed, FixedSpring, SimbodyNativeSimulator<Springed>>;
 template class SimbodyNativeSimulator<Springed>;
 template class CassieWalkingEnv<SimbodyNativeSimulator<Springed>, FixedSpring>;
-template StepResult NativeEnv::step(const Plan&, RolloutLog*, NativeEnv::NoObserver&&);
+template StepResult NativeEnv::step(const Plan&, ObserverSet<>&);
 template class WalkingLoop<RomPlanner<LipMonomial2>, Springed, FixedSpring, SimbodyNativeSimulator<Springed>>;
 template WalkResult NativeLoop::run(const PlannerTask&, const Eigen::Ref<const Eigen::VectorXd>&, RolloutLog*,
                                     NativeLoop::NoObserver&&);

@@ -122,6 +122,7 @@ class SimbodyNativeSimulator {
   double time() const { return t_; }
   const Eigen::VectorXd& q() const { return q_; }
   const Eigen::VectorXd& v() const { return v_; }
+  const Eigen::VectorXd& u() const { return u_; }  // the torques applied now (saturated)
   Outcome outcome() const { return outcome_; }
   const std::string& message() const { return message_; }
   double maxRodError() const { return maxRodErr_; }     // m, sampled at every control tick

@@ -8,6 +8,8 @@
 //   sim.setState(q, v, t0);             // → Outcome
 //   sim.stepTo(tEnd, controller);       // controller(t, q, v, u) every control period
 //   sim.time(), sim.q(), sim.v(), sim.outcome(), sim.message()
+//   sim.u()                             the torques the robot receives: the command saturated
+//                                       (the one place a walk saturates them)
 #include <Eigen/Core>
 
 #include <concepts>
@@ -34,6 +36,7 @@ concept RobotSimulator = requires(S& s, const S& cs, const Eigen::VectorXd& x, d
   { cs.time() } -> std::convertible_to<double>;
   { cs.q() } -> std::convertible_to<const Eigen::VectorXd&>;
   { cs.v() } -> std::convertible_to<const Eigen::VectorXd&>;
+  { cs.u() } -> std::convertible_to<const Eigen::VectorXd&>;
   { cs.outcome() } -> std::same_as<Outcome>;
   { cs.message() } -> std::convertible_to<const std::string&>;
   requires std::constructible_from<S, const typename S::Model&, const typename S::Options&>;

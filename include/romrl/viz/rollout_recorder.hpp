@@ -5,7 +5,7 @@
 //
 //   viz::RolloutRecorder<Cassie> rec(model);          // shapes from the model's URDF
 //   rec.setTask(task);                                // the ground incline and the text
-//   loop.run(task, theta, nullptr, rec);              // the WalkingLoop observer
+//   loop.run(task, theta, nullptr, rec);              // an observer of the walk (onControlTick)
 //   viz::writeReplayHtml("walk.html", rec.recording());
 //
 // or, from any program's own loop: rec.record(t, model, data) (+ rec.recordPlan(t, plan)).
@@ -139,6 +139,12 @@ class RolloutRecorder {
     rec_.info.emplace_back(key, std::move(value));
   }
 
+  // Whether a frame is due at time t (record() would keep one).
+  bool due(double t) const {
+    if (!std::isfinite(t)) return false;
+    return rec_.time.empty() || t >= t0_ + static_cast<double>(rec_.frames()) / options_.fps - 1e-9;
+  }
+
   // Records a frame of `data` (the model's current state) if one is due at time t.
   // Returns whether it did. Times must not decrease.
   bool record(double t, Data& data) {
@@ -191,7 +197,19 @@ class RolloutRecorder {
     rec_.plans.push_back(std::move(o));
   }
 
-  // The WalkingLoop observer: a frame when due and, with it, the controller's plan.
+  // As an observer of the walking environment (CassieWalkingEnv's onControlTick): a frame
+  // when due and, with it, the controller's plan; the simulated model is evaluated only then.
+  template <class Env, class Tick>
+    requires requires(const Tick& k) {
+      { k.t } -> std::convertible_to<double>;
+      { k.simData() } -> std::same_as<Data&>;
+      k.controller;
+    }
+  void onControlTick(const Env&, const Tick& k) {
+    if (due(k.t)) (*this)(k.t, k.simData(), k.controller);
+  }
+
+  // A frame when due and, with it, the controller's plan (for a program's own loop).
   template <class Controller>
   void operator()(double t, Data& data, const Controller& controller) {
     if (!record(t, data)) return;
