@@ -198,7 +198,6 @@ int train(const Run& run, int ranks, bool useMpi) {
   learn::RolloutWorkers<Env, Pol> workers(
       nWorkers, [&] { return std::make_unique<Env>(model, qpModel, wo); },
       [&] { return std::make_unique<Pol>(walkingPlannerOptions(wo.controller)); });
-  workers.setStopFlag(&gStop);
   auto f = std::ref(workers);
 
   Eigen::VectorXd theta0 = Rom::lipTheta();
@@ -261,7 +260,6 @@ int train(const Run& run, int ranks, bool useMpi) {
     }
     ts.buildId = ROMRL_BUILD_ID;
     learn::Trainer<optim::CmaEs<>, Env, Pol> trainer(std::move(es), std::move(curriculum), ts);
-    trainer.setStopFlag(&gStop);
     if (run.check) {
       // Reads the folder as a resume would and says what it found; writes nothing.
       if (!trainer.check()) {
@@ -360,6 +358,7 @@ int train(const Run& run, int ranks, bool useMpi) {
 #ifdef ROMRL_WITH_MPI
   if (useMpi) {
     learn::MpiEvaluator evaluator(nWorkers, f);
+    evaluator.setStopFlag(&gStop);  // this rank's rollouts and, on rank 0, the trainer
     if (evaluator.rank() != 0) {
       evaluator.serve();  // rollouts for rank 0 until it shuts the evaluator down
       return 0;
@@ -368,7 +367,8 @@ int train(const Run& run, int ranks, bool useMpi) {
   }
 #endif
   (void)useMpi;
-  learn::ThreadedEvaluator evaluator(nWorkers, f);
+  learn::ThreadedEvaluator evaluator(f);  // one thread per worker
+  evaluator.setStopFlag(&gStop);          // the rollouts and the trainer
   return body(evaluator);
 }
 

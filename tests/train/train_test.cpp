@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <csignal>
@@ -225,6 +226,57 @@ TEST_CASE("environment: a scored episode, the observation and a policy that is n
     env.reset(steep);
     CHECK_FALSE(env.done());
   }
+}
+
+TEST_CASE("one driver: a training rollout and a walk of the same θ and task are the same episode", "[train][sim][episode]") {
+  // What train --replay-generation shows is what trained: WalkingLoop (walk, evaluate,
+  // replay) and RolloutWorkers (training) both run runEpisode on CassieWalkingEnv.
+  auto workers = makeWorkers(1);
+  PlannerTask task;
+  task.strideLength = 0.15;
+  task.turningRate = 0.2;
+  task.comHeight = 0.8;
+  Eigen::VectorXd theta = Rom::lipTheta();
+  theta.tail(10).array() += 0.01;
+  const learn::RolloutResult trained = workers(0, theta, task);
+  REQUIRE(trained.outcome == EpisodeOutcome::Success);
+
+  struct Return {
+    double ret = 0.0;
+    int scored = 0;
+    void onStep(const Env&, const StepResult& r) {
+      if (!r.scored) return;
+      ret += r.reward;
+      ++scored;
+    }
+  } walked;
+  RomPlanner<LipMonomial2> planner(Rom{}, walkingPlannerOptions(shortEpisode().controller));
+  WalkingLoop<RomPlanner<LipMonomial2>> loop(springed(), fixedSpring(), planner, shortEpisode());
+  const WalkResult w = loop.run(task, theta, nullptr, walked);
+  REQUIRE(w.walked());
+  CHECK(walked.ret == trained.ret);  // bit for bit
+  CHECK(walked.scored == trained.steps);
+  CHECK(w.time == trained.simulated);
+}
+
+TEST_CASE("rollout evaluators: as many threads as the rollout function has workers, one stop flag", "[train]") {
+  auto workers = makeWorkers(2);
+  CHECK_THROWS_AS(learn::ThreadedEvaluator(3, std::ref(workers)), std::invalid_argument);  // worker 2 has no environment
+  learn::ThreadedEvaluator fewer(1, std::ref(workers));
+  CHECK(fewer.workers() == 1);
+  learn::ThreadedEvaluator matched(std::ref(workers));
+  CHECK(matched.workers() == workers.size());
+  // The stop flag set on the evaluator reaches the rollouts: a set flag cancels them.
+  std::atomic<bool> stop{true};
+  matched.setStopFlag(&stop);
+  CHECK(matched.stopFlag() == &stop);
+  PlannerTask task;
+  task.comHeight = 0.8;
+  std::vector<learn::RolloutResult> out;
+  const Eigen::MatrixXd thetas = Rom::lipTheta();
+  matched.evaluate(thetas, std::vector<PlannerTask>{task, task}, out);
+  REQUIRE(out.size() == 2);
+  for (const learn::RolloutResult& r : out) CHECK(r.outcome == EpisodeOutcome::Cancelled);
 }
 
 TEST_CASE("rollouts: 1000 random, NaN, infinite, huge and box-edge θ end in a defined outcome", "[train][sim]") {

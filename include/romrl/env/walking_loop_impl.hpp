@@ -7,11 +7,17 @@
 namespace romrl {
 
 namespace walking_loop_detail {
-// Whether O is an observer of the driver or of the walking environment (rather than a callable).
+// Whether O is an observer (it has an event of the driver or of the walking environment)
+// rather than a callable f(t, simData, controller).
 template <class O, class Env>
-concept WalkObserver = requires(O& o, const Env& e, const typename Env::ControlTick& k) { o.onControlTick(e, k); } ||
-                       requires(O& o, const Env& e) { o.onReset(e); } ||
-                       requires(O& o, const Env& e, const typename Env::Touchdown& d) { o.onTouchdown(e, d); };
+concept WalkObserver = requires(O& o, const Env& e) { o.onReset(e); } ||
+                       requires(O& o, const Env& e, const Plan& p) { o.onPlan(e, p); } ||
+                       requires(O& o, const Env& e, const StepResult& r) { o.onStep(e, r); } ||
+                       requires(O& o, const Env& e, const EpisodeResult& r) { o.onEnd(e, r); } ||
+                       requires(O& o) { o.stopRequested(); } || requires(O& o, const Env& e) { o.onTickStart(e); } ||
+                       requires(O& o, const Env& e, const typename Env::ControlTick& k) { o.onControlTick(e, k); } ||
+                       requires(O& o, const Env& e, const typename Env::Touchdown& d) { o.onTouchdown(e, d); } ||
+                       requires(O& o) { o.rolloutLog(); };
 }  // namespace walking_loop_detail
 
 template <class P, class SimVariant, class ControlVariant, RobotSimulator Sim>

@@ -253,6 +253,37 @@ struct NoProgress {
   void operator()(std::size_t, std::size_t) const noexcept {}
 };
 
+// The rollout function behind a std::reference_wrapper (std::ref(workers)), or itself.
+template <class F>
+auto& unwrapRollout(F& f) noexcept {
+  if constexpr (requires { typename F::type; f.get(); }) return f.get();
+  else return f;
+}
+
+// A rollout function with one environment per worker (RolloutWorkers: size()).
+template <class F>
+concept SizedRollout = requires(F& f) { { unwrapRollout(f).size() } -> std::convertible_to<int>; };
+
+// An evaluator's threads call f with worker ids [0, threads): a rollout function that
+// keeps one environment per worker must have as many (checked once, at construction).
+template <class F>
+void checkWorkerCount(F& f, int threads, const char* who) {
+  if constexpr (SizedRollout<F>) {
+    const int have = static_cast<int>(unwrapRollout(f).size());
+    if (threads > have)
+      throw std::invalid_argument(std::string(who) + ": " + std::to_string(threads) +
+                                  " rollout threads, but the rollout function has " + std::to_string(have) +
+                                  " workers (one environment each); construct the evaluator from it (ThreadedEvaluator(f))");
+  }
+}
+
+// Hands the stop flag on to a rollout function that takes one (RolloutWorkers: the running
+// episodes end at their next decision).
+template <class F>
+void forwardStopFlag(F& f, const std::atomic<bool>* stop) noexcept {
+  if constexpr (requires { unwrapRollout(f).setStopFlag(stop); }) unwrapRollout(f).setStopFlag(stop);
+}
+
 }  // namespace detail
 
 // All rollouts of a generation on `workers` threads of this process.
@@ -263,11 +294,27 @@ class ThreadedEvaluator {
                 "const romrl::PlannerTask& task)");
 
  public:
-  // workers = threads that run rollouts (0 = all cores); the calling thread only waits.
+  // workers = threads that run rollouts (0 = all cores); the calling thread only waits. A
+  // rollout function with one environment per worker (RolloutWorkers) must have at least
+  // as many (std::invalid_argument otherwise).
   explicit ThreadedEvaluator(int workers, F f)
-      : f_(std::move(f)), pool_(resolveWorkers(workers, "romrl::learn::ThreadedEvaluator")) {}
+      : f_(std::move(f)), pool_(resolveWorkers(workers, "romrl::learn::ThreadedEvaluator")) {
+    detail::checkWorkerCount(f_, pool_.size(), "romrl::learn::ThreadedEvaluator");
+  }
+  // One thread per worker of the rollout function: ThreadedEvaluator(std::ref(workers)).
+  explicit ThreadedEvaluator(F f)
+    requires detail::SizedRollout<F>
+      : f_(std::move(f)), pool_(static_cast<int>(detail::unwrapRollout(f_).size())) {}
 
   int workers() const noexcept { return pool_.size(); }
+
+  // The one place a run's stop flag is wired: handed on to the rollout function (its running
+  // episodes end at their next decision), and read by the Trainer that runs this evaluator.
+  void setStopFlag(const std::atomic<bool>* stop) noexcept {
+    stop_ = stop;
+    detail::forwardStopFlag(f_, stop);
+  }
+  const std::atomic<bool>* stopFlag() const noexcept { return stop_; }
 
   // Fills out (resized to thetas.cols() · tasks.size()) with out[k · tasks.size() + i] =
   // f(worker, θ_k, task_i). If f throws, every other job still runs, then the exception of
@@ -314,6 +361,7 @@ class ThreadedEvaluator {
  private:
   F f_;
   detail::RolloutPool pool_;
+  const std::atomic<bool>* stop_ = nullptr;
   std::vector<Eigen::VectorXd> columns_;
   std::vector<detail::RolloutPool::Done> finished_;
 };

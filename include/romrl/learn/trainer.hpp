@@ -139,7 +139,8 @@ class Trainer {
   TrainResult train(Evaluator& evaluator, Callbacks&&... callbacks);
 
   // Set (e.g. from a signal handler), the running generation is abandoned at its next
-  // decision and train() returns; nothing of that generation is kept.
+  // decision and train() returns; nothing of that generation is kept. Without one, train()
+  // reads its evaluator's (ThreadedEvaluator::setStopFlag, the one place a run wires it).
   void setStopFlag(const std::atomic<bool>* stop) noexcept { stop_ = stop; }
 
   const O& optimizer() const noexcept { return opt_; }

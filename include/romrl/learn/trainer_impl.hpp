@@ -401,6 +401,9 @@ template <class Evaluator, class... Callbacks>
 TrainResult Trainer<O, Env, Pol>::train(Evaluator& evaluator, Callbacks&&... callbacks) {
   static_assert(RolloutEvaluator<Evaluator>,
                 "Trainer::train(evaluator): the evaluator must model romrl::learn::RolloutEvaluator");
+  // A run's stop flag is wired once, on the evaluator (which hands it to its rollouts).
+  if constexpr (requires { { evaluator.stopFlag() } -> std::convertible_to<const std::atomic<bool>*>; })
+    if (!stop_) stop_ = evaluator.stopFlag();
   TrainResult res;
   std::vector<RolloutResult> results;
   auto finish = [&] {

@@ -114,6 +114,12 @@ class MpiEvaluator {
   int rank() const noexcept { return rank_; }
   int size() const noexcept { return size_; }
   int workers() const noexcept { return pool_.size(); }             // on this rank
+  // As ThreadedEvaluator's: handed on to the rollout function on this rank, read by the Trainer.
+  void setStopFlag(const std::atomic<bool>* stop) noexcept {
+    stop_ = stop;
+    detail::forwardStopFlag(f_, stop);
+  }
+  const std::atomic<bool>* stopFlag() const noexcept { return stop_; }
   int totalWorkers() const noexcept { return totalWorkers_; }       // over all ranks
   // Rollouts each rank ran in the last generation (rank 0 only; index = rank).
   const std::vector<int>& jobsPerRank() const noexcept { return jobsPerRank_; }
@@ -149,6 +155,7 @@ class MpiEvaluator {
 
   F f_;
   detail::RolloutPool pool_;
+  const std::atomic<bool>* stop_ = nullptr;
   MPI_Comm comm_ = MPI_COMM_NULL;
   int rank_ = 0;
   int size_ = 1;

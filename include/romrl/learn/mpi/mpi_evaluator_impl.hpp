@@ -110,6 +110,7 @@ struct RemoteError {
 template <class F>
 MpiEvaluator<F>::MpiEvaluator(int workers, F f, MPI_Comm comm)
     : f_(std::move(f)), pool_(resolveWorkers(workers, "romrl::learn::MpiEvaluator")) {
+  detail::checkWorkerCount(f_, pool_.size(), "romrl::learn::MpiEvaluator");
   int initialized = 0;
   MPI_Initialized(&initialized);
   if (!initialized) throw std::logic_error("romrl::learn::MpiEvaluator: MPI is not initialized (construct an MpiSession first)");
