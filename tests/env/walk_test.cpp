@@ -239,3 +239,94 @@ TEST_CASE("walking loop: a task the robot cannot do ends as a fall, bad input as
     CHECK(loop.run(t, ReducedOrderModel<Rom>::lipTheta()).outcome == Outcome::Diverged);
   }
 }
+
+namespace {
+// Counts every event of the driver and of the walking environment.
+struct EventCount {
+  int resets = 0, plans = 0, steps = 0, ends = 0;
+  long tickStarts = 0, ticks = 0, touchdowns = 0;
+  double lastTouchdown = 0.0;
+  template <class E>
+  void onReset(const E&) { ++resets; }
+  template <class E>
+  void onPlan(const E&, const Plan&) { ++plans; }
+  template <class E>
+  void onStep(const E&, const StepResult&) { ++steps; }
+  template <class E>
+  void onEnd(const E&, const EpisodeResult&) { ++ends; }
+  template <class E>
+  void onTickStart(const E&) { ++tickStarts; }
+  template <class E, class K>
+  void onControlTick(const E&, const K&) { ++ticks; }
+  template <class E, class D>
+  void onTouchdown(const E&, const D& d) {
+    ++touchdowns;
+    lastTouchdown = d.t;
+  }
+};
+}  // namespace
+
+TEST_CASE("episode driver on the walk: observers see every tick, plan and touchdown, and change nothing", "[walk][sim][episode]") {
+  WalkOptions o;
+  o.duration = 2.0;
+  RomPlanner<Rom> planner(ReducedOrderModel<Rom>{}, walkingPlannerOptions(o.controller));
+  Loop loop(springed(), fixedSpring(), planner, o);
+  EventCount c;
+  PlannerTask task;
+  task.strideLength = 0.1;
+  const WalkResult observed = loop.run(task, ReducedOrderModel<Rom>::lipTheta(), nullptr, c);
+  const WalkResult plain = walk(task, 2.0);
+  REQUIRE(observed.walked());
+  CHECK(c.resets == 1);
+  CHECK(c.ends == 1);
+  CHECK(c.plans == 40);  // 20 Hz for 2 s
+  CHECK(c.steps == 40);
+  CHECK(c.plans == observed.plannerCalls);
+  CHECK(c.ticks == 2000);  // 1 kHz
+  CHECK(c.tickStarts == 2000);
+  CHECK(c.ticks == observed.ticks);
+  CHECK(c.touchdowns == 4);  // 0.4, 0.8, 1.2, 1.6 s
+  CHECK(c.touchdowns == static_cast<long>(observed.steps.size()));
+  CHECK(c.lastTouchdown == observed.steps.back().time);
+  // The observer only reads: the same walk as without it, bit for bit.
+  REQUIRE(plain.steps.size() == observed.steps.size());
+  CHECK(plain.torqueCost == observed.torqueCost);
+  for (std::size_t i = 0; i < plain.steps.size(); ++i) {
+    CHECK(plain.steps[i].stride == observed.steps[i].stride);
+    CHECK(plain.steps[i].yaw == observed.steps[i].yaw);
+  }
+}
+
+TEST_CASE("walking environment: no heap allocation per step, with or without the walk's observers", "[walk][sim][episode]") {
+  WalkOptions o;
+  o.duration = 2.0;
+  CassieWalkingEnv<> env(springed(), fixedSpring(), o);
+  RomPolicy<Rom> policy(walkingPlannerOptions(o.controller));
+  PlannerTask task;
+  task.strideLength = 0.1;
+  StepRecorder steps;
+  WalkCounts counts;
+  StageTimer timer;
+  ObserverSet<StepRecorder, WalkCounts, StageTimer> observers(steps, counts, timer);
+  for (int withObservers = 0; withObservers < 2; ++withObservers) {
+    env.reset(task);
+    policy.reset();
+    steps.onReset(env);
+    counts.onReset(env);
+    timer.onReset(env);
+    // Warm up: the first decisions size the plan and the controller's storage.
+    for (int k = 0; k < 10; ++k) env.step(policy.act(env.observation(), env.task()));
+    std::size_t allocations = 0;
+    for (int k = 0; k < 10 && !env.done(); ++k) {
+      const Plan& plan = policy.act(env.observation(), env.task());  // the planner: not counted here
+      test::AllocationScope scope;
+      if (withObservers) env.step(plan, observers);
+      else env.step(plan);
+      allocations += scope.count();
+    }
+    INFO("with observers: " << withObservers);
+    CHECK(allocations == 0);
+  }
+  CHECK(counts.qpFailures == 0);
+  CHECK(steps.steps().size() >= 1);
+}
