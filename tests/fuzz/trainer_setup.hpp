@@ -101,6 +101,6 @@ struct SerialEvaluator {
     evaluate(thetas, tasks, out, [](std::size_t, std::size_t) {});
   }
 };
-static_assert(learn::RolloutEvaluator<SerialEvaluator>);
+static_assert(learn::RolloutEvaluator<SerialEvaluator, PlannerTask>);
 
 }  // namespace romrl::fuzz

@@ -5,10 +5,12 @@
 #include <sys/resource.h>
 
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
 #include <stdexcept>
 #include <string>
 #include <thread>
+#include <type_traits>
 #include <vector>
 
 #include "learn_mpi/synthetic_rollout.hpp"
@@ -159,6 +161,38 @@ int main(int argc, char** argv) {
 
     std::this_thread::sleep_for(std::chrono::seconds(1));  // rank 1 idles in serve()
     eval.shutdown();
+  }
+  // A task type of another environment (not a walk): it travels as its bytes (TaskWire's
+  // default), and rank 1 computes with what rank 0 sent.
+  {
+    struct CountTask {
+      std::int32_t repeat;
+      double scale;
+    };
+    auto g = [](int, const Eigen::VectorXd& theta, const CountTask& t) {
+      return RolloutResult{t.scale * t.repeat * theta.sum(), romrl::EpisodeOutcome::Success, t.repeat, 0.0, 0.0};
+    };
+    MpiEvaluator other(1, g);
+    static_assert(std::is_same_v<decltype(other)::Task, CountTask>);
+    if (rank != 0) {
+      other.serve();
+    } else {
+      std::vector<CountTask> tasks;
+      for (int i = 0; i < 6; ++i) tasks.push_back({i + 1, 0.5 * i});
+      const Eigen::MatrixXd th = syntheticThetas(3, 4, 5);
+      std::vector<RolloutResult> out;
+      other.evaluate(th, tasks, out);
+      int wrong = 0;
+      for (int k = 0; k < 4; ++k)
+        for (int i = 0; i < 6; ++i) {
+          const RolloutResult& r = out[static_cast<std::size_t>(k * 6 + i)];
+          wrong += r.ret != tasks[static_cast<std::size_t>(i)].scale * tasks[static_cast<std::size_t>(i)].repeat * th.col(k).sum() ||
+                   r.steps != i + 1;
+        }
+      check(out.size() == 24 && wrong == 0, "a non-walking task type: every rollout got its task");
+      check(other.jobsPerRank().size() >= 2 && other.jobsPerRank()[1] > 0, "a non-walking task type: rank 1 ran rollouts");
+      other.shutdown();
+    }
   }
   if (rank == 0 && failures == 0) std::printf("all MPI evaluator checks passed\n");
   if (rank == 0 && failures > 0) std::printf("%d MPI evaluator checks FAILED\n", failures);

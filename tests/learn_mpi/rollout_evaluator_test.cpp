@@ -1,5 +1,7 @@
 #include <catch2/catch.hpp>
 
+#include <type_traits>
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -21,7 +23,7 @@ namespace {
 
 auto synthetic = [](int, const Eigen::VectorXd& theta, const PlannerTask& task) { return syntheticRollout(theta, task); };
 
-static_assert(romrl::learn::RolloutEvaluator<ThreadedEvaluator<decltype(synthetic)>>,
+static_assert(romrl::learn::RolloutEvaluator<ThreadedEvaluator<decltype(synthetic)>, PlannerTask>,
               "ThreadedEvaluator must model RolloutEvaluator");
 
 }  // namespace
@@ -196,4 +198,24 @@ TEST_CASE("bad or empty input has a defined outcome", "[learn_mpi]") {
   CHECK(out.empty());
   CHECK(calls.load() == 0);
   CHECK_THROWS_AS(eval.evaluate(Eigen::MatrixXd(0, 2), syntheticTasks(2, 0), out), std::invalid_argument);
+}
+
+TEST_CASE("ThreadedEvaluator: any environment's task type, taken from the rollout function", "[learn_mpi]") {
+  struct GainTask {
+    double gain = 1.0;
+  };
+  auto f = [](int, const Eigen::VectorXd& theta, const GainTask& t) {
+    return RolloutResult{t.gain * theta.sum(), romrl::EpisodeOutcome::Success, 1, 0.0, 0.0};
+  };
+  ThreadedEvaluator eval(2, f);
+  STATIC_REQUIRE(std::is_same_v<decltype(eval)::Task, GainTask>);
+  STATIC_REQUIRE(romrl::learn::RolloutEvaluator<decltype(eval), GainTask>);
+  STATIC_REQUIRE_FALSE(romrl::learn::RolloutEvaluator<decltype(eval), PlannerTask>);
+  const Eigen::MatrixXd thetas = Eigen::MatrixXd::Ones(3, 2);
+  const std::vector<GainTask> tasks{{1.0}, {2.0}, {-0.5}};
+  std::vector<RolloutResult> out;
+  eval.evaluate(thetas, tasks, out);
+  REQUIRE(out.size() == 6);
+  for (int k = 0; k < 2; ++k)
+    for (int i = 0; i < 3; ++i) CHECK(out[static_cast<std::size_t>(k * 3 + i)].ret == 3.0 * tasks[static_cast<std::size_t>(i)].gain);
 }

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "romrl/learn/rollout_evaluator.hpp"
+#include "romrl/planner/types.hpp"  // the walk's task type, which these rollouts take
 
 namespace romrl::learn::testing {
 

@@ -15,6 +15,7 @@
 #include <condition_variable>
 #include <cstddef>
 #include <deque>
+#include <functional>
 #include <exception>
 #include <mutex>
 #include <stdexcept>
@@ -27,7 +28,6 @@
 #include "romrl/core/timer.hpp"
 #include "romrl/core/workers.hpp"
 #include "romrl/env/episode_outcome.hpp"
-#include "romrl/planner/types.hpp"
 
 namespace romrl::learn {
 
@@ -48,18 +48,53 @@ struct RolloutResult {
 constexpr RolloutJob rolloutJob(int job, int nTasks) noexcept { return {job / nTasks, job % nTasks}; }
 constexpr int rolloutJobIndex(RolloutJob j, int nTasks) noexcept { return j.candidate * nTasks + j.task; }
 
-// RolloutResult f(int worker, const Eigen::VectorXd& theta, const PlannerTask& task).
-// worker ∈ [0, workers()) names the calling thread, so f can keep one environment and one
-// policy per worker; calls with different worker ids run concurrently.
+// RolloutResult f(int worker, const Eigen::VectorXd& theta, const Task& task), for the
+// environment's task type (a walk's is PlannerTask). worker ∈ [0, workers()) names the
+// calling thread, so f can keep one environment and one policy per worker; calls with
+// different worker ids run concurrently.
+template <class F, class Task>
+concept RolloutFunction = std::invocable<F&, int, const Eigen::VectorXd&, const Task&> &&
+    std::convertible_to<std::invoke_result_t<F&, int, const Eigen::VectorXd&, const Task&>, RolloutResult>;
+
+namespace detail {
+template <class M>
+struct RolloutCallTask {};  // the task parameter of a rollout function's call operator
+#define ROMRL_ROLLOUT_CALL_TASK(QUALIFIERS)                \
+  template <class C, class R, class A0, class A1, class A2> \
+  struct RolloutCallTask<R (C::*)(A0, A1, A2) QUALIFIERS> { \
+    using type = std::remove_cvref_t<A2>;                   \
+  };
+ROMRL_ROLLOUT_CALL_TASK()
+ROMRL_ROLLOUT_CALL_TASK(const)
+ROMRL_ROLLOUT_CALL_TASK(noexcept)
+ROMRL_ROLLOUT_CALL_TASK(const noexcept)
+#undef ROMRL_ROLLOUT_CALL_TASK
+
 template <class F>
-concept RolloutFunction = std::invocable<F&, int, const Eigen::VectorXd&, const PlannerTask&> &&
-    std::convertible_to<std::invoke_result_t<F&, int, const Eigen::VectorXd&, const PlannerTask&>, RolloutResult>;
+struct RolloutTask : RolloutCallTask<decltype(&F::operator())> {};  // a lambda or functor with one call operator
+template <class F>
+  requires requires { typename F::Task; }
+struct RolloutTask<F> {  // a rollout function that names its task type (RolloutWorkers)
+  using type = typename F::Task;
+};
+template <class F>
+struct RolloutTask<std::reference_wrapper<F>> : RolloutTask<F> {};
+template <class R, class A0, class A1, class A2>
+struct RolloutTask<R (*)(A0, A1, A2)> {
+  using type = std::remove_cvref_t<A2>;
+};
+}  // namespace detail
+
+// The task type a rollout function takes: F::Task when it names one (RolloutWorkers: its
+// environment's), else the third parameter of its call operator.
+template <class F>
+using RolloutTaskOf = typename detail::RolloutTask<std::remove_cvref_t<F>>::type;
 
 // e.evaluate(thetas, tasks, out[, progress]) fills out[k · tasks.size() + i] for every
 // candidate k (column of thetas) and task i and returns when all are done. progress(done,
 // total) is called on the calling thread after results come in (done rises to total).
-template <class E>
-concept RolloutEvaluator = requires(E& e, const Eigen::MatrixXd& thetas, const std::vector<PlannerTask>& tasks,
+template <class E, class Task>
+concept RolloutEvaluator = requires(E& e, const Eigen::MatrixXd& thetas, const std::vector<Task>& tasks,
                                     std::vector<RolloutResult>& out) {
   e.evaluate(thetas, tasks, out);
   e.evaluate(thetas, tasks, out, [](std::size_t, std::size_t) {});
@@ -69,7 +104,8 @@ concept RolloutEvaluator = requires(E& e, const Eigen::MatrixXd& thetas, const s
 namespace detail {
 
 // Checks a generation's shape and returns the number of jobs.
-inline int rolloutJobCount(const Eigen::MatrixXd& thetas, const std::vector<PlannerTask>& tasks, const char* who) {
+template <class Task>
+int rolloutJobCount(const Eigen::MatrixXd& thetas, const std::vector<Task>& tasks, const char* who) {
   const long long jobs = static_cast<long long>(thetas.cols()) * static_cast<long long>(tasks.size());
   if (jobs > INT_MAX) throw std::invalid_argument(std::string(who) + ": too many rollouts in one generation (" + std::to_string(jobs) + ")");
   if (thetas.cols() > 0 && thetas.rows() == 0) throw std::invalid_argument(std::string(who) + ": thetas has candidates but no rows");
@@ -222,8 +258,8 @@ class RolloutPool {
 };
 
 // Runs f on one job and times it; the result lands in its own slot.
-template <class F>
-void runRollout(F& f, int worker, const Eigen::VectorXd& theta, const PlannerTask& task, RolloutResult& slot) {
+template <class F, class Task>
+void runRollout(F& f, int worker, const Eigen::VectorXd& theta, const Task& task, RolloutResult& slot) {
   const Stopwatch watch;
   RolloutResult r = f(worker, theta, task);
   r.seconds = watch.seconds();
@@ -289,11 +325,12 @@ void forwardStopFlag(F& f, const std::atomic<bool>* stop) noexcept {
 // All rollouts of a generation on `workers` threads of this process.
 template <class F>
 class ThreadedEvaluator {
-  static_assert(RolloutFunction<F>,
-                "ThreadedEvaluator<F>: F must be callable as RolloutResult f(int worker, const Eigen::VectorXd& theta, "
-                "const romrl::PlannerTask& task)");
-
  public:
+  using Task = RolloutTaskOf<F>;  // the environment's task type
+  static_assert(RolloutFunction<F, Task>,
+                "ThreadedEvaluator<F>: F must be callable as RolloutResult f(int worker, const Eigen::VectorXd& theta, "
+                "const Task& task)");
+
   // workers = threads that run rollouts (0 = all cores); the calling thread only waits. A
   // rollout function with one environment per worker (RolloutWorkers) must have at least
   // as many (std::invalid_argument otherwise).
@@ -321,7 +358,7 @@ class ThreadedEvaluator {
   // the lowest failing job is rethrown (deterministic). progress(done, total) runs on the
   // calling thread; an exception from it is rethrown after the generation.
   template <class Progress>
-  void evaluate(const Eigen::MatrixXd& thetas, const std::vector<PlannerTask>& tasks, std::vector<RolloutResult>& out,
+  void evaluate(const Eigen::MatrixXd& thetas, const std::vector<Task>& tasks, std::vector<RolloutResult>& out,
                 Progress&& progress) {
     const int jobs = detail::rolloutJobCount(thetas, tasks, "romrl::learn::ThreadedEvaluator::evaluate");
     out.assign(static_cast<std::size_t>(jobs), RolloutResult{});
@@ -354,7 +391,7 @@ class ThreadedEvaluator {
     if (progressError) std::rethrow_exception(progressError);
   }
 
-  void evaluate(const Eigen::MatrixXd& thetas, const std::vector<PlannerTask>& tasks, std::vector<RolloutResult>& out) {
+  void evaluate(const Eigen::MatrixXd& thetas, const std::vector<Task>& tasks, std::vector<RolloutResult>& out) {
     evaluate(thetas, tasks, out, detail::NoProgress{});
   }
 

@@ -24,6 +24,7 @@ template <class Env, class Pol>
   requires Environment<Env> && ParametricPolicy<Pol, Env>
 class RolloutWorkers {
  public:
+  using Task = typename Env::Task;  // what the evaluators hand each rollout
   using EnvFactory = std::function<std::unique_ptr<Env>()>;
   using PolicyFactory = std::function<std::unique_ptr<Pol>()>;
 

@@ -399,7 +399,7 @@ void Trainer<O, Env, Pol>::writeGeneration(const GenerationRecord& rec, const Ei
 template <optim::Optimizer O, class Env, class Pol>
 template <class Evaluator, class... Callbacks>
 TrainResult Trainer<O, Env, Pol>::train(Evaluator& evaluator, Callbacks&&... callbacks) {
-  static_assert(RolloutEvaluator<Evaluator>,
+  static_assert(RolloutEvaluator<Evaluator, typename Env::Task>,
                 "Trainer::train(evaluator): the evaluator must model romrl::learn::RolloutEvaluator");
   // A run's stop flag is wired once, on the evaluator (which hands it to its rollouts).
   if constexpr (requires { { evaluator.stopFlag() } -> std::convertible_to<const std::atomic<bool>*>; })

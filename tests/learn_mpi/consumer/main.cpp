@@ -2,6 +2,7 @@
 #include <cstdio>
 
 #include "romrl/learn/mpi/mpi_evaluator.hpp"
+#include "romrl/planner/types.hpp"  // the task type of this rollout function
 
 int main(int argc, char** argv) {
   romrl::learn::MpiSession mpi(argc, argv);
@@ -9,7 +10,7 @@ int main(int argc, char** argv) {
     return romrl::learn::RolloutResult{theta.sum() + task.strideLength, romrl::EpisodeOutcome::Success, 1, 0.0, 0.0};
   };
   romrl::learn::MpiEvaluator eval(1, f);
-  static_assert(romrl::learn::RolloutEvaluator<decltype(eval)>);
+  static_assert(romrl::learn::RolloutEvaluator<decltype(eval), romrl::PlannerTask>);
   Eigen::MatrixXd thetas = Eigen::MatrixXd::Ones(2, 3);
   std::vector<romrl::PlannerTask> tasks(2);
   tasks[1].strideLength = 0.5;

@@ -16,10 +16,11 @@
 //
 // Message protocol (point to point on a private duplicate of the communicator; nodes are
 // assumed to share the binary's data layout, which the constructor checks):
-//   construction   all ranks: Iallgather of {workers, sizeof(RolloutResult), sizeof(PlannerTask),
+//   construction   all ranks: Iallgather of {workers, sizeof(RolloutResult), TaskWire<Task>::kBytes,
 //                  a double's bit pattern}; rank 0 refuses mismatched ranks (it shuts them down).
 //   Generation     0 → r, tag kTagGeneration: int32 n, λ, m; n·λ doubles θ (column-major);
-//                  m · 7 doubles, the tasks' fields in declaration order. Sent to every rank
+//                  m tasks, TaskWire<Task>'s bytes each (a PlannerTask: its 7 doubles in
+//                  declaration order). Sent to every rank
 //                  r ≥ 1 at the start of evaluate().
 //   Job            0 → r, tag kTagJob: int32 job index j (candidate j / m, task j % m). Rank 0
 //                  keeps at most `workers_r` jobs in flight per rank r; the first ones go out
@@ -52,6 +53,7 @@
 #include <vector>
 
 #include "romrl/learn/mpi/mpi_session.hpp"
+#include "romrl/learn/mpi/task_wire.hpp"
 #include "romrl/learn/rollout_evaluator.hpp"
 
 namespace romrl::learn {
@@ -92,11 +94,12 @@ class MpiSendQueue {
 
 template <class F>
 class MpiEvaluator {
-  static_assert(RolloutFunction<F>,
-                "MpiEvaluator<F>: F must be callable as RolloutResult f(int worker, const Eigen::VectorXd& theta, "
-                "const romrl::PlannerTask& task)");
-
  public:
+  using Task = RolloutTaskOf<F>;  // the environment's task type; it travels as TaskWire<Task>
+  static_assert(RolloutFunction<F, Task>,
+                "MpiEvaluator<F>: F must be callable as RolloutResult f(int worker, const Eigen::VectorXd& theta, "
+                "const Task& task)");
+
   static constexpr int kTagGeneration = 1;
   static constexpr int kTagJob = 2;
   static constexpr int kTagEnd = 3;
@@ -130,9 +133,9 @@ class MpiEvaluator {
   // was thrown on rank 0, else std::runtime_error naming the job, the rank and what().
   // progress(done, total) runs on the calling thread.
   template <class Progress>
-  void evaluate(const Eigen::MatrixXd& thetas, const std::vector<PlannerTask>& tasks, std::vector<RolloutResult>& out,
+  void evaluate(const Eigen::MatrixXd& thetas, const std::vector<Task>& tasks, std::vector<RolloutResult>& out,
                 Progress&& progress);
-  void evaluate(const Eigen::MatrixXd& thetas, const std::vector<PlannerTask>& tasks, std::vector<RolloutResult>& out) {
+  void evaluate(const Eigen::MatrixXd& thetas, const std::vector<Task>& tasks, std::vector<RolloutResult>& out) {
     evaluate(thetas, tasks, out, detail::NoProgress{});
   }
 
@@ -148,7 +151,7 @@ class MpiEvaluator {
   void waitRequest(MPI_Request& request);
   void serveGeneration(const std::vector<char>& message);
   // evaluate()'s steps (rank 0).
-  void broadcastGeneration(const Eigen::MatrixXd& thetas, const std::vector<PlannerTask>& tasks);
+  void broadcastGeneration(const Eigen::MatrixXd& thetas, const std::vector<Task>& tasks);
   void sendJob(int rank, int job);
   int receiveResults(std::vector<RolloutResult>& out, int jobs, detail::RemoteError& remoteError);
   void refillRanks(int jobs, bool& exhausted);
@@ -165,7 +168,7 @@ class MpiEvaluator {
   std::vector<int> inFlight_;     // rank 0: jobs handed to each rank, result not yet back
   std::vector<int> jobsPerRank_;
   std::vector<Eigen::VectorXd> columns_;
-  std::vector<PlannerTask> tasks_;         // ranks ≠ 0: the generation's tasks
+  std::vector<Task> tasks_;                // ranks ≠ 0: the generation's tasks
   std::vector<RolloutResult> results_;     // ranks ≠ 0: this rank's results, by job
   std::vector<detail::RolloutPool::Done> finished_;
   detail::MpiSendQueue sends_;

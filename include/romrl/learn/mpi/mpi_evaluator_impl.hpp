@@ -11,10 +11,6 @@ namespace romrl::learn {
 
 namespace detail {
 
-// The Generation message sends a task as its fields; a new field must be added there too.
-static_assert(sizeof(PlannerTask) == 7 * sizeof(double),
-              "PlannerTask changed: update the task encoding of the MPI Generation message (mpi_evaluator_impl.hpp)");
-
 inline void mpiCheck(int code, const char* what) {
   if (code == MPI_SUCCESS) return;
   char text[MPI_MAX_ERROR_STRING];
@@ -48,6 +44,13 @@ class ByteReader {
     std::memcpy(&value, bytes_.data() + offset_, sizeof(T));
     offset_ += sizeof(T);
     return value;
+  }
+  // The next n bytes, in place (valid while the message lives).
+  const char* getBytes(std::size_t n) {
+    if (remaining() < n) throw std::runtime_error("romrl::learn::MpiEvaluator: truncated message");
+    const char* p = bytes_.data() + offset_;
+    offset_ += n;
+    return p;
   }
   std::string rest() {
     std::string s(bytes_.data() + offset_, remaining());
@@ -131,7 +134,7 @@ MpiEvaluator<F>::MpiEvaluator(int workers, F f, MPI_Comm comm)
   std::int64_t probeBits = 0;
   std::memcpy(&probeBits, &probe, sizeof(probe));
   constexpr int kHello = 5;
-  const int mine[kHello] = {pool_.size(), static_cast<int>(sizeof(RolloutResult)), static_cast<int>(sizeof(PlannerTask)),
+  const int mine[kHello] = {pool_.size(), static_cast<int>(sizeof(RolloutResult)), static_cast<int>(TaskWire<Task>::kBytes),
                             static_cast<int>(probeBits & 0x7fffffff), static_cast<int>(probeBits >> 33)};
   std::vector<int> all(static_cast<std::size_t>(kHello * size_));
   detail::mpiCheck(MPI_Iallgather(mine, kHello, MPI_INT, all.data(), kHello, MPI_INT, comm_, &request), "MPI_Iallgather");
@@ -206,17 +209,18 @@ void MpiEvaluator<F>::shutdown() {
 
 // Sends the generation (the θ matrix and the tasks) to every other rank.
 template <class F>
-void MpiEvaluator<F>::broadcastGeneration(const Eigen::MatrixXd& thetas, const std::vector<PlannerTask>& tasks) {
+void MpiEvaluator<F>::broadcastGeneration(const Eigen::MatrixXd& thetas, const std::vector<Task>& tasks) {
   if (size_ <= 1) return;
   detail::ByteWriter w;
   w.put(static_cast<std::int32_t>(thetas.rows()));
   w.put(static_cast<std::int32_t>(thetas.cols()));
   w.put(static_cast<std::int32_t>(tasks.size()));
   w.putBytes(reinterpret_cast<const char*>(thetas.data()), static_cast<std::size_t>(thetas.size()) * sizeof(double));
-  for (const PlannerTask& t : tasks)
-    for (double v : {t.strideLength, t.turningRate, t.groundIncline, t.stepDuration, t.comHeight, t.yawOffset,
-                     t.pelvisYawOffset})
-      w.put(v);
+  std::vector<char> wire(TaskWire<Task>::kBytes);
+  for (const Task& t : tasks) {
+    TaskWire<Task>::write(t, wire.data());
+    w.putBytes(wire.data(), wire.size());
+  }
   const auto message = detail::messageOf(std::move(w));
   for (int r = 1; r < size_; ++r) sends_.post(comm_, r, kTagGeneration, message);
 }
@@ -283,7 +287,7 @@ void MpiEvaluator<F>::refillRanks(int jobs, bool& exhausted) {
 
 template <class F>
 template <class Progress>
-void MpiEvaluator<F>::evaluate(const Eigen::MatrixXd& thetas, const std::vector<PlannerTask>& tasks,
+void MpiEvaluator<F>::evaluate(const Eigen::MatrixXd& thetas, const std::vector<Task>& tasks,
                                std::vector<RolloutResult>& out, Progress&& progress) {
   if (rank_ != 0) throw std::logic_error("romrl::learn::MpiEvaluator::evaluate: only rank 0 evaluates; other ranks call serve()");
   if (shutDown_) throw std::logic_error("romrl::learn::MpiEvaluator::evaluate: called after shutdown()");
@@ -392,7 +396,8 @@ void MpiEvaluator<F>::serveGeneration(const std::vector<char>& message) {
   const int lambda = rd.get<std::int32_t>();
   const int nTasks = rd.get<std::int32_t>();
   if (n < 0 || lambda < 0 || nTasks < 0 ||
-      rd.remaining() != (static_cast<std::size_t>(n) * lambda + static_cast<std::size_t>(nTasks) * 7) * sizeof(double))
+      rd.remaining() != static_cast<std::size_t>(n) * lambda * sizeof(double) +
+                            static_cast<std::size_t>(nTasks) * TaskWire<Task>::kBytes)
     throw std::runtime_error("malformed generation message");
   columns_.resize(static_cast<std::size_t>(lambda));
   for (auto& c : columns_) {
@@ -400,10 +405,7 @@ void MpiEvaluator<F>::serveGeneration(const std::vector<char>& message) {
     for (int i = 0; i < n; ++i) c[i] = rd.get<double>();
   }
   tasks_.resize(static_cast<std::size_t>(nTasks));
-  for (PlannerTask& t : tasks_)
-    for (double* v : {&t.strideLength, &t.turningRate, &t.groundIncline, &t.stepDuration, &t.comHeight, &t.yawOffset,
-                        &t.pelvisYawOffset})
-      *v = rd.get<double>();
+  for (Task& t : tasks_) t = TaskWire<Task>::read(rd.getBytes(TaskWire<Task>::kBytes));
   const int jobs = lambda * nTasks;
   results_.assign(static_cast<std::size_t>(jobs), RolloutResult{});
 
