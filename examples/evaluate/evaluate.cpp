@@ -55,15 +55,18 @@ std::string clock(double s) {
   return b;
 }
 
-// A --*-values list, sorted and without repeats (a grid axis increases strictly).
 bool parseList(const std::string& s, std::vector<double>& out, std::string& err) {
-  if (examples::parseNumberList(s, out)) {
-    std::sort(out.begin(), out.end());
-    out.erase(std::unique(out.begin(), out.end()), out.end());
-    return true;
-  }
+  if (examples::parseNumberList(s, out)) return true;
   err = "not a comma-separated list of finite numbers: '" + s + "'";
   return false;
+}
+
+// A --*-values list as a grid axis: sorted and without repeats (an axis increases strictly).
+bool parseAxis(const std::string& s, std::vector<double>& out, std::string& err) {
+  if (!parseList(s, out, err)) return false;
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return true;
 }
 
 std::string stemName(const std::string& path) { return std::filesystem::path(path).stem().string(); }
@@ -125,15 +128,15 @@ int main(int argc, char** argv) {
 
   o.grid = grid == "coarse" ? TaskGridAxes::training() : TaskGridAxes::paperEvaluation();
   std::string err;
-  if (!strideValues.empty() && !parseList(strideValues, o.grid.stride, err)) {
+  if (!strideValues.empty() && !parseAxis(strideValues, o.grid.stride, err)) {
     std::fprintf(stderr, "evaluate: --stride-values: %s\n", err.c_str());
     return 2;
   }
-  if (!turningValues.empty() && !parseList(turningValues, o.grid.turning, err)) {
+  if (!turningValues.empty() && !parseAxis(turningValues, o.grid.turning, err)) {
     std::fprintf(stderr, "evaluate: --turning-values: %s\n", err.c_str());
     return 2;
   }
-  if (!inclineValues.empty() && !parseList(inclineValues, o.grid.incline, err)) {
+  if (!inclineValues.empty() && !parseAxis(inclineValues, o.grid.incline, err)) {
     std::fprintf(stderr, "evaluate: --incline-values: %s\n", err.c_str());
     return 2;
   }

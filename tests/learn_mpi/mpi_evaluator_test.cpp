@@ -182,12 +182,14 @@ int main(int argc, char** argv) {
       const Eigen::MatrixXd th = syntheticThetas(3, 4, 5);
       std::vector<RolloutResult> out;
       other.evaluate(th, tasks, out);
+      ThreadedEvaluator local(1, g);  // the same rollouts in this process
+      std::vector<RolloutResult> expected;
+      local.evaluate(th, tasks, expected);
       int wrong = 0;
       for (int k = 0; k < 4; ++k)
         for (int i = 0; i < 6; ++i) {
-          const RolloutResult& r = out[static_cast<std::size_t>(k * 6 + i)];
-          wrong += r.ret != tasks[static_cast<std::size_t>(i)].scale * tasks[static_cast<std::size_t>(i)].repeat * th.col(k).sum() ||
-                   r.steps != i + 1;
+          const std::size_t j = static_cast<std::size_t>(k * 6 + i);
+          wrong += out[j].ret != expected[j].ret || out[j].steps != i + 1;
         }
       check(out.size() == 24 && wrong == 0, "a non-walking task type: every rollout got its task");
       check(other.jobsPerRank().size() >= 2 && other.jobsPerRank()[1] > 0, "a non-walking task type: rank 1 ran rollouts");
