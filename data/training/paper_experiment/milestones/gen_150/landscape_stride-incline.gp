@@ -1,8 +1,8 @@
-# romrl figure; render with: cd data/training/sigma0_study/sigma4e-3_seed1/milestones/gen_150 && gnuplot landscape_stride-incline.gp
+# romrl figure; render with: cd data/training/paper_experiment/milestones/gen_150 && gnuplot landscape_stride-incline.gp
 set terminal pngcairo size 900,650 font 'sans,11'
 set output 'landscape_stride-incline.png'
 set datafile separator ','
-set title "cost H (N^2m^2/s), mean@150, stride-incline: 37 of 104 cells viable" noenhanced
+set title "cost H (N^2m^2/s), mean@150, stride-incline: 40 of 104 cells viable" noenhanced
 set xlabel 'stride length (m)'
 set ylabel 'ground incline (rad, + = downhill)'
 set xrange [-0.15:0.65]

@@ -1,8 +1,8 @@
-# romrl figure; render with: cd data/training/sigma0_study/sigma4e-3_seed1/milestones/gen_90 && gnuplot compare_stride-incline.gp
+# romrl figure; render with: cd data/training/paper_experiment/milestones/gen_90 && gnuplot compare_stride-incline.gp
 set terminal pngcairo size 900,650 font 'sans,11'
 set output 'compare_stride-incline.png'
 set datafile separator ','
-set title "cost ratio mean@90 / LIP, stride-incline (region +2.6 %)" noenhanced
+set title "cost ratio mean@90 / LIP, stride-incline (region +10.5 %)" noenhanced
 set xlabel 'stride length (m)'
 set ylabel 'ground incline (rad, + = downhill)'
 set xrange [-0.15:0.65]

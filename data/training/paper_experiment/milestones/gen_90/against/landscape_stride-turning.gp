@@ -1,4 +1,4 @@
-# romrl figure; render with: cd data/training/sigma0_study/sigma4e-3_seed1/milestones/gen_90/against && gnuplot landscape_stride-turning.gp
+# romrl figure; render with: cd data/training/paper_experiment/milestones/gen_90/against && gnuplot landscape_stride-turning.gp
 set terminal pngcairo size 900,650 font 'sans,11'
 set output 'landscape_stride-turning.png'
 set datafile separator ','
