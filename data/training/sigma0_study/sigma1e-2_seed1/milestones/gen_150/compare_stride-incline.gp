@@ -2,7 +2,7 @@
 set terminal pngcairo size 900,650 font 'sans,11'
 set output 'compare_stride-incline.png'
 set datafile separator ','
-set title "cost ratio mean@150 / LIP, stride-incline (region -17.9 %)" noenhanced
+set title "cost ratio mean@150 / LIP, stride-incline (region -10.5 %)" noenhanced
 set xlabel 'stride length (m)'
 set ylabel 'ground incline (rad, + = downhill)'
 set xrange [-0.15:0.65]

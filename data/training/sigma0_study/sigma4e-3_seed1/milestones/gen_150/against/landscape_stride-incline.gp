@@ -2,7 +2,7 @@
 set terminal pngcairo size 900,650 font 'sans,11'
 set output 'landscape_stride-incline.png'
 set datafile separator ','
-set title "cost H (N^2m^2/s), LIP, stride-incline: 39 of 104 cells viable" noenhanced
+set title "cost H (N^2m^2/s), LIP, stride-incline: 38 of 104 cells viable" noenhanced
 set xlabel 'stride length (m)'
 set ylabel 'ground incline (rad, + = downhill)'
 set xrange [-0.15:0.65]
