@@ -35,12 +35,15 @@
 #include "romrl_build_id.h"
 #include "romrl/env.hpp"
 #include "romrl/learn/learning_curve.hpp"
+#include "romrl/learn/model_comparison.hpp"
 #include "romrl/learn/train_config_json.hpp"
 #include "romrl/learn/rollout_evaluator.hpp"
 #include "romrl/learn/rollout_workers.hpp"
+#include "romrl/learn/train_setup.hpp"
 #include "romrl/learn/trainer.hpp"
 #include "romrl/optim.hpp"
 #include "romrl/rom.hpp"
+#include "romrl/rom/registry.hpp"
 #include "romrl/viz/walk_replay.hpp"
 #ifdef ROMRL_WITH_MPI
 #include "romrl/learn/mpi/mpi_evaluator.hpp"
@@ -123,23 +126,6 @@ struct Progress {
 
 using Env = CassieWalkingEnv<>;
 
-// Mean return of candidate `column` over the tasks.
-double meanReturn(const std::vector<learn::RolloutResult>& res, int column, std::size_t nt) {
-  double s = 0.0;
-  for (std::size_t i = 0; i < nt; ++i) s += res[static_cast<std::size_t>(column) * nt + i].ret;
-  return nt ? s / static_cast<double>(nt) : 0.0;
-}
-
-// The grid keeps the straight flat tasks in both planes (the reference's 176); a
-// comparison runs each physical task once.
-std::vector<int> uniqueTasks(const learn::TaskGrid& grid, const std::vector<int>& ids) {
-  std::vector<int> out;
-  for (int id : ids) {
-    const int twin = grid.twin(id);
-    if (twin < 0 || id < twin || std::find(ids.begin(), ids.end(), twin) == ids.end()) out.push_back(id);
-  }
-  return out;
-}
 
 struct Run {
   TrainConfig cfg;
@@ -154,6 +140,34 @@ struct Run {
   std::vector<double> replayTask{0.1, 0.0, 0.0};  // stride, turning rate, incline
   std::string replayFile;                       // default OUT/replay/gen_<g>.html
 };
+
+// The LIP's (or θ0's) returns on the initial tasks for warm-ups of 1, 2, 3 and 5 s: how the
+// warm-up was chosen (docs/learning.md).
+template <class Evaluator, class Workers>
+int warmupStudy(Evaluator& evaluator, Workers& workers, const learn::Curriculum& curriculum, const PlannerTask& taskTemplate,
+                const Eigen::VectorXd& theta0, const TrainConfig& cfg, double plannerPeriod) {
+  std::vector<PlannerTask> tasks;
+  for (int id : curriculum.activeWithoutTwins()) tasks.push_back(curriculum.grid().task(id, taskTemplate));
+  say("warm-up study: θ %s, %zu initial tasks, T = %d scored steps\n",
+      cfg.theta0.empty() ? "= the LIP (θ0)" : cfg.theta0.c_str(), tasks.size(), cfg.episodeSteps);
+  say("%8s %12s %s\n", "warmup", "mean return", "per task");
+  for (double w : {1.0, 2.0, 3.0, 5.0}) {
+    TrainConfig c = cfg;
+    c.warmup = w;
+    for (int k = 0; k < workers.size(); ++k) workers.environment(k).setEpisodeLength(learn::episodeDuration(c, plannerPeriod), w);
+    std::vector<learn::RolloutResult> res(tasks.size());
+    Eigen::MatrixXd th(theta0.size(), 1);
+    th.col(0) = theta0;
+    evaluator.evaluate(th, tasks, res);
+    double s = 0;
+    for (const auto& r : res) s += r.ret;
+    say("%7.1fs %12.4f", w, s / static_cast<double>(tasks.size()));
+    for (std::size_t i = 0; i < tasks.size(); ++i)
+      say("  %+.1f m: %.3f (%s)", tasks[i].strideLength, res[i].ret, toString(res[i].outcome));
+    say("\n");
+  }
+  return 0;
+}
 
 // The best θ of one generation (OUT/theta/gen_<g>.csv) walking one task for a training
 // episode, as a self-contained HTML replay (docs/replay.md).
@@ -192,7 +206,7 @@ int train(const Run& run, int ranks, bool useMpi) {
   }
   WalkOptions wo;
   wo.warmup = cfg.warmup;
-  wo.duration = cfg.warmup + cfg.episodeSteps * wo.plannerPeriod;
+  wo.duration = learn::episodeDuration(cfg, wo.plannerPeriod);
   if (run.replayGeneration >= 0) return writeGenerationReplay<A>(run, wo, taskTemplate);
   const int nWorkers = resolveWorkers(run.workers, "train");
   learn::RolloutWorkers<Env, Pol> workers(
@@ -204,62 +218,14 @@ int train(const Run& run, int ranks, bool useMpi) {
   if (!cfg.theta0.empty()) theta0 = readThetaCsv(cfg.theta0, {Rom::kParameters}).values;  // checked in main
 
   auto body = [&](auto& evaluator) -> int {
-    learn::CurriculumOptions co;
-    co.samplingRatio = cfg.density;
-    co.minTasks = cfg.minTasks;
-    co.growthPeriod = cfg.growEvery;
+    const learn::CurriculumOptions co = learn::curriculumOptions(cfg);
     learn::Curriculum curriculum(learn::TaskGrid{}, co);
 
-    if (run.warmupStudy) {
-      // The LIP's returns on the initial tasks for warm-ups of 1, 2, 3 and 5 s.
-      const std::vector<PlannerTask> tasks = [&] {
-        std::vector<PlannerTask> t;
-        for (int id : uniqueTasks(curriculum.grid(), curriculum.active())) {
-          t.push_back(curriculum.grid().task(id, taskTemplate));
-        }
-        return t;
-      }();
-      say("warm-up study: θ %s, %zu initial tasks, T = %d scored steps\n",
-                  cfg.theta0.empty() ? "= the LIP (θ0)" : cfg.theta0.c_str(), tasks.size(), cfg.episodeSteps);
-      say("%8s %12s %s\n", "warmup", "mean return", "per task");
-      for (double w : {1.0, 2.0, 3.0, 5.0}) {
-        for (int k = 0; k < workers.size(); ++k) {
-          workers.environment(k).setEpisodeLength(w + cfg.episodeSteps * wo.plannerPeriod, w);
-        }
-        std::vector<learn::RolloutResult> res(tasks.size());
-        Eigen::MatrixXd th(theta0.size(), 1);
-        th.col(0) = theta0;
-        evaluator.evaluate(th, tasks, res);
-        double s = 0;
-        for (const auto& r : res) s += r.ret;
-        say("%7.1fs %12.4f", w, s / static_cast<double>(tasks.size()));
-        for (std::size_t i = 0; i < tasks.size(); ++i)
-          say("  %+.1f m: %.3f (%s)", tasks[i].strideLength, res[i].ret,
-                      toString(res[i].outcome));
-        say("\n");
-      }
-      return 0;
-    }
+    if (run.warmupStudy) return warmupStudy(evaluator, workers, curriculum, taskTemplate, theta0, cfg, wo.plannerPeriod);
 
-    optim::CmaEsOptions eo;
-    eo.populationSize = cfg.population;
-    eo.seed = cfg.seed;
-    eo.normalizeToBox = cfg.sigmaNormalized;
-    eo.termination = optim::TerminationOptions::none();  // a fixed budget, as the paper's study
     const int n = static_cast<int>(theta0.size());
-    optim::CmaEs<> es(theta0, cfg.sigma0, eo, optim::Box<>::uniform(n, -cfg.bound, cfg.bound));
-
-    learn::TrainerSettings ts;
-    ts.outDir = run.out;
-    ts.generations = cfg.generations;
-    ts.seed = cfg.seed;
-    ts.taskTemplate = taskTemplate;
-    ts.validationEvery = cfg.validateEvery;
-    for (const auto& v : cfg.validationTasks) {
-      ts.validationTasks.push_back(withCoordinates(PlannerTask{}, v[0], v[1], v[2]));
-    }
-    ts.buildId = ROMRL_BUILD_ID;
-    learn::Trainer<optim::CmaEs<>, Env, Pol> trainer(std::move(es), std::move(curriculum), ts);
+    learn::Trainer<optim::CmaEs<>, Env, Pol> trainer(learn::makeOptimizer(cfg, theta0), std::move(curriculum),
+                                                     learn::trainerSettings(cfg, run.out, taskTemplate, ROMRL_BUILD_ID));
     if (run.check) {
       // Reads the folder as a resume would and says what it found; writes nothing.
       if (!trainer.check()) {
@@ -320,34 +286,21 @@ int train(const Run& run, int ranks, bool useMpi) {
     if (run.compare && res.learnedTheta.size() == theta0.size()) {
       // The learned estimate (the CMA-ES mean, docs/learning.md) against θ0 on the initial
       // tasks, same episodes.
-      std::vector<PlannerTask> tasks;
-      learn::Curriculum initial(learn::TaskGrid{}, co);
-      const std::vector<int> ids = uniqueTasks(initial.grid(), initial.active());
-      tasks = trainer.tasksOf(ids);
-      Eigen::MatrixXd th(n, 2);
-      th.col(0) = theta0;
-      th.col(1) = res.learnedTheta;
-      std::vector<learn::RolloutResult> r(2 * tasks.size());
-      evaluator.evaluate(th, tasks, r);
+      const learn::Curriculum initial(learn::TaskGrid{}, co);
+      const std::vector<int> ids = initial.activeWithoutTwins();
+      std::vector<TaskCoordinates> at;
+      for (int id : ids) at.push_back(initial.grid().coordinates(id));
+      const learn::ModelComparison c = learn::compareOnTasks(evaluator, theta0, res.learnedTheta, trainer.tasksOf(ids), at);
       if (gStop.load()) return 0;
-      std::ofstream csv(run.out + "/comparison.csv");
-      csv << "stride,turning,incline,return_theta0,outcome_theta0,return_learned,outcome_learned\n";
+      if (!learn::writeComparisonCsv(run.out + "/comparison.csv", c))
+        std::fprintf(stderr, "train: cannot write %s/comparison.csv\n", run.out.c_str());
       say("learned = the CMA-ES mean after generation %ld (theta/mean.csv)\n", res.generations);
       say("%8s %8s %8s %14s %14s\n", "stride", "turning", "incline", "return θ0", "return learned");
-      const std::size_t nt = tasks.size();
-      for (std::size_t i = 0; i < nt; ++i) {
-        const auto& a = r[i];
-        const auto& b = r[nt + i];
-        say("%+8.2f %+8.2f %+8.2f %14.4f %14.4f%s\n", tasks[i].strideLength, tasks[i].turningRate,
-                    tasks[i].groundIncline, a.ret, b.ret,
-                    b.outcome != EpisodeOutcome::Success || a.outcome != EpisodeOutcome::Success ? "  (a fall cut an episode short)" : "");
-        csv << tasks[i].strideLength << ',' << tasks[i].turningRate << ',' << tasks[i].groundIncline << ',' << a.ret
-            << ',' << toString(a.outcome) << ',' << b.ret << ','
-            << toString(b.outcome) << '\n';
-      }
-      const double m0 = meanReturn(r, 0, nt), m1 = meanReturn(r, 1, nt);
-      say("mean return on the initial tasks: θ0 %.4f, learned %.4f (%+.4f, %+.3f%%)\n", m0, m1, m1 - m0,
-                  m0 != 0 ? 100.0 * (m1 - m0) / m0 : 0.0);
+      for (const learn::TaskComparison& t : c.tasks)
+        say("%+8.2f %+8.2f %+8.2f %14.4f %14.4f%s\n", t.task.stride, t.task.turning, t.task.incline, t.a.ret, t.b.ret,
+            t.bothSucceeded() ? "" : "  (a fall cut an episode short)");
+      say("mean return on the initial tasks: θ0 %.4f, learned %.4f (%+.4f, %+.3f%%)\n", c.meanA, c.meanB, c.change(),
+          100.0 * c.relativeChange());
     }
     say("files: %s/{generations.csv, rollouts.csv, validation.csv, theta/mean.csv, theta/mean_<g>.csv, "
                 "theta/gen_<g>.csv, theta/best.csv, learning_curve.png, config.json, comparison.csv}\n",
@@ -403,7 +356,7 @@ int main(int argc, char** argv) {
   auto* seed = app.add_option("--seed", cfg.seed, "seed of the optimizer and the task sampling")
       ->check(examples::nonNegative<std::uint64_t>());
   auto* rom = app.add_option("--rom", cfg.rom, "the ROM: lip-monomial2 (θ ∈ R^90, the paper's) or fixed-lip-monomial1 (R^27)")
-      ->check(CLI::IsMember({"lip-monomial2", "fixed-lip-monomial1"}));
+      ->check(CLI::IsMember(std::vector<std::string>(kRomNames.begin(), kRomNames.end())));
   auto* steps = app.add_option("--episode-steps", cfg.episodeSteps, "T: scored policy steps per episode (20 Hz)")
       ->check(examples::integer(1, 100000));
   auto* warm = app.add_option("--warmup", cfg.warmup, "s of walking before the reward counts")->check(examples::range(0.0, 600.0));
@@ -463,7 +416,21 @@ int main(int argc, char** argv) {
     if (const std::string why = validateTask(t); !why.empty()) return fail("--replay-task '" + replayTask + "': " + why);
     run.replayTask = v;
   }
-  // Settings: defaults ← --paper ← --config / the resumed run's config.json ← flags.
+  // Settings: defaults ← --paper ← --config / the resumed run's config.json ← flags
+  // (learn::overrideSettings). Each flag of a setting, by its config.json name:
+  const std::vector<std::pair<CLI::Option*, std::string>> settingFlags = {
+      {gen, "generations"}, {seed, "seed"},     {rom, "rom"},          {steps, "episodeSteps"}, {warm, "warmup"},
+      {sig, "sigma0"},      {sn, "sigmaNormalized"}, {pop, "population"}, {bnd, "bound"},        {com, "comHeight"},
+      {den, "density"},     {mt, "minTasks"},   {ge, "growEvery"},    {th0, "theta0"},         {ve, "validateEvery"},
+      {vt, "validationTasks"}};
+  std::vector<std::string> given;
+  for (const auto& [o, name] : settingFlags)
+    if (o->count()) given.push_back(name);
+  auto flagOf = [&](const std::string& name) {
+    for (const auto& [o, n] : settingFlags)
+      if (n == name) return o->get_name();
+    return name;
+  };
   const TrainConfig fromFlags = cfg;
   TrainConfig base;
   if (paper) base = TrainConfig::paper();
@@ -473,8 +440,8 @@ int main(int argc, char** argv) {
     run.resume = true;
     cfgPath = resumeDir + "/config.json";
     if (!std::filesystem::exists(cfgPath)) return fail("--resume " + resumeDir + ": no config.json there (not a train output folder)");
-    for (CLI::Option* o : {seed, rom, steps, warm, sig, sn, pop, bnd, com, den, mt, ge, th0, ve, vt})
-      if (o->count()) return fail("--resume: " + o->get_name() + " cannot change in a resumed run (only --generations and --workers)");
+    if (const std::string f = learn::fixedOnResume(given); !f.empty())
+      return fail("--resume: " + flagOf(f) + " cannot change in a resumed run (only --generations and --workers)");
     if (paper) return fail("--resume: --paper cannot change a resumed run (its settings are in " + cfgPath + ")");
     if (!configFile.empty()) return fail("--resume: --config cannot change a resumed run (its settings are in " + cfgPath + ")");
     if (app.get_option("--out")->count()) return fail("--resume DIR writes into DIR: leave out --out");
@@ -488,53 +455,37 @@ int main(int argc, char** argv) {
     if (!parsed.ok()) return fail(cfgPath + ": " + parsed.error);
     base = parsed.config;
   }
-  cfg = base;
-  auto take = [&](CLI::Option* o, auto& field, const auto& value) {
-    if (o->count()) field = value;
-  };
-  take(gen, cfg.generations, fromFlags.generations);
-  take(seed, cfg.seed, fromFlags.seed);
-  take(rom, cfg.rom, fromFlags.rom);
-  take(steps, cfg.episodeSteps, fromFlags.episodeSteps);
-  take(warm, cfg.warmup, fromFlags.warmup);
-  take(sig, cfg.sigma0, fromFlags.sigma0);
-  take(sn, cfg.sigmaNormalized, fromFlags.sigmaNormalized);
-  take(pop, cfg.population, fromFlags.population);
-  take(bnd, cfg.bound, fromFlags.bound);
-  take(com, cfg.comHeight, fromFlags.comHeight);
-  take(den, cfg.density, fromFlags.density);
-  take(mt, cfg.minTasks, fromFlags.minTasks);
-  take(ge, cfg.growEvery, fromFlags.growEvery);
-  take(th0, cfg.theta0, fromFlags.theta0);
-  take(ve, cfg.validateEvery, fromFlags.validateEvery);
+  TrainConfig flags = fromFlags;
   if (vt->count()) {
-    cfg.validationTasks.clear();
+    flags.validationTasks.clear();
     std::stringstream ss(validationTasks);
     std::string one;
     while (std::getline(ss, one, ';')) {
       std::vector<double> v;
       if (!examples::parseNumberList(one, v) || v.size() != 3)
         return fail("--validation-tasks '" + one + "': give STRIDE,TURNING,INCLINE (three numbers) per task, ';' between");
-      cfg.validationTasks.push_back({v[0], v[1], v[2]});
+      flags.validationTasks.push_back({v[0], v[1], v[2]});
     }
   }
+  cfg = base;
+  if (const std::string unknown = learn::overrideSettings(cfg, flags, given); !unknown.empty())
+    return fail("internal: no setting named " + unknown);
   (void)wrk;
   if (const std::string why = learn::checkTrainConfig(cfg); !why.empty()) return fail("config: " + why);
   if (run.check && !run.resume) return fail("--check needs --resume DIR (the run to check)");
   if (!run.resume && !run.warmupStudy && std::filesystem::exists(run.out + "/checkpoint/state.bin"))
     return fail(run.out + " holds a run already: resume it with --resume " + run.out + " or choose another --out");
   if (!cfg.theta0.empty()) {
-    const int want = cfg.rom == "lip-monomial2" ? ReducedOrderModel<LipMonomial2>::kParameters
-                                                : ReducedOrderModel<FixedLipMonomial1>::kParameters;
-    const ThetaFile tf = readThetaCsv(cfg.theta0, {want});
+    const ThetaFile tf = readThetaCsv(cfg.theta0, {romParameterCount(cfg.rom)});
     if (!tf.ok()) return fail(tf.message);
   }
   run.cfg = cfg;
   std::signal(SIGINT, onSignal);
   std::signal(SIGTERM, onSignal);
   try {
-    if (cfg.rom == "lip-monomial2") return train<LipMonomial2>(run, ranks, useMpi);
-    return train<FixedLipMonomial1>(run, ranks, useMpi);
+    return withRom(
+        cfg.rom, [&]<class A>() { return train<A>(run, ranks, useMpi); },
+        [&] { return fail("rom '" + cfg.rom + "' is not one of train's"); });
   } catch (const std::exception& e) {
     std::fprintf(stderr, "train: %s\n", e.what());
     return 1;

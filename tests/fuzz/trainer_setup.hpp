@@ -63,15 +63,12 @@ inline FuzzTrainer makeTrainer(const std::string& dir, long generations) {
   eo.termination = optim::TerminationOptions::none();
   optim::CmaEs<> es(Eigen::VectorXd::Constant(kTrainerDimension, 0.5), 0.1, eo,
                     optim::Box<>::uniform(kTrainerDimension, -2.0, 2.0));
-  learn::TrainerSettings ts;
+  FuzzTrainer::Settings ts;
   ts.outDir = dir;
   ts.generations = generations;
   ts.seed = 5;
   ts.validationEvery = 2;
-  ts.validationTasks.resize(2);
-  ts.validationTasks[0].strideLength = 0.1;
-  ts.validationTasks[1].strideLength = 0.2;
-  ts.validationTasks[1].turningRate = 0.45;
+  ts.validationTasks = {{0.1, 0.0, 0.0}, {0.2, 0.45, 0.0}};  // stride, turning, incline
   return FuzzTrainer(std::move(es), learn::Curriculum(learn::TaskGrid{}, {}), ts);
 }
 

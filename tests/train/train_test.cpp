@@ -84,17 +84,14 @@ learn::Trainer<optim::CmaEs<>, Env, Pol> makeTrainer(const RunSpec& s) {
   eo.seed = 7;
   eo.termination = optim::TerminationOptions::none();
   optim::CmaEs<> es(Rom::lipTheta(), 1e-3, eo, optim::Box<>::uniform(Rom::kParameters, -2.0, 2.0));
-  learn::TrainerSettings ts;
+  learn::TrainerSettings<PlannerTask> ts;
   ts.outDir = s.dir;
   ts.generations = s.generations;
   ts.seed = 7;
   ts.taskTemplate.comHeight = 0.8;
   // The learned estimate on two fixed tasks every other generation (validation.csv).
   ts.validationEvery = 2;
-  ts.validationTasks.resize(2);
-  ts.validationTasks[0].strideLength = 0.1;
-  ts.validationTasks[1].strideLength = 0.2;
-  ts.validationTasks[1].turningRate = 0.45;
+  ts.validationTasks = {{0.1, 0.0, 0.0}, {0.2, 0.45, 0.0}};  // stride, turning, incline
   return learn::Trainer<optim::CmaEs<>, Env, Pol>(std::move(es), learn::Curriculum(learn::TaskGrid{}, {}), ts);
 }
 

@@ -32,6 +32,7 @@
 // carry index −1 along it and value 0, and no task is straight flat in both planes.
 #include <algorithm>
 #include <cmath>
+#include <concepts>
 #include <cstdint>
 #include <stdexcept>
 #include <string>
@@ -84,6 +85,27 @@ inline PlannerTask withCoordinates(PlannerTask base, double stride, double turni
   base.turningRate = turning;
   base.groundIncline = incline;
   return base;
+}
+
+// A point of the task space without the rest of a task: the validation tasks of a run, a
+// replayed task. Order as the command lines give it: stride, turning, incline.
+struct TaskCoordinates {
+  double stride = 0.0;   // m per step
+  double turning = 0.0;  // rad/s, positive = left
+  double incline = 0.0;  // rad, positive = downhill
+};
+
+// A task type the grid can make: withCoordinates(base, stride, turning, incline), found by
+// argument-dependent lookup in the task's namespace, returns `base` with the three
+// coordinates set. The learning layer needs nothing else of an environment's task.
+template <class T>
+concept GridTaskType = std::copyable<T> && requires(const T& base, double v) {
+  { withCoordinates(base, v, v, v) } -> std::same_as<T>;
+};
+
+template <GridTaskType T>
+T withCoordinates(const T& base, const TaskCoordinates& c) {
+  return withCoordinates(base, c.stride, c.turning, c.incline);
 }
 
 struct TaskGridAxes {
@@ -143,11 +165,16 @@ class TaskGrid {
     return tasks_[static_cast<std::size_t>(id)];
   }
 
-  // The planner task of an id: stride, turning and incline set on `base`, whose step
-  // duration, CoM height and yaw offsets are kept.
-  PlannerTask task(int id, const PlannerTask& base = {}) const {
+  // The task of an id: its stride, turning and incline set on `base` (a PlannerTask keeps
+  // its step duration, CoM height and yaw offsets).
+  template <GridTaskType T = PlannerTask>
+  T task(int id, const T& base = {}) const {
     const GridTask& g = at(id);
     return withCoordinates(base, g.stride, g.turning, g.incline);
+  }
+  TaskCoordinates coordinates(int id) const {
+    const GridTask& g = at(id);
+    return {g.stride, g.turning, g.incline};
   }
 
   // The id at these indices in this plane, or −1 if the point is outside the grid or the

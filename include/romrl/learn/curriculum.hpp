@@ -18,12 +18,13 @@
 
 #include "romrl/core/rng.hpp"
 #include "romrl/env/task_grid.hpp"
-#include "romrl/planner/types.hpp"
 
 namespace romrl::learn {
 
 // The task grid is env's (env/task_grid.hpp), one type for training and evaluation.
 using romrl::GridTask;
+using romrl::GridTaskType;
+using romrl::TaskCoordinates;
 using romrl::TaskGrid;
 using romrl::TaskGridAxes;
 using romrl::TaskPlane;
@@ -71,6 +72,16 @@ class Curriculum {
   const CurriculumOptions& options() const noexcept { return options_; }
   int generation() const noexcept { return generation_; }  // completed generations
   const std::vector<int>& active() const noexcept { return activeList_; }  // ascending ids
+  // The active tasks with each straight flat task once (the grid may hold it in both
+  // planes, as the reference's 176 do): a comparison walks each physical task once.
+  std::vector<int> activeWithoutTwins() const {
+    std::vector<int> out;
+    for (int id : activeList_) {
+      const int twin = grid_.twin(id);
+      if (twin < 0 || id < twin || !active_[static_cast<std::size_t>(twin)]) out.push_back(id);
+    }
+    return out;
+  }
   int activeCount() const noexcept { return static_cast<int>(activeList_.size()); }
   bool isActive(int id) const {
     grid_.at(id);

@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include "romrl/core/field_count.hpp"
+
 namespace romrl::learn {
 
 struct TrainConfig {
@@ -62,6 +64,49 @@ struct TrainConfigLimits {
   static constexpr std::size_t kMaxValidationTasks = 1000;
   static constexpr double kMaxStride = 1.0, kMaxTurning = 3.0, kMaxIncline = 0.7;  // as validateTask's
 };
+
+// The precedence of a run's settings: defaults ← --paper ← a config.json (--config, or the
+// resumed run's own) ← the flags given. overrideSettings copies the fields named in `names`
+// (config.json's names) from `flags` onto `base`; it returns "" or the first unknown name.
+// Every field is listed once here: a field added to TrainConfig stops the build below.
+static_assert(fieldCount<TrainConfig>() == 16,
+              "TrainConfig gained a field: list it in overrideSettings, train_config_json.hpp and train's flags");
+inline std::string overrideSettings(TrainConfig& base, const TrainConfig& flags, const std::vector<std::string>& names) {
+  for (const std::string& name : names) {
+    bool known = false;
+    auto take = [&](const char* field, auto member) {
+      if (name != field) return;
+      base.*member = flags.*member;
+      known = true;
+    };
+    take("rom", &TrainConfig::rom);
+    take("generations", &TrainConfig::generations);
+    take("seed", &TrainConfig::seed);
+    take("episodeSteps", &TrainConfig::episodeSteps);
+    take("warmup", &TrainConfig::warmup);
+    take("sigma0", &TrainConfig::sigma0);
+    take("sigmaNormalized", &TrainConfig::sigmaNormalized);
+    take("population", &TrainConfig::population);
+    take("bound", &TrainConfig::bound);
+    take("comHeight", &TrainConfig::comHeight);
+    take("density", &TrainConfig::density);
+    take("minTasks", &TrainConfig::minTasks);
+    take("growEvery", &TrainConfig::growEvery);
+    take("theta0", &TrainConfig::theta0);
+    take("validateEvery", &TrainConfig::validateEvery);
+    take("validationTasks", &TrainConfig::validationTasks);
+    if (!known) return name;
+  }
+  return {};
+}
+
+// What a resumed run may change: only how far it goes. The first of `names` that the run
+// fixes, or "".
+inline std::string fixedOnResume(const std::vector<std::string>& names) {
+  for (const std::string& n : names)
+    if (n != "generations") return n;
+  return {};
+}
 
 // "" if every setting is in its range, else one line naming the first that is not.
 inline std::string checkTrainConfig(const TrainConfig& c) {

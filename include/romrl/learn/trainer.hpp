@@ -55,23 +55,25 @@
 #include "romrl/learn/curriculum.hpp"
 #include "romrl/learn/episode.hpp"
 #include "romrl/learn/rollout_evaluator.hpp"
+#include "romrl/env/task_grid.hpp"
 #include "romrl/optim/optimizer.hpp"
-#include "romrl/planner/types.hpp"
 
 namespace romrl::learn {
 
+// Task: the environment's task type (Trainer<O, Env, Pol>::Settings names it).
+template <GridTaskType Task>
 struct TrainerSettings {
   std::string outDir;              // where logs, θ files and checkpoints go (created)
   long generations = 30;           // stop after this many (a resumed run continues to it)
   std::uint64_t seed = 1;          // task sampling; the optimizer has its own seed
-  PlannerTask taskTemplate{};      // CoM height, step duration … of every grid task
+  Task taskTemplate{};             // every grid task is this with the grid's coordinates set
   bool thetaPerGeneration = true;  // theta/gen_<g>.csv and theta/mean_<g>.csv for every generation
   bool checkpoints = true;
   int keepCheckpoints = 3;         // checkpoints kept (≥ 1): older copies of the folder stay resumable
   // The learned estimate (the optimizer's mean) on fixed tasks every validationEvery
   // generations (0 = never) and before the first: a learning curve free of the sampled
-  // tasks' noise. Stride, turning and incline come from each task; the rest from taskTemplate.
-  std::vector<PlannerTask> validationTasks;
+  // tasks' noise. Each is taskTemplate at these coordinates.
+  std::vector<TaskCoordinates> validationTasks;
   long validationEvery = 0;
   std::string buildId;             // written per generation (the `commit` column): which build ran it
 };
@@ -111,13 +113,16 @@ class Trainer {
   static_assert(Environment<Env>, "Trainer<O, Env, Pol>: Env must model romrl::Environment (reset, step, observation)");
   static_assert(ParametricPolicy<Pol, Env>,
                 "Trainer<O, Env, Pol>: Pol must model romrl::ParametricPolicy for Env (act, reset, setParameters)");
-  static_assert(std::is_same_v<typename Env::Task, PlannerTask>,
-                "Trainer<O, Env, Pol>: the curriculum's tasks are PlannerTasks; Env::Task must be romrl::PlannerTask");
+  static_assert(GridTaskType<typename Env::Task>,
+                "Trainer<O, Env, Pol>: the curriculum makes Env::Task from grid points; Env::Task must model "
+                "romrl::GridTaskType (withCoordinates(task, stride, turning, incline) found by ADL)");
 
  public:
+  using Task = typename Env::Task;
+  using Settings = TrainerSettings<Task>;
   static constexpr std::uint32_t kStateVersion = 2;  // reads 1 (logs keep their old columns) and 2
 
-  Trainer(O optimizer, Curriculum curriculum, TrainerSettings settings);
+  Trainer(O optimizer, Curriculum curriculum, Settings settings);
 
   // Continues the run saved in settings.outDir from its newest checkpoint that the logs
   // cover (returns true), or starts a new one (false). Takes the folder's lock first
@@ -145,7 +150,7 @@ class Trainer {
 
   const O& optimizer() const noexcept { return opt_; }
   const Curriculum& curriculum() const noexcept { return curriculum_; }
-  const TrainerSettings& settings() const noexcept { return settings_; }
+  const Settings& settings() const noexcept { return settings_; }
   long generation() const noexcept { return generation_; }  // completed
   long rollouts() const noexcept { return rollouts_; }
   double elapsedSeconds() const noexcept { return elapsed_; }
@@ -157,12 +162,11 @@ class Trainer {
   double lastValidationReturn() const noexcept { return lastValidation_; }  // NaN before the first
   std::string statePath() const { return settings_.outDir + "/checkpoint/state.bin"; }
   // The tasks of one generation as the environments get them.
-  std::vector<PlannerTask> tasksOf(const std::vector<int>& ids) const;
+  std::vector<Task> tasksOf(const std::vector<int>& ids) const;
 
  private:
   template <class Archive>
   void serializeState(Archive& ar, std::uint32_t version);
-  PlannerTask withTemplate(const PlannerTask& gridTask) const;
   bool validating() const noexcept;
   void openLogs(bool fresh);
   bool loadCheckpoint(const std::string& path, std::string& why);
@@ -170,13 +174,13 @@ class Trainer {
   template <class Evaluator>
   bool validate(Evaluator& evaluator, const Eigen::VectorXd& theta, long generation, std::string& row);
   void writeGeneration(const GenerationRecord& rec, const Eigen::MatrixXd& thetas, const std::vector<double>& J,
-                       const std::vector<RolloutResult>& results, const std::vector<PlannerTask>& tasks,
+                       const std::vector<RolloutResult>& results, const std::vector<int>& ids,
                        const std::string& validationRow);
   void saveCheckpoint();
 
   O opt_;
   Curriculum curriculum_;
-  TrainerSettings settings_;
+  Settings settings_;
   Rng taskRng_;
   long generation_ = 0, rollouts_ = 0;
   double elapsed_ = 0.0;

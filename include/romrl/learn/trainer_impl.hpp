@@ -91,7 +91,7 @@ void callOnCheckpoint(Cb& cb, const Tr& tr, const std::string& path) {
 }  // namespace detail
 
 template <optim::Optimizer O, class Env, class Pol>
-Trainer<O, Env, Pol>::Trainer(O optimizer, Curriculum curriculum, TrainerSettings settings)
+Trainer<O, Env, Pol>::Trainer(O optimizer, Curriculum curriculum, Settings settings)
     : opt_(std::move(optimizer)), curriculum_(std::move(curriculum)), settings_(std::move(settings)),
       taskRng_(settings_.seed, /*stream=*/0x7461736bULL) {
   if (settings_.outDir.empty()) throw std::invalid_argument("Trainer: settings.outDir is empty");
@@ -136,16 +136,11 @@ void Trainer<O, Env, Pol>::serializeState(Archive& ar, std::uint32_t version) {
 }
 
 template <optim::Optimizer O, class Env, class Pol>
-std::vector<PlannerTask> Trainer<O, Env, Pol>::tasksOf(const std::vector<int>& ids) const {
-  std::vector<PlannerTask> tasks;
+auto Trainer<O, Env, Pol>::tasksOf(const std::vector<int>& ids) const -> std::vector<Task> {
+  std::vector<Task> tasks;
   tasks.reserve(ids.size());
   for (int id : ids) tasks.push_back(curriculum_.grid().task(id, settings_.taskTemplate));
   return tasks;
-}
-
-template <optim::Optimizer O, class Env, class Pol>
-PlannerTask Trainer<O, Env, Pol>::withTemplate(const PlannerTask& g) const {
-  return withCoordinates(settings_.taskTemplate, g.strideLength, g.turningRate, g.groundIncline);
 }
 
 template <optim::Optimizer O, class Env, class Pol>
@@ -331,8 +326,8 @@ template <optim::Optimizer O, class Env, class Pol>
 template <class Evaluator>
 bool Trainer<O, Env, Pol>::validate(Evaluator& evaluator, const Eigen::VectorXd& theta, long generation,
                                     std::string& row) {
-  std::vector<PlannerTask> tasks;
-  for (const PlannerTask& t : settings_.validationTasks) tasks.push_back(withTemplate(t));
+  std::vector<Task> tasks;
+  for (const TaskCoordinates& c : settings_.validationTasks) tasks.push_back(withCoordinates(settings_.taskTemplate, c));
   Eigen::MatrixXd th(theta.size(), 1);
   th.col(0) = theta;
   std::vector<RolloutResult> res(tasks.size());
@@ -355,16 +350,19 @@ bool Trainer<O, Env, Pol>::validate(Evaluator& evaluator, const Eigen::VectorXd&
 template <optim::Optimizer O, class Env, class Pol>
 void Trainer<O, Env, Pol>::writeGeneration(const GenerationRecord& rec, const Eigen::MatrixXd& thetas,
                                            const std::vector<double>& J, const std::vector<RolloutResult>& results,
-                                           const std::vector<PlannerTask>& tasks, const std::string& validationRow) {
+                                           const std::vector<int>& ids, const std::string& validationRow) {
   using detail::g17;
   const std::string& d = settings_.outDir;
   std::string rows;
-  const std::size_t nt = tasks.size();
+  // The coordinates are the grid's, exactly the values the tasks were given.
+  std::vector<TaskCoordinates> at;
+  for (int id : ids) at.push_back(curriculum_.grid().coordinates(id));
+  const std::size_t nt = ids.size();
   for (std::size_t k = 0; k < static_cast<std::size_t>(thetas.cols()); ++k)
     for (std::size_t i = 0; i < nt; ++i) {
       const RolloutResult& r = results[k * nt + i];
       rows += std::to_string(rec.generation) + ',' + std::to_string(k) + ',' + std::to_string(rec.tasks[i]) + ',' +
-              g17(tasks[i].strideLength) + ',' + g17(tasks[i].turningRate) + ',' + g17(tasks[i].groundIncline) +
+              g17(at[i].stride) + ',' + g17(at[i].turning) + ',' + g17(at[i].incline) +
               ',' + g17(r.ret) + ',' + toString(r.outcome) + ',' +
               std::to_string(r.steps) + '\n';
     }
@@ -435,7 +433,7 @@ TrainResult Trainer<O, Env, Pol>::train(Evaluator& evaluator, Callbacks&&... cal
     // draws the same tasks again when it is rerun.
     Rng rng = taskRng_;
     const std::vector<int> ids = curriculum_.sample(rng);
-    const std::vector<PlannerTask> tasks = tasksOf(ids);
+    const std::vector<Task> tasks = tasksOf(ids);
     const std::size_t lambda = static_cast<std::size_t>(thetas.cols()), nt = tasks.size();
     results.assign(lambda * nt, RolloutResult{});
     evaluator.evaluate(thetas, tasks, results, [&](std::size_t done, std::size_t total) {
@@ -515,7 +513,7 @@ TrainResult Trainer<O, Env, Pol>::train(Evaluator& evaluator, Callbacks&&... cal
     rec.rssMb = static_cast<double>(currentRssBytes()) / (1024.0 * 1024.0);
     rec.peakRssMb = static_cast<double>(peakRssBytes()) / (1024.0 * 1024.0);
     elapsed_ += rec.seconds;
-    writeGeneration(rec, thetas, J, results, tasks, validationRow);
+    writeGeneration(rec, thetas, J, results, ids, validationRow);
     if (settings_.checkpoints) {
       saveCheckpoint();
       (detail::callOnCheckpoint(callbacks, *this, statePath()), ...);

@@ -1,0 +1,115 @@
+// What a TrainConfig makes (learn/train_setup.hpp), the precedence of its settings
+// (overrideSettings, fixedOnResume) and the ROMs chosen by name (rom/registry.hpp).
+#include <catch2/catch.hpp>
+
+#include <string>
+#include <vector>
+
+#include "romrl/learn/train_config.hpp"
+#include "romrl/learn/train_setup.hpp"
+#include "romrl/planner/types.hpp"
+#include "romrl/rom/registry.hpp"
+
+using namespace romrl;
+using namespace romrl::learn;
+
+TEST_CASE("overrideSettings: only the named settings are taken from the flags", "[learn][config]") {
+  TrainConfig base = TrainConfig::paper();
+  TrainConfig flags;
+  flags.generations = 12;
+  flags.seed = 99;
+  flags.sigma0 = 0.5;
+  flags.validationTasks = {{0.3, 0.0, 0.0}};
+  CHECK(overrideSettings(base, flags, {"generations", "validationTasks"}).empty());
+  CHECK(base.generations == 12);
+  CHECK(base.validationTasks == flags.validationTasks);
+  CHECK(base.seed == TrainConfig::paper().seed);      // not named: the base's
+  CHECK(base.sigma0 == TrainConfig::paper().sigma0);  // 4e-3, not the flags' 0.5
+
+  // Every field can be named, and naming all of them copies the flags whole.
+  TrainConfig all;
+  all.rom = "fixed-lip-monomial1";
+  all.theta0 = "x.csv";
+  all.sigmaNormalized = true;
+  TrainConfig to;
+  CHECK(overrideSettings(to, all,
+                         {"rom", "generations", "seed", "episodeSteps", "warmup", "sigma0", "sigmaNormalized",
+                          "population", "bound", "comHeight", "density", "minTasks", "growEvery", "theta0",
+                          "validateEvery", "validationTasks"})
+            .empty());
+  CHECK(to.rom == "fixed-lip-monomial1");
+  CHECK(to.theta0 == "x.csv");
+  CHECK(to.sigmaNormalized);
+
+  CHECK(overrideSettings(to, all, {"seed", "sigma"}) == "sigma");  // an unknown name is named
+}
+
+TEST_CASE("fixedOnResume: a resumed run may only go further", "[learn][config]") {
+  CHECK(fixedOnResume({}).empty());
+  CHECK(fixedOnResume({"generations"}).empty());
+  CHECK(fixedOnResume({"generations", "seed"}) == "seed");
+  CHECK(fixedOnResume({"validationTasks"}) == "validationTasks");
+}
+
+TEST_CASE("ROM registry: every name is a valid config and picks its type", "[learn][config][rom]") {
+  for (std::string_view name : kRomNames) {
+    TrainConfig c;
+    c.rom = std::string(name);
+    CHECK(checkTrainConfig(c).empty());
+    CHECK(isRomName(name));
+  }
+  CHECK_FALSE(isRomName("lip"));
+  CHECK(romParameterCount("lip-monomial2") == 90);
+  CHECK(romParameterCount("fixed-lip-monomial1") == 27);
+  CHECK(romParameterCount("nope") == 0);
+  const bool paper = withRom(
+      "lip-monomial2", []<class A>() { return std::is_same_v<A, LipMonomial2>; }, [] { return false; });
+  CHECK(paper);
+}
+
+TEST_CASE("train_setup: the config's curriculum, optimizer, settings and episode", "[learn][config]") {
+  TrainConfig c = TrainConfig::paper();
+  c.density = 0.2;
+  c.minTasks = 5;
+  c.growEvery = 7;
+  c.population = 6;
+  c.seed = 4;
+  const CurriculumOptions co = curriculumOptions(c);
+  CHECK(co.samplingRatio == 0.2);
+  CHECK(co.minTasks == 5);
+  CHECK(co.growthPeriod == 7);
+
+  const Eigen::VectorXd theta0 = Eigen::VectorXd::Constant(4, 0.25);
+  auto es = makeOptimizer(c, theta0);
+  CHECK(es.populationSize() == 6);
+  CHECK(es.mean().isApprox(theta0));
+  CHECK(es.sigma() == Approx(4e-3));
+
+  PlannerTask t;
+  t.comHeight = 0.75;
+  const TrainerSettings<PlannerTask> s = trainerSettings(c, "out", t, "abc");
+  CHECK(s.outDir == "out");
+  CHECK(s.generations == 1857);
+  CHECK(s.seed == 4);
+  CHECK(s.taskTemplate.comHeight == 0.75);
+  CHECK(s.buildId == "abc");
+  CHECK(s.validationEvery == c.validateEvery);
+  REQUIRE(s.validationTasks.size() == c.validationTasks.size());
+  for (std::size_t i = 0; i < s.validationTasks.size(); ++i) {
+    CHECK(s.validationTasks[i].stride == c.validationTasks[i][0]);
+    CHECK(s.validationTasks[i].turning == c.validationTasks[i][1]);
+    CHECK(s.validationTasks[i].incline == c.validationTasks[i][2]);
+  }
+  CHECK(episodeDuration(c, 0.05) == c.warmup + 100 * 0.05);
+}
+
+TEST_CASE("Curriculum: the active tasks without twins walk each straight flat task once", "[learn][curriculum]") {
+  const Curriculum cur(TaskGrid{}, {});
+  const std::vector<int> all = cur.active(), once = cur.activeWithoutTwins();
+  CHECK(all.size() == 8);   // strides −0.1…0.2, straight and flat, in both planes
+  CHECK(once.size() == 4);  // each once: the stride-turning plane's copy
+  for (int id : once) {
+    CHECK(cur.grid().at(id).plane == TaskPlane::StrideTurning);
+    CHECK(cur.grid().twin(id) >= 0);
+  }
+}
