@@ -99,6 +99,11 @@ struct Progress {
   double startElapsed = 0.0;
   bool tty = false, quiet = false;
   long generation = 0;
+  template <class T>
+  Progress(const T& trainer, bool quietRun)
+      : target(trainer.settings().generations), startGeneration(trainer.generation()),
+        startElapsed(trainer.elapsedSeconds()), tty(::isatty(::fileno(stderr)) != 0), quiet(quietRun),
+        generation(trainer.generation()) {}
   void onRollout(std::size_t done, std::size_t total) {
     if (!tty || quiet) return;
     std::fprintf(stderr, "\r  generation %ld: %zu/%zu rollouts", generation + 1, done, total);
@@ -191,6 +196,52 @@ int writeGenerationReplay(const Run& run, const WalkOptions& wo, PlannerTask tas
   return 0;
 }
 
+// --check: reads the folder as a resume would and says what it found; writes nothing.
+template <class T>
+int checkRun(T& trainer, const Run& run) {
+  if (!trainer.check()) {
+    std::fprintf(stderr, "train: %s has no checkpoint (a resume would start the run anew)\n", run.out.c_str());
+    return 1;
+  }
+  std::printf("%s: resumes at generation %ld of %ld (%ld rollouts, %s of training; last validation %.4f)%s%s\n",
+              run.out.c_str(), trainer.generation(), run.cfg.generations, trainer.rollouts(),
+              duration(trainer.elapsedSeconds()).c_str(), trainer.lastValidationReturn(),
+              trainer.resumeNote().empty() ? "" : "\n  ", trainer.resumeNote().c_str());
+  return 0;
+}
+
+// The console log beside the run, DIR/train.log (appended; best effort), opened with a line
+// naming the time and the build.
+void openRunLog(const std::string& dir) {
+  gLog = std::fopen((dir + "/train.log").c_str(), "a");
+  if (!gLog) return;
+  char b[32];
+  const std::time_t t = std::time(nullptr);
+  std::strftime(b, sizeof b, "%Y-%m-%d %H:%M:%S UTC", std::gmtime(&t));
+  std::fprintf(gLog, "# %s: train, build %s\n", b, ROMRL_BUILD_ID);
+}
+
+// The learned estimate (the CMA-ES mean, docs/learning.md) against θ0 on the initial
+// curriculum's tasks, the same episodes: printed and written to DIR/comparison.csv.
+template <class Evaluator, class T>
+void compareWithStart(Evaluator& evaluator, const T& trainer, const Eigen::VectorXd& theta0,
+                      const learn::TrainResult& res, const learn::Curriculum& initial, const std::string& dir) {
+  const std::vector<int> ids = initial.activeWithoutTwins();
+  std::vector<TaskCoordinates> at;
+  for (int id : ids) at.push_back(initial.grid().coordinates(id));
+  const learn::ModelComparison c = learn::compareOnTasks(evaluator, theta0, res.learnedTheta, trainer.tasksOf(ids), at);
+  if (gStop.load()) return;
+  if (!learn::writeComparisonCsv(dir + "/comparison.csv", c))
+    std::fprintf(stderr, "train: cannot write %s/comparison.csv\n", dir.c_str());
+  say("learned = the CMA-ES mean after generation %ld (theta/mean.csv)\n", res.generations);
+  say("%8s %8s %8s %14s %14s\n", "stride", "turning", "incline", "return θ0", "return learned");
+  for (const learn::TaskComparison& t : c.tasks)
+    say("%+8.2f %+8.2f %+8.2f %14.4f %14.4f%s\n", t.task.stride, t.task.turning, t.task.incline, t.a.ret, t.b.ret,
+        t.bothSucceeded() ? "" : "  (a fall cut an episode short)");
+  say("mean return on the initial tasks: θ0 %.4f, learned %.4f (%+.4f, %+.3f%%)\n", c.meanA, c.meanB, c.change(),
+      100.0 * c.relativeChange());
+}
+
 template <class A>
 int train(const Run& run, int ranks, bool useMpi) {
   using Pol = RomPolicy<A>;
@@ -223,21 +274,9 @@ int train(const Run& run, int ranks, bool useMpi) {
 
     if (run.warmupStudy) return warmupStudy(evaluator, workers, curriculum, taskTemplate, theta0, cfg, wo.plannerPeriod);
 
-    const int n = static_cast<int>(theta0.size());
     learn::Trainer<optim::CmaEs<>, Env, Pol> trainer(learn::makeOptimizer(cfg, theta0), std::move(curriculum),
                                                      learn::trainerSettings(cfg, run.out, taskTemplate, ROMRL_BUILD_ID));
-    if (run.check) {
-      // Reads the folder as a resume would and says what it found; writes nothing.
-      if (!trainer.check()) {
-        std::fprintf(stderr, "train: %s has no checkpoint (a resume would start the run anew)\n", run.out.c_str());
-        return 1;
-      }
-      std::printf("%s: resumes at generation %ld of %ld (%ld rollouts, %s of training; last validation %.4f)%s%s\n",
-                  run.out.c_str(), trainer.generation(), cfg.generations, trainer.rollouts(),
-                  duration(trainer.elapsedSeconds()).c_str(), trainer.lastValidationReturn(),
-                  trainer.resumeNote().empty() ? "" : "\n  ", trainer.resumeNote().c_str());
-      return 0;
-    }
+    if (run.check) return checkRun(trainer, run);
     bool resumed = false;
     try {
       resumed = trainer.resume();
@@ -247,31 +286,16 @@ int train(const Run& run, int ranks, bool useMpi) {
     }
     if (!trainer.resumeNote().empty()) say("train: %s\n", trainer.resumeNote().c_str());
     files::writeDurably(run.out + "/config.json", learn::trainConfigJson(cfg));
-    gLog = std::fopen((run.out + "/train.log").c_str(), "a");  // the console log beside the run (best effort)
-    if (gLog) {
-      std::fprintf(gLog, "# %s: train, build %s\n", [] {
-        char b[32];
-        const std::time_t t = std::time(nullptr);
-        std::strftime(b, sizeof b, "%Y-%m-%d %H:%M:%S UTC", std::gmtime(&t));
-        return std::string(b);
-      }().c_str(), ROMRL_BUILD_ID);
-    }
+    openRunLog(run.out);
     say("train: %s, θ ∈ R^%d (%s), λ = %d, σ0 = %g%s, seed %llu, %d worker%s%s\n",
-                resumed ? ("resuming at generation " + std::to_string(trainer.generation())).c_str() : "new run", n,
-                cfg.rom.c_str(), trainer.optimizer().populationSize(), cfg.sigma0,
+                resumed ? ("resuming at generation " + std::to_string(trainer.generation())).c_str() : "new run",
+                static_cast<int>(theta0.size()), cfg.rom.c_str(), trainer.optimizer().populationSize(), cfg.sigma0,
                 cfg.sigmaNormalized ? " (box-normalized)" : "", static_cast<unsigned long long>(cfg.seed), nWorkers,
                 nWorkers == 1 ? "" : "s", ranks > 1 ? (" × " + std::to_string(ranks) + " MPI ranks").c_str() : "");
     say("episode: %.1f s warm-up + %d scored steps at 20 Hz; CoM height task %.4f m; output %s\n", cfg.warmup,
                 cfg.episodeSteps, taskTemplate.comHeight, run.out.c_str());
-    std::fflush(stdout);
 
-    Progress progress;
-    progress.target = cfg.generations;
-    progress.startGeneration = trainer.generation();
-    progress.startElapsed = trainer.elapsedSeconds();
-    progress.generation = trainer.generation();
-    progress.tty = ::isatty(::fileno(stderr)) != 0;
-    progress.quiet = run.quiet;
+    Progress progress(trainer, run.quiet);
     const learn::TrainResult res = trainer.train(evaluator, progress);
     const PlotResult curve = learn::renderLearningCurve(run.out);
     if (!curve.rendered) std::fprintf(stderr, "train: %s\n", curve.message.c_str());
@@ -284,23 +308,8 @@ int train(const Run& run, int ranks, bool useMpi) {
                 trainer.rollouts(), duration(trainer.elapsedSeconds()).c_str(), res.bestReturn);
 
     if (run.compare && res.learnedTheta.size() == theta0.size()) {
-      // The learned estimate (the CMA-ES mean, docs/learning.md) against θ0 on the initial
-      // tasks, same episodes.
-      const learn::Curriculum initial(learn::TaskGrid{}, co);
-      const std::vector<int> ids = initial.activeWithoutTwins();
-      std::vector<TaskCoordinates> at;
-      for (int id : ids) at.push_back(initial.grid().coordinates(id));
-      const learn::ModelComparison c = learn::compareOnTasks(evaluator, theta0, res.learnedTheta, trainer.tasksOf(ids), at);
+      compareWithStart(evaluator, trainer, theta0, res, learn::Curriculum(learn::TaskGrid{}, co), run.out);
       if (gStop.load()) return 0;
-      if (!learn::writeComparisonCsv(run.out + "/comparison.csv", c))
-        std::fprintf(stderr, "train: cannot write %s/comparison.csv\n", run.out.c_str());
-      say("learned = the CMA-ES mean after generation %ld (theta/mean.csv)\n", res.generations);
-      say("%8s %8s %8s %14s %14s\n", "stride", "turning", "incline", "return θ0", "return learned");
-      for (const learn::TaskComparison& t : c.tasks)
-        say("%+8.2f %+8.2f %+8.2f %14.4f %14.4f%s\n", t.task.stride, t.task.turning, t.task.incline, t.a.ret, t.b.ret,
-            t.bothSucceeded() ? "" : "  (a fall cut an episode short)");
-      say("mean return on the initial tasks: θ0 %.4f, learned %.4f (%+.4f, %+.3f%%)\n", c.meanA, c.meanB, c.change(),
-          100.0 * c.relativeChange());
     }
     say("files: %s/{generations.csv, rollouts.csv, validation.csv, theta/mean.csv, theta/mean_<g>.csv, "
                 "theta/gen_<g>.csv, theta/best.csv, learning_curve.png, config.json, comparison.csv}\n",
@@ -325,6 +334,156 @@ int train(const Run& run, int ranks, bool useMpi) {
   return body(evaluator);
 }
 
+
+// What the command line said, before the settings are resolved.
+struct CommandLine {
+  TrainConfig flags;  // the settings' flags (each taken only if given)
+  std::vector<std::string> given;  // the settings given, by their config.json names
+  std::vector<std::pair<std::string, std::string>> flagNames;  // config.json name → its flag
+  std::string resumeDir, configFile, validationTasks, replayTask = "0.1,0,0";
+  bool paper = false, noCompare = false, outGiven = false, replayGenerationGiven = false;
+  std::string flagOf(const std::string& name) const {
+    for (const auto& [n, f] : flagNames)
+      if (n == name) return f;
+    return name;
+  }
+};
+
+// Parses the flags into `run` and `c`; ≥ 0: exit with that status (help, or a bad flag).
+int parseCommandLine(int argc, char** argv, int rank, Run& run, CommandLine& c) {
+  CLI::App app{"train: learn a reduced-order model's θ by CMA-ES over closed-loop Cassie walking (Algorithms 1-2)", "train"};
+  app.option_defaults()->always_capture_default();
+  app.add_option("--out", run.out, "output folder (created)");
+  app.add_option("--resume", c.resumeDir, "continue the run in this folder (its config.json; --generations may extend it)");
+  app.add_option("--config", c.configFile, "read the settings from a config.json (flags given after it override)")
+      ->check(CLI::ExistingFile);
+  app.add_flag("--paper", c.paper, "the paper's experiment: 1857 generations, every other setting the paper's default");
+  auto* gen = app.add_option("--generations", c.flags.generations, "generations to run (in total)")->check(examples::integer(0, 10000000));
+  auto* wrk = app.add_option("--workers", run.workers, "rollout threads per process (0 = all cores)")->check(examples::integer(0, 1024));
+  auto* seed = app.add_option("--seed", c.flags.seed, "seed of the optimizer and the task sampling")
+      ->check(examples::nonNegative<std::uint64_t>());
+  auto* rom = app.add_option("--rom", c.flags.rom, "the ROM: lip-monomial2 (θ ∈ R^90, the paper's) or fixed-lip-monomial1 (R^27)")
+      ->check(CLI::IsMember(std::vector<std::string>(kRomNames.begin(), kRomNames.end())));
+  auto* steps = app.add_option("--episode-steps", c.flags.episodeSteps, "T: scored policy steps per episode (20 Hz)")
+      ->check(examples::integer(1, 100000));
+  auto* warm = app.add_option("--warmup", c.flags.warmup, "s of walking before the reward counts")->check(examples::range(0.0, 600.0));
+  auto* sig = app.add_option("--sigma0", c.flags.sigma0, "initial CMA-ES step size, in θ units")->check(examples::above(0.0, 1e6));
+  auto* sn = app.add_flag("--sigma-normalized", c.flags.sigmaNormalized, "σ0 relative to the box (Optuna >= 3.2's reading)");
+  auto* pop = app.add_option("--population", c.flags.population, "λ (0 = 4 + floor(3 ln n))")->check(examples::integer(0, 100000));
+  auto* bnd = app.add_option("--bound", c.flags.bound, "box [-bound, bound] on every θ entry")->check(examples::above(0.0, 1e6));
+  auto* com = app.add_option("--com-height", c.flags.comHeight, "m, the CoM-height task (0 = the reference's standing pose at 0.85 m)")
+      ->check(examples::range(0.0, 1.2));
+  auto* den = app.add_option("--density", c.flags.density, "ρ: tasks per generation = max(min-tasks, floor(ρ |active|))")
+      ->check(examples::range(0.0, 1.0));
+  auto* mt = app.add_option("--min-tasks", c.flags.minTasks, "at least this many tasks per generation")->check(examples::integer(1, 1000));
+  auto* ge = app.add_option("--grow-every", c.flags.growEvery, "N_c: generations between curriculum growths")->check(examples::integer(1, 1000000));
+  auto* th0 = app.add_option("--theta0", c.flags.theta0, "start from this θ file (default: the LIP)");
+  auto* ve = app.add_option("--validate-every", c.flags.validateEvery,
+                            "run the learned estimate (the CMA-ES mean) on the validation tasks every N generations (0 = never)")
+      ->check(examples::integer(0, 1000000));
+  auto* vt = app.add_option("--validation-tasks", c.validationTasks,
+                            "the fixed validation tasks: STRIDE,TURNING,INCLINE;... (default: 9 tasks, see config.json)")
+      ->check(examples::taskList(';'));
+  app.add_flag("--quiet", run.quiet, "no per-generation lines");
+  app.add_flag("--no-compare", c.noCompare, "skip the final learned-vs-θ0 rollouts");
+  auto* rg = app.add_option("--replay-generation", run.replayGeneration,
+                             "with --resume DIR: write an HTML replay of generation G's best θ (DIR/theta/gen_G.csv) "
+                             "walking --replay-task for one episode, and exit")
+      ->check(examples::integer(0, std::numeric_limits<int>::max()));
+  app.add_option("--replay-task", c.replayTask, "the replay's task: STRIDE,TURNING,INCLINE (m, rad/s, rad)")
+      ->check(examples::taskList());
+  app.add_option("--replay", run.replayFile, "the replay file (default DIR/replay/gen_<G>.html)");
+  app.add_flag("--check", run.check,
+               "with --resume DIR: read DIR's checkpoint and logs as a resume would, say at which generation it "
+               "resumes (exit 0) or what is wrong (exit 1), and change nothing");
+  app.add_flag("--warmup-study", run.warmupStudy, "print the LIP's returns on the initial tasks for warm-ups of 1, 2, 3, 5 s and exit");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    if (rank != 0) return e.get_exit_code() == 0 ? 0 : 2;
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help
+    return examples::usageError(app, e.what());      // one line, naming the flag and its range
+  }
+  (void)wrk;
+  run.compare = !c.noCompare;
+  c.outGiven = app.get_option("--out")->count() > 0;
+  c.replayGenerationGiven = rg->count() > 0;
+  // Each flag of a setting, by its config.json name (learn::overrideSettings).
+  const std::vector<std::pair<CLI::Option*, std::string>> settingFlags = {
+      {gen, "generations"}, {seed, "seed"},     {rom, "rom"},          {steps, "episodeSteps"}, {warm, "warmup"},
+      {sig, "sigma0"},      {sn, "sigmaNormalized"}, {pop, "population"}, {bnd, "bound"},        {com, "comHeight"},
+      {den, "density"},     {mt, "minTasks"},   {ge, "growEvery"},    {th0, "theta0"},         {ve, "validateEvery"},
+      {vt, "validationTasks"}};
+  for (const auto& [o, name] : settingFlags) {
+    c.flagNames.emplace_back(name, o->get_name());
+    if (o->count()) c.given.push_back(name);
+  }
+  return -1;
+}
+
+// The run's settings: defaults ← --paper ← --config / the resumed run's config.json ← the
+// flags given. ≥ 0: exit with that status (after `fail` said why).
+template <class Fail>
+int resolveSettings(CommandLine& c, Run& run, Fail&& fail) {
+  if (c.replayGenerationGiven) {
+    if (c.resumeDir.empty()) return fail("--replay-generation needs --resume DIR (the run to replay)");
+    if (run.replayGeneration < 0) return fail("--replay-generation must be >= 0");
+    std::vector<double> v;
+    if (!examples::parseNumberList(c.replayTask, v) || v.size() != 3)
+      return fail("--replay-task '" + c.replayTask + "': give STRIDE,TURNING,INCLINE (three numbers)");
+    const PlannerTask t = withCoordinates(PlannerTask{}, v[0], v[1], v[2]);
+    if (const std::string why = validateTask(t); !why.empty()) return fail("--replay-task '" + c.replayTask + "': " + why);
+    run.replayTask = v;
+  }
+  TrainConfig base;
+  if (c.paper) base = TrainConfig::paper();
+  std::string cfgPath = c.configFile;
+  if (!c.resumeDir.empty()) {
+    run.out = c.resumeDir;
+    run.resume = true;
+    cfgPath = c.resumeDir + "/config.json";
+    if (!std::filesystem::exists(cfgPath)) return fail("--resume " + c.resumeDir + ": no config.json there (not a train output folder)");
+    if (const std::string f = learn::fixedOnResume(c.given); !f.empty())
+      return fail("--resume: " + c.flagOf(f) + " cannot change in a resumed run (only --generations and --workers)");
+    if (c.paper) return fail("--resume: --paper cannot change a resumed run (its settings are in " + cfgPath + ")");
+    if (!c.configFile.empty()) return fail("--resume: --config cannot change a resumed run (its settings are in " + cfgPath + ")");
+    if (c.outGiven) return fail("--resume DIR writes into DIR: leave out --out");
+  }
+  if (!cfgPath.empty()) {
+    std::ifstream in(cfgPath, std::ios::binary);
+    std::stringstream text;
+    text << in.rdbuf();
+    if (!in) return fail(cfgPath + ": cannot read");
+    const learn::TrainConfigParse parsed = learn::parseTrainConfig(text.str());
+    if (!parsed.ok()) return fail(cfgPath + ": " + parsed.error);
+    base = parsed.config;
+  }
+  if (std::find(c.given.begin(), c.given.end(), "validationTasks") != c.given.end()) {
+    c.flags.validationTasks.clear();
+    std::stringstream ss(c.validationTasks);
+    std::string one;
+    while (std::getline(ss, one, ';')) {
+      std::vector<double> v;
+      if (!examples::parseNumberList(one, v) || v.size() != 3)
+        return fail("--validation-tasks '" + one + "': give STRIDE,TURNING,INCLINE (three numbers) per task, ';' between");
+      c.flags.validationTasks.push_back({v[0], v[1], v[2]});
+    }
+  }
+  TrainConfig cfg = base;
+  if (const std::string unknown = learn::overrideSettings(cfg, c.flags, c.given); !unknown.empty())
+    return fail("internal: no setting named " + unknown);
+  if (const std::string why = learn::checkTrainConfig(cfg); !why.empty()) return fail("config: " + why);
+  if (run.check && !run.resume) return fail("--check needs --resume DIR (the run to check)");
+  if (!run.resume && !run.warmupStudy && std::filesystem::exists(run.out + "/checkpoint/state.bin"))
+    return fail(run.out + " holds a run already: resume it with --resume " + run.out + " or choose another --out");
+  if (!cfg.theta0.empty()) {
+    const ThetaFile tf = readThetaCsv(cfg.theta0, {romParameterCount(cfg.rom)});
+    if (!tf.ok()) return fail(tf.message);
+  }
+  run.cfg = cfg;
+  return -1;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -339,153 +498,21 @@ int main(int argc, char** argv) {
     ranks = mpi->size();
   }
 #endif
-  TrainConfig cfg;
   Run run;
   run.out = "train_out";
-  std::string resumeDir, configFile;
-  bool paper = false;
-  CLI::App app{"train: learn a reduced-order model's θ by CMA-ES over closed-loop Cassie walking (Algorithms 1-2)", "train"};
-  app.option_defaults()->always_capture_default();
-  app.add_option("--out", run.out, "output folder (created)");
-  app.add_option("--resume", resumeDir, "continue the run in this folder (its config.json; --generations may extend it)");
-  app.add_option("--config", configFile, "read the settings from a config.json (flags given after it override)")
-      ->check(CLI::ExistingFile);
-  app.add_flag("--paper", paper, "the paper's experiment: 1857 generations, every other setting the paper's default");
-  auto* gen = app.add_option("--generations", cfg.generations, "generations to run (in total)")->check(examples::integer(0, 10000000));
-  auto* wrk = app.add_option("--workers", run.workers, "rollout threads per process (0 = all cores)")->check(examples::integer(0, 1024));
-  auto* seed = app.add_option("--seed", cfg.seed, "seed of the optimizer and the task sampling")
-      ->check(examples::nonNegative<std::uint64_t>());
-  auto* rom = app.add_option("--rom", cfg.rom, "the ROM: lip-monomial2 (θ ∈ R^90, the paper's) or fixed-lip-monomial1 (R^27)")
-      ->check(CLI::IsMember(std::vector<std::string>(kRomNames.begin(), kRomNames.end())));
-  auto* steps = app.add_option("--episode-steps", cfg.episodeSteps, "T: scored policy steps per episode (20 Hz)")
-      ->check(examples::integer(1, 100000));
-  auto* warm = app.add_option("--warmup", cfg.warmup, "s of walking before the reward counts")->check(examples::range(0.0, 600.0));
-  auto* sig = app.add_option("--sigma0", cfg.sigma0, "initial CMA-ES step size, in θ units")->check(examples::above(0.0, 1e6));
-  auto* sn = app.add_flag("--sigma-normalized", cfg.sigmaNormalized, "σ0 relative to the box (Optuna >= 3.2's reading)");
-  auto* pop = app.add_option("--population", cfg.population, "λ (0 = 4 + floor(3 ln n))")->check(examples::integer(0, 100000));
-  auto* bnd = app.add_option("--bound", cfg.bound, "box [-bound, bound] on every θ entry")->check(examples::above(0.0, 1e6));
-  auto* com = app.add_option("--com-height", cfg.comHeight, "m, the CoM-height task (0 = the reference's standing pose at 0.85 m)")
-      ->check(examples::range(0.0, 1.2));
-  auto* den = app.add_option("--density", cfg.density, "ρ: tasks per generation = max(min-tasks, floor(ρ |active|))")
-      ->check(examples::range(0.0, 1.0));
-  auto* mt = app.add_option("--min-tasks", cfg.minTasks, "at least this many tasks per generation")->check(examples::integer(1, 1000));
-  auto* ge = app.add_option("--grow-every", cfg.growEvery, "N_c: generations between curriculum growths")->check(examples::integer(1, 1000000));
-  auto* th0 = app.add_option("--theta0", cfg.theta0, "start from this θ file (default: the LIP)");
-  auto* ve = app.add_option("--validate-every", cfg.validateEvery,
-                            "run the learned estimate (the CMA-ES mean) on the validation tasks every N generations (0 = never)")
-      ->check(examples::integer(0, 1000000));
-  std::string validationTasks;
-  auto* vt = app.add_option("--validation-tasks", validationTasks,
-                            "the fixed validation tasks: STRIDE,TURNING,INCLINE;... (default: 9 tasks, see config.json)")
-      ->check(examples::taskList(';'));
-  app.add_flag("--quiet", run.quiet, "no per-generation lines");
-  bool noCompare = false;
-  app.add_flag("--no-compare", noCompare, "skip the final learned-vs-θ0 rollouts");
-  auto* rg = app.add_option("--replay-generation", run.replayGeneration,
-                             "with --resume DIR: write an HTML replay of generation G's best θ (DIR/theta/gen_G.csv) "
-                             "walking --replay-task for one episode, and exit")
-      ->check(examples::integer(0, std::numeric_limits<int>::max()));
-  std::string replayTask = "0.1,0,0";
-  app.add_option("--replay-task", replayTask, "the replay's task: STRIDE,TURNING,INCLINE (m, rad/s, rad)")
-      ->check(examples::taskList());
-  app.add_option("--replay", run.replayFile, "the replay file (default DIR/replay/gen_<G>.html)");
-  app.add_flag("--check", run.check,
-               "with --resume DIR: read DIR's checkpoint and logs as a resume would, say at which generation it "
-               "resumes (exit 0) or what is wrong (exit 1), and change nothing");
-  app.add_flag("--warmup-study", run.warmupStudy, "print the LIP's returns on the initial tasks for warm-ups of 1, 2, 3, 5 s and exit");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    if (rank != 0) return e.get_exit_code() == 0 ? 0 : 2;
-    if (e.get_exit_code() == 0) return app.exit(e);  // --help
-    return examples::usageError(app, e.what());      // one line, naming the flag and its range
-  }
-  run.compare = !noCompare;
-
+  CommandLine c;
+  if (const int rc = parseCommandLine(argc, argv, rank, run, c); rc >= 0) return rc;
   auto fail = [&](const std::string& msg) {
     if (rank == 0) std::fprintf(stderr, "train: %s\n", msg.c_str());
     return 2;
   };
-  if (rg->count()) {
-    if (resumeDir.empty()) return fail("--replay-generation needs --resume DIR (the run to replay)");
-    if (run.replayGeneration < 0) return fail("--replay-generation must be >= 0");
-    std::vector<double> v;
-    if (!examples::parseNumberList(replayTask, v) || v.size() != 3)
-      return fail("--replay-task '" + replayTask + "': give STRIDE,TURNING,INCLINE (three numbers)");
-    const PlannerTask t = withCoordinates(PlannerTask{}, v[0], v[1], v[2]);
-    if (const std::string why = validateTask(t); !why.empty()) return fail("--replay-task '" + replayTask + "': " + why);
-    run.replayTask = v;
-  }
-  // Settings: defaults ← --paper ← --config / the resumed run's config.json ← flags
-  // (learn::overrideSettings). Each flag of a setting, by its config.json name:
-  const std::vector<std::pair<CLI::Option*, std::string>> settingFlags = {
-      {gen, "generations"}, {seed, "seed"},     {rom, "rom"},          {steps, "episodeSteps"}, {warm, "warmup"},
-      {sig, "sigma0"},      {sn, "sigmaNormalized"}, {pop, "population"}, {bnd, "bound"},        {com, "comHeight"},
-      {den, "density"},     {mt, "minTasks"},   {ge, "growEvery"},    {th0, "theta0"},         {ve, "validateEvery"},
-      {vt, "validationTasks"}};
-  std::vector<std::string> given;
-  for (const auto& [o, name] : settingFlags)
-    if (o->count()) given.push_back(name);
-  auto flagOf = [&](const std::string& name) {
-    for (const auto& [o, n] : settingFlags)
-      if (n == name) return o->get_name();
-    return name;
-  };
-  const TrainConfig fromFlags = cfg;
-  TrainConfig base;
-  if (paper) base = TrainConfig::paper();
-  std::string cfgPath = configFile;
-  if (!resumeDir.empty()) {
-    run.out = resumeDir;
-    run.resume = true;
-    cfgPath = resumeDir + "/config.json";
-    if (!std::filesystem::exists(cfgPath)) return fail("--resume " + resumeDir + ": no config.json there (not a train output folder)");
-    if (const std::string f = learn::fixedOnResume(given); !f.empty())
-      return fail("--resume: " + flagOf(f) + " cannot change in a resumed run (only --generations and --workers)");
-    if (paper) return fail("--resume: --paper cannot change a resumed run (its settings are in " + cfgPath + ")");
-    if (!configFile.empty()) return fail("--resume: --config cannot change a resumed run (its settings are in " + cfgPath + ")");
-    if (app.get_option("--out")->count()) return fail("--resume DIR writes into DIR: leave out --out");
-  }
-  if (!cfgPath.empty()) {
-    std::ifstream in(cfgPath, std::ios::binary);
-    std::stringstream text;
-    text << in.rdbuf();
-    if (!in) return fail(cfgPath + ": cannot read");
-    const learn::TrainConfigParse parsed = learn::parseTrainConfig(text.str());
-    if (!parsed.ok()) return fail(cfgPath + ": " + parsed.error);
-    base = parsed.config;
-  }
-  TrainConfig flags = fromFlags;
-  if (vt->count()) {
-    flags.validationTasks.clear();
-    std::stringstream ss(validationTasks);
-    std::string one;
-    while (std::getline(ss, one, ';')) {
-      std::vector<double> v;
-      if (!examples::parseNumberList(one, v) || v.size() != 3)
-        return fail("--validation-tasks '" + one + "': give STRIDE,TURNING,INCLINE (three numbers) per task, ';' between");
-      flags.validationTasks.push_back({v[0], v[1], v[2]});
-    }
-  }
-  cfg = base;
-  if (const std::string unknown = learn::overrideSettings(cfg, flags, given); !unknown.empty())
-    return fail("internal: no setting named " + unknown);
-  (void)wrk;
-  if (const std::string why = learn::checkTrainConfig(cfg); !why.empty()) return fail("config: " + why);
-  if (run.check && !run.resume) return fail("--check needs --resume DIR (the run to check)");
-  if (!run.resume && !run.warmupStudy && std::filesystem::exists(run.out + "/checkpoint/state.bin"))
-    return fail(run.out + " holds a run already: resume it with --resume " + run.out + " or choose another --out");
-  if (!cfg.theta0.empty()) {
-    const ThetaFile tf = readThetaCsv(cfg.theta0, {romParameterCount(cfg.rom)});
-    if (!tf.ok()) return fail(tf.message);
-  }
-  run.cfg = cfg;
+  if (const int rc = resolveSettings(c, run, fail); rc >= 0) return rc;
   std::signal(SIGINT, onSignal);
   std::signal(SIGTERM, onSignal);
   try {
     return withRom(
-        cfg.rom, [&]<class A>() { return train<A>(run, ranks, useMpi); },
-        [&] { return fail("rom '" + cfg.rom + "' is not one of train's"); });
+        run.cfg.rom, [&]<class A>() { return train<A>(run, ranks, useMpi); },
+        [&] { return fail("rom '" + run.cfg.rom + "' is not one of train's"); });
   } catch (const std::exception& e) {
     std::fprintf(stderr, "train: %s\n", e.what());
     return 1;

@@ -38,59 +38,44 @@ inline std::vector<std::string> splitCsvLine(std::string line) {
 
 }  // namespace detail
 
-// Never throws; the result says whether the script was written and the PNG rendered, and
-// why not (no generations.csv, a missing column, no rows yet, no gnuplot).
-inline PlotResult renderLearningCurve(const std::string& outDir) {
-  PlotResult r;
-  const std::string csv = outDir + "/generations.csv";
-  std::ifstream in(csv);
-  std::string line;
-  if (!in || !std::getline(in, line)) {
-    r.message = "cannot read " + csv;
-    return r;
-  }
-  const std::vector<std::string> header = detail::splitCsvLine(line);
-  auto column = [&](const std::string& name) -> int {  // gnuplot's 1-based column, 0 = absent
+namespace detail {
+
+// A CSV log's header and its number of non-blank data rows.
+struct CsvShape {
+  std::vector<std::string> header;
+  int rows = 0;
+  int column(const std::string& name) const noexcept {  // gnuplot's 1-based column, 0 = absent
     for (std::size_t i = 0; i < header.size(); ++i)
       if (header[i] == name) return static_cast<int>(i) + 1;
     return 0;
-  };
-  const int gen = column("generation"), best = column("best_return"), mean = column("mean_return"),
-            median = column("median_return"), sigma = column("sigma"), active = column("active_tasks"),
-            sampled = column("sampled_tasks"), success = column("success_rate");
-  for (const auto& [name, c] : {std::pair<const char*, int>{"generation", gen}, {"best_return", best},
-                                {"mean_return", mean}, {"median_return", median}, {"sigma", sigma},
-                                {"active_tasks", active}}) {
-    if (c == 0) {
-      r.message = csv + " has no column '" + name + "'";
-      return r;
-    }
   }
-  int rows = 0;
+};
+// false if the file cannot be read or has no header line.
+inline bool readCsvShape(const std::string& path, CsvShape& out) {
+  std::ifstream in(path);
+  std::string line;
+  if (!in || !std::getline(in, line)) return false;
+  out.header = splitCsvLine(line);
+  out.rows = 0;
   while (std::getline(in, line))
-    if (line.find_first_not_of(" \t\r") != std::string::npos) ++rows;
+    if (line.find_first_not_of(" \t\r") != std::string::npos) ++out.rows;
+  return true;
+}
 
-  // The validation log (optional): generation and validation_return, found by name.
-  int valGen = 0, valRet = 0, valRows = 0;
-  {
-    std::ifstream v(outDir + "/validation.csv");
-    std::string vl;
-    if (v && std::getline(v, vl)) {
-      const std::vector<std::string> vh = detail::splitCsvLine(vl);
-      for (std::size_t i = 0; i < vh.size(); ++i) {
-        if (vh[i] == "generation") valGen = static_cast<int>(i) + 1;
-        if (vh[i] == "validation_return") valRet = static_cast<int>(i) + 1;
-      }
-      while (std::getline(v, vl))
-        if (vl.find_first_not_of(" \t\r") != std::string::npos) ++valRows;
-    }
-  }
-  const bool withValidation = valGen && valRet && valRows > 0;
+// The columns the figure draws (1-based; 0 = absent, for the optional ones).
+struct CurveColumns {
+  int gen = 0, best = 0, mean = 0, median = 0, sigma = 0, active = 0, sampled = 0, success = 0;
+  int valGen = 0, valRet = 0;  // of validation.csv; both 0 = no validation curve
+  int rows = 0;                // generations so far
+};
 
-  const std::string x = std::to_string(gen);
-  auto col = [](int c) { return std::to_string(c); };
+// The gnuplot script of the two panels, reading generations.csv (and validation.csv) from
+// its own folder.
+inline std::string learningCurveScript(const CurveColumns& c) {
+  const std::string x = std::to_string(c.gen);
+  auto col = [](int k) { return std::to_string(k); };
   // Points as well as lines while a run is short, so its first generations are visible.
-  const std::string style = rows < 40 ? "linespoints pointsize 0.6" : "lines";
+  const std::string style = c.rows < 40 ? "linespoints pointsize 0.6" : "lines";
   std::ostringstream s;
   s << "# data: generations.csv (one row per generation)\n"
     << "set datafile separator ','\n"
@@ -112,15 +97,15 @@ inline PlotResult renderLearningCurve(const std::string& outDir) {
     << "set ytics nomirror\n"
     << "set y2tics\n"
     << "set xlabel ''\n"
-    << "plot 'generations.csv' using " << x << ":" << col(best) << " with " << style
+    << "plot 'generations.csv' using " << x << ":" << col(c.best) << " with " << style
     << " lw 2 lc rgb '#1f77b4' title 'best', \\\n"
-    << "     '' using " << x << ":" << col(mean) << " with " << style << " lw 1.5 lc rgb '#2ca02c' title 'mean', \\\n"
-    << "     '' using " << x << ":" << col(median) << " with " << style
+    << "     '' using " << x << ":" << col(c.mean) << " with " << style << " lw 1.5 lc rgb '#2ca02c' title 'mean', \\\n"
+    << "     '' using " << x << ":" << col(c.median) << " with " << style
     << " lw 1.5 dt 2 lc rgb '#9467bd' title 'median', \\\n"
-    << "     '' using " << x << ":" << col(sigma) << " axes x1y2 with " << style
+    << "     '' using " << x << ":" << col(c.sigma) << " axes x1y2 with " << style
     << " lw 1.5 lc rgb '#d62728' title 'sigma (right)'";
-  if (withValidation)
-    s << ", \\\n     'validation.csv' using " << col(valGen) << ":" << col(valRet)
+  if (c.valGen && c.valRet)
+    s << ", \\\n     'validation.csv' using " << col(c.valGen) << ":" << col(c.valRet)
       << " with linespoints pointtype 7 pointsize 0.8 lw 2.5 lc rgb '#000000' title 'validation (mean θ)'";
   s << "\n"
     << "# bottom: the curriculum (tasks) and the success rate\n"
@@ -134,18 +119,53 @@ inline PlotResult renderLearningCurve(const std::string& outDir) {
     << "set y2range [0:1.05]\n"
     << "set yrange [0:*]\n"
     << "set xlabel 'generation'\n"
-    << "plot 'generations.csv' using " << x << ":" << col(active) << " with steps lw 2 lc rgb '#ff7f0e' title 'active tasks'";
-  if (sampled) s << ", \\\n     '' using " << x << ":" << col(sampled) << " with steps lw 1.5 lc rgb '#8c564b' title 'sampled tasks'";
-  if (success)
-    s << ", \\\n     '' using " << x << ":" << col(success) << " axes x1y2 with " << style
+    << "plot 'generations.csv' using " << x << ":" << col(c.active) << " with steps lw 2 lc rgb '#ff7f0e' title 'active tasks'";
+  if (c.sampled)
+    s << ", \\\n     '' using " << x << ":" << col(c.sampled) << " with steps lw 1.5 lc rgb '#8c564b' title 'sampled tasks'";
+  if (c.success)
+    s << ", \\\n     '' using " << x << ":" << col(c.success) << " axes x1y2 with " << style
       << " lw 1.5 lc rgb '#17becf' title 'success rate (right)'";
   s << "\nunset multiplot\n";
+  return s.str();
+}
 
-  if (rows == 0) {
+}  // namespace detail
+
+// Never throws; the result says whether the script was written and the PNG rendered, and
+// why not (no generations.csv, a missing column, no rows yet, no gnuplot).
+inline PlotResult renderLearningCurve(const std::string& outDir) {
+  PlotResult r;
+  const std::string csv = outDir + "/generations.csv";
+  detail::CsvShape g;
+  if (!detail::readCsvShape(csv, g)) {
+    r.message = "cannot read " + csv;
+    return r;
+  }
+  detail::CurveColumns c;
+  c.gen = g.column("generation"), c.best = g.column("best_return"), c.mean = g.column("mean_return");
+  c.median = g.column("median_return"), c.sigma = g.column("sigma"), c.active = g.column("active_tasks");
+  c.sampled = g.column("sampled_tasks"), c.success = g.column("success_rate");
+  c.rows = g.rows;
+  for (const auto& [name, k] : {std::pair<const char*, int>{"generation", c.gen}, {"best_return", c.best},
+                                {"mean_return", c.mean}, {"median_return", c.median}, {"sigma", c.sigma},
+                                {"active_tasks", c.active}}) {
+    if (k == 0) {
+      r.message = csv + " has no column '" + name + "'";
+      return r;
+    }
+  }
+  // The validation log (optional): generation and validation_return, found by name.
+  detail::CsvShape v;
+  if (detail::readCsvShape(outDir + "/validation.csv", v) && v.rows > 0 && v.column("generation") &&
+      v.column("validation_return")) {
+    c.valGen = v.column("generation");
+    c.valRet = v.column("validation_return");
+  }
+  if (c.rows == 0) {
     r.message = csv + " has no generations yet";
     return r;
   }
-  GnuplotFigure fig{outDir + "/learning_curve", s.str()};
+  GnuplotFigure fig{outDir + "/learning_curve", detail::learningCurveScript(c)};
   fig.width = 1100;
   fig.height = 800;
   return renderGnuplot(fig);

@@ -51,6 +51,7 @@
 
 #include "romrl/core/file_lock.hpp"
 #include "romrl/core/rng.hpp"
+#include "romrl/core/timer.hpp"
 #include "romrl/env/environment.hpp"
 #include "romrl/learn/curriculum.hpp"
 #include "romrl/learn/episode.hpp"
@@ -107,6 +108,10 @@ class RunLockedError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
+
+namespace detail {
+struct GenerationScores;  // trainer_impl.hpp
+}
 
 template <optim::Optimizer O, class Env, class Pol>
 class Trainer {
@@ -173,6 +178,14 @@ class Trainer {
   bool loadNewest(bool writable);
   template <class Evaluator>
   bool validate(Evaluator& evaluator, const Eigen::VectorXd& theta, long generation, std::string& row);
+  template <class Evaluator>
+  bool validateStart(Evaluator& evaluator);
+  template <class Evaluator, class Batch>
+  bool tellAndValidate(Evaluator& evaluator, const Batch& batch, const typename O::FitnessVector& fitness, long g,
+                       bool validateNow, std::string& validationRow);
+  GenerationRecord keepGeneration(long g, const Rng& taskRng, const Eigen::MatrixXd& thetas,
+                                  const detail::GenerationScores& scores, const std::vector<int>& ids, bool validated,
+                                  const Stopwatch& sw);
   void writeGeneration(const GenerationRecord& rec, const Eigen::MatrixXd& thetas, const std::vector<double>& J,
                        const std::vector<RolloutResult>& results, const std::vector<int>& ids,
                        const std::string& validationRow);

@@ -394,6 +394,115 @@ void Trainer<O, Env, Pol>::writeGeneration(const GenerationRecord& rec, const Ei
   validationBytes_ = detail::fileSize(d + "/validation.csv");
 }
 
+// J(θ_k) = Σ_i R_ki / N_γ over a generation's rollouts (candidate-major; a non-finite return
+// counts 0), and each rollout's (task id, success) for the curriculum.
+namespace detail {
+struct GenerationScores {
+  std::vector<double> J;
+  int successes = 0;
+  std::vector<std::pair<int, bool>> outcomes;
+};
+inline GenerationScores scoreRollouts(const std::vector<RolloutResult>& results, const std::vector<int>& ids,
+                                      std::size_t lambda) {
+  const std::size_t nt = ids.size();
+  GenerationScores s;
+  s.J.assign(lambda, 0.0);
+  s.outcomes.reserve(lambda * nt);
+  for (std::size_t k = 0; k < lambda; ++k) {
+    double sum = 0.0;
+    for (std::size_t i = 0; i < nt; ++i) {
+      const RolloutResult& r = results[k * nt + i];
+      sum += std::isfinite(r.ret) ? r.ret : 0.0;
+      const bool ok = r.outcome == EpisodeOutcome::Success;
+      s.successes += ok;
+      s.outcomes.emplace_back(ids[i], ok);
+    }
+    s.J[k] = nt ? sum / static_cast<double>(nt) : 0.0;
+  }
+  return s;
+}
+}  // namespace detail
+
+// The starting point's validation (generation 0), once, before the first generation; false
+// if it was stopped.
+template <optim::Optimizer O, class Env, class Pol>
+template <class Evaluator>
+bool Trainer<O, Env, Pol>::validateStart(Evaluator& evaluator) {
+  if (!(validating() && generation_ == 0 && validationBytes_ > 0 &&
+        detail::dataRows(settings_.outDir + "/validation.csv") == 0 && settings_.generations > 0))
+    return true;
+  std::string row;
+  if (!validate(evaluator, learnedTheta(), 0, row)) return false;
+  detail::appendFile(settings_.outDir + "/validation.csv", row);
+  return true;
+}
+
+// tell(), then the validation of generation g when it is due. The validation runs the mean
+// after tell(); if it is stopped (false), the generation is dropped as a whole, so the
+// optimizer goes back to its state before tell().
+template <optim::Optimizer O, class Env, class Pol>
+template <class Evaluator, class Batch>
+bool Trainer<O, Env, Pol>::tellAndValidate(Evaluator& evaluator, const Batch& batch,
+                                           const typename O::FitnessVector& fitness, long g, bool validateNow,
+                                           std::string& validationRow) {
+  std::optional<O> before;
+  if constexpr (std::is_copy_constructible_v<O> && std::is_copy_assignable_v<O>)
+    if (validateNow) before.emplace(opt_);
+  opt_.tell(batch, fitness);
+  const double validationBefore = lastValidation_;
+  if (validateNow && !validate(evaluator, learnedTheta(), g, validationRow)) {
+    if constexpr (std::is_copy_constructible_v<O> && std::is_copy_assignable_v<O>) opt_ = std::move(*before);
+    lastValidation_ = validationBefore;
+    return false;
+  }
+  return true;
+}
+
+// Keeps generation g: the task sampler's state, the curriculum's record and growth, the best
+// candidate, the totals; returns its row of generations.csv.
+template <optim::Optimizer O, class Env, class Pol>
+GenerationRecord Trainer<O, Env, Pol>::keepGeneration(long g, const Rng& taskRng, const Eigen::MatrixXd& thetas,
+                                                      const detail::GenerationScores& sc, const std::vector<int>& ids,
+                                                      bool validated, const Stopwatch& sw) {
+  const std::vector<double>& J = sc.J;
+  const std::size_t lambda = J.size(), nt = ids.size();
+  taskRng_ = taskRng;
+  for (const auto& [id, ok] : sc.outcomes) curriculum_.record(id, ok);
+  generation_ = g;
+  const std::size_t kBest = static_cast<std::size_t>(std::max_element(J.begin(), J.end()) - J.begin());
+  if (!haveBest_ || J[kBest] > bestReturn_) {
+    bestReturn_ = J[kBest];
+    bestTheta_ = thetas.col(static_cast<Eigen::Index>(kBest));
+    haveBest_ = true;
+  }
+  GenerationRecord rec;
+  rec.generation = generation_;
+  rec.best = J[kBest];
+  double mean = 0.0;
+  for (double j : J) mean += j;
+  rec.mean = mean / static_cast<double>(lambda);
+  std::vector<double> sorted = J;
+  std::sort(sorted.begin(), sorted.end());
+  rec.median = lambda % 2 ? sorted[lambda / 2] : 0.5 * (sorted[lambda / 2 - 1] + sorted[lambda / 2]);
+  if constexpr (requires { opt_.sigma(); }) rec.sigma = static_cast<double>(opt_.sigma());
+  else rec.sigma = std::numeric_limits<double>::quiet_NaN();
+  rec.sampledTasks = static_cast<int>(nt);
+  rec.rollouts = static_cast<long>(lambda * nt);
+  rec.successRate = lambda * nt > 0 ? static_cast<double>(sc.successes) / static_cast<double>(lambda * nt) : 0.0;
+  rec.tasks = ids;
+  const Eigen::VectorXd m = learnedTheta();
+  rec.meanDistance = theta0_.size() == m.size() ? (m - theta0_).norm() : std::numeric_limits<double>::quiet_NaN();
+  if (validated) rec.validationReturn = lastValidation_;
+  curriculum_.endGeneration();  // may grow the active set (Algorithm 2)
+  rec.activeTasks = static_cast<int>(curriculum_.activeCount());
+  rollouts_ += rec.rollouts;
+  rec.seconds = sw.seconds();
+  rec.rssMb = static_cast<double>(currentRssBytes()) / (1024.0 * 1024.0);
+  rec.peakRssMb = static_cast<double>(peakRssBytes()) / (1024.0 * 1024.0);
+  elapsed_ += rec.seconds;
+  return rec;
+}
+
 template <optim::Optimizer O, class Env, class Pol>
 template <class Evaluator, class... Callbacks>
 TrainResult Trainer<O, Env, Pol>::train(Evaluator& evaluator, Callbacks&&... callbacks) {
@@ -402,27 +511,12 @@ TrainResult Trainer<O, Env, Pol>::train(Evaluator& evaluator, Callbacks&&... cal
   // A run's stop flag is wired once, on the evaluator (which hands it to its rollouts).
   if constexpr (requires { { evaluator.stopFlag() } -> std::convertible_to<const std::atomic<bool>*>; })
     if (!stop_) stop_ = evaluator.stopFlag();
+  auto stopped = [&] { return stop_ && stop_->load(); };
   TrainResult res;
+  res.interrupted = !validateStart(evaluator);
   std::vector<RolloutResult> results;
-  auto finish = [&] {
-    res.generations = generation_;
-    res.bestReturn = bestReturn_;
-    res.bestTheta = bestTheta_;
-    res.learnedTheta = learnedTheta();
-    return res;
-  };
-  // The starting point's validation (generation 0), once, before the first generation.
-  if (validating() && generation_ == 0 && validationBytes_ > 0 && detail::dataRows(settings_.outDir + "/validation.csv") == 0 &&
-      settings_.generations > 0) {
-    std::string row;
-    if (!validate(evaluator, learnedTheta(), 0, row)) {
-      res.interrupted = true;
-      return finish();
-    }
-    detail::appendFile(settings_.outDir + "/validation.csv", row);
-  }
-  while (generation_ < settings_.generations && !opt_.done()) {
-    if (stop_ && stop_->load()) {
+  while (!res.interrupted && generation_ < settings_.generations && !opt_.done()) {
+    if (stopped()) {
       res.interrupted = true;
       break;
     }
@@ -434,86 +528,30 @@ TrainResult Trainer<O, Env, Pol>::train(Evaluator& evaluator, Callbacks&&... cal
     Rng rng = taskRng_;
     const std::vector<int> ids = curriculum_.sample(rng);
     const std::vector<Task> tasks = tasksOf(ids);
-    const std::size_t lambda = static_cast<std::size_t>(thetas.cols()), nt = tasks.size();
-    results.assign(lambda * nt, RolloutResult{});
+    const std::size_t lambda = static_cast<std::size_t>(thetas.cols());
+    results.assign(lambda * tasks.size(), RolloutResult{});
     evaluator.evaluate(thetas, tasks, results, [&](std::size_t done, std::size_t total) {
       (void)done, (void)total;  // unused without callbacks
       (detail::callOnRollout(callbacks, done, total), ...);
     });
-    if (stop_ && stop_->load()) {
+    if (stopped()) {
       res.interrupted = true;  // the generation is incomplete (cancelled rollouts): drop it
       break;
     }
-    // J(θ_k) = Σ_i R_ki / N_γ; CMA-ES minimises −J.
-    std::vector<double> J(lambda, 0.0);
-    typename O::FitnessVector fitness(static_cast<Eigen::Index>(lambda));
-    int successes = 0;
-    std::vector<std::pair<int, bool>> outcomes;
-    outcomes.reserve(lambda * nt);
-    for (std::size_t k = 0; k < lambda; ++k) {
-      double sum = 0.0;
-      for (std::size_t i = 0; i < nt; ++i) {
-        const RolloutResult& r = results[k * nt + i];
-        sum += std::isfinite(r.ret) ? r.ret : 0.0;
-        const bool ok = r.outcome == EpisodeOutcome::Success;
-        successes += ok;
-        outcomes.emplace_back(ids[i], ok);
-      }
-      J[k] = nt ? sum / static_cast<double>(nt) : 0.0;
-      fitness[static_cast<Eigen::Index>(k)] = static_cast<typename O::Scalar>(-J[k]);
-    }
+    const detail::GenerationScores sc = detail::scoreRollouts(results, ids, lambda);
+    typename O::FitnessVector fitness(static_cast<Eigen::Index>(lambda));  // CMA-ES minimises −J
+    for (std::size_t k = 0; k < lambda; ++k)
+      fitness[static_cast<Eigen::Index>(k)] = static_cast<typename O::Scalar>(-sc.J[k]);
     const long g = generation_ + 1;
     const bool validateNow = validating() && g % settings_.validationEvery == 0;
-    // The validation runs the mean after tell(); if it is stopped, the generation is dropped
-    // as a whole, so the optimizer goes back to its state before tell().
-    std::optional<O> before;
-    if constexpr (std::is_copy_constructible_v<O> && std::is_copy_assignable_v<O>)
-      if (validateNow) before.emplace(opt_);
-    opt_.tell(batch, fitness);
     std::string validationRow;
-    const double validationBefore = lastValidation_;
-    if (validateNow && !validate(evaluator, learnedTheta(), g, validationRow)) {
-      if constexpr (std::is_copy_constructible_v<O> && std::is_copy_assignable_v<O>) opt_ = std::move(*before);
-      lastValidation_ = validationBefore;
+    if (!tellAndValidate(evaluator, batch, fitness, g, validateNow, validationRow)) {
       res.interrupted = true;
       break;
     }
     // From here on the generation is kept.
-    taskRng_ = rng;
-    for (const auto& [id, ok] : outcomes) curriculum_.record(id, ok);
-    generation_ = g;
-    const std::size_t kBest = static_cast<std::size_t>(std::max_element(J.begin(), J.end()) - J.begin());
-    if (!haveBest_ || J[kBest] > bestReturn_) {
-      bestReturn_ = J[kBest];
-      bestTheta_ = thetas.col(static_cast<Eigen::Index>(kBest));
-      haveBest_ = true;
-    }
-    GenerationRecord rec;
-    rec.generation = generation_;
-    rec.best = J[kBest];
-    double mean = 0.0;
-    for (double j : J) mean += j;
-    rec.mean = mean / static_cast<double>(lambda);
-    std::vector<double> sorted = J;
-    std::sort(sorted.begin(), sorted.end());
-    rec.median = lambda % 2 ? sorted[lambda / 2] : 0.5 * (sorted[lambda / 2 - 1] + sorted[lambda / 2]);
-    if constexpr (requires { opt_.sigma(); }) rec.sigma = static_cast<double>(opt_.sigma());
-    else rec.sigma = std::numeric_limits<double>::quiet_NaN();
-    rec.sampledTasks = static_cast<int>(nt);
-    rec.rollouts = static_cast<long>(lambda * nt);
-    rec.successRate = lambda * nt > 0 ? static_cast<double>(successes) / static_cast<double>(lambda * nt) : 0.0;
-    rec.tasks = ids;
-    const Eigen::VectorXd m = learnedTheta();
-    rec.meanDistance = theta0_.size() == m.size() ? (m - theta0_).norm() : std::numeric_limits<double>::quiet_NaN();
-    if (validateNow) rec.validationReturn = lastValidation_;
-    curriculum_.endGeneration();  // may grow the active set (Algorithm 2)
-    rec.activeTasks = static_cast<int>(curriculum_.activeCount());
-    rollouts_ += rec.rollouts;
-    rec.seconds = sw.seconds();
-    rec.rssMb = static_cast<double>(currentRssBytes()) / (1024.0 * 1024.0);
-    rec.peakRssMb = static_cast<double>(peakRssBytes()) / (1024.0 * 1024.0);
-    elapsed_ += rec.seconds;
-    writeGeneration(rec, thetas, J, results, ids, validationRow);
+    const GenerationRecord rec = keepGeneration(g, rng, thetas, sc, ids, validateNow, sw);
+    writeGeneration(rec, thetas, sc.J, results, ids, validationRow);
     if (settings_.checkpoints) {
       saveCheckpoint();
       (detail::callOnCheckpoint(callbacks, *this, statePath()), ...);
@@ -525,7 +563,11 @@ TrainResult Trainer<O, Env, Pol>::train(Evaluator& evaluator, Callbacks&&... cal
       break;
     }
   }
-  return finish();
+  res.generations = generation_;
+  res.bestReturn = bestReturn_;
+  res.bestTheta = bestTheta_;
+  res.learnedTheta = learnedTheta();
+  return res;
 }
 
 }  // namespace romrl::learn
