@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "romrl/core/timer.hpp"
+#include "romrl/core/worker_pool.hpp"
 #include "romrl/core/workers.hpp"
 #include "romrl/env/episode_outcome.hpp"
 
@@ -112,151 +113,6 @@ int rolloutJobCount(const Eigen::MatrixXd& thetas, const std::vector<Task>& task
   return static_cast<int>(jobs);
 }
 
-// Persistent worker threads that run one batch of jobs at a time. The calling thread only
-// coordinates (it never runs a job), so progress callbacks and, with MPI, all communication
-// stay on it while the workers compute. Jobs come either from a shared atomic counter over
-// [0, count) (taken in index order by whichever worker is free: dynamic scheduling, since
-// rollouts that fall end early) or from a queue the coordinator feeds (an MPI rank's share).
-class RolloutPool {
- public:
-  struct Done {
-    int job = 0;
-    std::exception_ptr error;  // null when the job succeeded
-  };
-
-  explicit RolloutPool(int workers) {
-    threads_.reserve(static_cast<std::size_t>(workers));
-    for (int w = 0; w < workers; ++w) threads_.emplace_back([this, w] { workerLoop(w); });
-  }
-  RolloutPool(const RolloutPool&) = delete;
-  RolloutPool& operator=(const RolloutPool&) = delete;
-  ~RolloutPool() {
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      stopping_ = true;
-    }
-    wake_.notify_all();
-    for (auto& t : threads_) t.join();
-  }
-
-  int size() const noexcept { return static_cast<int>(threads_.size()); }
-
-  // Starts a batch whose jobs are [first, count), handed out in order by claim(); count < 0 =
-  // queue mode (jobs come from push()). run(job, worker) must outlive the batch (until finish()).
-  template <class Run>
-  void start(Run& run, int count, int first = 0) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    if (active_) throw std::logic_error("romrl::learn::RolloutPool: a batch is already running");
-    context_ = &run;
-    call_ = [](void* c, int job, int worker) { (*static_cast<Run*>(c))(job, worker); };
-    queueMode_ = count < 0;
-    count_ = queueMode_ ? 0 : count;
-    next_.store(first, std::memory_order_relaxed);
-    queue_.clear();
-    done_.clear();
-    closed_ = false;
-    active_ = true;
-    ++epoch_;
-    wake_.notify_all();
-  }
-
-  // Counter mode: the next unclaimed job index (≥ count = none left). A coordinator may
-  // claim jobs here too, to hand them to other processes.
-  int claim() noexcept { return next_.fetch_add(1, std::memory_order_relaxed); }
-
-  // Queue mode: hands one job to the workers.
-  void push(int job) {
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      queue_.push_back(job);
-    }
-    wake_.notify_all();  // wake_ is shared with idle workers: notify_one could wake one that is not taking
-  }
-
-  // Moves finished jobs into out (cleared first), waiting up to timeout for the first one.
-  void collect(std::vector<Done>& out, std::chrono::microseconds timeout) {
-    out.clear();
-    std::unique_lock<std::mutex> lock(mutex_);
-    if (done_.empty()) finished_.wait_for(lock, timeout, [&] { return !done_.empty(); });
-    out.swap(done_);
-  }
-
-  // Ends the batch: no more jobs are handed out (unclaimed ones are dropped), and it returns
-  // once every worker has finished its current job and left. Call it after all jobs of the
-  // batch have been collected, or to abandon the batch when the coordinator fails.
-  void finish() {
-    next_.store(count_, std::memory_order_relaxed);
-    std::unique_lock<std::mutex> lock(mutex_);
-    queue_.clear();
-    closed_ = true;
-    active_ = false;
-    wake_.notify_all();
-    finished_.wait(lock, [&] { return attached_ == 0; });
-  }
-
- private:
-  int take() {
-    if (!queueMode_) {
-      const int j = claim();
-      return j < count_ ? j : -1;
-    }
-    std::unique_lock<std::mutex> lock(mutex_);
-    wake_.wait(lock, [&] { return stopping_ || closed_ || !queue_.empty(); });
-    if (queue_.empty()) return -1;
-    const int j = queue_.front();
-    queue_.pop_front();
-    return j;
-  }
-
-  void workerLoop(int worker) {
-    std::size_t seenEpoch = 0;
-    for (;;) {
-      {
-        std::unique_lock<std::mutex> lock(mutex_);
-        wake_.wait(lock, [&] { return stopping_ || (active_ && epoch_ != seenEpoch); });
-        if (stopping_) return;
-        seenEpoch = epoch_;
-        ++attached_;
-      }
-      for (int job; (job = take()) >= 0;) {
-        Done d{job, nullptr};
-        try {
-          call_(context_, job, worker);
-        } catch (...) {
-          d.error = std::current_exception();
-        }
-        {
-          std::lock_guard<std::mutex> lock(mutex_);
-          done_.push_back(std::move(d));
-        }
-        finished_.notify_all();
-      }
-      {
-        std::lock_guard<std::mutex> lock(mutex_);
-        --attached_;
-      }
-      finished_.notify_all();
-    }
-  }
-
-  std::vector<std::thread> threads_;
-  std::mutex mutex_;
-  std::condition_variable wake_;      // workers: a batch started, a job was queued, stop
-  std::condition_variable finished_;  // coordinator: a job finished, a worker left the batch
-  void* context_ = nullptr;
-  void (*call_)(void*, int, int) = nullptr;
-  bool queueMode_ = false;
-  int count_ = 0;
-  std::atomic<int> next_{0};
-  std::deque<int> queue_;        // guarded by mutex_
-  std::vector<Done> done_;       // guarded by mutex_
-  bool closed_ = false;          // guarded by mutex_
-  bool active_ = false;          // guarded by mutex_
-  bool stopping_ = false;        // guarded by mutex_
-  int attached_ = 0;             // workers inside the current batch; guarded by mutex_
-  std::size_t epoch_ = 0;        // guarded by mutex_
-};
-
 // Runs f on one job and times it; the result lands in its own slot.
 template <class F, class Task>
 void runRollout(F& f, int worker, const Eigen::VectorXd& theta, const Task& task, RolloutResult& slot) {
@@ -335,15 +191,15 @@ class ThreadedEvaluator {
   // rollout function with one environment per worker (RolloutWorkers) must have at least
   // as many (std::invalid_argument otherwise).
   explicit ThreadedEvaluator(int workers, F f)
-      : f_(std::move(f)), pool_(resolveWorkers(workers, "romrl::learn::ThreadedEvaluator")) {
-    detail::checkWorkerCount(f_, pool_.size(), "romrl::learn::ThreadedEvaluator");
+      : f_(std::move(f)), pool_(static_cast<std::size_t>(resolveWorkers(workers, "romrl::learn::ThreadedEvaluator"))) {
+    detail::checkWorkerCount(f_, this->workers(), "romrl::learn::ThreadedEvaluator");
   }
   // One thread per worker of the rollout function: ThreadedEvaluator(std::ref(workers)).
   explicit ThreadedEvaluator(F f)
     requires detail::SizedRollout<F>
-      : f_(std::move(f)), pool_(static_cast<int>(detail::unwrapRollout(f_).size())) {}
+      : f_(std::move(f)), pool_(static_cast<std::size_t>(detail::unwrapRollout(f_).size())) {}
 
-  int workers() const noexcept { return pool_.size(); }
+  int workers() const noexcept { return static_cast<int>(pool_.size()); }
 
   // The one place a run's stop flag is wired: handed on to the rollout function (its running
   // episodes end at their next decision), and read by the Trainer that runs this evaluator.
@@ -397,10 +253,10 @@ class ThreadedEvaluator {
 
  private:
   F f_;
-  detail::RolloutPool pool_;
+  WorkerPool pool_;
   const std::atomic<bool>* stop_ = nullptr;
   std::vector<Eigen::VectorXd> columns_;
-  std::vector<detail::RolloutPool::Done> finished_;
+  std::vector<WorkerPool::Done> finished_;
 };
 
 }  // namespace romrl::learn

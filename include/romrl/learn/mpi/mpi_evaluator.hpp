@@ -116,7 +116,7 @@ class MpiEvaluator {
 
   int rank() const noexcept { return rank_; }
   int size() const noexcept { return size_; }
-  int workers() const noexcept { return pool_.size(); }             // on this rank
+  int workers() const noexcept { return static_cast<int>(pool_.size()); }  // on this rank
   // As ThreadedEvaluator's: handed on to the rollout function on this rank, read by the Trainer.
   void setStopFlag(const std::atomic<bool>* stop) noexcept {
     stop_ = stop;
@@ -157,7 +157,7 @@ class MpiEvaluator {
   void refillRanks(int jobs, bool& exhausted);
 
   F f_;
-  detail::RolloutPool pool_;
+  WorkerPool pool_;
   const std::atomic<bool>* stop_ = nullptr;
   MPI_Comm comm_ = MPI_COMM_NULL;
   int rank_ = 0;
@@ -170,7 +170,7 @@ class MpiEvaluator {
   std::vector<Eigen::VectorXd> columns_;
   std::vector<Task> tasks_;                // ranks ≠ 0: the generation's tasks
   std::vector<RolloutResult> results_;     // ranks ≠ 0: this rank's results, by job
-  std::vector<detail::RolloutPool::Done> finished_;
+  std::vector<WorkerPool::Done> finished_;
   detail::MpiSendQueue sends_;
   detail::PollBackoff backoff_;
 };

@@ -112,8 +112,8 @@ struct RemoteError {
 
 template <class F>
 MpiEvaluator<F>::MpiEvaluator(int workers, F f, MPI_Comm comm)
-    : f_(std::move(f)), pool_(resolveWorkers(workers, "romrl::learn::MpiEvaluator")) {
-  detail::checkWorkerCount(f_, pool_.size(), "romrl::learn::MpiEvaluator");
+    : f_(std::move(f)), pool_(static_cast<std::size_t>(resolveWorkers(workers, "romrl::learn::MpiEvaluator"))) {
+  detail::checkWorkerCount(f_, this->workers(), "romrl::learn::MpiEvaluator");
   int initialized = 0;
   MPI_Initialized(&initialized);
   if (!initialized) throw std::logic_error("romrl::learn::MpiEvaluator: MPI is not initialized (construct an MpiSession first)");
@@ -134,7 +134,7 @@ MpiEvaluator<F>::MpiEvaluator(int workers, F f, MPI_Comm comm)
   std::int64_t probeBits = 0;
   std::memcpy(&probeBits, &probe, sizeof(probe));
   constexpr int kHello = 5;
-  const int mine[kHello] = {pool_.size(), static_cast<int>(sizeof(RolloutResult)), static_cast<int>(TaskWire<Task>::kBytes),
+  const int mine[kHello] = {this->workers(), static_cast<int>(sizeof(RolloutResult)), static_cast<int>(TaskWire<Task>::kBytes),
                             static_cast<int>(probeBits & 0x7fffffff), static_cast<int>(probeBits >> 33)};
   std::vector<int> all(static_cast<std::size_t>(kHello * size_));
   detail::mpiCheck(MPI_Iallgather(mine, kHello, MPI_INT, all.data(), kHello, MPI_INT, comm_, &request), "MPI_Iallgather");
@@ -153,11 +153,11 @@ MpiEvaluator<F>::MpiEvaluator(int workers, F f, MPI_Comm comm)
   }
   // OpenMPI binds each rank to one core by default when it starts ≤ 2 ranks: its threads would
   // then share that core. Say so once, since results stay right and only speed suffers.
-  if (const int cores = availableCores(); pool_.size() > cores)
+  if (const int cores = availableCores(); this->workers() > cores)
     std::fprintf(stderr,
                  "romrl::learn::MpiEvaluator: rank %d runs %d rollout threads on %d allowed core(s); start mpirun with "
                  "--bind-to none (or --map-by <unit>:PE=%d) to give each rank its cores\n",
-                 rank_, pool_.size(), cores, pool_.size());
+                 rank_, this->workers(), cores, this->workers());
   inFlight_.assign(static_cast<std::size_t>(size_), 0);
   jobsPerRank_.assign(static_cast<std::size_t>(size_), 0);
 }
