@@ -10,8 +10,10 @@
 #include "romrl/sim/simulator_kind.hpp"
 #include "support/alloc_counter.hpp"
 #include "support/cassie_models.hpp"
+#include "support/simulator_contract.hpp"
 
 using namespace romrl;
+using romrl::testing::checkBadInputContract;
 using romrl::testing::springed;
 using romrl::testing::StandingStart;
 
@@ -284,23 +286,11 @@ TEST_CASE("MuJoCo Cassie: bad input and a throwing controller give defined outco
   const Cassie& m = springed();
   MujocoSimulator<> sim(m);
   StandingStart<> start(m);
-  Eigen::VectorXd bad = start.pose.q;
-  bad[3] = std::nan("");
-  CHECK(sim.setState(bad, start.pose.v) == Outcome::Diverged);
-  REQUIRE(sim.setState(start.pose.q, start.pose.v) == Outcome::Running);
-  auto thrower = [](double, const Eigen::VectorXd&, const Eigen::VectorXd&, Eigen::Ref<Eigen::VectorXd>) {
-    throw std::runtime_error("boom");
-  };
-  CHECK(sim.stepTo(0.01, thrower) == Outcome::Diverged);
+  checkBadInputContract(sim, start.pose.q, start.pose.v, 3);  // NaN state, throwing controller, no torques
   MujocoOptions odd;
   odd.timeStep = 0.3e-3;  // does not divide the 1 ms control period
   MujocoSimulator<> sim2(m, odd);
   CHECK(sim2.setState(start.pose.q, start.pose.v) == Outcome::Diverged);
-  // No torques: the robot collapses and the rollout ends, not a hang.
-  REQUIRE(sim.setState(start.pose.q, start.pose.v) == Outcome::Running);
-  auto limp = [](double, const Eigen::VectorXd&, const Eigen::VectorXd&, Eigen::Ref<Eigen::VectorXd> u) { u.setZero(); };
-  CHECK(sim.stepTo(3.0, limp) != Outcome::Running);
-  CHECK(sim.time() < 3.0);
 }
 
 TEST_CASE("MuJoCo: mujocoOptionsFor carries the project's ground, period, switches and bounds", "[mujoco]") {

@@ -10,10 +10,12 @@
 #include "romrl/sim.hpp"
 #include "support/alloc_counter.hpp"
 #include "support/cassie_models.hpp"
+#include "support/simulator_contract.hpp"
 
 using namespace romrl;
 
 namespace {
+using romrl::testing::checkBadInputContract;
 using romrl::testing::springed;
 using romrl::testing::StandingStart;
 }  // namespace
@@ -186,10 +188,10 @@ TEST_CASE("simulator: no allocation per step, bad input gives a defined outcome"
     sim.stepTo(0.1, ctrl);
     CHECK(scope.count() == 0);
   }
+  checkBadInputContract(sim, pose.q, pose.v, 10);  // NaN state, throwing controller, no torques
   Eigen::VectorXd q = pose.q;
   q[10] = std::nan("");
   CHECK(sim.setState(q, pose.v) == Outcome::Diverged);
-  CHECK(!sim.message().empty());
   CHECK(sim.step() == Outcome::Diverged);
   // Options that cannot be simulated: Diverged at setState, with the reason.
   for (auto bad : {+[](SimulatorOptions& o) { o.timeStep = 3e-4; }, +[](SimulatorOptions& o) { o.timeStep = -1e-3; },
@@ -209,11 +211,6 @@ TEST_CASE("simulator: no allocation per step, bad input gives a defined outcome"
   q = pose.q;
   q[6] = 0.1;
   CHECK(sim.setState(q, pose.v) == Outcome::Fallen);
-  // A controller that throws ends the rollout as diverged.
-  REQUIRE(sim.setState(pose.q, pose.v) == Outcome::Running);
-  CHECK(sim.stepTo(0.01, [](double, const Eigen::VectorXd&, const Eigen::VectorXd&, Eigen::Ref<Eigen::VectorXd>) {
-    throw std::runtime_error("boom");
-  }) == Outcome::Diverged);
   // Huge torques are saturated to the motor limits.
   REQUIRE(sim.setState(pose.q, pose.v) == Outcome::Running);
   sim.setControl(Eigen::VectorXd::Constant(10, 1e6));

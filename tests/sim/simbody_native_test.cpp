@@ -4,8 +4,10 @@
 #include "romrl/sim.hpp"
 #include "romrl/sim/simbody_native.hpp"
 #include "support/cassie_models.hpp"
+#include "support/simulator_contract.hpp"
 
 using namespace romrl;
+using romrl::testing::checkBadInputContract;
 using romrl::testing::springed;
 using romrl::testing::StandingStart;
 
@@ -50,26 +52,13 @@ TEST_CASE("Simbody-native Cassie: bad input and a throwing controller give defin
   const Cassie& m = springed();
   SimbodyNativeSimulator<> sim(m);
   const StandingPose pose = standingPose(m, 0.0);
-  Eigen::VectorXd q = pose.q;
-  q[7] = std::nan("");
-  CHECK(sim.setState(q, pose.v) == Outcome::Diverged);
-  REQUIRE(sim.setState(pose.q, pose.v) == Outcome::Running);
-  auto thrower = [](double, const Eigen::VectorXd&, const Eigen::VectorXd&, Eigen::Ref<Eigen::VectorXd>) {
-    throw std::runtime_error("boom");
-  };
-  CHECK(sim.stepTo(0.01, thrower) == Outcome::Diverged);
+  checkBadInputContract(sim, pose.q, pose.v, 7);  // NaN state, throwing controller, no torques
   // A control period below the minimum step is refused, not an assertion in Simbody.
   SimbodyNativeOptions tiny;
   tiny.controlPeriod = 1e-12;
   SimbodyNativeSimulator<> bad(m, tiny);
   CHECK(bad.setState(pose.q, pose.v) == Outcome::Diverged);
   CHECK(bad.message().find("controlPeriod") != std::string::npos);
-  // No torques at all: the robot collapses and the rollout ends as Fallen, not a hang.
-  REQUIRE(sim.setState(pose.q, pose.v) == Outcome::Running);
-  auto limp = [](double, const Eigen::VectorXd&, const Eigen::VectorXd&, Eigen::Ref<Eigen::VectorXd> u) { u.setZero(); };
-  const Outcome o = sim.stepTo(3.0, limp);
-  CHECK(o != Outcome::Running);
-  CHECK(sim.time() < 3.0);
 }
 
 // ---- Like for like: SimbodyNativeOptions::likeForLike() against the project's model ----
