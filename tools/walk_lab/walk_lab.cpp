@@ -219,20 +219,9 @@ void setMujoco(MujocoOptions& o, const std::string& spec) {
 }
 #endif
 
-}  // namespace
-
-int main(int argc, char** argv) {
+// The walk_lab flags beyond walk's, by group.
+void addTuningOptions(CLI::App& app, romrl::examples::WalkArgs& a, romrl::examples::WalkSettings& s) {
   using namespace romrl::examples;
-  CLI::App app{"walk_lab: the walk of build/bin/walk with developer tuning, traces and simulator numerics.\nExit "
-               "status: 0 walked the whole duration, 1 fell or diverged, 2 bad arguments, 3 an output file could not "
-               "be written.",
-               "walk_lab"};
-  WalkArgs a;
-  addWalkOptions(app, a);
-  boundWalkTaskFlags(app);  // --stride, --turn, --yaw-offset in the task ranges (common/cli.hpp)
-  WalkSettings s = WalkSettings::defaults();
-  Tracer tracer;
-
   const std::string tuning = "Tuning";
   app.add_option_function<std::string>(
          "--set", [&](const std::string& v) { setOption(a.walk.controller, s.weights, s.solver, v); }, kSetKeys)
@@ -254,6 +243,10 @@ int main(int argc, char** argv) {
                "feed the planner from the simulated (springed) model instead of the controller's model")
       ->group(tuning);
 
+}
+
+void addTracingOptions(CLI::App& app, Tracer& tracer) {
+  using namespace romrl::examples;
   const std::string tracing = "Tracing";
   app.add_option("--trace", tracer.every, "print the controller's state every S seconds of simulated time (0 = off)")
       ->type_name("S")
@@ -266,13 +259,21 @@ int main(int argc, char** argv) {
   app.add_flag("--trace-qp", tracer.qp, "with --trace S: add the QP's weighted residuals and contact forces to each line")
       ->group(tracing);
 
+}
+
+// The numerics flags that are not a field of the walk's options.
+struct NumericsFlags {
+  std::string integrator = "euler", simUrdf, kinematics = "recursive";
+};
+
+void addNumericsOptions(CLI::App& app, romrl::examples::WalkArgs& a, romrl::examples::WalkSettings& s, NumericsFlags& n) {
+  using namespace romrl::examples;
   const std::string numerics = "Simulator numerics";
   app.add_option("--sim-step", a.walk.sim.timeStep,
                  "project simulator: integration step, s (the control period stays 1 ms; a divisor of it)")
       ->check(range(1.0e-6, 1.0e-3))
       ->group(numerics);
-  std::string integrator = "euler";
-  app.add_option("--sim-integrator", integrator,
+  app.add_option("--sim-integrator", n.integrator,
                  "project simulator: euler (linearly implicit, the default) or rk4 (explicit, for accuracy checks)")
       ->check(CLI::IsMember({"euler", "rk4"}))
       ->group(numerics);
@@ -295,14 +296,12 @@ int main(int argc, char** argv) {
                  "project and simbody-like: v_t0, m/s, the slip speed below which friction is viscous")
       ->check(above(0.0, 10.0))
       ->group(numerics);
-  std::string simUrdf;
-  app.add_option("--sim-urdf", simUrdf,
+  app.add_option("--sim-urdf", n.simUrdf,
                  "the simulated robot's description (default: the shipped data/cassie/cassie.urdf); the controller's "
                  "model stays the shipped fixed-spring one")
       ->check(CLI::ExistingFile)
       ->group(numerics);
-  std::string kinematics = "recursive";
-  app.add_option("--kinematics", kinematics,
+  app.add_option("--kinematics", n.kinematics,
                  "both models' body kinematics: recursive (the model's own, the default) or simbody (Simbody's "
                  "position and velocity stages; same numbers to rounding, slower)")
       ->check(CLI::IsMember({"recursive", "simbody"}))
@@ -323,15 +322,34 @@ int main(int argc, char** argv) {
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
       ->trigger_on_parse()
       ->group(numerics);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace romrl::examples;
+  CLI::App app{"walk_lab: the walk of build/bin/walk with developer tuning, traces and simulator numerics.\nExit "
+               "status: 0 walked the whole duration, 1 fell or diverged, 2 bad arguments, 3 an output file could not "
+               "be written.",
+               "walk_lab"};
+  WalkArgs a;
+  addWalkOptions(app, a);
+  boundWalkTaskFlags(app);  // --stride, --turn, --yaw-offset in the task ranges (common/cli.hpp)
+  WalkSettings s = WalkSettings::defaults();
+  Tracer tracer;
+  NumericsFlags n;
+  addTuningOptions(app, a, s);
+  addTracingOptions(app, tracer);
+  addNumericsOptions(app, a, s, n);
   if (const int rc = parse(app, argc, argv); rc >= 0) return rc;
 #ifdef ROMRL_HAVE_MUJOCO
   if (const std::string why = s.mujoco.validate(); !why.empty()) return usageError(app, "--mujoco: " + why);
 #endif
-  const KinematicsSource source = kinematics == "simbody" ? KinematicsSource::Simbody : KinematicsSource::Recursive;
-  a.walk.sim.integrator = integrator == "rk4" ? Integrator::RungeKutta4 : Integrator::LinearlyImplicitEuler;
+  const KinematicsSource source = n.kinematics == "simbody" ? KinematicsSource::Simbody : KinematicsSource::Recursive;
+  a.walk.sim.integrator = n.integrator == "rk4" ? Integrator::RungeKutta4 : Integrator::LinearlyImplicitEuler;
   if (const std::string why = a.walk.sim.validate(); !why.empty()) return usageError(app, why);  // e.g. --sim-step
   try {
-    const Cassie model(simUrdf.empty() ? Cassie::defaultUrdfPath() : simUrdf, source);  // simulated: springed
+    const Cassie model(n.simUrdf.empty() ? Cassie::defaultUrdfPath() : n.simUrdf, source);  // simulated: springed
     const CassieFixedSpring qpModel(CassieFixedSpring::defaultUrdfPath(), source);  // the QP model (springs welded)
     tracer.model_ = &model;
     return runWalk("walk_lab", a, s, model, qpModel, tracer);
