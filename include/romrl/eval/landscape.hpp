@@ -136,6 +136,89 @@ CellResult runCell(const Cassie& model, const CassieFixedSpring& qpModel, const 
   return c;
 }
 
+namespace detail {
+
+// The grid's cells with those already in the file (same θ, duration, settle, simulator)
+// filled in; `todo` the indices still to run.
+struct CellPlan {
+  std::vector<CellTask> grid;
+  std::vector<CellResult> results;
+  std::vector<std::size_t> todo;
+};
+inline CellPlan planCells(const CellsFile& old, const LandscapeOptions& opt, const std::string& hash,
+                          const WalkOptions& walk, std::size_t& skipped) {
+  std::unordered_map<std::string, std::size_t> done;
+  for (std::size_t i = 0; i < old.cells.size(); ++i) done[cellKey(old.cells[i])] = i;
+  CellPlan p;
+  p.grid = gridCells(opt.grid, opt.strideTurning, opt.strideIncline);
+  if (opt.maxCells > 0 && p.grid.size() > opt.maxCells) p.grid.resize(opt.maxCells);
+  p.results.resize(p.grid.size());
+  for (std::size_t i = 0; i < p.grid.size(); ++i) {
+    const auto it = done.find(cellKey(p.grid[i], hash, walk.duration, walk.settleTime, opt.simulator));
+    if (it != done.end()) {
+      p.results[i] = old.cells[it->second];
+      ++skipped;
+    } else p.todo.push_back(i);
+  }
+  return p;
+}
+
+// Runs the cells still to do on opt.workers threads (one planner and walking loop each),
+// appending each row to `out` as it finishes.
+template <class Approx>
+void runCells(CellPlan& p, const Eigen::VectorXd& theta, const std::string& hash, const WalkOptions& walk,
+              const LandscapeOptions& opt, std::size_t skipped, std::FILE* out) {
+  const Cassie model;
+  const CassieFixedSpring qpModel;
+  ThreadPool pool(opt.workers);
+  std::mutex mutex;
+  LandscapeProgress prog;
+  prog.total = p.todo.size();
+  prog.skipped = skipped;
+  const auto t0 = std::chrono::steady_clock::now();
+  const double comHeight = comHeightOrReference(opt.comHeight, model);
+  withSimulator(opt.simulator, walk.sim, opt.nativeAccuracy,
+                [&]<class Sim>(std::type_identity<Sim>, const typename Sim::Options& so) {
+    const BasicWalkOptions<typename Sim::Options> simWalk = withSimulatorOptions(walk, so);
+    using Loop = WalkingLoop<RomPlanner<Approx>, Springed, FixedSpring, Sim>;
+    std::vector<std::unique_ptr<RomPlanner<Approx>>> planners(pool.size());
+    std::vector<std::unique_ptr<Loop>> loops(pool.size());
+    pool.parallelFor(p.todo.size(), [&](std::size_t k, std::size_t w) {
+      if (!loops[w]) {
+        planners[w] = std::make_unique<RomPlanner<Approx>>(ReducedOrderModel<Approx>{}, walkingPlannerOptions(walk.controller));
+        loops[w] = std::make_unique<Loop>(model, qpModel, *planners[w], simWalk);
+      }
+      const std::size_t i = p.todo[k];
+      const WalkResult r = loops[w]->run(cellPlannerTask(p.grid[i], comHeight), theta);
+      CellResult c = makeCellResult(p.grid[i], hash, r, walk.duration, opt.viability, opt.simulator);
+      const std::string row = cellsCsvRow(c);
+      std::lock_guard<std::mutex> lock(mutex);
+      std::fputs(row.c_str(), out);
+      std::fflush(out);
+      p.results[i] = std::move(c);
+      ++prog.done;
+      prog.elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      prog.last = &p.results[i];
+      if (opt.progress) opt.progress(prog);
+    });
+  });
+}
+
+// The file's final form: the other rows (other θ, other grids) first as they were, then this
+// grid in grid order, so the file does not depend on the completion order.
+inline bool rewriteCellsInGridOrder(const std::string& path, const std::vector<CellResult>& old,
+                                    const std::vector<CellResult>& results) {
+  std::unordered_map<std::string, bool> mine;
+  for (const CellResult& c : results) mine[cellKey(c)] = true;
+  std::vector<CellResult> all;
+  for (const CellResult& c : old)
+    if (!mine.count(cellKey(c))) all.push_back(c);
+  all.insert(all.end(), results.begin(), results.end());
+  return writeCellsCsv(path, all);
+}
+
+}  // namespace detail
+
 template <class Approx = LipMonomial2>
 LandscapeRun runLandscape(const Eigen::VectorXd& theta, const std::string& dir, const LandscapeOptions& opt) {
   namespace fs = std::filesystem;
@@ -156,20 +239,7 @@ LandscapeRun runLandscape(const Eigen::VectorXd& theta, const std::string& dir, 
   run.malformedRows = old.malformed;
   run.tornLine = old.torn;
   if (old.torn) fs::resize_file(path, old.goodBytes, ec);
-  std::unordered_map<std::string, std::size_t> done;
-  for (std::size_t i = 0; i < old.cells.size(); ++i) done[cellKey(old.cells[i])] = i;
-
-  std::vector<CellTask> grid = gridCells(opt.grid, opt.strideTurning, opt.strideIncline);
-  if (opt.maxCells > 0 && grid.size() > opt.maxCells) grid.resize(opt.maxCells);
-  std::vector<CellResult> results(grid.size());
-  std::vector<std::size_t> todo;
-  for (std::size_t i = 0; i < grid.size(); ++i) {
-    const auto it = done.find(cellKey(grid[i], hash, walk.duration, walk.settleTime, opt.simulator));
-    if (it != done.end()) {
-      results[i] = old.cells[it->second];
-      ++run.skipped;
-    } else todo.push_back(i);
-  }
+  detail::CellPlan plan = detail::planCells(old, opt, hash, walk, run.skipped);
 
   std::FILE* out = std::fopen(path.c_str(), "ab");
   if (!out) {
@@ -180,56 +250,13 @@ LandscapeRun runLandscape(const Eigen::VectorXd& theta, const std::string& dir, 
     std::fprintf(out, "%s\n", cellsCsvHeader());
     std::fflush(out);
   }
-
-  if (!todo.empty()) {
-    const Cassie model;
-    const CassieFixedSpring qpModel;
-    ThreadPool pool(opt.workers);
-    std::mutex mutex;
-    LandscapeProgress prog;
-    prog.total = todo.size();
-    prog.skipped = run.skipped;
-    const auto t0 = std::chrono::steady_clock::now();
-    const double comHeight = comHeightOrReference(opt.comHeight, model);
-    withSimulator(opt.simulator, walk.sim, opt.nativeAccuracy,
-                  [&]<class Sim>(std::type_identity<Sim>, const typename Sim::Options& so) {
-      const BasicWalkOptions<typename Sim::Options> simWalk = withSimulatorOptions(walk, so);
-      using Loop = WalkingLoop<RomPlanner<Approx>, Springed, FixedSpring, Sim>;
-      std::vector<std::unique_ptr<RomPlanner<Approx>>> planners(pool.size());
-      std::vector<std::unique_ptr<Loop>> loops(pool.size());
-      pool.parallelFor(todo.size(), [&](std::size_t k, std::size_t w) {
-        if (!loops[w]) {
-          planners[w] = std::make_unique<RomPlanner<Approx>>(ReducedOrderModel<Approx>{}, walkingPlannerOptions(walk.controller));
-          loops[w] = std::make_unique<Loop>(model, qpModel, *planners[w], simWalk);
-        }
-        const std::size_t i = todo[k];
-        const WalkResult r = loops[w]->run(cellPlannerTask(grid[i], comHeight), theta);
-        CellResult c = makeCellResult(grid[i], hash, r, walk.duration, opt.viability, opt.simulator);
-        const std::string row = cellsCsvRow(c);
-        std::lock_guard<std::mutex> lock(mutex);
-        std::fputs(row.c_str(), out);
-        std::fflush(out);
-        results[i] = std::move(c);
-        ++prog.done;
-        prog.elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        prog.last = &results[i];
-        if (opt.progress) opt.progress(prog);
-      });
-    });
-    run.ran = todo.size();
+  if (!plan.todo.empty()) {
+    detail::runCells<Approx>(plan, theta, hash, walk, opt, run.skipped, out);
+    run.ran = plan.todo.size();
   }
   std::fclose(out);
-
-  // Final file: the other rows (other θ, other grids) first as they were, then this grid in
-  // grid order, so the file does not depend on the completion order.
-  std::unordered_map<std::string, bool> mine;
-  for (const CellResult& c : results) mine[cellKey(c)] = true;
-  std::vector<CellResult> all;
-  for (const CellResult& c : old.cells)
-    if (!mine.count(cellKey(c))) all.push_back(c);
-  all.insert(all.end(), results.begin(), results.end());
-  if (!writeCellsCsv(path, all)) run.error = "cannot rewrite '" + path + "'";
-  run.cells = std::move(results);
+  if (!detail::rewriteCellsInGridOrder(path, old.cells, plan.results)) run.error = "cannot rewrite '" + path + "'";
+  run.cells = std::move(plan.results);
   return run;
 }
 

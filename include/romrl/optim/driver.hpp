@@ -129,6 +129,64 @@ StopWhen(Pred) -> StopWhen<Pred>;
 
 namespace detail {
 
+// The report of the generation just told, in the caller's sense (minimise or maximise).
+template <class Opt>
+GenerationReport<typename Opt::Scalar> generationReport(const Opt& opt, typename Opt::Scalar sense, int resampled,
+                                                       int failed) {
+  GenerationReport<typename Opt::Scalar> r;
+  r.generation = opt.generation();
+  r.evaluations = opt.evaluations();
+  r.best = sense * opt.lastBestFitness();
+  r.median = sense * opt.lastMedianFitness();
+  r.bestEver = sense * opt.bestFitness();
+  r.sigma = opt.sigma();
+  r.axisRatio = opt.axisRatio();
+  r.minStd = opt.minStd();
+  r.maxStd = opt.maxStd();
+  r.resampled = resampled;
+  r.failed = failed;
+  return r;
+}
+
+// Every callback's onGeneration, then every onCheckpoint (before a stop is applied, so a run
+// stopped early, or killed, resumes from a state not marked as stopped); true if one asked
+// to stop.
+template <class Opt, class Report, class... Callbacks>
+bool notifyGeneration(const Opt& opt, const Report& r, Callbacks&... callbacks) {
+  bool stopRequested = false;
+  (
+      [&] {
+        if constexpr (HasOnGeneration<Callbacks, Opt, Report>) {
+          using Ret = decltype(callbacks.onGeneration(opt, r));
+          if constexpr (std::is_convertible_v<Ret, bool>) {
+            if (callbacks.onGeneration(opt, r)) stopRequested = true;
+          } else {
+            callbacks.onGeneration(opt, r);
+          }
+        }
+      }(),
+      ...);
+  (
+      [&] {
+        if constexpr (HasOnCheckpoint<Callbacks, Opt, Report>) callbacks.onCheckpoint(opt, r);
+      }(),
+      ...);
+  return stopRequested;
+}
+
+template <class Opt>
+OptimizationResult<typename Opt::Vector, typename Opt::Scalar> optimizationResult(const Opt& opt,
+                                                                                 typename Opt::Scalar sense) {
+  OptimizationResult<typename Opt::Vector, typename Opt::Scalar> result;
+  result.found = opt.hasBest();
+  result.x = opt.bestX();
+  result.f = sense * opt.bestFitness();
+  result.evaluations = opt.evaluations();
+  result.generations = opt.generation();
+  result.stop = opt.stopFlags();
+  return result;
+}
+
 template <class Opt, class F, class... Callbacks>
 auto drive(Opt& opt, F&& f, typename Opt::Scalar sense, ThreadPool& pool, Callbacks&... callbacks) {
   using Scalar = typename Opt::Scalar;
@@ -182,49 +240,11 @@ auto drive(Opt& opt, F&& f, typename Opt::Scalar sense, ThreadPool& pool, Callba
     int failed = 0;
     for (int k = 0; k < lambda; ++k) failed += std::isnan(fitness[k]) ? 1 : 0;
     opt.tell(batch, fitness);
-
-    Report r;
-    r.generation = opt.generation();
-    r.evaluations = opt.evaluations();
-    r.best = sense * opt.lastBestFitness();
-    r.median = sense * opt.lastMedianFitness();
-    r.bestEver = sense * opt.bestFitness();
-    r.sigma = opt.sigma();
-    r.axisRatio = opt.axisRatio();
-    r.minStd = opt.minStd();
-    r.maxStd = opt.maxStd();
-    r.resampled = resampled;
-    r.failed = failed;
-    bool stopRequested = false;
-    (
-        [&] {
-          if constexpr (HasOnGeneration<Callbacks, Opt, Report>) {
-            using Ret = decltype(callbacks.onGeneration(std::as_const(opt), r));
-            if constexpr (std::is_convertible_v<Ret, bool>) {
-              if (callbacks.onGeneration(std::as_const(opt), r)) stopRequested = true;
-            } else {
-              callbacks.onGeneration(std::as_const(opt), r);
-            }
-          }
-        }(),
-        ...);
-    // Checkpoints come before a callback's stop is applied, so a run stopped early (or
-    // killed) resumes from a state that is not marked as stopped.
-    (
-        [&] {
-          if constexpr (HasOnCheckpoint<Callbacks, Opt, Report>) callbacks.onCheckpoint(std::as_const(opt), r);
-        }(),
-        ...);
-    if (stopRequested) opt.requestStop(StopReason::Callback);
+    const Report r = generationReport(opt, sense, resampled, failed);
+    if (notifyGeneration(std::as_const(opt), r, callbacks...)) opt.requestStop(StopReason::Callback);
   }
 
-  Result result;
-  result.found = opt.hasBest();
-  result.x = opt.bestX();
-  result.f = sense * opt.bestFitness();
-  result.evaluations = opt.evaluations();
-  result.generations = opt.generation();
-  result.stop = opt.stopFlags();
+  const Result result = optimizationResult(opt, sense);
   (
       [&] {
         if constexpr (HasOnEnd<Callbacks, Opt, Result>) callbacks.onEnd(std::as_const(opt), std::as_const(result));
