@@ -150,6 +150,8 @@ class MpiEvaluator {
   void requireMainThread(const char* who) const;
   void waitRequest(MPI_Request& request);
   void serveGeneration(const std::vector<char>& message);
+  int readGeneration(const std::vector<char>& message);
+  bool takeJobs(int jobs, int& received, bool& ended);
   // evaluate()'s steps (rank 0).
   void broadcastGeneration(const Eigen::MatrixXd& thetas, const std::vector<Task>& tasks);
   void sendJob(int rank, int job);

@@ -389,8 +389,37 @@ void MpiEvaluator<F>::serve() {
   }
 }
 
+namespace detail {
+// A rank's result of one job, as rank 0 reads it: job, error flag, outcome, steps, return,
+// simulated and wall seconds, and the error's what() when it failed.
+inline std::shared_ptr<const std::vector<char>> resultMessage(int job, const std::exception_ptr& error,
+                                                             const RolloutResult& r) {
+  ByteWriter w;
+  w.put(static_cast<std::int32_t>(job));
+  w.put(static_cast<std::int32_t>(error ? 1 : 0));
+  w.put(static_cast<std::int32_t>(r.outcome));
+  w.put(static_cast<std::int32_t>(r.steps));
+  w.put(r.ret);
+  w.put(r.simulated);
+  w.put(r.seconds);
+  if (error) {
+    std::string what = "unknown exception";
+    try {
+      std::rethrow_exception(error);
+    } catch (const std::exception& e) {
+      what = e.what();
+    } catch (...) {
+    }
+    w.putBytes(what.data(), what.size());
+  }
+  return messageOf(std::move(w));
+}
+}  // namespace detail
+
+// A generation message (n, λ, m, the λ columns of θ, the m tasks) into columns_ and tasks_;
+// returns the number of jobs, λ·m.
 template <class F>
-void MpiEvaluator<F>::serveGeneration(const std::vector<char>& message) {
+int MpiEvaluator<F>::readGeneration(const std::vector<char>& message) {
   detail::ByteReader rd(message);
   const int n = rd.get<std::int32_t>();
   const int lambda = rd.get<std::int32_t>();
@@ -408,7 +437,40 @@ void MpiEvaluator<F>::serveGeneration(const std::vector<char>& message) {
   for (Task& t : tasks_) t = TaskWire<Task>::read(rd.getBytes(TaskWire<Task>::kBytes));
   const int jobs = lambda * nTasks;
   results_.assign(static_cast<std::size_t>(jobs), RolloutResult{});
+  return jobs;
+}
 
+// Hands every job message rank 0 has sent so far to the workers; `ended` at the generation's
+// end message. True if any message came.
+template <class F>
+bool MpiEvaluator<F>::takeJobs(int jobs, int& received, bool& ended) {
+  bool progressed = false;
+  for (;;) {
+    int flag = 0;
+    MPI_Status status;
+    detail::mpiCheck(MPI_Iprobe(0, MPI_ANY_TAG, comm_, &flag, &status), "MPI_Iprobe");
+    if (!flag) break;
+    const std::vector<char> bytes = detail::receiveProbed(comm_, status);
+    progressed = true;
+    if (status.MPI_TAG == kTagEnd) {
+      ended = true;
+      break;
+    }
+    if (status.MPI_TAG != kTagJob)
+      throw std::runtime_error("unexpected message tag " + std::to_string(status.MPI_TAG) + " within a generation");
+    detail::ByteReader jr(bytes);
+    const int job = jr.get<std::int32_t>();
+    if (job < 0 || job >= jobs) throw std::runtime_error("job index " + std::to_string(job) + " out of range");
+    pool_.push(job);
+    ++received;
+  }
+  return progressed;
+}
+
+template <class F>
+void MpiEvaluator<F>::serveGeneration(const std::vector<char>& message) {
+  const int jobs = readGeneration(message);
+  const int nTasks = static_cast<int>(tasks_.size());
   auto run = [&](int job, int worker) {
     const RolloutJob j = rolloutJob(job, nTasks);
     detail::runRollout(f_, worker, columns_[static_cast<std::size_t>(j.candidate)],
@@ -420,48 +482,11 @@ void MpiEvaluator<F>::serveGeneration(const std::vector<char>& message) {
   backoff_.reset();
   try {
     while (!ended || reported < received) {
-      bool progressed = false;
-      for (;;) {
-        int flag = 0;
-        MPI_Status status;
-        detail::mpiCheck(MPI_Iprobe(0, MPI_ANY_TAG, comm_, &flag, &status), "MPI_Iprobe");
-        if (!flag) break;
-        const std::vector<char> bytes = detail::receiveProbed(comm_, status);
-        progressed = true;
-        if (status.MPI_TAG == kTagEnd) {
-          ended = true;
-          break;
-        }
-        if (status.MPI_TAG != kTagJob)
-          throw std::runtime_error("unexpected message tag " + std::to_string(status.MPI_TAG) + " within a generation");
-        detail::ByteReader jr(bytes);
-        const int job = jr.get<std::int32_t>();
-        if (job < 0 || job >= jobs) throw std::runtime_error("job index " + std::to_string(job) + " out of range");
-        pool_.push(job);
-        ++received;
-      }
+      bool progressed = takeJobs(jobs, received, ended);
       pool_.collect(finished_, progressed ? std::chrono::microseconds(0) : backoff_.next());
       for (const auto& d : finished_) {
-        const RolloutResult& r = results_[static_cast<std::size_t>(d.job)];
-        detail::ByteWriter w;
-        w.put(static_cast<std::int32_t>(d.job));
-        w.put(static_cast<std::int32_t>(d.error ? 1 : 0));
-        w.put(static_cast<std::int32_t>(r.outcome));
-        w.put(static_cast<std::int32_t>(r.steps));
-        w.put(r.ret);
-        w.put(r.simulated);
-        w.put(r.seconds);
-        if (d.error) {
-          std::string what = "unknown exception";
-          try {
-            std::rethrow_exception(d.error);
-          } catch (const std::exception& e) {
-            what = e.what();
-          } catch (...) {
-          }
-          w.putBytes(what.data(), what.size());
-        }
-        sends_.post(comm_, 0, kTagResult, detail::messageOf(std::move(w)));
+        sends_.post(comm_, 0, kTagResult,
+                    detail::resultMessage(d.job, d.error, results_[static_cast<std::size_t>(d.job)]));
         ++reported;
       }
       if (!finished_.empty()) progressed = true;
