@@ -7,8 +7,8 @@
 #
 # With -DROMRL_BUILD_FUZZERS=ON and clang: fuzz_<target>, the libFuzzer binaries
 # (-fsanitize=fuzzer,address,undefined), and the target `fuzzers` that builds them all.
-# Header-only (no romrl_instances, no shared precompiled header), so every line of romrl
-# they reach is instrumented.
+# Both are header-only (no romrl_instances, no shared precompiled header), so every line of
+# romrl they reach is instrumented, and the replays build fast under the sanitizers.
 if(ROMRL_BUILD_FUZZERS)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
     message(FATAL_ERROR "ROMRL_BUILD_FUZZERS needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++")
@@ -24,7 +24,8 @@ function(romrl_add_fuzz_target name)
   add_executable(fuzz_replay_${name} ${_src} replay_main.cpp)
   target_link_libraries(fuzz_replay_${name} PRIVATE romrl::romrl romrl_warnings ${A_LIBS})
   target_include_directories(fuzz_replay_${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  _romrl_link_instances(fuzz_replay_${name} "${A_LIBS}")
+  # Header-only like the fuzzers: without romrl_instances a sanitizer build (CI's asan subset)
+  # compiles only what the reader uses, not the five instance translation units.
   add_test(NAME fuzz_replay_${name} COMMAND fuzz_replay_${name} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name})
   set_tests_properties(fuzz_replay_${name} PROPERTIES TIMEOUT 120 LABELS fuzz)
   if(ROMRL_BUILD_FUZZERS)
