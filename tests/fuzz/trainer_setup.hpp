@@ -17,38 +17,12 @@
 #include "romrl/learn/trainer.hpp"
 #include "romrl/optim/cmaes.hpp"
 #include "romrl/planner/types.hpp"
+#include "../support/null_env.hpp"
 
 namespace romrl::fuzz {
 
-struct NullEnv {
-  using Task = PlannerTask;
-  using Observation = Eigen::VectorXd;
-  using Action = Eigen::VectorXd;
-  const Observation& reset(const Task& t) {
-    task_ = t;
-    return obs_;
-  }
-  StepResult step(const Action&) { return {0.0, false, true, true}; }
-  const Observation& observation() const { return obs_; }
-  const Task& task() const { return task_; }
-  bool done() const { return true; }
-  double time() const { return 0.0; }
-
- private:
-  Task task_{};
-  Observation obs_ = Eigen::VectorXd::Zero(1);
-};
-
-struct NullPolicy {
-  const Eigen::VectorXd& act(const Eigen::VectorXd&, const PlannerTask&) { return action_; }
-  void reset() {}
-  int parameterCount() const { return static_cast<int>(theta_.size()); }
-  void setParameters(const Eigen::VectorXd& t) { theta_ = t; }
-  const Eigen::VectorXd& parameters() const { return theta_; }
-
- private:
-  Eigen::VectorXd theta_ = Eigen::VectorXd::Zero(3), action_ = Eigen::VectorXd::Zero(1);
-};
+using NullEnv = testing::NullEnv<PlannerTask>;
+using NullPolicy = testing::NullPolicy<PlannerTask>;
 
 static_assert(Environment<NullEnv>);
 static_assert(ParametricPolicy<NullPolicy, NullEnv>);

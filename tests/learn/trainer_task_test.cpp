@@ -19,6 +19,7 @@
 #include "romrl/learn/rollout_evaluator.hpp"
 #include "romrl/learn/trainer.hpp"
 #include "romrl/optim/cmaes.hpp"
+#include "support/null_env.hpp"
 
 namespace point {
 
@@ -34,35 +35,8 @@ inline Target withCoordinates(Target base, double stride, double turning, double
   return base;
 }
 
-struct Env {
-  using Task = Target;
-  using Observation = Eigen::VectorXd;
-  using Action = Eigen::VectorXd;
-  const Observation& reset(const Task& t) {
-    task_ = t;
-    return obs_;
-  }
-  romrl::StepResult step(const Action&) { return {0.0, false, true, true}; }
-  const Observation& observation() const { return obs_; }
-  const Task& task() const { return task_; }
-  bool done() const { return true; }
-  double time() const { return 0.0; }
-
- private:
-  Task task_{};
-  Observation obs_ = Eigen::VectorXd::Zero(1);
-};
-
-struct Policy {
-  const Eigen::VectorXd& act(const Eigen::VectorXd&, const Target&) { return action_; }
-  void reset() {}
-  int parameterCount() const { return static_cast<int>(theta_.size()); }
-  void setParameters(const Eigen::VectorXd& t) { theta_ = t; }
-  const Eigen::VectorXd& parameters() const { return theta_; }
-
- private:
-  Eigen::VectorXd theta_ = Eigen::VectorXd::Zero(3), action_ = Eigen::VectorXd::Zero(1);
-};
+using Env = romrl::testing::NullEnv<Target>;
+using Policy = romrl::testing::NullPolicy<Target>;
 
 // J falls off with θ's distance from the task's point, scaled by its weight; every task
 // seen is kept, to check what the trainer handed over.

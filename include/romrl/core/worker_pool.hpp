@@ -27,9 +27,10 @@ namespace romrl {
 // Persistent worker threads that run one batch of jobs at a time: the one pool of romrl,
 // behind the optimizer's parallel driver, the landscapes and the rollout evaluators. The
 // calling thread only coordinates (it never runs a job of a batch), so progress callbacks
-// and, with MPI, all communication stay on it while the workers compute. Jobs come either from a shared atomic counter over
-// [0, count) (taken in index order by whichever worker is free: dynamic scheduling, since
-// rollouts that fall end early) or from a queue the coordinator feeds (an MPI rank's share).
+// and, with MPI, all communication stay on it while the workers compute. Jobs come either
+// from a shared atomic counter over [0, count) (taken in index order by whichever worker is
+// free: dynamic scheduling, since rollouts that fall end early) or from a queue the
+// coordinator feeds (an MPI rank's share).
 class WorkerPool {
  public:
   struct Done {
