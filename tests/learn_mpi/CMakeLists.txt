@@ -22,7 +22,11 @@ add_test(NAME test_mpi_evaluator
           $<TARGET_FILE:test_mpi_evaluator> ${MPIEXEC_POSTFLAGS})
 # CI runs as root, which OpenMPI refuses unless both variables are set.
 set_tests_properties(test_mpi_evaluator PROPERTIES TIMEOUT 60 LABELS "learn_mpi;mpi"
-  ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
+  ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1"
+  # Under the sanitizers (the asan preset sets ASAN_OPTIONS; others ignore it): the slow
+  # unwinder, because OpenMPI's allocations through libc (vasprintf) lose their callers with
+  # frame pointers, and LeakSanitizer's suppressions need the caller's library.
+  ENVIRONMENT_MODIFICATION "ASAN_OPTIONS=string_append::fast_unwind_on_malloc=0")
 
 # The installed package's mpi component: find_package(romrl COMPONENTS mpi) and romrl::mpi.
 add_test(NAME install_consumer_mpi

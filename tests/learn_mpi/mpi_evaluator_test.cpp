@@ -16,6 +16,18 @@
 #include "learn_mpi/synthetic_rollout.hpp"
 #include "romrl/learn/mpi/mpi_evaluator.hpp"
 
+#if defined(__SANITIZE_ADDRESS__)
+#include <dlfcn.h>
+// Under AddressSanitizer, OpenMPI's plugins stay mapped at exit (dlclose does nothing here),
+// so that LeakSanitizer can name their frames: OpenMPI keeps its plugins' allocations until
+// exit, and unloaded, their frames are "<unknown module>", which no suppression can tell
+// from a leak of ours. Named, tests/support/lsan.supp's OpenMPI entries apply.
+extern "C" int dlclose(void* handle) noexcept {
+  (void)handle;
+  return 0;
+}
+#endif
+
 using romrl::PlannerTask;
 using romrl::learn::MpiEvaluator;
 using romrl::learn::MpiSession;

@@ -33,7 +33,12 @@ if(TARGET train)
              COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:train> "-DARGS=${_train_args}"
                      "-DLAUNCHER=${MPIEXEC_EXECUTABLE}|${MPIEXEC_NUMPROC_FLAG}|2|--oversubscribe|--bind-to|none"
                      -DOUT=${CMAKE_CURRENT_BINARY_DIR}/mpi_runs -P ${_here}/compare_runs.cmake)
+    # Under the sanitizers (ASAN_OPTIONS is theirs) the leak check is off for this program:
+    # OpenMPI unloads its plugins before the check, so the allocations it keeps until exit
+    # cannot be told from a leak (test_mpi_evaluator keeps them mapped and checks leaks).
+    # Address and undefined-behaviour errors still fail it.
     set_tests_properties(train_mpi_matches_threads PROPERTIES TIMEOUT 600 LABELS "train;mpi"
-      ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
+      ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1"
+      ENVIRONMENT_MODIFICATION "ASAN_OPTIONS=string_append::detect_leaks=0")
   endif()
 endif()
