@@ -242,6 +242,75 @@ void compareWithStart(Evaluator& evaluator, const T& trainer, const Eigen::Vecto
       100.0 * c.relativeChange());
 }
 
+// What a training run is started with, beside its evaluator.
+struct RunSetup {
+  const Run& run;
+  const PlannerTask& taskTemplate;
+  const WalkOptions& wo;
+  const Eigen::VectorXd& theta0;
+  int workers, ranks;
+};
+
+// Resumes the run or starts it anew, writes config.json, opens train.log and says what
+// runs. −1: go on; otherwise the exit status.
+template <class T>
+int openRun(T& trainer, const RunSetup& s) {
+  const TrainConfig& cfg = s.run.cfg;
+  bool resumed = false;
+  try {
+    resumed = trainer.resume();
+  } catch (const learn::RunLockedError& e) {
+    std::fprintf(stderr, "train: %s\n", e.what());
+    return 2;
+  }
+  if (!trainer.resumeNote().empty()) say("train: %s\n", trainer.resumeNote().c_str());
+  files::writeDurably(s.run.out + "/config.json", learn::trainConfigJson(cfg));
+  openRunLog(s.run.out);
+  say("train: %s, θ ∈ R^%d (%s), λ = %d, σ0 = %g%s, seed %llu, %d worker%s%s\n",
+      resumed ? ("resuming at generation " + std::to_string(trainer.generation())).c_str() : "new run",
+      static_cast<int>(s.theta0.size()), cfg.rom.c_str(), trainer.optimizer().populationSize(), cfg.sigma0,
+      cfg.sigmaNormalized ? " (box-normalized)" : "", static_cast<unsigned long long>(cfg.seed), s.workers,
+      s.workers == 1 ? "" : "s", s.ranks > 1 ? (" × " + std::to_string(s.ranks) + " MPI ranks").c_str() : "");
+  say("episode: %.1f s warm-up + %d scored steps at 20 Hz; CoM height task %.4f m; output %s\n", cfg.warmup,
+      cfg.episodeSteps, s.taskTemplate.comHeight, s.run.out.c_str());
+  return -1;
+}
+
+// The run on rank 0 (or without MPI): the warm-up study, --check, or training to the end
+// (or a signal), then the learning curve and the comparison with θ0.
+template <class Pol, class Evaluator, class Workers>
+int runTraining(Evaluator& evaluator, Workers& workers, const RunSetup& s) {
+  const TrainConfig& cfg = s.run.cfg;
+  const learn::CurriculumOptions co = learn::curriculumOptions(cfg);
+  learn::Curriculum curriculum(learn::TaskGrid{}, co);
+  if (s.run.warmupStudy) return warmupStudy(evaluator, workers, curriculum, s.taskTemplate, s.theta0, cfg, s.wo.plannerPeriod);
+
+  learn::Trainer<optim::CmaEs<>, Env, Pol> trainer(learn::makeOptimizer(cfg, s.theta0), std::move(curriculum),
+                                                   learn::trainerSettings(cfg, s.run.out, s.taskTemplate, ROMRL_BUILD_ID));
+  if (s.run.check) return checkRun(trainer, s.run);
+  if (const int status = openRun(trainer, s); status >= 0) return status;
+
+  Progress progress(trainer, s.run.quiet);
+  const learn::TrainResult res = trainer.train(evaluator, progress);
+  const PlotResult curve = learn::renderLearningCurve(s.run.out);
+  if (!curve.rendered) std::fprintf(stderr, "train: %s\n", curve.message.c_str());
+  if (res.interrupted) {
+    say("interrupted after generation %ld (checkpointed); resume with: train --resume %s\n", res.generations,
+        s.run.out.c_str());
+    return 0;
+  }
+  say("done: %ld generations, %ld rollouts, %s of training; best J = %.4f\n", res.generations, trainer.rollouts(),
+      duration(trainer.elapsedSeconds()).c_str(), res.bestReturn);
+  if (s.run.compare && res.learnedTheta.size() == s.theta0.size()) {
+    compareWithStart(evaluator, trainer, s.theta0, res, learn::Curriculum(learn::TaskGrid{}, co), s.run.out);
+    if (gStop.load()) return 0;
+  }
+  say("files: %s/{generations.csv, rollouts.csv, validation.csv, theta/mean.csv, theta/mean_<g>.csv, "
+      "theta/gen_<g>.csv, theta/best.csv, learning_curve.png, config.json, comparison.csv}\n",
+      s.run.out.c_str());
+  return 0;
+}
+
 template <class A>
 int train(const Run& run, int ranks, bool useMpi) {
   using Pol = RomPolicy<A>;
@@ -267,56 +336,7 @@ int train(const Run& run, int ranks, bool useMpi) {
 
   Eigen::VectorXd theta0 = Rom::lipTheta();
   if (!cfg.theta0.empty()) theta0 = readThetaCsv(cfg.theta0, {Rom::kParameters}).values;  // checked in main
-
-  auto body = [&](auto& evaluator) -> int {
-    const learn::CurriculumOptions co = learn::curriculumOptions(cfg);
-    learn::Curriculum curriculum(learn::TaskGrid{}, co);
-
-    if (run.warmupStudy) return warmupStudy(evaluator, workers, curriculum, taskTemplate, theta0, cfg, wo.plannerPeriod);
-
-    learn::Trainer<optim::CmaEs<>, Env, Pol> trainer(learn::makeOptimizer(cfg, theta0), std::move(curriculum),
-                                                     learn::trainerSettings(cfg, run.out, taskTemplate, ROMRL_BUILD_ID));
-    if (run.check) return checkRun(trainer, run);
-    bool resumed = false;
-    try {
-      resumed = trainer.resume();
-    } catch (const learn::RunLockedError& e) {
-      std::fprintf(stderr, "train: %s\n", e.what());
-      return 2;
-    }
-    if (!trainer.resumeNote().empty()) say("train: %s\n", trainer.resumeNote().c_str());
-    files::writeDurably(run.out + "/config.json", learn::trainConfigJson(cfg));
-    openRunLog(run.out);
-    say("train: %s, θ ∈ R^%d (%s), λ = %d, σ0 = %g%s, seed %llu, %d worker%s%s\n",
-                resumed ? ("resuming at generation " + std::to_string(trainer.generation())).c_str() : "new run",
-                static_cast<int>(theta0.size()), cfg.rom.c_str(), trainer.optimizer().populationSize(), cfg.sigma0,
-                cfg.sigmaNormalized ? " (box-normalized)" : "", static_cast<unsigned long long>(cfg.seed), nWorkers,
-                nWorkers == 1 ? "" : "s", ranks > 1 ? (" × " + std::to_string(ranks) + " MPI ranks").c_str() : "");
-    say("episode: %.1f s warm-up + %d scored steps at 20 Hz; CoM height task %.4f m; output %s\n", cfg.warmup,
-                cfg.episodeSteps, taskTemplate.comHeight, run.out.c_str());
-
-    Progress progress(trainer, run.quiet);
-    const learn::TrainResult res = trainer.train(evaluator, progress);
-    const PlotResult curve = learn::renderLearningCurve(run.out);
-    if (!curve.rendered) std::fprintf(stderr, "train: %s\n", curve.message.c_str());
-    if (res.interrupted) {
-      say("interrupted after generation %ld (checkpointed); resume with: train --resume %s\n", res.generations,
-                  run.out.c_str());
-      return 0;
-    }
-    say("done: %ld generations, %ld rollouts, %s of training; best J = %.4f\n", res.generations,
-                trainer.rollouts(), duration(trainer.elapsedSeconds()).c_str(), res.bestReturn);
-
-    if (run.compare && res.learnedTheta.size() == theta0.size()) {
-      compareWithStart(evaluator, trainer, theta0, res, learn::Curriculum(learn::TaskGrid{}, co), run.out);
-      if (gStop.load()) return 0;
-    }
-    say("files: %s/{generations.csv, rollouts.csv, validation.csv, theta/mean.csv, theta/mean_<g>.csv, "
-                "theta/gen_<g>.csv, theta/best.csv, learning_curve.png, config.json, comparison.csv}\n",
-                run.out.c_str());
-    return 0;
-
-  };
+  const RunSetup setup{run, taskTemplate, wo, theta0, nWorkers, ranks};
 #ifdef ROMRL_WITH_MPI
   if (useMpi) {
     learn::MpiEvaluator evaluator(nWorkers, f);
@@ -325,15 +345,14 @@ int train(const Run& run, int ranks, bool useMpi) {
       evaluator.serve();  // rollouts for rank 0 until it shuts the evaluator down
       return 0;
     }
-    return body(evaluator);
+    return runTraining<Pol>(evaluator, workers, setup);
   }
 #endif
   (void)useMpi;
   learn::ThreadedEvaluator evaluator(f);  // one thread per worker
   evaluator.setStopFlag(&gStop);          // the rollouts and the trainer
-  return body(evaluator);
+  return runTraining<Pol>(evaluator, workers, setup);
 }
-
 
 // What the command line said, before the settings are resolved.
 struct CommandLine {

@@ -65,6 +65,14 @@ class RomPlanner {
                        const std::vector<double>& ub, double timeLimit, bool& converged) noexcept;
   bool solveCondensed(std::vector<double>& x, PlanStatus& status, bool& converged);
   bool warmGuess(const PlannerState& state, double* x) const noexcept;
+  // plan()'s steps. configureFor: θ checked and the NLP set up (false: the fallback is taken).
+  bool configureFor(const PlannerState& state, const PlannerTask& task,
+                    const Eigen::Ref<const Eigen::VectorXd>& theta) noexcept;
+  // From the guess in x: the condensed NLP first (when chosen), else or on its failure the dense one.
+  PlanStatus solveFrom(Solver& solver, bool& converged);  // solver.x: the guess, then the solution
+  // x becomes the plan if it is finite and feasible; otherwise the fallback, with x's stats.
+  void takeOrFallBack(std::vector<double>& x, PlanStatus status, bool converged, const PlannerState& state,
+                      const PlannerTask& task) noexcept;
   void fillPlan(const double* x, const PlannerState& state, const PlannerTask& task, bool lipAccelerations) noexcept;
   void fallback(PlanStatus status, const PlannerState& state, const PlannerTask& task) noexcept;
   static PlannerState sanitized(PlannerState s, const PlannerTask& t, const PlannerBounds& b) noexcept;

@@ -275,97 +275,113 @@ const Plan& RomPlanner<A>::plan(const PlannerState& state, const PlannerTask& ta
                                 const Eigen::Ref<const Eigen::VectorXd>& theta) noexcept {
   const Stopwatch total;
   plan_.stats = SolveStats{};
-  auto finish = [&]() -> const Plan& {
-    plan_.stats.solveSeconds = total.seconds();
-    return plan_;
-  };
   try {
-    // θ first: a garbage θ never reaches the solver.
-    if (theta.size() != kThetaSize) {
-      theta_.setZero();
-      fallback(PlanStatus::InvalidTheta, state, task);
-      return finish();
+    if (configureFor(state, task, theta)) {
+      Solver* solver = solverFor(nlp_.modeKnots(0));
+      std::vector<double>& x = solver->x;
+      nlp_.heuristicGuess(x.data());
+      plan_.stats.warmStarted = opt_.solver.warmStart && warmGuess(state, x.data());
+      if (!plan_.stats.warmStarted) nlp_.heuristicGuess(x.data());
+      bool converged = false;
+      const PlanStatus status = solveFrom(*solver, converged);
+      takeOrFallBack(x, status, converged, state, task);
     }
-    theta_ = theta;
-    if (rom_.validate(theta_) != ThetaStatus::Ok) {
-      fallback(PlanStatus::InvalidTheta, state, task);
-      return finish();
-    }
-    if (!nlp_.configure(state, task, theta_)) {
-      fallback(PlanStatus::InvalidInput, state, task);
-      return finish();
-    }
-    SolveStats& st = plan_.stats;
-    st.variables = nlp_.numVariables();
-    st.equalities = nlp_.numEqualities();
-    st.inequalities = nlp_.numInequalities();
-
-    Solver* solver = solverFor(nlp_.modeKnots(0));
-    std::vector<double>& x = solver->x;
-    nlp_.heuristicGuess(x.data());
-    st.warmStarted = opt_.solver.warmStart && warmGuess(state, x.data());
-    if (!st.warmStarted) nlp_.heuristicGuess(x.data());
-
-    PlanStatus status = PlanStatus::Solved;
-    bool converged = false;
-    const Stopwatch solve;
-    const bool condensedFirst = opt_.solver.formulation == PlanFormulation::Condensed;
-    if (condensedFirst && solveCondensed(x, status, converged)) {
-      st.formulation = PlanFormulation::Condensed;
-      st.variables = cnlp_.numVariables();
-      st.equalities = 0;
-      st.inequalities = cnlp_.numInequalities();
-    } else {
-      // Dense, or the dense retry from the same start with what is left of the time limit
-      // (at least a quarter of it).
-      st.condensedRetried = condensedFirst;
-      const double limit = condensedFirst ? std::max(opt_.solver.timeLimit - solve.seconds(), 0.25 * opt_.solver.timeLimit)
-                                          : opt_.solver.timeLimit;
-      status = runSolver(*solver->opt, x, nlp_.lowerBounds(), nlp_.upperBounds(), limit, converged);
-    }
-    st.nloptSeconds = solve.seconds();
-    st.evaluations = nlp_.evaluations() + (condensedFirst ? cnlp_.evaluations() : 0);
-    st.callbackSeconds = nlp_.callbackSeconds() + (condensedFirst ? cnlp_.callbackSeconds() : 0.0);
-    st.newtonIterations = condensedFirst ? cnlp_.newtonIterations() : 0;
-
-    bool finite = true;
-    for (double v : x) finite = finite && std::isfinite(v);
-    const double violation = finite ? nlp_.maxViolation(x.data()) : std::numeric_limits<double>::infinity();
-    const double cost = finite ? nlp_.objective(x.data(), nullptr) : std::numeric_limits<double>::infinity();
-    if (!std::isfinite(violation) || !std::isfinite(cost)) {
-      const SolveStats keep = st;
-      fallback(PlanStatus::SolverFailure, state, task);
-      plan_.stats = keep;
-      return finish();
-    }
-    if (status != PlanStatus::SolverFailure && violation > opt_.solver.acceptableViolation)
-      status = converged ? PlanStatus::Infeasible : status;
-    const bool keepSolution =
-        status != PlanStatus::SolverFailure && status != PlanStatus::Infeasible &&
-        violation <= opt_.solver.acceptableViolation;
-    if (!keepSolution) {
-      const SolveStats keep = st;
-      fallback(status, state, task);
-      plan_.stats = keep;
-      plan_.stats.maxViolation = violation;
-      plan_.stats.cost = cost;
-      return finish();
-    }
-    st.maxViolation = violation;
-    st.cost = cost;
-    xCurrent_ = &x;
-    fillPlan(x.data(), state, task, /*lipAccelerations=*/false);
-    plan_.status = status;
-    plan_.fallback = false;
-    previous_ = plan_;
-    havePrevious_ = true;
-    return finish();
   } catch (...) {
     // Nothing above is expected to throw (first-use allocation of a solver may); keep
     // the promise regardless.
     fallback(PlanStatus::SolverFailure, state, task);
-    return finish();
   }
+  plan_.stats.solveSeconds = total.seconds();
+  return plan_;
+}
+
+template <class A>
+bool RomPlanner<A>::configureFor(const PlannerState& state, const PlannerTask& task,
+                                 const Eigen::Ref<const Eigen::VectorXd>& theta) noexcept {
+  // θ first: a garbage θ never reaches the solver.
+  if (theta.size() != kThetaSize) {
+    theta_.setZero();
+    fallback(PlanStatus::InvalidTheta, state, task);
+    return false;
+  }
+  theta_ = theta;
+  if (rom_.validate(theta_) != ThetaStatus::Ok) {
+    fallback(PlanStatus::InvalidTheta, state, task);
+    return false;
+  }
+  if (!nlp_.configure(state, task, theta_)) {
+    fallback(PlanStatus::InvalidInput, state, task);
+    return false;
+  }
+  SolveStats& st = plan_.stats;
+  st.variables = nlp_.numVariables();
+  st.equalities = nlp_.numEqualities();
+  st.inequalities = nlp_.numInequalities();
+  return true;
+}
+
+template <class A>
+PlanStatus RomPlanner<A>::solveFrom(Solver& solver, bool& converged) {
+  SolveStats& st = plan_.stats;
+  std::vector<double>& x = solver.x;
+  PlanStatus status = PlanStatus::Solved;
+  const Stopwatch solve;
+  const bool condensedFirst = opt_.solver.formulation == PlanFormulation::Condensed;
+  if (condensedFirst && solveCondensed(x, status, converged)) {
+    st.formulation = PlanFormulation::Condensed;
+    st.variables = cnlp_.numVariables();
+    st.equalities = 0;
+    st.inequalities = cnlp_.numInequalities();
+  } else {
+    // Dense, or the dense retry from the same start with what is left of the time limit
+    // (at least a quarter of it).
+    st.condensedRetried = condensedFirst;
+    const double limit = condensedFirst ? std::max(opt_.solver.timeLimit - solve.seconds(), 0.25 * opt_.solver.timeLimit)
+                                        : opt_.solver.timeLimit;
+    status = runSolver(*solver.opt, x, nlp_.lowerBounds(), nlp_.upperBounds(), limit, converged);
+  }
+  st.nloptSeconds = solve.seconds();
+  st.evaluations = nlp_.evaluations() + (condensedFirst ? cnlp_.evaluations() : 0);
+  st.callbackSeconds = nlp_.callbackSeconds() + (condensedFirst ? cnlp_.callbackSeconds() : 0.0);
+  st.newtonIterations = condensedFirst ? cnlp_.newtonIterations() : 0;
+  return status;
+}
+
+template <class A>
+void RomPlanner<A>::takeOrFallBack(std::vector<double>& x, PlanStatus status, bool converged,
+                                   const PlannerState& state, const PlannerTask& task) noexcept {
+  SolveStats& st = plan_.stats;
+  bool finite = true;
+  for (double v : x) finite = finite && std::isfinite(v);
+  const double violation = finite ? nlp_.maxViolation(x.data()) : std::numeric_limits<double>::infinity();
+  const double cost = finite ? nlp_.objective(x.data(), nullptr) : std::numeric_limits<double>::infinity();
+  if (!std::isfinite(violation) || !std::isfinite(cost)) {
+    const SolveStats keep = st;
+    fallback(PlanStatus::SolverFailure, state, task);
+    plan_.stats = keep;
+    return;
+  }
+  if (status != PlanStatus::SolverFailure && violation > opt_.solver.acceptableViolation)
+    status = converged ? PlanStatus::Infeasible : status;
+  const bool keepSolution =
+      status != PlanStatus::SolverFailure && status != PlanStatus::Infeasible &&
+      violation <= opt_.solver.acceptableViolation;
+  if (!keepSolution) {
+    const SolveStats keep = st;
+    fallback(status, state, task);
+    plan_.stats = keep;
+    plan_.stats.maxViolation = violation;
+    plan_.stats.cost = cost;
+    return;
+  }
+  st.maxViolation = violation;
+  st.cost = cost;
+  xCurrent_ = &x;
+  fillPlan(x.data(), state, task, /*lipAccelerations=*/false);
+  plan_.status = status;
+  plan_.fallback = false;
+  previous_ = plan_;
+  havePrevious_ = true;
 }
 
 }  // namespace romrl

@@ -149,6 +149,11 @@ class Simulator {
   Outcome checkOutcome();
   void contactTerms(bool implicit);  // fills fc0_, K_, C_ (adds), f_
   void accelerationRK(const Eigen::VectorXd& q, const Eigen::VectorXd& v, Eigen::VectorXd& a);
+  // What both integrators share. smoothForces: f_ = B u − h at the model's state, with the
+  // damping (velocity v) and gravity added back where the options switch them off.
+  // rodConstrainedSolve: x = A⁻¹ (rhs − Gᵀ λ) with λ such that G x = target, from llt_ = A.
+  void smoothForces(const Eigen::VectorXd& v);
+  void rodConstrainedSolve(const Eigen::VectorXd& rhs, const Eigen::Vector2d& target, Eigen::VectorXd& x);
   // step()'s two integrators. RungeKutta4: the explicit reference. LinearlyImplicitEuler in
   // three parts: A Δv = rhs assembled (forces, implicit joint springs, limits, contact);
   // solved with the rod rows (false: A is not positive definite); then v, q advanced and the

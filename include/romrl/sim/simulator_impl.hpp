@@ -205,14 +205,7 @@ template <class V>
 void Simulator<V>::assembleLinearlyImplicitStep(double dt) {
   // Forces at (q, v): f = B u − h (+ damping back if disabled) + limits + contact.
   M_ = model_.massMatrix(data_);
-  model_.biasForces(data_, h_);
-  f_.noalias() = B_ * u_;
-  f_ -= h_;
-  if (!opt_.jointDamping) f_ += model_.jointDamping().cwiseProduct(v_);
-  if (!opt_.gravity) {
-    model_.gravityForces(data_, tmpV_);
-    f_ += tmpV_;
-  }
+  smoothForces(v_);
   A_ = M_;
   // Implicit joint springs and dampers (diagonal).
   kJoint_ = opt_.springImplicitness * model_.jointStiffness();
@@ -272,16 +265,33 @@ bool Simulator<V>::solveLinearlyImplicitStep(double dt) {
   // temporary: each is evaluated into fixed-size storage first.
   gb_.noalias() = G_ * v_;
   gb_ = -phi / dt - gb_;
+  rodConstrainedSolve(rhs_, gb_, dv_);
+  return true;
+}
+
+template <class V>
+void Simulator<V>::smoothForces(const Eigen::VectorXd& v) {
+  model_.biasForces(data_, h_);
+  f_.noalias() = B_ * u_;
+  f_ -= h_;
+  if (!opt_.jointDamping) f_ += model_.jointDamping().cwiseProduct(v);
+  if (!opt_.gravity) {
+    model_.gravityForces(data_, tmpV_);
+    f_ += tmpV_;
+  }
+}
+
+template <class V>
+void Simulator<V>::rodConstrainedSolve(const Eigen::VectorXd& rhs, const Eigen::Vector2d& target, Eigen::VectorXd& x) {
   AinvGt_ = G_.transpose();
   sim_detail::solveColumns(llt_, AinvGt_);
-  dv_ = llt_.solve(rhs_);
+  x = llt_.solve(rhs);
   S_ = G_.lazyProduct(AinvGt_);
   Eigen::Vector2d rodRhs;
-  rodRhs.noalias() = G_ * dv_;
-  rodRhs -= gb_;
+  rodRhs.noalias() = G_ * x;
+  rodRhs -= target;
   lam_ = S_.ldlt().solve(rodRhs);
-  dv_.noalias() -= AinvGt_ * lam_;
-  return true;
+  x.noalias() -= AinvGt_ * lam_;
 }
 
 template <class V>
@@ -334,14 +344,7 @@ void Simulator<V>::accelerationRK(const Eigen::VectorXd& q, const Eigen::VectorX
   // Explicit: [M Gᵀ; G 0] [a; −λ] = [f; −J̇v] with every force explicit.
   model_.setState(data_, q, v);
   const auto& M = model_.massMatrix(data_);
-  model_.biasForces(data_, h_);
-  f_.noalias() = B_ * u_;
-  f_ -= h_;
-  if (!opt_.jointDamping) f_ += model_.jointDamping().cwiseProduct(v);
-  if (!opt_.gravity) {
-    model_.gravityForces(data_, tmpV_);
-    f_ += tmpV_;
-  }
+  smoothForces(v);
   vSave_ = v_;
   v_ = v;
   contactTerms(false);
@@ -351,15 +354,8 @@ void Simulator<V>::accelerationRK(const Eigen::VectorXd& q, const Eigen::VectorX
   llt_.compute(M);
   model_.loopConstraintJacobian(data_, G_);
   model_.loopConstraintJdotV(data_, gdv_);
-  AinvGt_ = G_.transpose();
-  sim_detail::solveColumns(llt_, AinvGt_);
-  a = llt_.solve(f_);
-  S_ = G_.lazyProduct(AinvGt_);
-  Eigen::Vector2d rodRhs;
-  rodRhs.noalias() = G_ * a;
-  rodRhs += gdv_;
-  lam_ = S_.ldlt().solve(rodRhs);
-  a.noalias() -= AinvGt_ * lam_;
+  const Eigen::Vector2d target = -gdv_;  // G a = −J̇v; x − (−y) is x + y, bit for bit
+  rodConstrainedSolve(f_, target, a);
 }
 
 template <class V>

@@ -6,6 +6,8 @@
 #include <Eigen/Dense>
 #include <cmath>
 #include <limits>
+#include <string>
+#include <vector>
 
 #include "romrl/robot/cassie_model.hpp"
 
@@ -21,38 +23,42 @@ struct StandingPose {
   bool converged = false;
 };
 
-// `incline` as in SimulatorOptions (ground normal (sin γ, 0, cos γ), plane through the
-// origin); `pelvisHeight` above the ground point below the pelvis; `stanceWidth` is the
-// lateral toe-mid distance target (unused when the hips stay at zero roll and yaw: the
-// width follows from the leg geometry).
-template <class Variant>
-StandingPose standingPose(const CassieModel<Variant>& model, double incline = 0.0,
-                          double pelvisHeight = cassie::kNominalPelvisHeight) {
-  using Model = CassieModel<Variant>;
-  StandingPose out;
-  auto data = model.makeData();
-  const Eigen::Vector3d n(std::sin(incline), 0.0, std::cos(incline));
-  Eigen::VectorXd q = model.neutralConfiguration();
-  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(model.nv());
-  q[6] = pelvisHeight;  // ground height below the pelvis (x = 0) is 0
-  const char* side[2] = {"left", "right"};
-  int idx[2][4];
-  for (int s = 0; s < 2; ++s) {
-    const std::string sf = side[s];
-    idx[s][0] = model.positionIndex("hip_pitch_" + sf);
-    idx[s][1] = model.positionIndex("knee_" + sf);
-    idx[s][2] = model.positionIndex("ankle_joint_" + sf);
-    idx[s][3] = model.positionIndex("toe_" + sf);
-    q[idx[s][0]] = 0.5;
-    q[idx[s][1]] = -1.25;
-    q[idx[s][2]] = 1.45;
-    q[idx[s][3]] = -1.5;
-  }
-  std::vector<int> springQ;
-  for (auto name : cassie::kSpringJoints)
-    if (model.positionIndex(name) >= 0) springQ.push_back(model.positionIndex(name));
+namespace detail {
 
-  auto legResidual = [&](const Eigen::VectorXd& qq, int s, double xTarget) {
+// The standing pose's unknowns and scratch: the configuration, the four leg joints of each
+// side that the feet's IK moves, and the spring joints that the static balance sets.
+template <class Variant>
+struct StandingSolve {
+  using Model = CassieModel<Variant>;
+  const Model& model;
+  typename Model::Data data;
+  Eigen::Vector3d n;  // ground normal
+  Eigen::VectorXd q, zero;
+  int idx[2][4];      // per side: hip pitch, knee, ankle, toe
+  std::vector<int> springQ;
+
+  StandingSolve(const Model& m, double incline, double pelvisHeight)
+      : model(m), data(m.makeData()), n(std::sin(incline), 0.0, std::cos(incline)),
+        q(m.neutralConfiguration()), zero(Eigen::VectorXd::Zero(m.nv())) {
+    q[6] = pelvisHeight;  // ground height below the pelvis (x = 0) is 0
+    const char* side[2] = {"left", "right"};
+    for (int s = 0; s < 2; ++s) {
+      const std::string sf = side[s];
+      idx[s][0] = model.positionIndex("hip_pitch_" + sf);
+      idx[s][1] = model.positionIndex("knee_" + sf);
+      idx[s][2] = model.positionIndex("ankle_joint_" + sf);
+      idx[s][3] = model.positionIndex("toe_" + sf);
+      q[idx[s][0]] = 0.5;
+      q[idx[s][1]] = -1.25;
+      q[idx[s][2]] = 1.45;
+      q[idx[s][3]] = -1.5;
+    }
+    for (auto name : cassie::kSpringJoints)
+      if (model.positionIndex(name) >= 0) springQ.push_back(model.positionIndex(name));
+  }
+
+  // Side s's residual: both toe points on the ground, its rod closed, the toe midpoint at x.
+  Eigen::Vector4d legResidual(const Eigen::VectorXd& qq, int s, double xTarget) {
     model.setState(data, qq, zero);
     const int toe = model.toeBody(sideAt(s));
     const Eigen::Vector3d pf = model.pointPosition(data, toe, Model::toeFront());
@@ -60,46 +66,51 @@ StandingPose standingPose(const CassieModel<Variant>& model, double incline = 0.
     Eigen::Vector4d r;
     r << n.dot(pf), n.dot(pr), model.loopConstraintError(data)[s], 0.5 * (pf.x() + pr.x()) - xTarget;
     return r;
-  };
-  auto solveIk = [&]() {
+  }
+
+  // Newton on side s's four leg joints (finite-difference Jacobian, steps clipped to 0.2).
+  void solveLeg(int s, double xTarget) {
+    for (int it = 0; it < 30; ++it) {
+      const Eigen::Vector4d r = legResidual(q, s, xTarget);
+      if (r.cwiseAbs().maxCoeff() < 1e-12) break;
+      Eigen::Matrix4d J;
+      for (int k = 0; k < 4; ++k) {
+        Eigen::VectorXd qp = q;
+        qp[idx[s][k]] += 1e-7;
+        J.col(k) = (legResidual(qp, s, xTarget) - r) / 1e-7;
+      }
+      Eigen::Vector4d dx = J.fullPivLu().solve(-r);
+      const double mx = dx.cwiseAbs().maxCoeff();
+      if (mx > 0.2) dx *= 0.2 / mx;
+      for (int k = 0; k < 4; ++k) q[idx[s][k]] += dx[k];
+    }
+  }
+
+  // Both feet flat, centred under the CoM (its vertical projection, so the static balance
+  // needs no ankle torque beyond what the support allows); the worst residual left.
+  double solveIk() {
     double worst = 0;
     for (int outer = 0; outer < 8; ++outer) {
       model.setState(data, q, zero);
-      // Feet centred under the CoM (vertical projection), so the static balance needs
-      // no ankle torque beyond what the support allows.
       const double xTarget = model.comPosition(data).x();
       worst = 0;
       for (int s = 0; s < 2; ++s) {
-        for (int it = 0; it < 30; ++it) {
-          const Eigen::Vector4d r = legResidual(q, s, xTarget);
-          if (r.cwiseAbs().maxCoeff() < 1e-12) break;
-          Eigen::Matrix4d J;
-          for (int k = 0; k < 4; ++k) {
-            Eigen::VectorXd qp = q;
-            qp[idx[s][k]] += 1e-7;
-            J.col(k) = (legResidual(qp, s, xTarget) - r) / 1e-7;
-          }
-          Eigen::Vector4d dx = J.fullPivLu().solve(-r);
-          const double mx = dx.cwiseAbs().maxCoeff();
-          if (mx > 0.2) dx *= 0.2 / mx;
-          for (int k = 0; k < 4; ++k) q[idx[s][k]] += dx[k];
-        }
+        solveLeg(s, xTarget);
         worst = std::max(worst, legResidual(q, s, xTarget).cwiseAbs().maxCoeff());
       }
       model.setState(data, q, zero);
       if (std::abs(model.comPosition(data).x() - xTarget) < 1e-9) break;
     }
     return worst;
-  };
+  }
 
-  const int nv = model.nv(), nu = model.nu();
-  const int ns = static_cast<int>(springQ.size());
-  Eigen::MatrixXd B(nv, nu), G(2, nv), Jp(3, nv);
-  model.actuationMatrix(B);
-  Eigen::VectorXd x;
-  for (int outer = 0; outer < 6; ++outer) {
-    out.ikResidual = solveIk();
-    // Static balance: B u + Σ Jcᵀ λc + Gᵀ λh − K q_s = g(q); unknowns u, λc, λh, q_s.
+  // Static balance at q: B u + Σ Jcᵀ λc + Gᵀ λh − K q_s = g(q), for x = (u, λc, λh, q_s),
+  // minimum-norm over the internal contact forces. Returns |A x − g|∞.
+  double solveBalance(Eigen::VectorXd& x) {
+    const int nv = model.nv(), nu = model.nu();
+    const int ns = static_cast<int>(springQ.size());
+    Eigen::MatrixXd B(nv, nu), G(2, nv), Jp(3, nv);
+    model.actuationMatrix(B);
     model.setState(data, q, zero);
     Eigen::VectorXd g(nv);
     model.gravityForces(data, g);
@@ -113,24 +124,49 @@ StandingPose standingPose(const CassieModel<Variant>& model, double incline = 0.
     }
     A.middleCols(nu + 12, 2) = G.transpose();
     for (int k = 0; k < ns; ++k) A(springQ[static_cast<std::size_t>(k)] - 1, nu + 14 + k) = -model.jointStiffness()[springQ[static_cast<std::size_t>(k)] - 1];
-    // Minimum-norm over the internal contact forces; scale columns so the norm weighs
-    // forces (N) rather than the radian-sized spring deflections.
+    // Scale columns so the norm weighs forces (N) rather than the radian-sized spring deflections.
     Eigen::VectorXd scale = Eigen::VectorXd::Ones(A.cols());
     for (int k = 0; k < ns; ++k) scale[nu + 14 + k] = 1e-3;
     const Eigen::MatrixXd As = A * scale.asDiagonal();
     x = scale.asDiagonal() * As.completeOrthogonalDecomposition().solve(g);
-    out.balanceResidual = (A * x - g).cwiseAbs().maxCoeff();
-    double change = 0;
-    for (int k = 0; k < ns; ++k) {
-      const auto qi = static_cast<Eigen::Index>(springQ[static_cast<std::size_t>(k)]);
-      change = std::max(change, std::abs(q[qi] - x[nu + 14 + k]));
-      q[qi] = x[nu + 14 + k];
-    }
-    if (change < 1e-10) break;
+    return (A * x - g).cwiseAbs().maxCoeff();
   }
-  out.ikResidual = solveIk();
-  out.q = q;
-  out.v = zero;
+
+  // The springs' deflections from x into q; the largest change.
+  double takeSprings(const Eigen::VectorXd& x) {
+    const int nu = model.nu();
+    double change = 0;
+    for (std::size_t k = 0; k < springQ.size(); ++k) {
+      const auto qi = static_cast<Eigen::Index>(springQ[k]);
+      change = std::max(change, std::abs(q[qi] - x[nu + 14 + static_cast<Eigen::Index>(k)]));
+      q[qi] = x[nu + 14 + static_cast<Eigen::Index>(k)];
+    }
+    return change;
+  }
+};
+
+}  // namespace detail
+
+// `incline` as in SimulatorOptions (ground normal (sin γ, 0, cos γ), plane through the
+// origin); `pelvisHeight` above the ground point below the pelvis; `stanceWidth` is the
+// lateral toe-mid distance target (unused when the hips stay at zero roll and yaw: the
+// width follows from the leg geometry).
+template <class Variant>
+StandingPose standingPose(const CassieModel<Variant>& model, double incline = 0.0,
+                          double pelvisHeight = cassie::kNominalPelvisHeight) {
+  StandingPose out;
+  detail::StandingSolve<Variant> w(model, incline, pelvisHeight);
+  // IK and static balance in turn: the balance moves the springs, which moves the feet.
+  Eigen::VectorXd x;
+  for (int outer = 0; outer < 6; ++outer) {
+    out.ikResidual = w.solveIk();
+    out.balanceResidual = w.solveBalance(x);
+    if (w.takeSprings(x) < 1e-10) break;
+  }
+  out.ikResidual = w.solveIk();
+  const int nu = model.nu();
+  out.q = w.q;
+  out.v = w.zero;
   out.u = x.head(nu);
   for (int c = 0; c < 4; ++c) out.contactForces.col(c) = x.segment<3>(nu + 3 * c);
   out.rodForces = x.segment<2>(nu + 12);

@@ -193,17 +193,8 @@ inline FrameStreams encodeFrames(const Recording& r, const std::vector<int>& use
   return st;
 }
 
-// The page's metadata (JSON): what is drawn, the grid, the view and the streams.
-inline std::string replayMeta(const Recording& r, const ReplayOptions& o, const DrawnBodies& d, const PositionGrid& g,
-                              const FrameStreams& st) {
-  const int F = r.frames(), nu = static_cast<int>(d.used.size());
-  const std::vector<int>& slot = d.slot;
-  const std::vector<int>& used = d.used;
-  const double* offset = g.offset;
-  const double scale = g.scale;
-  const Bytes &time = st.time, &pos = st.pos, &quat = st.quat, &com = st.com, &plans = st.plans;
-  const std::vector<unsigned char>& touch = st.touch;
-  std::string m;
+// The metadata's parts, each appended to m. The body indices are the page's slots.
+inline void jsonInfo(std::string& m, const Recording& r) {
   m += "{\"title\":";
   jsonString(m, r.title);
   m += ",\"info\":[";
@@ -215,22 +206,11 @@ inline std::string replayMeta(const Recording& r, const ReplayOptions& o, const 
     jsonString(m, r.info[i].second);
     m += ']';
   }
-  m += "],\"bodies\":[";
-  for (int i = 0; i < nu; ++i) {
-    if (i) m += ',';
-    jsonString(m, r.bodyNames[std::size_t(used[std::size_t(i)])]);
-  }
-  m += "],\"follow\":" + std::to_string(slot[std::size_t(r.followBody)]);
-  m += ",\"frames\":" + std::to_string(F) + ",\"incline\":";
-  jsonNumber(m, r.incline, "%.9g");
-  m += ",\"scale\":";
-  jsonNumber(m, scale, "%.9g");
-  m += ",\"offset\":[";
-  for (int k = 0; k < 3; ++k) {
-    if (k) m += ',';
-    jsonNumber(m, offset[k], "%.9g");
-  }
-  m += "],\"shapes\":[";
+  m += "]";
+}
+
+inline void jsonShapes(std::string& m, const Recording& r, const std::vector<int>& slot) {
+  m += ",\"shapes\":[";
   for (std::size_t i = 0; i < r.shapes.size(); ++i) {
     const Shape& s = r.shapes[i];
     if (i) m += ',';
@@ -248,7 +228,11 @@ inline std::string replayMeta(const Recording& r, const ReplayOptions& o, const 
     jsonVec(m, q, 4);
     m += ",\"c\":" + std::to_string(s.colour & 0xffffffu) + "}";
   }
-  m += "],\"contacts\":[";
+  m += "]";
+}
+
+inline void jsonContactsAndRods(std::string& m, const Recording& r, const std::vector<int>& slot) {
+  m += ",\"contacts\":[";
   for (std::size_t i = 0; i < r.contacts.size(); ++i) {
     const ContactPointDef& c = r.contacts[i];
     if (i) m += ',';
@@ -271,7 +255,10 @@ inline std::string replayMeta(const Recording& r, const ReplayOptions& o, const 
     jsonNumber(m, d.radius);
     m += ",\"c\":" + std::to_string(d.colour & 0xffffffu) + "}";
   }
-  m += "],\"planCount\":" + std::to_string(r.plans.size());
+  m += "]";
+}
+
+inline void jsonView(std::string& m, const ReplayOptions& o) {
   m += ",\"view\":{\"autoplay\":" + std::string(o.autoplay ? "true" : "false");
   m += ",\"follow\":" + std::string(o.follow ? "true" : "false");
   m += ",\"plan\":" + std::string(o.showPlan ? "true" : "false") + ",\"speed\":";
@@ -282,10 +269,38 @@ inline std::string replayMeta(const Recording& r, const ReplayOptions& o, const 
   jsonNumber(m, o.elevation);
   m += ",\"dist\":";
   jsonNumber(m, o.distance);
-  m += "},\"time\":\"" + time.str() + "\",\"pos\":\"" + pos.str() + "\",\"quat\":\"" + quat.str() + "\",\"com\":\"" +
-       com.str() + "\",\"touch\":\"" + base64(touch.data(), touch.size()) + "\",\"plans\":\"" + plans.str() +
-       "\"}";
+  m += "}";
+}
 
+// The page's metadata (JSON): what is drawn, the grid, the view and the streams.
+inline std::string replayMeta(const Recording& r, const ReplayOptions& o, const DrawnBodies& d, const PositionGrid& g,
+                              const FrameStreams& st) {
+  const std::vector<int>& slot = d.slot;
+  std::string m;
+  jsonInfo(m, r);
+  m += ",\"bodies\":[";
+  for (std::size_t i = 0; i < d.used.size(); ++i) {
+    if (i) m += ',';
+    jsonString(m, r.bodyNames[std::size_t(d.used[i])]);
+  }
+  m += "],\"follow\":" + std::to_string(slot[std::size_t(r.followBody)]);
+  m += ",\"frames\":" + std::to_string(r.frames()) + ",\"incline\":";
+  jsonNumber(m, r.incline, "%.9g");
+  m += ",\"scale\":";
+  jsonNumber(m, g.scale, "%.9g");
+  m += ",\"offset\":[";
+  for (int k = 0; k < 3; ++k) {
+    if (k) m += ',';
+    jsonNumber(m, g.offset[k], "%.9g");
+  }
+  m += "]";
+  jsonShapes(m, r, slot);
+  jsonContactsAndRods(m, r, slot);
+  m += ",\"planCount\":" + std::to_string(r.plans.size());
+  jsonView(m, o);
+  m += ",\"time\":\"" + st.time.str() + "\",\"pos\":\"" + st.pos.str() + "\",\"quat\":\"" + st.quat.str() +
+       "\",\"com\":\"" + st.com.str() + "\",\"touch\":\"" + base64(st.touch.data(), st.touch.size()) +
+       "\",\"plans\":\"" + st.plans.str() + "\"}";
   return m;
 }
 

@@ -43,6 +43,86 @@ inline std::uint32_t sideColour(const std::string& name, const GeometryOptions& 
   if (name.find("right") != std::string::npos) return o.rightColour;
   return o.centreColour;
 }
+
+// Capsules along the link's chain: to each child joint, or through the CoM of a leaf,
+// sized so that the link's mass fills them at the options' density.
+inline void chainCapsules(const urdf::Link& link, int body, std::uint32_t colour, const GeometryOptions& o,
+                          std::vector<Shape>& shapes) {
+  const double mass = link.inertial ? link.inertial->mass : 0.0;
+  std::vector<Eigen::Vector3f> ends;
+  for (const auto& j : link.child_joints) ends.push_back(toVec(j->parent_to_joint_origin_transform.position));
+  if (ends.empty() && link.inertial) {
+    const Eigen::Vector3f c = toVec(link.inertial->origin.position);
+    if (c.norm() > 0.01f) ends.push_back(2.0f * c);
+  }
+  double length = 0.0;
+  for (const auto& e : ends) length += e.norm();
+  for (const auto& e : ends) {
+    if (e.norm() < 0.02f) continue;  // joint offsets of a few mm carry no shape
+    Shape s;
+    s.kind = Shape::Kind::Capsule;
+    s.body = body;
+    s.b = e;
+    const double r = mass > 0.0 ? std::sqrt(mass / (o.density * std::numbers::pi * length)) : o.minRadius;
+    s.radius = float(std::clamp(r, o.minRadius, o.maxRadius));
+    s.colour = colour;
+    shapes.push_back(s);
+  }
+}
+
+// The inertia box: the moments I1..I3 of a uniform box with sides a, b, c are
+// m(b²+c²)/12 …, so a² = 6(I2 + I3 − I1)/m. Taken on the axes of the URDF's inertial
+// frame (products of inertia dropped): where two moments are close, the principal axes
+// swing far on a small product (Cassie's pelvis: ~60°) and the box would look tilted.
+inline void inertiaBox(const urdf::Link& link, int body, std::uint32_t colour, const GeometryOptions& o,
+                       std::vector<Shape>& shapes) {
+  const double mass = link.inertial ? link.inertial->mass : 0.0;
+  if (!link.inertial || mass < o.boxMinMass) return;
+  const auto& in = *link.inertial;
+  const double I[3] = {in.ixx, in.iyy, in.izz};
+  Shape s;
+  s.kind = Shape::Kind::Box;
+  s.body = body;
+  for (int k = 0; k < 3; ++k) {
+    const double sq = 6.0 * (I[0] + I[1] + I[2] - 2.0 * I[k]) / mass;
+    s.half[k] = float(0.5 * std::sqrt(std::max(sq, 1e-4)));
+  }
+  s.a = toVec(in.origin.position);
+  s.rotation = toQuat(in.origin.rotation);
+  s.colour = colour;
+  shapes.push_back(s);
+}
+
+// Visual geometry, where the URDF has primitives (meshes are not drawn).
+inline void visualShapes(const urdf::Link& link, int body, std::uint32_t colour, std::vector<Shape>& shapes) {
+  for (const auto& vis : link.visual_array) {
+    if (!vis || !vis->geometry) continue;
+    Shape s;
+    s.body = body;
+    s.colour = colour;
+    s.a = toVec(vis->origin.position);
+    s.rotation = toQuat(vis->origin.rotation);
+    if (vis->geometry->type == urdf::Geometry::BOX) {
+      const auto& g = static_cast<const urdf::Box&>(*vis->geometry);
+      s.kind = Shape::Kind::Box;
+      s.half = 0.5f * toVec(g.dim);
+    } else if (vis->geometry->type == urdf::Geometry::CYLINDER) {
+      const auto& g = static_cast<const urdf::Cylinder&>(*vis->geometry);
+      const Eigen::Vector3f axis = s.rotation * Eigen::Vector3f(0.0f, 0.0f, float(0.5 * g.length));
+      s.kind = Shape::Kind::Capsule;
+      s.b = s.a + axis;
+      s.a -= axis;
+      s.radius = float(g.radius);
+    } else if (vis->geometry->type == urdf::Geometry::SPHERE) {
+      s.kind = Shape::Kind::Capsule;
+      s.b = s.a;
+      s.radius = float(static_cast<const urdf::Sphere&>(*vis->geometry).radius);
+    } else {
+      continue;
+    }
+    shapes.push_back(s);
+  }
+}
 }  // namespace detail
 
 // Shapes for every URDF link that `model.bodyIndex(link)` knows (others are skipped);
@@ -63,74 +143,9 @@ std::vector<Shape> urdfShapes(const std::string& urdfPath, const Model& model, c
     const int body = model.bodyIndex(link->name);
     if (body < 0) continue;
     const std::uint32_t colour = detail::sideColour(link->name, o);
-    const double mass = link->inertial ? link->inertial->mass : 0.0;
-    // Capsules along the chain.
-    std::vector<Eigen::Vector3f> ends;
-    for (const auto& j : link->child_joints) ends.push_back(detail::toVec(j->parent_to_joint_origin_transform.position));
-    if (ends.empty() && link->inertial) {
-      const Eigen::Vector3f c = detail::toVec(link->inertial->origin.position);
-      if (c.norm() > 0.01f) ends.push_back(2.0f * c);
-    }
-    double length = 0.0;
-    for (const auto& e : ends) length += e.norm();
-    for (const auto& e : ends) {
-      if (e.norm() < 0.02f) continue;  // joint offsets of a few mm carry no shape
-      Shape s;
-      s.kind = Shape::Kind::Capsule;
-      s.body = body;
-      s.b = e;
-      const double r = mass > 0.0 ? std::sqrt(mass / (o.density * std::numbers::pi * length)) : o.minRadius;
-      s.radius = float(std::clamp(r, o.minRadius, o.maxRadius));
-      s.colour = colour;
-      shapes.push_back(s);
-    }
-    // The inertia box: the moments I1..I3 of a uniform box with sides a, b, c are
-    // m(b²+c²)/12 …, so a² = 6(I2 + I3 − I1)/m. Taken on the axes of the URDF's inertial
-    // frame (products of inertia dropped): where two moments are close, the principal axes
-    // swing far on a small product (Cassie's pelvis: ~60°) and the box would look tilted.
-    if (link->inertial && mass >= o.boxMinMass) {
-      const auto& in = *link->inertial;
-      const double I[3] = {in.ixx, in.iyy, in.izz};
-      Shape s;
-      s.kind = Shape::Kind::Box;
-      s.body = body;
-      for (int k = 0; k < 3; ++k) {
-        const double sq = 6.0 * (I[0] + I[1] + I[2] - 2.0 * I[k]) / mass;
-        s.half[k] = float(0.5 * std::sqrt(std::max(sq, 1e-4)));
-      }
-      s.a = detail::toVec(in.origin.position);
-      s.rotation = detail::toQuat(in.origin.rotation);
-      s.colour = colour;
-      shapes.push_back(s);
-    }
-    // Visual geometry, where the URDF has primitives.
-    for (const auto& vis : link->visual_array) {
-      if (!vis || !vis->geometry) continue;
-      Shape s;
-      s.body = body;
-      s.colour = colour;
-      s.a = detail::toVec(vis->origin.position);
-      s.rotation = detail::toQuat(vis->origin.rotation);
-      if (vis->geometry->type == urdf::Geometry::BOX) {
-        const auto& g = static_cast<const urdf::Box&>(*vis->geometry);
-        s.kind = Shape::Kind::Box;
-        s.half = 0.5f * detail::toVec(g.dim);
-      } else if (vis->geometry->type == urdf::Geometry::CYLINDER) {
-        const auto& g = static_cast<const urdf::Cylinder&>(*vis->geometry);
-        const Eigen::Vector3f axis = s.rotation * Eigen::Vector3f(0.0f, 0.0f, float(0.5 * g.length));
-        s.kind = Shape::Kind::Capsule;
-        s.b = s.a + axis;
-        s.a -= axis;
-        s.radius = float(g.radius);
-      } else if (vis->geometry->type == urdf::Geometry::SPHERE) {
-        s.kind = Shape::Kind::Capsule;
-        s.b = s.a;
-        s.radius = float(static_cast<const urdf::Sphere&>(*vis->geometry).radius);
-      } else {
-        continue;  // meshes are not drawn
-      }
-      shapes.push_back(s);
-    }
+    detail::chainCapsules(*link, body, colour, o, shapes);
+    detail::inertiaBox(*link, body, colour, o, shapes);
+    detail::visualShapes(*link, body, colour, shapes);
   }
   return shapes;
 }

@@ -123,6 +123,10 @@ class OperationalSpaceController {
   Objective& objective(int i) { return *objectives_[static_cast<std::size_t>(i)]; }
 
  private:
+  // The constructor's steps: every buffer sized once (no allocation per tick), and each
+  // contact paired with the other point of its foot (partner_).
+  void allocateWorkspace();
+  void pairContacts() noexcept;
   // solve()'s steps, in order. layOutVariables: the active contacts and the variable
   // layout of the formulation; true when the active set is the previous tick's (warm start).
   bool layOutVariables() noexcept;

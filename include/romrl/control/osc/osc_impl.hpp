@@ -46,6 +46,29 @@ OperationalSpaceController<Model>::OperationalSpaceController(const Model& model
               osc_detail::qpCapacity(settings_.formulation, nv_, nu_, nl_, nc_).nin, settings_.qp),
       llt_(preallocated<Eigen::LLT<Eigen::MatrixXd>>(model.nv())),
       lastActive_(contacts_.size(), 0) {
+  allocateWorkspace();
+  // Here, not in allocateWorkspace: copied out of a function, the QR's unset threshold trips
+  // GCC's -Wmaybe-uninitialized (it is never read: no threshold is prescribed).
+  for (int k = 0; k <= nc_; ++k)
+    basis_.push_back({Eigen::ColPivHouseholderQR<Eigen::MatrixXd>(3 * k, nv_), Eigen::MatrixXd::Identity(3 * k, 3 * k),
+                      Eigen::VectorXd::Zero(3 * k)});
+  if (settings_.torqueLimits.size() == nu_) {
+    tauMax_ = settings_.torqueLimits;
+  } else if constexpr (requires { model.torqueLimits(); }) {
+    tauMax_ = model.torqueLimits();
+  } else {
+    tauMax_ = Eigen::VectorXd::Constant(nu_, std::numeric_limits<double>::infinity());
+  }
+  pairContacts();
+  nrm_ = settings_.groundNormal.normalized();
+  // Two tangents orthogonal to the normal (x-ish first, so the flat-ground pyramid is the
+  // usual one aligned with the world axes).
+  t1_ = (Eigen::Vector3d::UnitX() - nrm_.x() * nrm_).normalized();
+  t2_ = nrm_.cross(t1_);
+}
+
+template <DynamicModel Model>
+void OperationalSpaceController<Model>::allocateWorkspace() {
   const auto cap = osc_detail::qpCapacity(settings_.formulation, nv_, nu_, nl_, nc_);
   H_ = Eigen::MatrixXd::Zero(cap.n, cap.n);
   g_ = Eigen::VectorXd::Zero(cap.n);
@@ -59,7 +82,7 @@ OperationalSpaceController<Model>::OperationalSpaceController(const Model& model
   xSol_ = Eigen::VectorXd::Zero(cap.n + (settings_.formulation == OscFormulation::Full ? 0 : nl_));
   M_ = Eigen::MatrixXd::Zero(nv_, nv_);
   B_ = Eigen::MatrixXd::Zero(nv_, nu_);
-  model.actuationMatrix(B_);
+  model_.actuationMatrix(B_);
   Jh_ = Eigen::MatrixXd::Zero(nl_, nv_);
   Jc_ = Eigen::MatrixXd::Zero(3 * nc_, nv_);
   costJ_ = costWJ_ = Eigen::MatrixXd::Zero(3 * nc_, nv_);
@@ -82,9 +105,6 @@ OperationalSpaceController<Model>::OperationalSpaceController(const Model& model
   scale_ = Eigen::VectorXd::Ones(nzMax);
   zw_ = Eigen::VectorXd::Zero(nzMax);
   CT_ = Eigen::MatrixXd::Zero(5 * nc_, 3 * nc_);
-  for (int k = 0; k <= nc_; ++k)
-    basis_.push_back({Eigen::ColPivHouseholderQR<Eigen::MatrixXd>(3 * k, nv_), Eigen::MatrixXd::Identity(3 * k, 3 * k),
-                      Eigen::VectorXd::Zero(3 * k)});
   a0_ = Eigen::VectorXd::Zero(nv_);
   tmp_ = Eigen::VectorXd::Zero(std::max(nv_, 3 * nc_));
   uOut_ = Eigen::VectorXd::Zero(nu_);
@@ -92,24 +112,16 @@ OperationalSpaceController<Model>::OperationalSpaceController(const Model& model
   loopForces_ = Eigen::VectorXd::Zero(nl_);
   slack_ = Eigen::VectorXd::Zero(3 * nc_);
   forces_ = Eigen::Matrix3Xd::Zero(3, nc_);
-  if (settings_.torqueLimits.size() == nu_) {
-    tauMax_ = settings_.torqueLimits;
-  } else if constexpr (requires { model.torqueLimits(); }) {
-    tauMax_ = model.torqueLimits();
-  } else {
-    tauMax_ = Eigen::VectorXd::Constant(nu_, std::numeric_limits<double>::infinity());
-  }
+}
+
+template <DynamicModel Model>
+void OperationalSpaceController<Model>::pairContacts() noexcept {
   for (std::size_t i = 0; i < contacts_.size(); ++i) {
     int others = 0, j = -1;
     for (std::size_t k = 0; k < contacts_.size(); ++k)
       if (k != i && contacts_[k].body == contacts_[i].body) ++others, j = static_cast<int>(k);
     if (others == 1 && contacts_[static_cast<std::size_t>(j)].offset != contacts_[i].offset) partner_[i] = j;
   }
-  nrm_ = settings_.groundNormal.normalized();
-  // Two tangents orthogonal to the normal (x-ish first, so the flat-ground pyramid is the
-  // usual one aligned with the world axes).
-  t1_ = (Eigen::Vector3d::UnitX() - nrm_.x() * nrm_).normalized();
-  t2_ = nrm_.cross(t1_);
 }
 
 template <DynamicModel Model>

@@ -150,9 +150,18 @@ class BasicQpSolver {
 
   bool validate(const QpProblem& p) noexcept;
   QpStatus factorize(const QpProblem& p) noexcept;
+  void factorizeEqualities(const QpProblem& p) noexcept;  // At_, tau_, perm_, rank_
+  void reduceHessian(const QpProblem& p) noexcept;        // Z, L = Zᵀ H Z + δ I (not yet factored)
+  bool choleskyOfReducedHessian() noexcept;               // false: not convex on the null space
+  bool invertCholeskyFactor() noexcept;                   // J0 = L⁻ᵀ; false: not finite
   QpStatus particularSolution(const QpProblem& p) noexcept;
   void reduceConstraints(const QpProblem& p) noexcept;
   QpStatus activeSetLoop(const QpProblem& p, bool warm) noexcept;
+  // The active-set loop's steps. A status other than Optimal ends the solve with it.
+  bool usable(int id) const noexcept;  // can bind, and moves on the null space of Aeq
+  QpStatus startFromWarmSet(bool warm) noexcept;  // a dual feasible (w, A) to start from
+  QpStatus mostViolated(const QpProblem& p, int& id) const noexcept;  // id = −1: none
+  QpStatus addConstraint(int id) noexcept;  // dual steps until id is active
   void finish(const QpProblem& p) noexcept;
 
   // One-sided constraint ids: general row i → 2i + side, bound j → 2·nin + 2j + side

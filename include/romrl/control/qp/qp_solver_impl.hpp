@@ -126,54 +126,66 @@ bool detail::BasicQpSolver<Tag>::validate(const QpProblem& p) noexcept {
 
 template <class Tag>
 QpStatus detail::BasicQpSolver<Tag>::factorize(const QpProblem& p) noexcept {
-  const int n = n_, m = neq_;
   factorizationValid_ = false;
   delta_ = settings_.regularization;
   rank_ = 0;
-  if (m > 0) {
-    // Householder QR with column pivoting of A_eqᵀ: rank-revealing, so dependent equality
-    // rows are detected instead of spoiling the basis.
-    auto At = At_.topLeftCorner(n, m);
-    At = p.Aeq.transpose();
-    // Remaining column norms² are downdated after each step and recomputed where the
-    // downdate has cancelled most of the value (the LAPACK xGEQP3 safeguard).
-    double largest = 0.0;
-    auto norm2 = colnorm_.head(m);
-    auto exact2 = eqres_.head(m);  // the norms² when last computed exactly
-    for (int j = 0; j < m; ++j) {
-      perm_[j] = j;
-      norm2[j] = exact2[j] = At.col(j).squaredNorm();
-      largest = std::max(largest, norm2[j]);
+  if (neq_ > 0) factorizeEqualities(p);
+  nr_ = n_ - rank_;
+  identityBasis_ = (rank_ == 0);
+  reduceHessian(p);
+  if (!choleskyOfReducedHessian()) return QpStatus::NotConvex;
+  if (!invertCholeskyFactor()) return QpStatus::NumericalFailure;
+  factorizationValid_ = true;
+  return QpStatus::Optimal;
+}
+
+template <class Tag>
+void detail::BasicQpSolver<Tag>::factorizeEqualities(const QpProblem& p) noexcept {
+  // Householder QR with column pivoting of A_eqᵀ: rank-revealing, so dependent equality
+  // rows are detected instead of spoiling the basis.
+  const int n = n_, m = neq_;
+  auto At = At_.topLeftCorner(n, m);
+  At = p.Aeq.transpose();
+  // Remaining column norms² are downdated after each step and recomputed where the
+  // downdate has cancelled most of the value (the LAPACK xGEQP3 safeguard).
+  double largest = 0.0;
+  auto norm2 = colnorm_.head(m);
+  auto exact2 = eqres_.head(m);  // the norms² when last computed exactly
+  for (int j = 0; j < m; ++j) {
+    perm_[j] = j;
+    norm2[j] = exact2[j] = At.col(j).squaredNorm();
+    largest = std::max(largest, norm2[j]);
+  }
+  largest = std::sqrt(largest);
+  const int kmax = std::min(n, m);
+  for (int k = 0; k < kmax; ++k) {
+    int best = k;
+    for (int j = k + 1; j < m; ++j)
+      if (norm2[j] > norm2[best]) best = j;
+    if (!(std::sqrt(std::max(norm2[best], 0.0)) > settings_.rankTolerance * largest) || largest == 0.0) break;
+    if (best != k) {
+      At.col(k).swap(At.col(best));
+      std::swap(perm_[k], perm_[best]);
+      std::swap(norm2[k], norm2[best]);
+      std::swap(exact2[k], exact2[best]);
     }
-    largest = std::sqrt(largest);
-    const int kmax = std::min(n, m);
-    for (int k = 0; k < kmax; ++k) {
-      int best = k;
-      for (int j = k + 1; j < m; ++j)
-        if (norm2[j] > norm2[best]) best = j;
-      if (!(std::sqrt(std::max(norm2[best], 0.0)) > settings_.rankTolerance * largest) || largest == 0.0) break;
-      if (best != k) {
-        At.col(k).swap(At.col(best));
-        std::swap(perm_[k], perm_[best]);
-        std::swap(norm2[k], norm2[best]);
-        std::swap(exact2[k], exact2[best]);
-      }
-      double beta = 0.0;
-      At.col(k).segment(k, n - k).makeHouseholderInPlace(tau_[k], beta);
-      At(k, k) = beta;  // the reflector's essential part stays below the diagonal
-      if (k + 1 < m)
-        At.block(k, k + 1, n - k, m - k - 1)
-            .applyHouseholderOnTheLeft(At.col(k).segment(k + 1, n - k - 1), tau_[k], work_.data());
-      rank_ = k + 1;
-      for (int j = k + 1; j < m; ++j) {
-        norm2[j] -= At(k, j) * At(k, j);
-        if (norm2[j] < 1e-4 * exact2[j]) norm2[j] = exact2[j] = At.col(j).tail(n - k - 1).squaredNorm();
-      }
+    double beta = 0.0;
+    At.col(k).segment(k, n - k).makeHouseholderInPlace(tau_[k], beta);
+    At(k, k) = beta;  // the reflector's essential part stays below the diagonal
+    if (k + 1 < m)
+      At.block(k, k + 1, n - k, m - k - 1)
+          .applyHouseholderOnTheLeft(At.col(k).segment(k + 1, n - k - 1), tau_[k], work_.data());
+    rank_ = k + 1;
+    for (int j = k + 1; j < m; ++j) {
+      norm2[j] -= At(k, j) * At(k, j);
+      if (norm2[j] < 1e-4 * exact2[j]) norm2[j] = exact2[j] = At.col(j).tail(n - k - 1).squaredNorm();
     }
   }
-  nr_ = n - rank_;
-  identityBasis_ = (rank_ == 0);
-  const int nr = nr_;
+}
+
+template <class Tag>
+void detail::BasicQpSolver<Tag>::reduceHessian(const QpProblem& p) noexcept {
+  const int n = n_, nr = nr_;
   auto L = L_.topLeftCorner(nr, nr);
   if (identityBasis_) {
     L = p.H;
@@ -211,11 +223,17 @@ QpStatus detail::BasicQpSolver<Tag>::factorize(const QpProblem& p) noexcept {
     L.noalias() = Z.transpose() * HZ_.topLeftCorner(n, nr);
   }
   L.diagonal().array() += delta_;
-  // Cholesky of the reduced Hessian, in place (lower triangle).
+}
+
+template <class Tag>
+bool detail::BasicQpSolver<Tag>::choleskyOfReducedHessian() noexcept {
+  // In place, lower triangle.
+  const int nr = nr_;
+  auto L = L_.topLeftCorner(nr, nr);
   const double dmax = nr > 0 ? L.diagonal().cwiseAbs().maxCoeff() : 0.0;
   for (int j = 0; j < nr; ++j) {
     const double dj = L(j, j) - L.row(j).head(j).squaredNorm();
-    if (!(dj > settings_.convexityTolerance * dmax) || !std::isfinite(dj)) return QpStatus::NotConvex;
+    if (!(dj > settings_.convexityTolerance * dmax) || !std::isfinite(dj)) return false;
     const double ljj = std::sqrt(dj);
     L(j, j) = ljj;
     const int below = nr - j - 1;
@@ -224,8 +242,15 @@ QpStatus detail::BasicQpSolver<Tag>::factorize(const QpProblem& p) noexcept {
       L.col(j).tail(below) /= ljj;
     }
   }
+  return true;
+}
+
+template <class Tag>
+bool detail::BasicQpSolver<Tag>::invertCholeskyFactor() noexcept {
   // J0 = L⁻ᵀ, upper triangular: column j solves Lᵀ x = e_j by back substitution, and x is
   // zero below j, so only rows 0..j are visited (a third of a general triangular solve).
+  const int nr = nr_;
+  auto L = L_.topLeftCorner(nr, nr);
   auto J0 = J0_.topLeftCorner(nr, nr);
   J0.setZero();
   for (int j = 0; j < nr; ++j) {
@@ -233,9 +258,7 @@ QpStatus detail::BasicQpSolver<Tag>::factorize(const QpProblem& p) noexcept {
     x[j] = 1.0 / L(j, j);
     for (int i = j - 1; i >= 0; --i) x[i] = -L.col(i).segment(i + 1, j - i).dot(x.segment(i + 1, j - i)) / L(i, i);
   }
-  if (!J0.allFinite()) return QpStatus::NumericalFailure;
-  factorizationValid_ = true;
-  return QpStatus::Optimal;
+  return J0.allFinite();
 }
 
 template <class Tag>
@@ -456,21 +479,33 @@ void detail::BasicQpSolver<Tag>::equalityConstrainedPoint() noexcept {
 
 template <class Tag>
 QpStatus detail::BasicQpSolver<Tag>::activeSetLoop(const QpProblem& p, bool warm) noexcept {
-  (void)p;
+  // Goldfarb–Idnani's dual method: from the unconstrained minimum (or a warm set), add the
+  // most violated constraint until none is violated.
   const int nr = nr_;
-  const int ncons = 2 * (nin_ + nb_);
-  const double tol = settings_.feasibilityTolerance;
   q_ = 0;
   J_.topLeftCorner(nr, nr) = J0_.topLeftCorner(nr, nr);
-  std::fill_n(inActive_.begin(), ncons, std::uint8_t{0});
-  int& iter = info_.iterations;
+  std::fill_n(inActive_.begin(), 2 * (nin_ + nb_), std::uint8_t{0});
+  if (const QpStatus s = startFromWarmSet(warm); s != QpStatus::Optimal) return s;
+  while (true) {
+    updateFullX();
+    if (!w_.head(nr).allFinite()) return QpStatus::NumericalFailure;
+    int pId = -1;
+    if (const QpStatus s = mostViolated(p, pId); s != QpStatus::Optimal) return s;
+    if (pId < 0) return QpStatus::Optimal;
+    if (const QpStatus s = addConstraint(pId); s != QpStatus::Optimal) return s;
+  }
+}
 
-  auto usable = [&](int id) {
-    // A side at ±inf never binds; a normal that vanishes on the null space is constant.
-    const double b = rhs(id);
-    return std::isfinite(b) && normalNorm(id) > 1e-9 * (id < 2 * nin_ ? craw_[id / 2] : 1.0);
-  };
+template <class Tag>
+bool detail::BasicQpSolver<Tag>::usable(int id) const noexcept {
+  // A side at ±inf never binds; a normal that vanishes on the null space is constant.
+  const double b = rhs(id);
+  return std::isfinite(b) && normalNorm(id) > 1e-9 * (id < 2 * nin_ ? craw_[id / 2] : 1.0);
+}
 
+template <class Tag>
+QpStatus detail::BasicQpSolver<Tag>::startFromWarmSet(bool warm) noexcept {
+  const int nr = nr_;
   if (warm && nwarm_ > 0) {
     info_.warmStarted = true;
     for (int a = 0; a < nwarm_ && q_ < nr; ++a) {
@@ -488,77 +523,83 @@ QpStatus detail::BasicQpSolver<Tag>::activeSetLoop(const QpProblem& p, bool warm
     for (int a = 1; a < q_; ++a)
       if (u_[a] < u_[k]) k = a;
     if (!(u_[k] < 0.0)) break;
-    if (++iter > settings_.maxIterations) return QpStatus::MaxIterations;
+    if (++info_.iterations > settings_.maxIterations) return QpStatus::MaxIterations;
     dropFromActiveSet(k);
     equalityConstrainedPoint();
   }
+  return QpStatus::Optimal;
+}
 
+template <class Tag>
+QpStatus detail::BasicQpSolver<Tag>::mostViolated(const QpProblem& p, int& pId) const noexcept {
+  // Measured as distance in the reduced space.
+  const int ncons = 2 * (nin_ + nb_);
+  const double tol = settings_.feasibilityTolerance;
+  pId = -1;
+  double worst = 0.0;
+  for (int id = 0; id < ncons; ++id) {
+    if (inActive_[id]) continue;
+    const double s = slack(id);
+    if (!(s < 0.0)) continue;
+    const int i = id < 2 * nin_ ? id / 2 : (id - 2 * nin_) / 2;
+    const double bound = id < 2 * nin_ ? ((id & 1) ? p.cUpper[i] : p.cLower[i])
+                                       : ((id & 1) ? p.xUpper[i] : p.xLower[i]);
+    if (!std::isfinite(bound) || s >= -tol * (1.0 + std::abs(bound))) continue;
+    if (!usable(id)) return QpStatus::Infeasible;  // violated, and no point of Aeq x = beq moves it
+    const double dist = -s / normalNorm(id);
+    if (dist > worst) worst = dist, pId = id;
+  }
+  return QpStatus::Optimal;
+}
+
+template <class Tag>
+QpStatus detail::BasicQpSolver<Tag>::addConstraint(int pId) noexcept {
+  const int nr = nr_;
+  double up = 0.0;  // multiplier of the constraint being added
+  double sp = slackDirect(pId);
   while (true) {
-    updateFullX();
-    if (!w_.head(nr).allFinite()) return QpStatus::NumericalFailure;
-    // Most violated constraint, measured as distance in the reduced space.
-    int pId = -1;
-    double worst = 0.0;
-    for (int id = 0; id < ncons; ++id) {
-      if (inActive_[id]) continue;
-      const double s = slack(id);
-      if (!(s < 0.0)) continue;
-      const int i = id < 2 * nin_ ? id / 2 : (id - 2 * nin_) / 2;
-      const double bound = id < 2 * nin_ ? ((id & 1) ? p.cUpper[i] : p.cLower[i])
-                                         : ((id & 1) ? p.xUpper[i] : p.xLower[i]);
-      if (!std::isfinite(bound) || s >= -tol * (1.0 + std::abs(bound))) continue;
-      if (!usable(id)) return QpStatus::Infeasible;  // violated, and no point of Aeq x = beq moves it
-      const double dist = -s / normalNorm(id);
-      if (dist > worst) worst = dist, pId = id;
+    if (++info_.iterations > settings_.maxIterations) return QpStatus::MaxIterations;
+    const int q = q_;
+    normalTimesJ(pId);
+    auto d = d_.head(nr);
+    auto J = J_.topLeftCorner(nr, nr);
+    // Primal direction z = J2 d2, dual direction r = R⁻¹ d1.
+    z_.head(nr).noalias() = J.rightCols(nr - q) * d.tail(nr - q);
+    r_.head(q) = d.head(q);
+    R_.topLeftCorner(q, q).triangularView<Eigen::Upper>().solveInPlace(r_.head(q));
+    // Partial step: the largest step that keeps the multipliers ≥ 0.
+    double t1 = qp_detail::kInf;
+    int k = -1;
+    const double rmax = q > 0 ? r_.head(q).cwiseAbs().maxCoeff() : 0.0;
+    for (int a = 0; a < q; ++a) {
+      if (r_[a] > 1e-13 * rmax) {
+        const double ratio = u_[a] / r_[a];
+        if (ratio < t1) t1 = ratio, k = a;
+      }
     }
-    if (pId < 0) return QpStatus::Optimal;
-
-    double up = 0.0;  // multiplier of the constraint being added
-    double sp = slackDirect(pId);
-    while (true) {
-      if (++iter > settings_.maxIterations) return QpStatus::MaxIterations;
-      const int q = q_;
-      normalTimesJ(pId);
-      auto d = d_.head(nr);
-      auto J = J_.topLeftCorner(nr, nr);
-      // Primal direction z = J2 d2, dual direction r = R⁻¹ d1.
-      z_.head(nr).noalias() = J.rightCols(nr - q) * d.tail(nr - q);
-      r_.head(q) = d.head(q);
-      R_.topLeftCorner(q, q).triangularView<Eigen::Upper>().solveInPlace(r_.head(q));
-      // Partial step: the largest step that keeps the multipliers ≥ 0.
-      double t1 = qp_detail::kInf;
-      int k = -1;
-      const double rmax = q > 0 ? r_.head(q).cwiseAbs().maxCoeff() : 0.0;
-      for (int a = 0; a < q; ++a) {
-        if (r_[a] > 1e-13 * rmax) {
-          const double ratio = u_[a] / r_[a];
-          if (ratio < t1) t1 = ratio, k = a;
-        }
-      }
-      // Full step: the step that makes constraint p active.
-      const double d2sq = d.tail(nr - q).squaredNorm();
-      const bool independent = d2sq > std::pow(settings_.dependenceTolerance, 2) * d.squaredNorm();
-      const double t2 = independent ? -sp / d2sq : qp_detail::kInf;
-      if (t1 == qp_detail::kInf && t2 == qp_detail::kInf) return QpStatus::Infeasible;
-      if (!independent) {
-        // Dual step only: constraint p depends on the active set; release constraint k.
-        u_.head(q) -= t1 * r_.head(q);
-        up += t1;
-        dropFromActiveSet(k);
-        continue;
-      }
-      const double t = std::min(t1, t2);
-      w_.head(nr) += t * z_.head(nr);
-      u_.head(q) -= t * r_.head(q);
-      up += t;
-      if (t2 <= t1) {
-        if (!addToActiveSet(pId)) return QpStatus::NumericalFailure;
-        u_[q_ - 1] = up;
-        break;
-      }
+    // Full step: the step that makes constraint p active.
+    const double d2sq = d.tail(nr - q).squaredNorm();
+    const bool independent = d2sq > std::pow(settings_.dependenceTolerance, 2) * d.squaredNorm();
+    const double t2 = independent ? -sp / d2sq : qp_detail::kInf;
+    if (t1 == qp_detail::kInf && t2 == qp_detail::kInf) return QpStatus::Infeasible;
+    if (!independent) {
+      // Dual step only: constraint p depends on the active set; release constraint k.
+      u_.head(q) -= t1 * r_.head(q);
+      up += t1;
       dropFromActiveSet(k);
-      sp = slackDirect(pId);
+      continue;
     }
+    const double t = std::min(t1, t2);
+    w_.head(nr) += t * z_.head(nr);
+    u_.head(q) -= t * r_.head(q);
+    up += t;
+    if (t2 <= t1) {
+      if (!addToActiveSet(pId)) return QpStatus::NumericalFailure;
+      u_[q_ - 1] = up;
+      return QpStatus::Optimal;
+    }
+    dropFromActiveSet(k);
+    sp = slackDirect(pId);
   }
 }
 

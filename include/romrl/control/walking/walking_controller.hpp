@@ -196,6 +196,10 @@ class WalkingController {
   bool planModeFor(double t, Side stance, int& mode) const noexcept;
   void fitSwing(double t, typename Model::Data& data) noexcept;
   double flatToeAngle(typename Model::Data& data, int side) noexcept;
+  // update()'s three parts: the tasks' targets for this tick.
+  void trackRom(double t, Side stance, const GaitPhase& g, typename Model::Data& data) noexcept;
+  double trackPelvis(double t, const GaitPhase& g, typename Model::Data& data) noexcept;  // the pelvis's yaw
+  void trackSwing(double t, Side stance, const GaitPhase& g, double yaw, typename Model::Data& data) noexcept;
 
   const Model& model_;
   WalkingSettings settings_;

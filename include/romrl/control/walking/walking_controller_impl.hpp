@@ -220,12 +220,20 @@ QpStatus WalkingController<Model>::update(double t, typename Model::Data& data) 
   tick_.modeStance = stance;
   tick_.modePhase = modePhase;
   configureContacts(g);
-  const bool single = !g.doubleSupport;
-  const WalkingGains& gains = settings_.gains;
+  trackRom(t, stance, g, data);
+  const double yaw = trackPelvis(t, g, data);
+  trackSwing(t, stance, g, yaw, data);
+  tick_.qp = osc_.solve(data);
+  return tick_.qp;
+}
 
-  // ROM: the plan's CoM trajectory in the mode's coordinates. With a turned pelvis the
-  // plan is in the walking-direction frame, and so is the tracking: the OSC's lateral
-  // freedom (W_y = 0) is then lateral to the walk, as with the pelvis straight.
+// ROM: the plan's CoM trajectory in the mode's coordinates. With a turned pelvis the
+// plan is in the walking-direction frame, and so is the tracking: the OSC's lateral
+// freedom (W_y = 0) is then lateral to the walk, as with the pelvis straight.
+template <WalkingModel Model>
+void WalkingController<Model>::trackRom(double t, Side stance, const GaitPhase& g,
+                                        typename Model::Data& data) noexcept {
+  const WalkingGains& gains = settings_.gains;
   rom_->setStance(stance);
   rom_->setFrameYawOffset(pelvisYawOffset(t));
   int mode = 0;
@@ -236,10 +244,14 @@ QpStatus WalkingController<Model>::update(double t, typename Model::Data& data) 
   } else if (!plan_.usable()) {
     rom_->setDesired(rom_->inTrackingFrame(rom_->embedding().position(data, stance)));
   }
-  rom_->setRatio(single ? phaseRamp(g.phase, gains.romRampFrom, 1.0, gains.rampFraction) : 1.0);
+  rom_->setRatio(!g.doubleSupport ? phaseRamp(g.phase, gains.romRampFrom, 1.0, gains.rampFraction) : 1.0);
+}
 
-  // Pelvis: level, yaw following the turning rate (plus the task's yaw offset and the
-  // turned-pelvis offset from the walking direction).
+// Pelvis: level, yaw following the turning rate (plus the task's yaw offset and the
+// turned-pelvis offset from the walking direction).
+template <WalkingModel Model>
+double WalkingController<Model>::trackPelvis(double t, const GaitPhase& g, typename Model::Data& data) noexcept {
+  const WalkingGains& gains = settings_.gains;
   const Eigen::Matrix3d Rp = model_.bodyRotation(data, pelvis_);
   const double yaw = yawOf(Rp);
   if (!headingSet_) {
@@ -252,48 +264,53 @@ QpStatus WalkingController<Model>::update(double t, typename Model::Data& data) 
   balance_->setDesiredRotation(Rd);
   heading_->setDesiredRotation(Rd);
   heading_->setDesired(Eigen::Vector3d::Zero(), Eigen::Vector3d(0.0, 0.0, task_.turningRate));
-  balance_->setRatio(single ? phaseRamp(g.phase, gains.balanceRampFrom, 1.0, gains.rampFraction) : 1.0);
+  balance_->setRatio(!g.doubleSupport ? phaseRamp(g.phase, gains.balanceRampFrom, 1.0, gains.rampFraction) : 1.0);
+  return yaw;
+}
 
-  // Swing leg: foot on the spline relative to the planned CoM, hip yaw 0, toe flat.
+// Swing leg (single support only): foot on the spline relative to the planned CoM, hip
+// yaw 0, toe flat.
+template <WalkingModel Model>
+void WalkingController<Model>::trackSwing(double t, Side stance, const GaitPhase& g, double yaw,
+                                          typename Model::Data& data) noexcept {
+  const bool single = !g.doubleSupport;
   swing_->setActive(single);
   hipYaw_->setActive(single);
   toe_->setActive(single);
-  if (single) {
-    const Side swingSide = opposite(stance);
-    const int side = sideIndex(swingSide);
-    if (g.step != swingStep_) {
-      swingStep_ = g.step;
-      swingT0_ = g.lastSwitchTime;
-      liftOff_ = footPosition(data, swingSide);
-      planChanged_ = true;
-    }
-    if (planChanged_) fitSwing(t, data);
-    const SplineSample s = swingTraj_.sample(t);
-    Eigen::Vector3d c, cd, cdd;
-    if (tick_.planUsed) {
-      const WorldSample w = plan_.comWorld(t);
-      c = w.position, cd = w.velocity, cdd = w.acceleration;
-    } else {
-      c = model_.comPosition(data), cd = model_.comVelocity(data), cdd.setZero();
-    }
-    const Eigen::Matrix3d Ry = yawRotation(yaw);
-    swing_->setBody(foot_[side], settings_.legs.contactMid());
-    if (settings_.swingRelativeToCom)
-      swing_->setDesired(Ry.transpose() * (s.position - c), Ry.transpose() * (s.velocity - cd),
-                         Ry.transpose() * (s.acceleration - cdd));
-    else
-      swing_->setDesired(s.position, s.velocity, s.acceleration);
-    TrackingGains sg = gains.swingFoot;
-    sg.Kp.z() *= swingTraj_.zGainScale(t);
-    swing_->setGains(sg);
-    hipYaw_->setJoint(hipYawQ_[side], hipYawV_[side]);
-    hipYaw_->setDesired(Eigen::Vector3d::Zero());
-    hipYaw_->setRatio(phaseRamp(g.phase, gains.hipYawRampFrom, 1.0, gains.rampFraction));
-    toe_->setJoint(toeQ_[side], toeV_[side]);
-    toe_->setDesired(Eigen::Vector3d(flatToeAngle(data, side), 0.0, 0.0));
+  if (!single) return;
+  const WalkingGains& gains = settings_.gains;
+  const Side swingSide = opposite(stance);
+  const int side = sideIndex(swingSide);
+  if (g.step != swingStep_) {
+    swingStep_ = g.step;
+    swingT0_ = g.lastSwitchTime;
+    liftOff_ = footPosition(data, swingSide);
+    planChanged_ = true;
   }
-  tick_.qp = osc_.solve(data);
-  return tick_.qp;
+  if (planChanged_) fitSwing(t, data);
+  const SplineSample s = swingTraj_.sample(t);
+  Eigen::Vector3d c, cd, cdd;
+  if (tick_.planUsed) {
+    const WorldSample w = plan_.comWorld(t);
+    c = w.position, cd = w.velocity, cdd = w.acceleration;
+  } else {
+    c = model_.comPosition(data), cd = model_.comVelocity(data), cdd.setZero();
+  }
+  const Eigen::Matrix3d Ry = yawRotation(yaw);
+  swing_->setBody(foot_[side], settings_.legs.contactMid());
+  if (settings_.swingRelativeToCom)
+    swing_->setDesired(Ry.transpose() * (s.position - c), Ry.transpose() * (s.velocity - cd),
+                       Ry.transpose() * (s.acceleration - cdd));
+  else
+    swing_->setDesired(s.position, s.velocity, s.acceleration);
+  TrackingGains sg = gains.swingFoot;
+  sg.Kp.z() *= swingTraj_.zGainScale(t);
+  swing_->setGains(sg);
+  hipYaw_->setJoint(hipYawQ_[side], hipYawV_[side]);
+  hipYaw_->setDesired(Eigen::Vector3d::Zero());
+  hipYaw_->setRatio(phaseRamp(g.phase, gains.hipYawRampFrom, 1.0, gains.rampFraction));
+  toe_->setJoint(toeQ_[side], toeV_[side]);
+  toe_->setDesired(Eigen::Vector3d(flatToeAngle(data, side), 0.0, 0.0));
 }
 
 }  // namespace romrl::control

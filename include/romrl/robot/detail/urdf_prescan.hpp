@@ -312,12 +312,16 @@ inline std::size_t skipXmlDeclaration(const std::string& t, std::size_t k) {
 //    here (a superset of urdfdom's: joints anywhere, every parent and child element, both
 //    readings of the entities), and a loop among them is an error; a tree has none.
 inline constexpr int kMaxNesting = 32;
-inline void checkStructure(const std::string& file, const std::string& text) {
-  struct JointEdges {
-    std::string name;
-    std::size_t pos;
-    std::vector<std::string> parents, children;  // raw attribute values
-  };
+
+// One <joint> element: its name, where it starts, and its parent and child link values.
+struct JointEdges {
+  std::string name;
+  std::size_t pos;
+  std::vector<std::string> parents, children;  // raw attribute values
+};
+
+// One pass over the elements: every joint's edges, and the nesting depth checked.
+inline std::vector<JointEdges> scanJoints(const std::string& file, const std::string& text) {
   std::vector<JointEdges> joints;
   std::vector<int> openJoint;  // per open element: the innermost open joint (-1: none)
   const std::size_t n = text.size();
@@ -357,62 +361,70 @@ inline void checkStructure(const std::string& file, const std::string& text) {
       i = tag.end;
     }
   }
-  // Loops: a depth-first search over the links, parent → child, once per reading of the
-  // entities.
-  for (const bool utf8 : {true, false}) {
-    std::map<std::string, int> id;
-    std::vector<std::string> names;
-    struct Edge {
-      int to;
-      std::size_t joint;
-    };
-    std::vector<std::vector<Edge>> out;
-    auto idOf = [&](const std::string& raw) {
-      // urdfdom takes the value as a C string: a decoded NUL (&#0;) ends it.
-      std::string name = xmlDecoded(raw, utf8);
-      name.resize(std::min(name.size(), name.find('\0')));
-      const auto [it, added] = id.emplace(name, static_cast<int>(out.size()));
-      if (added) {
-        out.emplace_back();
-        names.push_back(name);
+  return joints;
+}
+
+// A depth-first search over the links, parent → child, with the names read one way
+// (`utf8`: how the entities decode); throws at the first joint that closes a loop.
+inline void checkNoLoop(const std::string& file, const std::string& text, const std::vector<JointEdges>& joints,
+                        bool utf8) {
+  std::map<std::string, int> id;
+  std::vector<std::string> names;
+  struct Edge {
+    int to;
+    std::size_t joint;
+  };
+  std::vector<std::vector<Edge>> out;
+  auto idOf = [&](const std::string& raw) {
+    // urdfdom takes the value as a C string: a decoded NUL (&#0;) ends it.
+    std::string name = xmlDecoded(raw, utf8);
+    name.resize(std::min(name.size(), name.find('\0')));
+    const auto [it, added] = id.emplace(name, static_cast<int>(out.size()));
+    if (added) {
+      out.emplace_back();
+      names.push_back(name);
+    }
+    return it->second;
+  };
+  for (std::size_t j = 0; j < joints.size(); ++j)
+    for (const std::string& p : joints[j].parents)
+      for (const std::string& c : joints[j].children) {
+        const int from = idOf(p);
+        const int to = idOf(c);
+        out[static_cast<std::size_t>(from)].push_back({to, j});
       }
-      return it->second;
-    };
-    for (std::size_t j = 0; j < joints.size(); ++j)
-      for (const std::string& p : joints[j].parents)
-        for (const std::string& c : joints[j].children) {
-          const int from = idOf(p);
-          const int to = idOf(c);
-          out[static_cast<std::size_t>(from)].push_back({to, j});
-        }
-    std::vector<int> state(out.size(), 0);  // 0 new, 1 on the path, 2 done
-    for (std::size_t root = 0; root < out.size(); ++root) {
-      if (state[root]) continue;
-      std::vector<std::pair<int, std::size_t>> path{{static_cast<int>(root), 0}};  // link, next edge
-      state[root] = 1;
-      while (!path.empty()) {
-        const int link = path.back().first;
-        const auto& edges = out[static_cast<std::size_t>(link)];
-        if (path.back().second == edges.size()) {
-          state[static_cast<std::size_t>(link)] = 2;
-          path.pop_back();
-          continue;
-        }
-        const Edge e = edges[path.back().second++];
-        if (state[static_cast<std::size_t>(e.to)] == 1) {
-          const JointEdges& j = joints[e.joint];
-          throw UrdfError(file, "joint [" + j.name + "]",
-                          "line " + std::to_string(lineOf(text, j.pos)) + ": closes a kinematic loop: link [" +
-                              names[static_cast<std::size_t>(e.to)] +
-                              "] would be its own ancestor (a URDF is a tree from one root link)");
-        }
-        if (state[static_cast<std::size_t>(e.to)] == 0) {
-          state[static_cast<std::size_t>(e.to)] = 1;
-          path.emplace_back(e.to, 0);
-        }
+  std::vector<int> state(out.size(), 0);  // 0 new, 1 on the path, 2 done
+  for (std::size_t root = 0; root < out.size(); ++root) {
+    if (state[root]) continue;
+    std::vector<std::pair<int, std::size_t>> path{{static_cast<int>(root), 0}};  // link, next edge
+    state[root] = 1;
+    while (!path.empty()) {
+      const int link = path.back().first;
+      const auto& edges = out[static_cast<std::size_t>(link)];
+      if (path.back().second == edges.size()) {
+        state[static_cast<std::size_t>(link)] = 2;
+        path.pop_back();
+        continue;
+      }
+      const Edge e = edges[path.back().second++];
+      if (state[static_cast<std::size_t>(e.to)] == 1) {
+        const JointEdges& j = joints[e.joint];
+        throw UrdfError(file, "joint [" + j.name + "]",
+                        "line " + std::to_string(lineOf(text, j.pos)) + ": closes a kinematic loop: link [" +
+                            names[static_cast<std::size_t>(e.to)] +
+                            "] would be its own ancestor (a URDF is a tree from one root link)");
+      }
+      if (state[static_cast<std::size_t>(e.to)] == 0) {
+        state[static_cast<std::size_t>(e.to)] = 1;
+        path.emplace_back(e.to, 0);
       }
     }
   }
+}
+
+inline void checkStructure(const std::string& file, const std::string& text) {
+  const std::vector<JointEdges> joints = scanJoints(file, text);
+  for (const bool utf8 : {true, false}) checkNoLoop(file, text, joints, utf8);
 }
 
 // The element urdfdom's message names in brackets ("joint [x]", "Link [y]"), "" if none.
