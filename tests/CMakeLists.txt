@@ -35,6 +35,9 @@ if(ROMRL_BASH)
   set_tests_properties(check_layers check_layers_finds_a_break PROPERTIES LABELS "layers" TIMEOUT 60)
   set_tests_properties(check_layers_finds_a_break PROPERTIES
                        PASS_REGULAR_EXPRESSION "core/breaks_the_rule.hpp includes romrl/env/")
+  # The explicit-instantiation list: each group declared once and defined once.
+  add_test(NAME check_instances COMMAND ${ROMRL_BASH} ${PROJECT_SOURCE_DIR}/tools/check_instances.sh ${PROJECT_SOURCE_DIR})
+  set_tests_properties(check_instances PROPERTIES LABELS "layers" TIMEOUT 60)
 endif()
 
 # One folder per component (tests/<component>/CMakeLists.txt), plus the install test.

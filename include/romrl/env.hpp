@@ -15,3 +15,4 @@
 #include "romrl/env/policies.hpp"
 #include "romrl/env/walk_observers.hpp"
 #include "romrl/env/walking_loop.hpp"
+#include "romrl/env/simbody_native_walk.hpp"  // the loop on Simbody's own integrators

@@ -11,7 +11,5 @@
 namespace romrl {
 // The walking loop's controller (fixed-spring model) and the springed model's OSC (stands,
 // the OSC tests and benchmarks).
-ROMRL_EXTERN_TEMPLATE(class control::OperationalSpaceController<CassieModel<FixedSpring>>)
-ROMRL_EXTERN_TEMPLATE(class control::WalkingController<CassieModel<FixedSpring>>)
-ROMRL_EXTERN_TEMPLATE(class control::OperationalSpaceController<CassieModel<Springed>>)
+ROMRL_DECLARE_INSTANCES(ROMRL_INSTANCES_CASSIE_CONTROLLERS)
 }  // namespace romrl

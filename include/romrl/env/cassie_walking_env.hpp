@@ -45,7 +45,6 @@
 #include "romrl/robot/state_map.hpp"
 #include "romrl/rom/embedding.hpp"
 #include "romrl/sim/rollout_log.hpp"
-#include "romrl/sim/simbody_native.hpp"  // the second simulator's standard loop below
 #include "romrl/sim/simulator.hpp"
 #include "romrl/sim/simulator_concept.hpp"
 #include "romrl/sim/standing_pose.hpp"
@@ -172,16 +171,10 @@ class CassieWalkingEnv {
 
 static_assert(Environment<CassieWalkingEnv<>>, "CassieWalkingEnv must model romrl::Environment");
 
-// The standard closed loop: springed Cassie simulated, fixed-spring OSC.
-ROMRL_EXTERN_TEMPLATE(class RomEmbedding<CassieModel<Springed>>)
-ROMRL_EXTERN_TEMPLATE(class RomEmbedding<CassieModel<FixedSpring>>)
-ROMRL_EXTERN_TEMPLATE(class CassieWalkingEnv<Simulator<Springed>, FixedSpring>)
-ROMRL_EXTERN_TEMPLATE(StepResult CassieWalkingEnv<romrl::Simulator<Springed>, FixedSpring>::step(const Plan&, ObserverSet<>&))
-// The same loop on Simbody's own integrators (SimulatorKind::SimbodyNative), which every
-// program with a --simulator choice instantiates too.
-ROMRL_EXTERN_TEMPLATE(class SimbodyNativeSimulator<Springed>)
-ROMRL_EXTERN_TEMPLATE(class CassieWalkingEnv<SimbodyNativeSimulator<Springed>, FixedSpring>)
-ROMRL_EXTERN_TEMPLATE(StepResult CassieWalkingEnv<SimbodyNativeSimulator<Springed>, FixedSpring>::step(const Plan&, ObserverSet<>&))
+// The standard closed loop: springed Cassie simulated, fixed-spring OSC (the same on
+// Simbody's own integrators: env/simbody_native_walk.hpp).
+ROMRL_DECLARE_INSTANCES(ROMRL_INSTANCES_EMBEDDING)
+ROMRL_DECLARE_INSTANCES(ROMRL_INSTANCES_WALKING_ENV)
 
 }  // namespace romrl
 

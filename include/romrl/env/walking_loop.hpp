@@ -100,15 +100,7 @@ class WalkingLoop {
   Planner& planner_;
 };
 
-ROMRL_EXTERN_TEMPLATE(class WalkingLoop<RomPlanner<LipMonomial2>>)
-ROMRL_EXTERN_TEMPLATE(WalkResult WalkingLoop<RomPlanner<LipMonomial2>>::run(
-    const PlannerTask&, const Eigen::Ref<const Eigen::VectorXd>&, RolloutLog*,
-    WalkingLoop<RomPlanner<LipMonomial2>>::NoObserver&&))
-// The same loop on Simbody's own integrators (SimulatorKind::SimbodyNative).
-ROMRL_EXTERN_TEMPLATE(class WalkingLoop<RomPlanner<LipMonomial2>, Springed, FixedSpring, SimbodyNativeSimulator<Springed>>)
-ROMRL_EXTERN_TEMPLATE(WalkResult WalkingLoop<RomPlanner<LipMonomial2>, Springed, FixedSpring, SimbodyNativeSimulator<Springed>>::run(
-    const PlannerTask&, const Eigen::Ref<const Eigen::VectorXd>&, RolloutLog*,
-    WalkingLoop<RomPlanner<LipMonomial2>, Springed, FixedSpring, SimbodyNativeSimulator<Springed>>::NoObserver&&))
+ROMRL_DECLARE_INSTANCES(ROMRL_INSTANCES_WALKING_LOOP)  // on Simbody's integrators: env/simbody_native_walk.hpp
 
 }  // namespace romrl
 

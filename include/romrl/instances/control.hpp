@@ -1,5 +1,5 @@
-// Explicit instantiation definitions: the QP solver and the fixed-spring walking controller
-// (OSC, embedding).
+// Explicit instantiation definitions: the QP solver, the embeddings and the Cassie
+// controllers (the fixed-spring walking controller and OSC, the springed OSC).
 // Include from exactly one .cpp compiled with ROMRL_EXPLICIT_INSTANTIATION.
 #pragma once
 #if !defined(ROMRL_EXPLICIT_INSTANTIATION)
@@ -9,10 +9,7 @@
 #include "romrl/env/cassie_walking_env.hpp"
 
 namespace romrl {
-template class control::detail::BasicQpSolver<void>;
-template class RomEmbedding<CassieModel<Springed>>;
-template class RomEmbedding<CassieModel<FixedSpring>>;
-template class control::OperationalSpaceController<CassieModel<FixedSpring>>;
-template class control::WalkingController<CassieModel<FixedSpring>>;
-template class control::OperationalSpaceController<CassieModel<Springed>>;
+ROMRL_DEFINE_INSTANCES(ROMRL_INSTANCES_QP_SOLVER)
+ROMRL_DEFINE_INSTANCES(ROMRL_INSTANCES_EMBEDDING)
+ROMRL_DEFINE_INSTANCES(ROMRL_INSTANCES_CASSIE_CONTROLLERS)
 }  // namespace romrl

@@ -9,11 +9,6 @@
 #include "romrl/rom.hpp"
 
 namespace romrl {
-using StandardEnv = CassieWalkingEnv<Simulator<Springed>, FixedSpring>;
-using StandardLoop = WalkingLoop<RomPlanner<LipMonomial2>>;
-template class CassieWalkingEnv<Simulator<Springed>, FixedSpring>;
-template StepResult StandardEnv::step(const Plan&, ObserverSet<>&);
-template class WalkingLoop<RomPlanner<LipMonomial2>>;
-template WalkResult StandardLoop::run(const PlannerTask&, const Eigen::Ref<const Eigen::VectorXd>&, RolloutLog*,
-                                      StandardLoop::NoObserver&&);
+ROMRL_DEFINE_INSTANCES(ROMRL_INSTANCES_WALKING_ENV)
+ROMRL_DEFINE_INSTANCES(ROMRL_INSTANCES_WALKING_LOOP)
 }  // namespace romrl

@@ -10,12 +10,5 @@
 #include "romrl/rom.hpp"
 
 namespace romrl {
-using NativeEnv = CassieWalkingEnv<SimbodyNativeSimulator<Springed>, FixedSpring>;
-using NativeLoop = WalkingLoop<RomPlanner<LipMonomial2>, Springed, FixedSpring, SimbodyNativeSimulator<Springed>>;
-template class SimbodyNativeSimulator<Springed>;
-template class CassieWalkingEnv<SimbodyNativeSimulator<Springed>, FixedSpring>;
-template StepResult NativeEnv::step(const Plan&, ObserverSet<>&);
-template class WalkingLoop<RomPlanner<LipMonomial2>, Springed, FixedSpring, SimbodyNativeSimulator<Springed>>;
-template WalkResult NativeLoop::run(const PlannerTask&, const Eigen::Ref<const Eigen::VectorXd>&, RolloutLog*,
-                                    NativeLoop::NoObserver&&);
+ROMRL_DEFINE_INSTANCES(ROMRL_INSTANCES_SIMBODY_NATIVE_WALK)
 }  // namespace romrl

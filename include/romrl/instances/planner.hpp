@@ -9,8 +9,8 @@
 #include "romrl/rom.hpp"
 
 namespace romrl {
-template class ReducedOrderModel<LipMonomial2>;
-template class HybridRomNlp<LipMonomial2>;
-template class CondensedRomNlp<LipMonomial2>;
-template class RomPlanner<LipMonomial2>;
+ROMRL_DEFINE_INSTANCES(ROMRL_INSTANCES_ROM)
+ROMRL_DEFINE_INSTANCES(ROMRL_INSTANCES_HYBRID_NLP)
+ROMRL_DEFINE_INSTANCES(ROMRL_INSTANCES_CONDENSED_NLP)
+ROMRL_DEFINE_INSTANCES(ROMRL_INSTANCES_ROM_PLANNER)
 }  // namespace romrl

@@ -1,6 +1,7 @@
 // Explicit instantiation definitions: the Cassie models and the project's simulator.
 // Include from exactly one .cpp compiled with ROMRL_EXPLICIT_INSTANTIATION (see
-// romrl/core/explicit_instantiation.hpp); romrl_add_instances() in the CMake package does.
+// romrl/core/explicit_instantiation.hpp, which lists them); romrl_add_instances() in the
+// CMake package does.
 #pragma once
 #if !defined(ROMRL_EXPLICIT_INSTANTIATION)
 #error "romrl/instances/*.hpp belong to the explicit-instantiation mode: define ROMRL_EXPLICIT_INSTANTIATION"
@@ -9,8 +10,6 @@
 #include "romrl/sim.hpp"
 
 namespace romrl {
-template class CassieModel<Springed>;
-template class CassieModel<FixedSpring>;
-template class Simulator<Springed>;
-template class Simulator<FixedSpring>;
+ROMRL_DEFINE_INSTANCES(ROMRL_INSTANCES_CASSIE_MODEL)
+ROMRL_DEFINE_INSTANCES(ROMRL_INSTANCES_SIMULATOR)
 }  // namespace romrl

@@ -92,7 +92,7 @@ class CondensedRomNlp {
   double callbackSeconds_ = 0.0;
 };
 
-ROMRL_EXTERN_TEMPLATE(class CondensedRomNlp<LipMonomial2>)
+ROMRL_DECLARE_INSTANCES(ROMRL_INSTANCES_CONDENSED_NLP)
 
 }  // namespace romrl
 

@@ -168,7 +168,7 @@ class HybridRomNlp {
   double callbackSeconds_ = 0.0;
 };
 
-ROMRL_EXTERN_TEMPLATE(class HybridRomNlp<LipMonomial2>)
+ROMRL_DECLARE_INSTANCES(ROMRL_INSTANCES_HYBRID_NLP)
 
 }  // namespace romrl
 

@@ -121,7 +121,7 @@ class RomPlanner {
   bool havePrevious_ = false;
 };
 
-ROMRL_EXTERN_TEMPLATE(class RomPlanner<LipMonomial2>)
+ROMRL_DECLARE_INSTANCES(ROMRL_INSTANCES_ROM_PLANNER)
 
 }  // namespace romrl
 

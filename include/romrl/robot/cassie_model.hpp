@@ -248,7 +248,6 @@ using Cassie = CassieModel<Springed>;
 using CassieFixedSpring = CassieModel<FixedSpring>;
 
 // Compiled once in explicit-instantiation mode (romrl/core/explicit_instantiation.hpp).
-ROMRL_EXTERN_TEMPLATE(class CassieModel<Springed>)
-ROMRL_EXTERN_TEMPLATE(class CassieModel<FixedSpring>)
+ROMRL_DECLARE_INSTANCES(ROMRL_INSTANCES_CASSIE_MODEL)
 
 }  // namespace romrl

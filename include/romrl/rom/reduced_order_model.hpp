@@ -121,6 +121,6 @@ class ReducedOrderModel {
   double maxAbsTheta_;
 };
 
-ROMRL_EXTERN_TEMPLATE(class ReducedOrderModel<LipMonomial2>)
+ROMRL_DECLARE_INSTANCES(ROMRL_INSTANCES_ROM)
 
 }  // namespace romrl

@@ -192,8 +192,7 @@ class Simulator {
   Eigen::VectorXd k1q_, k2q_, k3q_, k4q_, k1v_, k2v_, k3v_, k4v_, qs_, vs_, vSave_, gdv_;
 };
 
-ROMRL_EXTERN_TEMPLATE(class Simulator<Springed>)
-ROMRL_EXTERN_TEMPLATE(class Simulator<FixedSpring>)  // the fixed-spring model's stands and tests
+ROMRL_DECLARE_INSTANCES(ROMRL_INSTANCES_SIMULATOR)
 
 }  // namespace romrl
 

@@ -226,8 +226,10 @@ class BasicQpSolver {
 
 using QpSolver = detail::BasicQpSolver<>;
 
-ROMRL_EXTERN_TEMPLATE(class detail::BasicQpSolver<void>)
-
 }  // namespace romrl::control
+
+namespace romrl {
+ROMRL_DECLARE_INSTANCES(ROMRL_INSTANCES_QP_SOLVER)
+}  // namespace romrl
 
 #include "romrl/control/qp/qp_solver_impl.hpp"
