@@ -56,22 +56,31 @@ for r in rows:
 PY
 }
 
+# A file as compared: its own folder's path written as OUT (the figures' scripts and the
+# summaries name it), and a summary's timing lines left out.
+normalized() {  # normalized DIR FILE
+  case $2 in
+    *.txt) grep -v '^time:' "$1/$2" | sed "s|$1|OUT|g" ;;
+    *.csv | *.bin | *.png | *.html) cat "$1/$2" ;;
+    *) sed "s|$1|OUT|g" "$1/$2" ;;
+  esac
+}
+
 compare() {
   local a=$1 b=$2 status=0 n=0
   while IFS= read -r f; do
     case $f in
       train/generations.csv)
         diff -q <(generations "$a/$f") <(generations "$b/$f") > /dev/null || { echo "differs: $f"; status=1; } ;;
-      train/checkpoint/state*.bin | */summary.md | evaluate.txt | train.txt) continue ;;  # wall times inside
-      *.txt)  # the programs' summaries, less their timing lines
-        diff -q <(grep -v '^time:' "$a/$f") <(grep -v '^time:' "$b/$f") > /dev/null || { echo "differs: $f"; status=1; } ;;
-      *) cmp -s "$a/$f" "$b/$f" || { echo "differs: $f"; status=1; } ;;
+      # wall times, PIDs and dates inside
+      train/checkpoint/state*.bin | */summary.md | evaluate.txt | train.txt | train/train.log | train/.lock) continue ;;
+      *) cmp -s <(normalized "$a" "$f") <(normalized "$b" "$f") || { echo "differs: $f"; status=1; } ;;
     esac
     n=$((n + 1))
   done < <(cd "$a" && find . -type f | sed 's|^\./||' | sort)
   (cd "$b" && find . -type f | sed 's|^\./||' | sort) | comm -13 <(cd "$a" && find . -type f | sed 's|^\./||' | sort) - |
     sed 's/^/only in B: /' | grep . && status=1
-  ((status == 0)) && echo "identical: $n files"
+  ((status == 0)) && echo "identical: $n files (timing lines, wall times, PIDs and the folders' names aside)"
   return $status
 }
 
