@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "romrl/planner/types.hpp"
+#include "romrl/robot/urdf_error.hpp"
 #include "romrl/rom/theta_io.hpp"
 
 namespace romrl::examples {
@@ -45,6 +46,22 @@ inline void useDefaults(CLI::App& app) {
 inline int usageError(const CLI::App& app, const std::string& what) {
   std::fprintf(stderr, "%s: %s (see %s --help)\n", app.get_name().c_str(), what.c_str(), app.get_name().c_str());
   return 2;
+}
+
+// A program's body, with what escapes it as one line on stderr instead of terminate():
+// exit 2 for a model description that cannot be read (a missing or malformed URDF: the
+// message names the file and the element), 1 for anything else.
+template <class Body>
+int guardedMain(const char* program, Body&& body) {
+  try {
+    return body();
+  } catch (const UrdfError& e) {
+    std::fprintf(stderr, "%s: %s\n", program, e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: %s\n", program, e.what());
+    return 1;
+  }
 }
 
 // Parses argv; returns −1 to go on, else the exit code (0 after --help, 2 for an error).

@@ -8,7 +8,7 @@
 //   const Cassie model;  const CassieFixedSpring qpModel;  examples::NoTracer none;
 //   return examples::runWalk("walk", a, examples::WalkSettings::defaults(), model, qpModel, none);
 //
-// Exit status: 0 walked the whole duration, 1 fell or diverged, 2 bad arguments, 3 an
+// Exit status: 0 walked the whole duration, 1 fell or diverged, 2 bad arguments or model file, 3 an
 // output file could not be written.
 #include <CLI/CLI.hpp>
 

@@ -16,7 +16,7 @@
 // second opinion on a few cells: the like-for-like one is about 2000x slower, docs/sim.md);
 // the simulator is part of each cell's key, so a rerun on another simulator never reuses
 // these cells (use another folder to keep both sets of figures).
-// Exit status: 0 done, 1 an output could not be written, 2 bad arguments or θ file.
+// Exit status: 0 done, 1 an output could not be written, 2 bad arguments, θ or model file.
 #include <CLI/CLI.hpp>
 #include <unistd.h>
 
@@ -322,7 +322,7 @@ int writeReport(const Args& x, const LandscapeOptions& o, std::size_t cellsPerMo
 
 }  // namespace
 
-int main(int argc, char** argv) {
+static int run(int argc, char** argv) {
   Args x;
   if (const int rc = parseArgs(argc, argv, x); rc >= 0) return rc;
   auto fail = [](const std::string& msg, int rc = 2) {
@@ -374,4 +374,8 @@ int main(int argc, char** argv) {
     std::printf("%s: %zu cells run, %zu already in %s/cells.csv\n", x.nameB.c_str(), rb.ran, rb.skipped, dirB.c_str());
   }
   return writeReport(x, o, cellsPerModel, a, b, ra, rb, dirB) ? 1 : 0;
+}
+
+int main(int argc, char** argv) {
+  return romrl::examples::guardedMain("evaluate", [&] { return run(argc, argv); });
 }

@@ -5,7 +5,7 @@
 //          [--fps N] [--out FILE.html]
 //
 // Exit status: 0 walked the whole duration, 1 fell or diverged (the replay is written
-// all the same: it shows the fall), 2 bad arguments, 3 the file could not be written.
+// all the same: it shows the fall), 2 bad arguments or model file, 3 the file could not be written.
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
@@ -19,7 +19,7 @@
 
 using namespace romrl;
 
-int main(int argc, char** argv) {
+static int run(int argc, char** argv) {
   using Approx = LipMonomial2;
   PlannerTask task;
   task.strideLength = 0.2;
@@ -72,4 +72,8 @@ int main(int argc, char** argv) {
               rec.recording().duration(), rec.recording().plans.size(),
               static_cast<double>(std::filesystem::file_size(out)) / 1000.0, r.walked() ? "walked" : r.message.c_str());
   return r.walked() ? 0 : 1;
+}
+
+int main(int argc, char** argv) {
+  return romrl::examples::guardedMain("replay", [&] { return run(argc, argv); });
 }

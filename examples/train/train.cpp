@@ -8,7 +8,7 @@
 //   train --resume runs/paper          continue a run (after a kill, Ctrl-C or the end)
 //   mpirun -np R train …               ranks × threads (when built with MPI)
 //
-// Exit status: 0 done or interrupted (resumable), 1 a run-time failure, 2 bad arguments.
+// Exit status: 0 done or interrupted (resumable), 1 a run-time failure, 2 bad arguments or model file.
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
@@ -532,6 +532,9 @@ int main(int argc, char** argv) {
     return withRom(
         run.cfg.rom, [&]<class A>() { return train<A>(run, ranks, useMpi); },
         [&] { return fail("rom '" + run.cfg.rom + "' is not one of train's"); });
+  } catch (const UrdfError& e) {  // the model description: bad input, as a flag is
+    std::fprintf(stderr, "train: %s\n", e.what());
+    return 2;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "train: %s\n", e.what());
     return 1;

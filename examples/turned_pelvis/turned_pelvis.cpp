@@ -9,7 +9,7 @@
 // (direction of the pelvis displacement) against the commanded 0, the pelvis-yaw error
 // against heading + offset, the stride (displacement along the heading per step) against
 // the task, the lateral drift, and the torque cost per second.
-// Exit status: 0 both walked, 1 one fell or diverged, 2 bad arguments or θ file.
+// Exit status: 0 both walked, 1 one fell or diverged, 2 bad arguments, θ or model file.
 #include <CLI/CLI.hpp>
 
 #include <cmath>
@@ -81,7 +81,7 @@ Report walkTurned(const std::string& name, const Eigen::VectorXd& theta, const P
 
 }  // namespace
 
-int main(int argc, char** argv) {
+static int run(int argc, char** argv) {
   CLI::App app{"turned_pelvis: walk forward with the pelvis turned from the walking direction, θ against the LIP",
                "turned_pelvis"};
   std::string thetaFile, csv;
@@ -147,4 +147,8 @@ int main(int argc, char** argv) {
     }
   }
   return allWalked ? 0 : 1;
+}
+
+int main(int argc, char** argv) {
+  return romrl::examples::guardedMain("turned_pelvis", [&] { return run(argc, argv); });
 }

@@ -9,15 +9,15 @@
 // Prints per step the achieved vs desired stride, the side step, pelvis height, pelvis
 // yaw vs desired, and the torque cost; then a summary and the time per stage.
 // Tuning, tracing and simulator numerics are the developers' tool: tools/walk_lab.
-// Exit status: 0 walked the whole duration, 1 fell or diverged, 2 bad arguments, 3 an
+// Exit status: 0 walked the whole duration, 1 fell or diverged, 2 bad arguments or model file, 3 an
 // output file could not be written.
 #include "common/walk_run.hpp"
 
-int main(int argc, char** argv) {
+static int run(int argc, char** argv) {
   using namespace romrl::examples;
   CLI::App app{"Cassie walks one task with the ROM planner in the closed loop (simulator <-> OSC at 1 kHz, planner at "
                "20 Hz) and reports every step.\nExit status: 0 walked the whole duration, 1 fell or diverged, 2 bad "
-               "arguments, 3 an output file could not be written.",
+               "arguments or model file, 3 an output file could not be written.",
                "walk"};
   WalkArgs a;
   addWalkOptions(app, a);
@@ -27,4 +27,8 @@ int main(int argc, char** argv) {
   const romrl::CassieFixedSpring qpModel;  // the controller's QP model (springs welded)
   NoTracer none;
   return runWalk("walk", a, WalkSettings::defaults(), model, qpModel, none);
+}
+
+int main(int argc, char** argv) {
+  return romrl::examples::guardedMain("walk", [&] { return run(argc, argv); });
 }

@@ -1,0 +1,35 @@
+# cmake -DEXE=<program> -DPROGRAM=<name> -DSOURCE_DIR=<repo> -DSCRATCH=<dir> -P check_model_file.cmake
+# A model description that cannot be read is bad input, not a crash: with ROMRL_DATA_DIR
+# pointing at a folder without cassie/cassie.urdf, and at one whose cassie.urdf is
+# malformed, the program exits 2 with one line on stderr naming the file (never abort()).
+cmake_minimum_required(VERSION 3.25)
+set(_theta "${SOURCE_DIR}/data/theta/theta0_lip_monomial2.csv")
+# Arguments that reach the model's construction quickly (it comes first in every program).
+set(walk_ARGS --duration 0.1)
+set(walk_lab_ARGS --duration 0.1)
+set(stand_ARGS --time 0.1)
+set(replay_ARGS --duration 0.1 --out ${SCRATCH}/replay.html)
+set(turned_pelvis_ARGS --duration 1 --settle 0)
+set(evaluate_ARGS --theta ${_theta} --out ${SCRATCH}/evaluate --max-cells 1 --workers 1)
+set(train_ARGS --generations 1 --workers 1 --quiet --out ${SCRATCH}/train)
+file(REMOVE_RECURSE ${SCRATCH})
+file(MAKE_DIRECTORY ${SCRATCH}/missing ${SCRATCH}/malformed/cassie)
+file(WRITE ${SCRATCH}/malformed/cassie/cassie.urdf "<robot name=\"cassie\"><link name=\"pelvis\"><inertial><mass value=\"nan\"/>")
+set(_failures "")
+foreach(kind missing malformed)
+  execute_process(COMMAND ${CMAKE_COMMAND} -E env ROMRL_DATA_DIR=${SCRATCH}/${kind} ${EXE} ${${PROGRAM}_ARGS}
+                  RESULT_VARIABLE _rc OUTPUT_VARIABLE _out ERROR_VARIABLE _err TIMEOUT 60)
+  string(STRIP "${_err}" _err)
+  string(REGEX MATCHALL "\n" _newlines "${_err}")
+  list(LENGTH _newlines _extra)
+  if(NOT _rc EQUAL 2)
+    string(APPEND _failures "  ${kind} model file: exit status ${_rc} (2 expected): ${_err}\n")
+  elseif(NOT _err MATCHES "cassie\\.urdf" OR NOT _extra EQUAL 0)
+    string(APPEND _failures "  ${kind} model file: stderr is not one line naming the file: ${_err}\n")
+  else()
+    message(STATUS "${PROGRAM}, ${kind} model file: exit 2: ${_err}")
+  endif()
+endforeach()
+if(_failures)
+  message(FATAL_ERROR "${PROGRAM}:\n${_failures}")
+endif()
