@@ -528,15 +528,9 @@ int main(int argc, char** argv) {
   if (const int rc = resolveSettings(c, run, fail); rc >= 0) return rc;
   std::signal(SIGINT, onSignal);
   std::signal(SIGTERM, onSignal);
-  try {
+  return examples::guardedMain("train", [&] {  // a bad model file: exit 2, as a bad flag
     return withRom(
         run.cfg.rom, [&]<class A>() { return train<A>(run, ranks, useMpi); },
         [&] { return fail("rom '" + run.cfg.rom + "' is not one of train's"); });
-  } catch (const UrdfError& e) {  // the model description: bad input, as a flag is
-    std::fprintf(stderr, "train: %s\n", e.what());
-    return 2;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "train: %s\n", e.what());
-    return 1;
-  }
+  });
 }
