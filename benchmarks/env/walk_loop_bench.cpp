@@ -32,8 +32,9 @@ void BM_WalkLoop(benchmark::State& state) {
   o.recordQpTimes = true;
   RomPlanner<Rom> planner(ReducedOrderModel<Rom>{}, walkingPlannerOptions(o.controller));
   WalkingLoop<RomPlanner<Rom>> loop(simModel, qpModel, planner, o);
-  PlannerTask task;
+  WalkingTask task;
   task.strideLength = stride;
+  task.comHeight = 0.80;  // m: the height of docs/benchmarks.md's timings
   WalkResult r;
   for (auto _ : state) {
     r = loop.run(task, ReducedOrderModel<Rom>::lipTheta());

@@ -37,10 +37,10 @@ WalkOptions defaultEpisode() {
   return o;
 }
 
-std::vector<PlannerTask> initialTasks(int n) {
+std::vector<WalkingTask> initialTasks(int n) {
   // The initial curriculum's strides, cycled to n tasks.
   const double strides[] = {-0.1, 0.0, 0.1, 0.2};
-  std::vector<PlannerTask> t(static_cast<std::size_t>(n));
+  std::vector<WalkingTask> t(static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i) {
     t[static_cast<std::size_t>(i)].strideLength = strides[i % 4];
     t[static_cast<std::size_t>(i)].comHeight = romrl::testing::referenceHeight();
@@ -64,7 +64,7 @@ void runBatch(benchmark::State& state, int workers, int lambda, int tasks) {
       [] { return std::make_unique<Pol>(walkingPlannerOptions()); });
   learn::ThreadedEvaluator evaluator(workers, std::ref(pool));
   const Eigen::MatrixXd th = candidates(lambda);
-  const std::vector<PlannerTask> ts = initialTasks(tasks);
+  const std::vector<WalkingTask> ts = initialTasks(tasks);
   std::vector<learn::RolloutResult> res(static_cast<std::size_t>(lambda * tasks));
   double simulated = 0.0;
   int success = 0;
@@ -110,7 +110,7 @@ void BM_ProjectedPaperExperiment(benchmark::State& state) {
         [] { return std::make_unique<Pol>(walkingPlannerOptions()); });
     learn::ThreadedEvaluator evaluator(workers, std::ref(pool));
     const Eigen::MatrixXd th = candidates(17);
-    const std::vector<PlannerTask> ts = initialTasks(2);
+    const std::vector<WalkingTask> ts = initialTasks(2);
     std::vector<learn::RolloutResult> res(34);
     const auto t0 = std::chrono::steady_clock::now();
     evaluator.evaluate(th, ts, res);

@@ -28,7 +28,7 @@
 #include <type_traits>
 #include <vector>
 
-#include "romrl/planner/types.hpp"
+#include "romrl/env/walking_task.hpp"
 #include "romrl/robot/urdf_error.hpp"
 #include "romrl/rom/theta_io.hpp"
 
@@ -207,10 +207,10 @@ inline CLI::Validator numberList(const Interval& in) {
 }
 
 // The ranges of a task's entries on every program's command line: stride m per step,
-// turning rate rad/s, ground incline rad (PlannerTask::kMaxIncline), yaw offset rad.
+// turning rate rad/s, ground incline rad (WalkingTask::kMaxIncline), yaw offset rad.
 inline const Interval kStrideRange{-1.0, 1.0};
 inline const Interval kTurningRange{-3.0, 3.0};
-inline const Interval kInclineRange{-PlannerTask::kMaxIncline, PlannerTask::kMaxIncline};
+inline const Interval kInclineRange{-WalkingTask::kMaxIncline, WalkingTask::kMaxIncline};
 inline const Interval kYawOffsetRange{-std::numbers::pi, std::numbers::pi};
 
 // Empty if v is a task (STRIDE, TURNING, INCLINE) within the ranges above, else why not.

@@ -31,7 +31,7 @@ using WalkApprox = LipMonomial2;
 struct WalkArgs {
   ThetaArgument theta;
   std::string logFile, stepsFile;
-  PlannerTask task;
+  WalkingTask task;  // CoM height 0 = the reference's (the walk resolves it: comHeightOf)
   WalkOptions walk;
   bool quiet = false;
   SimulatorKind simulator = SimulatorKind::Project;
@@ -64,10 +64,9 @@ struct NoTracer {
   void operator()(double, Cassie::Data&, const control::WalkingController<CassieFixedSpring>&) const {}
 };
 
-// The user's flags; a.task.comHeight 0 means the reference's (set in runWalk).
+// The user's flags.
 inline void addWalkOptions(CLI::App& app, WalkArgs& a) {
   a.task.strideLength = 0.1;
-  a.task.comHeight = 0.0;
   a.walk.duration = 10.0;
   useDefaults(app);
   const auto isFinite = finite();
@@ -76,7 +75,7 @@ inline void addWalkOptions(CLI::App& app, WalkArgs& a) {
   app.add_option("--stride", a.task.strideLength, "stride length, m per step")->check(isFinite);
   app.add_option("--turn", a.task.turningRate, "turning rate, rad/s (positive = left)")->check(isFinite);
   app.add_option("--incline", a.task.groundIncline, "ground incline, rad (positive = downhill)")
-      ->check(range(-PlannerTask::kMaxIncline, PlannerTask::kMaxIncline));
+      ->check(range(-WalkingTask::kMaxIncline, WalkingTask::kMaxIncline));
   app.add_option("--yaw-offset", a.task.yawOffset, "extra heading change at the first touchdown, rad")->check(isFinite);
   app.add_option("--height", a.task.comHeight,
                  "desired CoM height above the stance contact point, m (0 = the reference's: the standing pose with "
@@ -162,7 +161,7 @@ int walkOn(const char* program, const WalkArgs& a, const WalkSettings& s, const 
   RolloutLog log(100.0);
   RolloutLog* logPtr = a.logFile.empty() ? nullptr : &log;
   viz::RolloutRecorder<Cassie> rec(model);
-  rec.setTask(a.task);
+  rec.setTask(a.task, comHeightOf(a.task, model));
   // The observer makes the loop evaluate the simulated model every tick: only when needed.
   auto observe = [&](double t, Cassie::Data& d, const control::WalkingController<CassieFixedSpring>& c) {
     if (!a.replay.empty()) rec(t, d, c);
@@ -213,10 +212,10 @@ int runWalk(const char* program, WalkArgs& a, const WalkSettings& s, const Cassi
   }
   Eigen::VectorXd theta = ReducedOrderModel<WalkApprox>::lipTheta();
   if (!a.theta.path.empty()) theta = a.theta.file.values;
-  a.task.comHeight = comHeightOrReference(a.task.comHeight, model);
+  const double comHeight = comHeightOf(a.task, model);  // as the walk will resolve it
   std::printf("task: stride %.3f m, turning %.3f rad/s, incline %.3f rad, yaw offset %.3f rad, CoM height %.4f m, %.1f s; "
               "theta %s\n",
-              a.task.strideLength, a.task.turningRate, a.task.groundIncline, a.task.yawOffset, a.task.comHeight,
+              a.task.strideLength, a.task.turningRate, a.task.groundIncline, a.task.yawOffset, comHeight,
               a.walk.duration, a.theta.path.empty() ? "LIP (theta0)" : a.theta.path.c_str());
 #ifdef ROMRL_HAVE_MUJOCO
   if (a.simulator == SimulatorKind::Mujoco) {

@@ -165,7 +165,7 @@ std::string replayCellTask(const Args& x, const LandscapeOptions& o, CellTask& c
   cell.turning = v[1];
   cell.incline = v[2];
   cell.plane = cell.incline != 0.0 ? Plane::StrideIncline : Plane::StrideTurning;
-  if (const std::string why = validateTask(cellPlannerTask(cell, o.comHeight)); !why.empty()) return "--replay-cell: " + why;
+  if (const std::string why = validateTask(cellTask(cell, o.comHeight)); !why.empty()) return "--replay-cell: " + why;
   return {};
 }
 
@@ -180,10 +180,10 @@ int replayOneCell(Args x, LandscapeOptions o, const ThetaFile& a, const CellTask
   std::filesystem::create_directories(x.out, ec);
   const Cassie model;
   const CassieFixedSpring qpModel;
-  o.comHeight = comHeightOrReference(o.comHeight, model);  // once, for the page and the walk
   viz::RolloutRecorder<Cassie> rec(model);
   rec.setTitle("Cassie, " + (x.nameA.empty() ? stemName(x.thetaA) : x.nameA) + ", one landscape cell");
-  rec.setTask(cellPlannerTask(cell, o.comHeight));
+  const WalkingTask task = cellTask(cell, o.comHeight);
+  rec.setTask(task, comHeightOf(task, model));
   rec.setInfo("simulator", toString(o.simulator));
   WalkResult walk;
   const CellResult c = runCell<Approx>(model, qpModel, a.values, cell, o, rec, &walk);

@@ -21,7 +21,7 @@ using namespace romrl;
 
 static int run(int argc, char** argv) {
   using Approx = LipMonomial2;
-  PlannerTask task;
+  WalkingTask task;  // CoM height 0 = the reference's
   task.strideLength = 0.2;
   WalkOptions walk;
   walk.duration = 10.0;
@@ -29,7 +29,6 @@ static int run(int argc, char** argv) {
   viz::RecorderOptions ro;
 
   CLI::App app{"Walk Cassie on one task and write a self-contained HTML replay of the rollout", "replay"};
-  task.comHeight = 0.0;   // the reference's, computed from the model below
   app.add_option("--stride", task.strideLength, "stride length, m")->capture_default_str()->check(examples::intervalValidator(examples::kStrideRange));
   app.add_option("--turn", task.turningRate, "turning rate, rad/s")->capture_default_str()->check(examples::intervalValidator(examples::kTurningRange));
   app.add_option("--incline", task.groundIncline, "ground incline, rad (positive: downhill)")
@@ -53,13 +52,12 @@ static int run(int argc, char** argv) {
   }
   const Cassie model;
   const CassieFixedSpring qpModel;
-  task.comHeight = comHeightOrReference(task.comHeight, model);
   RomPlanner<Approx> planner(ReducedOrderModel<Approx>{}, walkingPlannerOptions(walk.controller));
   WalkingLoop<RomPlanner<Approx>> loop(model, qpModel, planner, walk);
 
   viz::RolloutRecorder<Cassie> rec(model, ro);
   rec.setTitle("Cassie, " + std::string(thetaFile.empty() ? "LIP (theta0)" : thetaFile));
-  rec.setTask(task);
+  rec.setTask(task, comHeightOf(task, model));
   const WalkResult r = loop.run(task, theta, nullptr, rec);
   rec.setInfo("outcome", r.walked() ? "walked " + std::to_string(r.steps.size()) + " steps" : r.message);
   try {

@@ -149,9 +149,9 @@ struct Run {
 // The LIP's (or θ0's) returns on the initial tasks for warm-ups of 1, 2, 3 and 5 s: how the
 // warm-up was chosen (docs/learning.md).
 template <class Evaluator, class Workers>
-int warmupStudy(Evaluator& evaluator, Workers& workers, const learn::Curriculum& curriculum, const PlannerTask& taskTemplate,
+int warmupStudy(Evaluator& evaluator, Workers& workers, const learn::Curriculum& curriculum, const WalkingTask& taskTemplate,
                 const Eigen::VectorXd& theta0, const TrainConfig& cfg, double plannerPeriod) {
-  std::vector<PlannerTask> tasks;
+  std::vector<WalkingTask> tasks;
   for (int id : curriculum.activeWithoutTwins()) tasks.push_back(curriculum.grid().task(id, taskTemplate));
   say("warm-up study: θ %s, %zu initial tasks, T = %d scored steps\n",
       cfg.theta0.empty() ? "= the LIP (θ0)" : cfg.theta0.c_str(), tasks.size(), cfg.episodeSteps);
@@ -177,7 +177,7 @@ int warmupStudy(Evaluator& evaluator, Workers& workers, const learn::Curriculum&
 // The best θ of one generation (OUT/theta/gen_<g>.csv) walking one task for a training
 // episode, as a self-contained HTML replay (docs/replay.md).
 template <class A>
-int writeGenerationReplay(const Run& run, const WalkOptions& wo, PlannerTask task) {
+int writeGenerationReplay(const Run& run, const WalkOptions& wo, WalkingTask task) {
   const std::string g = std::to_string(run.replayGeneration);
   const std::string thetaPath = run.out + "/theta/gen_" + g + ".csv";
   const ThetaFile tf = readThetaCsv(thetaPath, {ReducedOrderModel<A>::kParameters});
@@ -245,7 +245,8 @@ void compareWithStart(Evaluator& evaluator, const T& trainer, const Eigen::Vecto
 // What a training run is started with, beside its evaluator.
 struct RunSetup {
   const Run& run;
-  const PlannerTask& taskTemplate;
+  const WalkingTask& taskTemplate;  // CoM height 0 = the reference's: each rollout resolves it
+  double comHeight;                 // m, the height the rollouts walk at (comHeightOf the template)
   const WalkOptions& wo;
   const Eigen::VectorXd& theta0;
   int workers, ranks;
@@ -272,7 +273,7 @@ int openRun(T& trainer, const RunSetup& s) {
       cfg.sigmaNormalized ? " (box-normalized)" : "", static_cast<unsigned long long>(cfg.seed), s.workers,
       s.workers == 1 ? "" : "s", s.ranks > 1 ? (" × " + std::to_string(s.ranks) + " MPI ranks").c_str() : "");
   say("episode: %.1f s warm-up + %d scored steps at 20 Hz; CoM height task %.4f m; output %s\n", cfg.warmup,
-      cfg.episodeSteps, s.taskTemplate.comHeight, s.run.out.c_str());
+      cfg.episodeSteps, s.comHeight, s.run.out.c_str());
   return -1;
 }
 
@@ -318,9 +319,10 @@ int train(const Run& run, int ranks, bool useMpi) {
   const TrainConfig& cfg = run.cfg;
   const Cassie model;
   const CassieFixedSpring qpModel;
-  PlannerTask taskTemplate;
-  taskTemplate.comHeight = comHeightOrReference(cfg.comHeight, model);
-  if (!std::isfinite(taskTemplate.comHeight)) {
+  WalkingTask taskTemplate;
+  taskTemplate.comHeight = cfg.comHeight;
+  const double comHeight = comHeightOf(taskTemplate, model);
+  if (!std::isfinite(comHeight)) {
     std::fprintf(stderr, "train: no standing pose for the reference CoM height\n");
     return 1;
   }
@@ -336,7 +338,7 @@ int train(const Run& run, int ranks, bool useMpi) {
 
   Eigen::VectorXd theta0 = Rom::lipTheta();
   if (!cfg.theta0.empty()) theta0 = readThetaCsv(cfg.theta0, {Rom::kParameters}).values;  // checked in main
-  const RunSetup setup{run, taskTemplate, wo, theta0, nWorkers, ranks};
+  const RunSetup setup{run, taskTemplate, comHeight, wo, theta0, nWorkers, ranks};
 #ifdef ROMRL_WITH_MPI
   if (useMpi) {
     learn::MpiEvaluator evaluator(nWorkers, f);
@@ -450,7 +452,7 @@ int resolveSettings(CommandLine& c, Run& run, Fail&& fail) {
     std::vector<double> v;
     if (!examples::parseNumberList(c.replayTask, v) || v.size() != 3)
       return fail("--replay-task '" + c.replayTask + "': give STRIDE,TURNING,INCLINE (three numbers)");
-    const PlannerTask t = withCoordinates(PlannerTask{}, v[0], v[1], v[2]);
+    const WalkingTask t = withCoordinates(WalkingTask{}, v[0], v[1], v[2]);
     if (const std::string why = validateTask(t); !why.empty()) return fail("--replay-task '" + c.replayTask + "': " + why);
     run.replayTask = v;
   }

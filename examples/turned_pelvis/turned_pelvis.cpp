@@ -3,7 +3,7 @@
 //
 //   turned_pelvis [--theta FILE] [--offset RAD] [--stride M] [--duration S] [--settle S] [--csv FILE]
 //
-// The task sets PlannerTask::pelvisYawOffset: the pelvis-yaw regularization target is the
+// The task sets WalkingTask::pelvisYawOffset: the pelvis-yaw regularization target is the
 // heading + offset, while the ROM frame, the footsteps and the stride follow the walking
 // direction. Reported per model, over the walk after the settle time: the achieved heading
 // (direction of the pelvis displacement) against the commanded 0, the pelvis-yaw error
@@ -35,7 +35,7 @@ struct Report {
   double yawErrorMean = NAN, yawErrorMax = NAN, cost = NAN;
 };
 
-Report walkTurned(const std::string& name, const Eigen::VectorXd& theta, const PlannerTask& task, const WalkOptions& wo,
+Report walkTurned(const std::string& name, const Eigen::VectorXd& theta, const WalkingTask& task, const WalkOptions& wo,
                   const Cassie& model, const CassieFixedSpring& qpModel) {
   RomPlanner<Approx> planner(ReducedOrderModel<Approx>{}, walkingPlannerOptions(wo.controller));
   WalkingLoop<RomPlanner<Approx>> loop(model, qpModel, planner, wo);
@@ -110,8 +110,9 @@ static int run(int argc, char** argv) {
   }
   models.emplace_back("LIP (theta0)", ReducedOrderModel<Approx>::lipTheta());
 
-  PlannerTask task;
+  WalkingTask task;
   task.strideLength = stride;
+  task.comHeight = 0.80;  // m: the height of docs/eval.md's turned-pelvis results (not the reference's)
   task.pelvisYawOffset = offset;
   WalkOptions wo;
   wo.duration = duration;

@@ -22,7 +22,7 @@ using romrl::testing::fixedSpring;
 using Rom = LipMonomial2;
 using Loop = WalkingLoop<RomPlanner<Rom>>;
 
-WalkResult walk(PlannerTask task, double duration, WalkOptions o = {}) {
+WalkResult walk(WalkingTask task, double duration, WalkOptions o = {}) {
   o.duration = duration;
   RomPlanner<Rom> planner(ReducedOrderModel<Rom>{}, walkingPlannerOptions(o.controller));
   Loop loop(springed(), fixedSpring(), planner, o);
@@ -30,13 +30,13 @@ WalkResult walk(PlannerTask task, double duration, WalkOptions o = {}) {
 }
 
 WalkResult walk(double stride, double duration, WalkOptions o = {}) {
-  PlannerTask task;
+  WalkingTask task;
   task.strideLength = stride;
   return walk(task, duration, o);
 }
 
-PlannerTask task(double stride, double turn = 0.0, double incline = 0.0) {
-  PlannerTask t;
+WalkingTask task(double stride, double turn = 0.0, double incline = 0.0) {
+  WalkingTask t;
   t.strideLength = stride;
   t.turningRate = turn;
   t.groundIncline = incline;
@@ -155,12 +155,12 @@ TEST_CASE("walking loop: a fixed planner delay", "[walk][sim]") {
 TEST_CASE("walking loop: the acceptance tasks, 5 s each: no fall, periodic, on task", "[walk][sim]") {
   // The acceptance walks are 20 s (examples/walk, docs/control.md); the suite runs 5 s of
   // each: the initial curriculum set, turning ±0.45 rad/s and inclines ±0.1 rad at 0.2 m.
-  const PlannerTask tasks[] = {task(-0.1), task(0.0), task(0.1), task(0.2), task(0.2, 0.45), task(0.2, -0.45),
+  const WalkingTask tasks[] = {task(-0.1), task(0.0), task(0.1), task(0.2), task(0.2, 0.45), task(0.2, -0.45),
                                task(0.2, 0.0, 0.1), task(0.2, 0.0, -0.1)};
   double strideBack = 0.0, strideFore = 0.0;
   WalkOptions o;
   o.settleTime = 1.0;
-  for (const PlannerTask& t : tasks) {
+  for (const WalkingTask& t : tasks) {
     INFO("stride " << t.strideLength << " turn " << t.turningRate << " incline " << t.groundIncline);
     const WalkResult r = walk(t, 5.0, o);
     INFO(r.message);
@@ -216,7 +216,7 @@ TEST_CASE("walking loop: a task the robot cannot do ends as a fall, bad input as
   SECTION("θ of the wrong size") {
     RomPlanner<Rom> planner(ReducedOrderModel<Rom>{}, walkingPlannerOptions());
     Loop loop(springed(), fixedSpring(), planner, {});
-    const WalkResult r = loop.run(PlannerTask{}, Eigen::VectorXd::Zero(7));
+    const WalkResult r = loop.run(WalkingTask{}, Eigen::VectorXd::Zero(7));
     CHECK(r.outcome == Outcome::Diverged);
     CHECK(r.message.find("theta") != std::string::npos);
   }
@@ -227,14 +227,14 @@ TEST_CASE("walking loop: a task the robot cannot do ends as a fall, bad input as
     Loop loop(springed(), fixedSpring(), planner, o);
     Eigen::VectorXd theta = ReducedOrderModel<Rom>::lipTheta();
     theta[3] = std::numeric_limits<double>::quiet_NaN();
-    const WalkResult r = loop.run(PlannerTask{}, theta);
+    const WalkResult r = loop.run(WalkingTask{}, theta);
     CHECK(r.plannerStatus[static_cast<std::size_t>(PlanStatus::InvalidTheta)] == r.plannerCalls);
     CHECK(r.time > 0.0);
   }
   SECTION("an incline out of range") {
     RomPlanner<Rom> planner(ReducedOrderModel<Rom>{}, walkingPlannerOptions());
     Loop loop(springed(), fixedSpring(), planner, {});
-    PlannerTask t;
+    WalkingTask t;
     t.groundIncline = 0.9;
     CHECK(loop.run(t, ReducedOrderModel<Rom>::lipTheta()).outcome == Outcome::Diverged);
   }
@@ -272,7 +272,7 @@ TEST_CASE("episode driver on the walk: observers see every tick, plan and touchd
   RomPlanner<Rom> planner(ReducedOrderModel<Rom>{}, walkingPlannerOptions(o.controller));
   Loop loop(springed(), fixedSpring(), planner, o);
   EventCount c;
-  PlannerTask task;
+  WalkingTask task;
   task.strideLength = 0.1;
   const WalkResult observed = loop.run(task, ReducedOrderModel<Rom>::lipTheta(), nullptr, c);
   const WalkResult plain = walk(task, 2.0);
@@ -302,7 +302,7 @@ TEST_CASE("walking environment: no heap allocation per step, with or without the
   o.duration = 2.0;
   CassieWalkingEnv<> env(springed(), fixedSpring(), o);
   RomPolicy<Rom> policy(walkingPlannerOptions(o.controller));
-  PlannerTask task;
+  WalkingTask task;
   task.strideLength = 0.1;
   StepRecorder steps;
   WalkCounts counts;

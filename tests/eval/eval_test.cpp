@@ -153,7 +153,7 @@ TEST_CASE("viability: walked, periodic and on task within the tolerances", "[eva
   WalkResult r;
   r.outcome = Outcome::Running;
   r.steps = steady(24);
-  PlannerTask t;
+  WalkingTask t;
   t.strideLength = 0.2;
   CHECK(judgeRollout(r, t).viable());
   t.strideLength = 0.26;   // achieved 0.2: 6 cm off
@@ -315,7 +315,7 @@ LandscapeOptions tinyGrid(double duration, std::size_t workers) {
   LandscapeOptions o;
   o.grid.stride = {0.1};
   o.grid.turning = {0.0, 0.45};
-  o.grid.incline = {0.75};  // beyond PlannerTask::kMaxIncline (0.7)
+  o.grid.incline = {0.75};  // beyond WalkingTask::kMaxIncline (0.7)
   o.walk.duration = duration;
   o.viability.settleTime = 1.0;
   o.workers = workers;
@@ -448,7 +448,7 @@ TEST_CASE("judgeRollout on a real 6 s LIP walk: straight 0.1 m is periodic and v
   wo.duration = 6.0;
   RomPlanner<LipMonomial2> planner(ReducedOrderModel<LipMonomial2>{}, walkingPlannerOptions(wo.controller));
   WalkingLoop<RomPlanner<LipMonomial2>> loop(model, qpModel, planner, wo);
-  PlannerTask task;
+  WalkingTask task;
   task.strideLength = 0.1;
   const WalkResult r = loop.run(task, ReducedOrderModel<LipMonomial2>::lipTheta());
   REQUIRE(r.walked());
@@ -465,7 +465,7 @@ TEST_CASE("judgeRollout on a real 6 s LIP walk: straight 0.1 m is periodic and v
   CHECK(v.gait.cost == Approx(cost / dt));
   CHECK(v.gait.cost > 1000.0);
   // Demanding 0.2 m of it: off task (10 cm), not viable, still periodic.
-  PlannerTask other = task;
+  WalkingTask other = task;
   other.strideLength = 0.2;
   const CellVerdict off = judgeRollout(r, other, c);
   CHECK(off.gait.periodic());
@@ -480,7 +480,7 @@ TEST_CASE("turned pelvis: the pelvis holds heading + offset while the walk goes 
   wo.duration = 5.0;
   RomPlanner<LipMonomial2> planner(ReducedOrderModel<LipMonomial2>{}, walkingPlannerOptions(wo.controller));
   WalkingLoop<RomPlanner<LipMonomial2>> loop(model, qpModel, planner, wo);
-  PlannerTask task;
+  WalkingTask task;
   task.strideLength = 0.2;
   task.pelvisYawOffset = 0.4;
   Eigen::Vector3d p0 = Eigen::Vector3d::Constant(NAN), p1 = p0;

@@ -21,8 +21,8 @@
 
 namespace romrl::fuzz {
 
-using NullEnv = testing::NullEnv<PlannerTask>;
-using NullPolicy = testing::NullPolicy<PlannerTask>;
+using NullEnv = testing::NullEnv<WalkingTask>;
+using NullPolicy = testing::NullPolicy<WalkingTask>;
 
 static_assert(Environment<NullEnv>);
 static_assert(ParametricPolicy<NullPolicy, NullEnv>);
@@ -51,12 +51,12 @@ inline FuzzTrainer makeTrainer(const std::string& dir, long generations) {
 struct SerialEvaluator {
   int workers() const { return 1; }
   template <class Progress>
-  void evaluate(const Eigen::MatrixXd& thetas, const std::vector<PlannerTask>& tasks,
+  void evaluate(const Eigen::MatrixXd& thetas, const std::vector<WalkingTask>& tasks,
                 std::vector<learn::RolloutResult>& out, Progress&& progress) {
     out.assign(static_cast<std::size_t>(thetas.cols()) * tasks.size(), learn::RolloutResult{});
     std::size_t j = 0;
     for (Eigen::Index k = 0; k < thetas.cols(); ++k)
-      for (const PlannerTask& t : tasks) {
+      for (const WalkingTask& t : tasks) {
         Eigen::VectorXd target = Eigen::VectorXd::Constant(thetas.rows(), t.strideLength);
         target[0] += t.turningRate;
         learn::RolloutResult& r = out[j++];
@@ -67,11 +67,11 @@ struct SerialEvaluator {
         progress(j, out.size());
       }
   }
-  void evaluate(const Eigen::MatrixXd& thetas, const std::vector<PlannerTask>& tasks,
+  void evaluate(const Eigen::MatrixXd& thetas, const std::vector<WalkingTask>& tasks,
                 std::vector<learn::RolloutResult>& out) {
     evaluate(thetas, tasks, out, [](std::size_t, std::size_t) {});
   }
 };
-static_assert(learn::RolloutEvaluator<SerialEvaluator, PlannerTask>);
+static_assert(learn::RolloutEvaluator<SerialEvaluator, WalkingTask>);
 
 }  // namespace romrl::fuzz

@@ -88,12 +88,12 @@ TEST_CASE("TaskGrid: the paper's grid has 176 ids, 72 + 104, in the documented o
   CHECK(g.find(TaskPlane::StrideIncline, 0, 6, 3) == -1);  // turning ≠ 0 is not in this plane
   CHECK(g.find(TaskPlane::StrideTurning, 8, 6, 4) == -1);
 
-  const PlannerTask p = g.task(136 + 3);
+  const WalkingTask p = g.task(136 + 3);
   CHECK(p.strideLength == Approx(0.2));
   CHECK(p.groundIncline == Approx(0.2));
   CHECK(p.turningRate == 0.0);
-  CHECK(p.comHeight == PlannerTask{}.comHeight);
-  CHECK(p.stepDuration == PlannerTask{}.stepDuration);
+  CHECK(p.comHeight == WalkingTask{}.comHeight);
+  CHECK(p.yawOffset == 0.0);
   CHECK_THROWS_AS(g.at(176), std::out_of_range);
   CHECK_THROWS_AS(g.at(-1), std::out_of_range);
 }
@@ -197,14 +197,14 @@ TEST_CASE("TaskGrid: axis values are exact", "[learn][grid]") {
   REQUIRE(si.size() == 875u);
   CHECK(eg.at(si[36]).incline == e.incline[1]);
   CHECK(eg.at(si[36]).stride == e.stride[1]);
-  // The three coordinates on a planner task, the rest kept.
-  PlannerTask base;
+  // The three coordinates on a walking task, the rest kept.
+  WalkingTask base;
   base.comHeight = 0.7;
-  base.stepDuration = 0.35;
-  const PlannerTask p = TaskGrid{}.task(35, base);
+  base.yawOffset = 0.35;
+  const WalkingTask p = TaskGrid{}.task(35, base);
   CHECK(p.strideLength == 0.2);
   CHECK(p.comHeight == 0.7);
-  CHECK(p.stepDuration == 0.35);
+  CHECK(p.yawOffset == 0.35);
   // Out of range: refused.
   CHECK_THROWS_AS(exactAxis(0.0, 1.0, 0), std::invalid_argument);
   CHECK_THROWS_AS(exactAxis(0.0, NAN, 3), std::invalid_argument);

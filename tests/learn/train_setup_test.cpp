@@ -85,9 +85,9 @@ TEST_CASE("train_setup: the config's curriculum, optimizer, settings and episode
   CHECK(es.mean().isApprox(theta0));
   CHECK(es.sigma() == Approx(4e-3));
 
-  PlannerTask t;
+  WalkingTask t;
   t.comHeight = 0.75;
-  const TrainerSettings<PlannerTask> s = trainerSettings(c, "out", t, "abc");
+  const TrainerSettings<WalkingTask> s = trainerSettings(c, "out", t, "abc");
   CHECK(s.outDir == "out");
   CHECK(s.generations == 1857);
   CHECK(s.seed == 4);

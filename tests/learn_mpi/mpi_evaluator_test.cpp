@@ -28,7 +28,7 @@ extern "C" int dlclose(void* handle) noexcept {
 }
 #endif
 
-using romrl::PlannerTask;
+using romrl::WalkingTask;
 using romrl::learn::MpiEvaluator;
 using romrl::learn::MpiSession;
 using romrl::learn::RolloutResult;
@@ -95,7 +95,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "test_mpi_evaluator: run it with at least 2 ranks (mpiexec -n 2 ...)\n");
     return 1;
   }
-  auto f = [rank](int worker, const Eigen::VectorXd& theta, const PlannerTask& task) {
+  auto f = [rank](int worker, const Eigen::VectorXd& theta, const WalkingTask& task) {
     if (rank == 1 && task.comHeight == kThrowOnRank1)
       throw std::runtime_error("synthetic failure on rank 1, worker " + std::to_string(worker));
     if (rank == 0 && task.comHeight == kThrowOnRank0) throw std::domain_error("synthetic failure on rank 0");

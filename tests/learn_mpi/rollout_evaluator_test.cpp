@@ -14,16 +14,16 @@
 #include "learn_mpi/synthetic_rollout.hpp"
 #include "romrl/learn/rollout_evaluator.hpp"
 
-using romrl::PlannerTask;
+using romrl::WalkingTask;
 using romrl::learn::RolloutResult;
 using romrl::learn::ThreadedEvaluator;
 using namespace romrl::learn::testing;
 
 namespace {
 
-auto synthetic = [](int, const Eigen::VectorXd& theta, const PlannerTask& task) { return syntheticRollout(theta, task); };
+auto synthetic = [](int, const Eigen::VectorXd& theta, const WalkingTask& task) { return syntheticRollout(theta, task); };
 
-static_assert(romrl::learn::RolloutEvaluator<ThreadedEvaluator<decltype(synthetic)>, PlannerTask>,
+static_assert(romrl::learn::RolloutEvaluator<ThreadedEvaluator<decltype(synthetic)>, WalkingTask>,
               "ThreadedEvaluator must model RolloutEvaluator");
 
 }  // namespace
@@ -54,7 +54,7 @@ TEST_CASE("results land in their job's slot, bit-identical for 1, 2 and 3 worker
 
     for (int workers : {1, 2, 3}) {
       std::atomic<int> maxWorker{-1};
-      auto f = [&](int worker, const Eigen::VectorXd& theta, const PlannerTask& task) {
+      auto f = [&](int worker, const Eigen::VectorXd& theta, const WalkingTask& task) {
         int seen = maxWorker.load();
         while (worker > seen && !maxWorker.compare_exchange_weak(seen, worker)) {
         }
@@ -86,7 +86,7 @@ TEST_CASE("dynamic scheduling: while one worker is stuck in a long job the other
   std::atomic<int> othersDone{0};
   std::atomic<bool> timedOut{false};
   std::vector<int> workerOf(kJobs, -1);
-  auto f = [&](int worker, const Eigen::VectorXd& theta, const PlannerTask& task) {
+  auto f = [&](int worker, const Eigen::VectorXd& theta, const WalkingTask& task) {
     const int job = static_cast<int>(theta(0)) * 5 + static_cast<int>(task.strideLength);
     workerOf[static_cast<std::size_t>(job)] = worker;
     if (job == 0) {
@@ -105,7 +105,7 @@ TEST_CASE("dynamic scheduling: while one worker is stuck in a long job the other
   };
   Eigen::MatrixXd thetas(1, 4);
   thetas << 0, 1, 2, 3;
-  std::vector<PlannerTask> tasks(5);
+  std::vector<WalkingTask> tasks(5);
   for (int i = 0; i < 5; ++i) tasks[static_cast<std::size_t>(i)].strideLength = i;
 
   ThreadedEvaluator eval(2, f);
@@ -127,7 +127,7 @@ TEST_CASE("a throwing rollout: every job still runs, then the lowest failing job
   const auto tasks = syntheticTasks(3, 0);  // 12 jobs
   for (int workers : {1, 2, 3}) {
     std::atomic<int> calls{0};
-    auto f = [&](int, const Eigen::VectorXd& theta, const PlannerTask& task) {
+    auto f = [&](int, const Eigen::VectorXd& theta, const WalkingTask& task) {
       ++calls;
       const RolloutResult r = syntheticRollout(theta, task);
       // jobs 7 (candidate 2, task 1) and 3 (candidate 1, task 0) fail; 7 is cheap, 3 may finish later
@@ -170,7 +170,7 @@ TEST_CASE("progress is reported on the calling thread, rising to the total", "[l
 
   // A progress callback that throws does not cut the generation short.
   std::atomic<int> calls{0};
-  ThreadedEvaluator counting(2, [&](int, const Eigen::VectorXd& theta, const PlannerTask& task) {
+  ThreadedEvaluator counting(2, [&](int, const Eigen::VectorXd& theta, const WalkingTask& task) {
     ++calls;
     return syntheticRollout(theta, task);
   });
@@ -187,7 +187,7 @@ TEST_CASE("bad or empty input has a defined outcome", "[learn_mpi]") {
   CHECK(all.workers() >= 1);
 
   std::atomic<int> calls{0};
-  ThreadedEvaluator eval(2, [&](int, const Eigen::VectorXd&, const PlannerTask&) {
+  ThreadedEvaluator eval(2, [&](int, const Eigen::VectorXd&, const WalkingTask&) {
     ++calls;
     return RolloutResult{};
   });
@@ -210,7 +210,7 @@ TEST_CASE("ThreadedEvaluator: any environment's task type, taken from the rollou
   ThreadedEvaluator eval(2, f);
   STATIC_REQUIRE(std::is_same_v<decltype(eval)::Task, GainTask>);
   STATIC_REQUIRE(romrl::learn::RolloutEvaluator<decltype(eval), GainTask>);
-  STATIC_REQUIRE_FALSE(romrl::learn::RolloutEvaluator<decltype(eval), PlannerTask>);
+  STATIC_REQUIRE_FALSE(romrl::learn::RolloutEvaluator<decltype(eval), WalkingTask>);
   const Eigen::MatrixXd thetas = Eigen::MatrixXd::Ones(3, 2);
   const std::vector<GainTask> tasks{{1.0}, {2.0}, {-0.5}};
   std::vector<RolloutResult> out;

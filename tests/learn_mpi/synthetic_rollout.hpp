@@ -9,13 +9,13 @@
 #include <cstdint>
 #include <vector>
 
+#include "romrl/env/walking_task.hpp"  // the walk's task type, which these rollouts take
 #include "romrl/learn/rollout_evaluator.hpp"
-#include "romrl/planner/types.hpp"  // the walk's task type, which these rollouts take
 
 namespace romrl::learn::testing {
 
 
-inline RolloutResult syntheticRollout(const Eigen::VectorXd& theta, const PlannerTask& task) {
+inline RolloutResult syntheticRollout(const Eigen::VectorXd& theta, const WalkingTask& task) {
   const int horizon = 200 + static_cast<int>(std::abs(std::sin(7.0 * theta(0) + 13.0 * task.turningRate)) * 20000.0);
   double x = 0.1 * theta.sum() + task.strideLength;
   RolloutResult r;
@@ -41,8 +41,8 @@ inline Eigen::MatrixXd syntheticThetas(int n, int lambda, int generation) {
   return thetas;
 }
 
-inline std::vector<PlannerTask> syntheticTasks(int m, int generation) {
-  std::vector<PlannerTask> tasks(static_cast<std::size_t>(m));
+inline std::vector<WalkingTask> syntheticTasks(int m, int generation) {
+  std::vector<WalkingTask> tasks(static_cast<std::size_t>(m));
   for (int i = 0; i < m; ++i) {
     tasks[static_cast<std::size_t>(i)].strideLength = 0.05 * i - 0.1;
     tasks[static_cast<std::size_t>(i)].turningRate = 0.1 * i + 0.03 * generation;

@@ -16,7 +16,7 @@ WalkResult shortWalk(const typename Sim::Options& simOptions) {
   RomPlanner<LipMonomial2> planner(ReducedOrderModel<LipMonomial2>{}, walkingPlannerOptions(w.controller));
   WalkingLoop<RomPlanner<LipMonomial2>, Springed, FixedSpring, Sim> loop(springed(), fixedSpring(), planner,
                                                                          withSimulatorOptions(w, simOptions));
-  PlannerTask task;
+  WalkingTask task;
   task.strideLength = 0.1;
   task.comHeight = 0.8;
   return loop.run(task, ReducedOrderModel<LipMonomial2>::lipTheta());

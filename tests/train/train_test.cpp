@@ -84,7 +84,7 @@ learn::Trainer<optim::CmaEs<>, Env, Pol> makeTrainer(const RunSpec& s) {
   eo.seed = 7;
   eo.termination = optim::TerminationOptions::none();
   optim::CmaEs<> es(Rom::lipTheta(), 1e-3, eo, optim::Box<>::uniform(Rom::kParameters, -2.0, 2.0));
-  learn::TrainerSettings<PlannerTask> ts;
+  learn::TrainerSettings<WalkingTask> ts;
   ts.outDir = s.dir;
   ts.generations = s.generations;
   ts.seed = 7;
@@ -182,7 +182,7 @@ TEST_CASE("concepts: the walking environment and its policies", "[train]") {
 
 TEST_CASE("environment: a scored episode, the observation and a policy that is not a planner", "[train][sim]") {
   Env env(springed(), fixedSpring(), shortEpisode());
-  PlannerTask task;
+  WalkingTask task;
   task.strideLength = 0.1;
   task.comHeight = 0.8;
   SECTION("RomPolicy with θ0") {
@@ -210,7 +210,7 @@ TEST_CASE("environment: a scored episode, the observation and a policy that is n
     CHECK(e.outcome != learn::EpisodeOutcome::Diverged);
   }
   SECTION("an invalid task ends the episode at reset with a message") {
-    PlannerTask bad = task;
+    WalkingTask bad = task;
     bad.groundIncline = 0.9;
     env.reset(bad);
     CHECK(env.done());
@@ -218,7 +218,7 @@ TEST_CASE("environment: a scored episode, the observation and a policy that is n
     CHECK(env.message().find("incline") != std::string::npos);
   }
   SECTION("every grid incline is accepted (±0.6 rad)") {
-    PlannerTask steep = task;
+    WalkingTask steep = task;
     steep.groundIncline = -0.6;
     env.reset(steep);
     CHECK_FALSE(env.done());
@@ -229,7 +229,7 @@ TEST_CASE("one driver: a training rollout and a walk of the same θ and task are
   // What train --replay-generation shows is what trained: WalkingLoop (walk, evaluate,
   // replay) and RolloutWorkers (training) both run runEpisode on CassieWalkingEnv.
   auto workers = makeWorkers(1);
-  PlannerTask task;
+  WalkingTask task;
   task.strideLength = 0.15;
   task.turningRate = 0.2;
   task.comHeight = 0.8;
@@ -267,11 +267,11 @@ TEST_CASE("rollout evaluators: as many threads as the rollout function has worke
   std::atomic<bool> stop{true};
   matched.setStopFlag(&stop);
   CHECK(matched.stopFlag() == &stop);
-  PlannerTask task;
+  WalkingTask task;
   task.comHeight = 0.8;
   std::vector<learn::RolloutResult> out;
   const Eigen::MatrixXd thetas = Rom::lipTheta();
-  matched.evaluate(thetas, std::vector<PlannerTask>{task, task}, out);
+  matched.evaluate(thetas, std::vector<WalkingTask>{task, task}, out);
   REQUIRE(out.size() == 2);
   for (const learn::RolloutResult& r : out) CHECK(r.outcome == EpisodeOutcome::Cancelled);
 }
@@ -303,7 +303,7 @@ TEST_CASE("rollouts: 1000 random, NaN, infinite, huge and box-edge θ end in a d
     }
     th.col(k) = t;
   }
-  std::vector<PlannerTask> tasks(1);
+  std::vector<WalkingTask> tasks(1);
   tasks[0].strideLength = 0.2;
   tasks[0].comHeight = 0.8;
   std::vector<learn::RolloutResult> res(kCount);

@@ -34,8 +34,9 @@ using romrl::testing::fixedSpring;
 using Rom = LipMonomial2;
 using Loop = WalkingLoop<RomPlanner<Rom>>;
 
-PlannerTask walkTask() {
-  PlannerTask t;
+WalkingTask walkTask() {
+  WalkingTask t;
+  t.comHeight = 0.8;  // m: the pelvis stays above 0.8 m (checked below)
   t.strideLength = 0.15;
   t.turningRate = 0.2;
   t.groundIncline = 0.05;
@@ -55,8 +56,8 @@ const Walked& walked() {
     RomPlanner<Rom> planner(ReducedOrderModel<Rom>{}, walkingPlannerOptions(o.controller));
     Loop loop(springed(), fixedSpring(), planner, o);
     viz::RolloutRecorder<Cassie> rec(springed());
-    const PlannerTask task = walkTask();
-    rec.setTask(task);
+    const WalkingTask task = walkTask();
+    rec.setTask(task, comHeightOf(task, springed()));
     rec.setTitle("test walk");
     Walked out;
     out.result = loop.run(task, ReducedOrderModel<Rom>::lipTheta(), nullptr, rec);

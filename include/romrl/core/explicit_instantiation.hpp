@@ -49,7 +49,7 @@
 // env/walking_loop.hpp: the standard loop, with its default-observer run
 #define ROMRL_INSTANCES_WALKING_LOOP(X)                                                                  \
   X(class WalkingLoop<RomPlanner<LipMonomial2>>)                                                     \
-  X(WalkResult WalkingLoop<RomPlanner<LipMonomial2>>::run(const PlannerTask&, const Eigen::Ref<const Eigen::VectorXd>&, \
+  X(WalkResult WalkingLoop<RomPlanner<LipMonomial2>>::run(const WalkingTask&, const Eigen::Ref<const Eigen::VectorXd>&, \
                                                           RolloutLog*, WalkingLoop<RomPlanner<LipMonomial2>>::NoObserver&&))
 // env/simbody_native_walk.hpp: the same environment and loop on Simbody's own integrators
 // (SimulatorKind::SimbodyNative), which every program with a --simulator choice makes
@@ -59,7 +59,7 @@
   X(StepResult CassieWalkingEnv<SimbodyNativeSimulator<Springed>, FixedSpring>::step(const Plan&, ObserverSet<>&)) \
   X(class WalkingLoop<RomPlanner<LipMonomial2>, Springed, FixedSpring, SimbodyNativeSimulator<Springed>>)    \
   X(WalkResult WalkingLoop<RomPlanner<LipMonomial2>, Springed, FixedSpring, SimbodyNativeSimulator<Springed>>::run( \
-      const PlannerTask&, const Eigen::Ref<const Eigen::VectorXd>&, RolloutLog*,                              \
+      const WalkingTask&, const Eigen::Ref<const Eigen::VectorXd>&, RolloutLog*,                              \
       WalkingLoop<RomPlanner<LipMonomial2>, Springed, FixedSpring, SimbodyNativeSimulator<Springed>>::NoObserver&&))
 
 #define ROMRL_DETAIL_EXTERN_TEMPLATE(...) extern template __VA_ARGS__;

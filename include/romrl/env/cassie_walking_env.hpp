@@ -42,6 +42,7 @@
 #include "romrl/env/episode_outcome.hpp"
 #include "romrl/env/observation.hpp"
 #include "romrl/env/walk_options.hpp"
+#include "romrl/env/walking_task.hpp"
 #include "romrl/robot/state_map.hpp"
 #include "romrl/rom/embedding.hpp"
 #include "romrl/sim/rollout_log.hpp"
@@ -59,7 +60,7 @@ class CassieWalkingEnv {
   using ControlModel = CassieModel<ControlVariant>;
   using Controller = control::WalkingController<ControlModel>;
   using Options = BasicWalkOptions<typename Sim::Options>;
-  using Task = PlannerTask;
+  using Task = WalkingTask;  // the command; the planner's input is plannerTask()
   using Observation = WalkingObservation;
   using Action = Plan;
 
@@ -67,7 +68,9 @@ class CassieWalkingEnv {
 
   // Starts an episode on `task` from a standing pose on its incline. Returns the first
   // observation; if the task or options are invalid or no standing state exists, the
-  // episode is over at once (outcome() Diverged, message() says why).
+  // episode is over at once (outcome() Diverged, message() says why). The planner's input
+  // is made here, and only here (plannerTaskFor): the controller's step duration, and the
+  // simulated robot's reference CoM height where the task's is 0.
   const Observation& reset(const Task& task);
   // One policy step with `action`. After a terminal step, further steps do nothing.
   StepResult step(const Action& action) {
@@ -114,7 +117,12 @@ class CassieWalkingEnv {
   }
   const std::string& message() const noexcept { return message_; }
   double time() const noexcept { return sim_ ? sim_->time() : 0.0; }  // simulated time reached
-  const Task& task() const noexcept { return task_; }  // as the episode runs it: walkTask(reset's task)
+  const Task& task() const noexcept { return task_; }  // reset()'s task
+  // The task as the planner and the controller are given it (also observation().plannerTask).
+  const PlannerTask& plannerTask() const noexcept { return plannerTask_; }
+  // The simulated robot's reference CoM height (referenceComHeight; NaN if its standing pose
+  // does not converge): what a task with CoM height 0 walks at. Solved once, on first use.
+  double referenceComHeight();
   const Options& options() const noexcept { return options_; }
   // The episode's length from the next reset() on: time limit and unscored warm-up, s. The
   // rest of the options is fixed at construction (the state map and the embedding are built
@@ -156,8 +164,11 @@ class CassieWalkingEnv {
   std::optional<Sim> sim_;
   std::optional<Controller> ctrl_;
 
+  std::optional<double> referenceComHeight_;
+
   // Episode state.
   Task task_{};
+  PlannerTask plannerTask_{};
   Observation obs_{};
   Outcome outcome_ = Outcome::Diverged;
   std::string message_ = "reset() not called";

@@ -23,6 +23,12 @@ CassieWalkingEnv<Sim, CV>::CassieWalkingEnv(const SimModel& simModel, const Cont
 }
 
 template <RobotSimulator Sim, class CV>
+double CassieWalkingEnv<Sim, CV>::referenceComHeight() {
+  if (!referenceComHeight_) referenceComHeight_ = romrl::referenceComHeight(simModel_);
+  return *referenceComHeight_;
+}
+
+template <RobotSimulator Sim, class CV>
 void CassieWalkingEnv<Sim, CV>::end(Outcome o, std::string why) {
   outcome_ = o;
   message_ = std::move(why);
@@ -39,9 +45,10 @@ const typename CassieWalkingEnv<Sim, CV>::Observation& CassieWalkingEnv<Sim, CV>
   pendingDue_ = -1;
   lastReward_ = RewardTerms{};
   lastState_ = o.controller.initialState;
-  task_ = walkTask(taskIn, o.controller);
+  task_ = taskIn;
+  plannerTask_ = plannerTaskFor(task_, o.controller, task_.comHeight);  // its CoM height is resolved below
   obs_.time = 0.0;
-  obs_.task = task_;
+  obs_.plannerTask = plannerTask_;
   obs_.u.setZero();
   sim_.reset();
   ctrl_.reset();
@@ -54,6 +61,12 @@ const typename CassieWalkingEnv<Sim, CV>::Observation& CassieWalkingEnv<Sim, CV>
     return obs_;
   }
   try {
+    plannerTask_.comHeight = comHeightOf(task_, [this] { return referenceComHeight(); });
+    if (!std::isfinite(plannerTask_.comHeight)) {
+      end(Outcome::Diverged, "no standing pose for the reference CoM height");
+      return obs_;
+    }
+    obs_.plannerTask = plannerTask_;
     typename Sim::Options so = o.sim;
     so.incline = task_.groundIncline;
     sim_.emplace(simModel_, so);
@@ -65,7 +78,7 @@ const typename CassieWalkingEnv<Sim, CV>::Observation& CassieWalkingEnv<Sim, CV>
       const double h = simModel_.comPosition(simData_).z() -
                        simModel_.pointPosition(simData_, simModel_.toeBody(Side::Left), SimModel::toeMid()).z();
       const StandingPose p2 =
-          standingPose(simModel_, task_.groundIncline, cassie::kNominalPelvisHeight + task_.comHeight - h);
+          standingPose(simModel_, task_.groundIncline, cassie::kNominalPelvisHeight + plannerTask_.comHeight - h);
       if (p2.converged) pose = p2;
     }
     if (!pose.converged || sim_->setState(pose.q, pose.v, 0.0) != Outcome::Running) {
@@ -73,7 +86,7 @@ const typename CassieWalkingEnv<Sim, CV>::Observation& CassieWalkingEnv<Sim, CV>
       return obs_;
     }
     ctrl_.emplace(controlModel_, o.controller, task_.groundIncline);
-    ctrl_->setTask(task_);
+    ctrl_->setTask(plannerTask_);
   } catch (const std::exception& e) {
     end(Outcome::Diverged, std::string("cannot set up the episode: ") + e.what());
     return obs_;
@@ -188,7 +201,7 @@ StepResult CassieWalkingEnv<Sim, CV>::step(const Action& action, ObserverSet<Os.
   // The reward of the state reached: torques, CoM velocity and height in the planner's frame.
   lastReward_ = walkingReward(obs_.u, obs_.planner.ydot.x(), obs_.planner.y.z(), task_.strideLength,
                               o.controller.timing.singleSupport + o.controller.timing.doubleSupport,
-                              task_.comHeight, o.reward);
+                              plannerTask_.comHeight, o.reward);
   r.reward = lastReward_.total;
   r.scored = obs_.time > o.warmup + 1e-9;
   if (last) {

@@ -12,7 +12,7 @@ struct WalkingObservation {
   double time = 0.0;                 // s
   Eigen::VectorXd q, v;              // the simulated robot's coordinates
   Eigen::VectorXd u;                 // motor torques applied over the last control tick (joint side)
-  PlannerTask task{};                // the task, with the step duration the controller uses
+  PlannerTask plannerTask{};         // the task as the planner is given it (plannerTaskFor)
   Side stance = Side::Left;          // stance of the current planner mode
   double phase = 0.0;                // elapsed fraction of that mode ∈ [0, 1)
   bool doubleSupport = false;
@@ -23,7 +23,7 @@ struct WalkingObservation {
   // for the springed Cassie).
   Eigen::VectorXd vector() const {
     Eigen::VectorXd s(q.size() + v.size() + u.size() + 4);
-    s << q, v, u, desiredVelocity, task.comHeight, stance == Side::Left ? 1.0 : 0.0, phase;
+    s << q, v, u, desiredVelocity, plannerTask.comHeight, stance == Side::Left ? 1.0 : 0.0, phase;
     return s;
   }
 };

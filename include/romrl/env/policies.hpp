@@ -3,6 +3,10 @@
 // RomPolicy<A> owns a RomPlanner<A> and its θ; PlannerPolicy<P> lends θ to a planner the
 // caller owns (the closed-loop driver uses it). HeuristicLipPolicy is a policy that is
 // not an optimizer: LIP footsteps by rule, no NLP.
+//
+// Each plans for the observation's planner task (observation.plannerTask), which the
+// environment made from the walking task it was reset with (plannerTaskFor); the task
+// argument of act() is that walking task, for a policy that wants it.
 #include <Eigen/Core>
 
 #include <stdexcept>
@@ -10,6 +14,7 @@
 
 #include "romrl/env/observation.hpp"
 #include "romrl/env/walk_options.hpp"
+#include "romrl/env/walking_task.hpp"
 #include "romrl/planner/rom_planner.hpp"
 #include "romrl/planner/types.hpp"
 #include "romrl/rom/reduced_order_model.hpp"
@@ -23,7 +28,7 @@ class PlannerPolicy {
 
  public:
   PlannerPolicy(P& planner, Eigen::VectorXd theta) : planner_(&planner), theta_(std::move(theta)) {}
-  const Plan& act(const WalkingObservation& obs, const PlannerTask& task) { return planner_->plan(obs.planner, task, theta_); }
+  const Plan& act(const WalkingObservation& obs, const WalkingTask&) { return planner_->plan(obs.planner, obs.plannerTask, theta_); }
   void reset() { planner_->reset(); }
   int parameterCount() const { return planner_->thetaSize(); }
   // θ of the wrong size is refused here (the planner would plan a fallback from it).
@@ -52,7 +57,7 @@ class RomPolicy {
 
   explicit RomPolicy(PlannerOptions options = walkingPlannerOptions(), Rom rom = Rom{})
       : planner_(std::move(rom), std::move(options)), theta_(Rom::lipTheta()) {}
-  const Plan& act(const WalkingObservation& obs, const PlannerTask& task) { return planner_.plan(obs.planner, task, theta_); }
+  const Plan& act(const WalkingObservation& obs, const WalkingTask&) { return planner_.plan(obs.planner, obs.plannerTask, theta_); }
   void reset() noexcept { planner_.reset(); }
   int parameterCount() const noexcept { return kParameters; }
   void setParameters(const Eigen::VectorXd& theta) {
@@ -77,7 +82,9 @@ class HeuristicLipPolicy {
  public:
   explicit HeuristicLipPolicy(PlannerOptions options = walkingPlannerOptions())
       : planner_(ReducedOrderModel<A>{}, std::move(options)) {}
-  const Plan& act(const WalkingObservation& obs, const PlannerTask& task) { return planner_.heuristicPlan(obs.planner, task); }
+  const Plan& act(const WalkingObservation& obs, const WalkingTask&) {
+    return planner_.heuristicPlan(obs.planner, obs.plannerTask);
+  }
   void reset() noexcept { planner_.reset(); }
 
  private:

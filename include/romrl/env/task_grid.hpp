@@ -38,7 +38,7 @@
 #include <string>
 #include <vector>
 
-#include "romrl/planner/types.hpp"
+#include "romrl/env/walking_task.hpp"
 
 namespace romrl {
 
@@ -78,9 +78,9 @@ inline bool parsePlane(const std::string& s, TaskPlane& p) noexcept {
   return true;
 }
 
-// The three coordinates of a walking task set on a planner task (the one place they are
-// copied): the rest of `base` (step duration, CoM height, yaw offsets) is kept.
-inline PlannerTask withCoordinates(PlannerTask base, double stride, double turning, double incline) noexcept {
+// The three coordinates of a walking task set on a walking task (the one place they are
+// copied): the rest of `base` (CoM height, yaw offsets) is kept.
+inline WalkingTask withCoordinates(WalkingTask base, double stride, double turning, double incline) noexcept {
   base.strideLength = stride;
   base.turningRate = turning;
   base.groundIncline = incline;
@@ -165,9 +165,9 @@ class TaskGrid {
     return tasks_[static_cast<std::size_t>(id)];
   }
 
-  // The task of an id: its stride, turning and incline set on `base` (a PlannerTask keeps
-  // its step duration, CoM height and yaw offsets).
-  template <GridTaskType T = PlannerTask>
+  // The task of an id: its stride, turning and incline set on `base` (a WalkingTask keeps
+  // its CoM height and yaw offsets).
+  template <GridTaskType T = WalkingTask>
   T task(int id, const T& base = {}) const {
     const GridTask& g = at(id);
     return withCoordinates(base, g.stride, g.turning, g.incline);

@@ -12,8 +12,10 @@
 
 #include "romrl/control/walking/walking_controller.hpp"
 #include "romrl/env/reward.hpp"
+#include "romrl/env/walking_task.hpp"
 #include "romrl/planner/types.hpp"
 #include "romrl/sim/simulator.hpp"
+#include "romrl/sim/standing_pose.hpp"
 
 namespace romrl {
 
@@ -81,22 +83,29 @@ BasicWalkOptions<ToSim> withSimulatorOptions(const BasicWalkOptions<FromSim>& fr
   return to;
 }
 
-// The task as a walk runs it, and as its planner and controller are given it: the task's
-// command with the gait's timing. A walk's steps last what the walking controller's state
-// machine says, so its single-support duration replaces the task's stepDuration (here only).
-inline PlannerTask walkTask(PlannerTask task, const control::WalkingSettings& controller) {
-  task.stepDuration = controller.timing.singleSupport;
-  return task;
+// comHeightOf with the reference of `model` (NaN if its standing pose does not converge):
+// what a program prints before a walk is what the walk's planner is given.
+template <class Variant>
+double comHeightOf(const WalkingTask& task, const CassieModel<Variant>& model) {
+  return comHeightOf(task, [&] { return referenceComHeight(model); });
 }
 
-// Why a task cannot be walked, or empty (the incline limit is PlannerTask::kMaxIncline).
-inline std::string validateTask(const PlannerTask& t) {
-  if (!std::isfinite(t.strideLength) || !std::isfinite(t.turningRate) || !std::isfinite(t.groundIncline) ||
-      !std::isfinite(t.comHeight) || !std::isfinite(t.yawOffset))
-    return "task has a non-finite entry";
-  if (!PlannerTask::inclineInRange(t.groundIncline))
-    return "ground incline must be within ±" + std::to_string(PlannerTask::kMaxIncline) + " rad";
-  return {};
+// The planner's input for `task` on a walk with this controller: the command, the
+// controller's single-support duration as the step duration (a walk's steps last what its
+// state machine says) and `comHeight` (comHeightOf the task).
+inline PlannerTask plannerTaskFor(const WalkingTask& task, const control::WalkingSettings& controller,
+                                  double comHeight) noexcept {
+  PlannerTask p;
+  p.strideLength = task.strideLength;
+  p.turningRate = task.turningRate;
+  p.groundIncline = task.groundIncline;
+  p.stepDuration = controller.timing.singleSupport;
+  p.comHeight = comHeight;
+  p.yawOffset = task.yawOffset;
+  p.pelvisYawOffset = task.pelvisYawOffset;
+  static_assert(sizeof(PlannerTask) == 7 * sizeof(double) && sizeof(WalkingTask) == 6 * sizeof(double),
+                "a field added to PlannerTask or WalkingTask must be set here");
+  return p;
 }
 
 // One touchdown (end of a single support).

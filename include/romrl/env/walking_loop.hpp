@@ -75,7 +75,7 @@ class WalkingLoop {
   // Walks from the standing pose on the task's incline for options().duration. `log`
   // (optional) records the simulator's rows. Invalid options, task or θ size give a
   // result with outcome Diverged and a message; nothing throws.
-  WalkResult run(const PlannerTask& task, const Eigen::Ref<const Eigen::VectorXd>& theta, RolloutLog* log = nullptr) {
+  WalkResult run(const WalkingTask& task, const Eigen::Ref<const Eigen::VectorXd>& theta, RolloutLog* log = nullptr) {
     return run(task, theta, log, NoObserver{});
   }
   // The same with one more observer: an observer of the episode driver and of the
@@ -84,7 +84,7 @@ class WalkingLoop {
   //   observer(t, simData, controller)   (simData: the simulated model at the tick's state)
   // for traces and custom metrics. It must not throw.
   template <class Observer>
-  WalkResult run(const PlannerTask& task, const Eigen::Ref<const Eigen::VectorXd>& theta, RolloutLog* log,
+  WalkResult run(const WalkingTask& task, const Eigen::Ref<const Eigen::VectorXd>& theta, RolloutLog* log,
                  Observer&& observer);
 
   const Options& options() const { return env_.options(); }

@@ -22,7 +22,7 @@ concept WalkObserver = requires(O& o, const Env& e) { o.onReset(e); } ||
 
 template <class P, class SimVariant, class ControlVariant, RobotSimulator Sim>
 template <class Observer>
-WalkResult WalkingLoop<P, SimVariant, ControlVariant, Sim>::run(const PlannerTask& task,
+WalkResult WalkingLoop<P, SimVariant, ControlVariant, Sim>::run(const WalkingTask& task,
                                                                 const Eigen::Ref<const Eigen::VectorXd>& theta,
                                                                 RolloutLog* log, Observer&& observer) {
   WalkResult res;

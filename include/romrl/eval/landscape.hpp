@@ -89,8 +89,7 @@ inline CellResult makeCellResult(const CellTask& t, const std::string& hash, con
   out.thetaHash = hash;
   out.duration = duration;
   out.settle = c.settleTime;
-  const PlannerTask task = withCoordinates(PlannerTask{}, t.stride, t.turning, t.incline);
-  const CellVerdict v = judgeRollout(r, task, c);
+  const CellVerdict v = judgeRollout(r, withCoordinates(WalkingTask{}, t.stride, t.turning, t.incline), c);
   out.outcome = r.outcome;
   out.time = r.time;
   out.steps = static_cast<int>(r.steps.size());
@@ -108,9 +107,10 @@ inline CellResult makeCellResult(const CellTask& t, const std::string& hash, con
   return out;
 }
 
-// The planner task of a cell: its stride, turning rate and incline at the CoM height.
-inline PlannerTask cellPlannerTask(const CellTask& c, double comHeight) {
-  PlannerTask task = withCoordinates(PlannerTask{}, c.stride, c.turning, c.incline);
+// The walking task of a cell: its stride, turning rate and incline at the CoM height (0 =
+// the reference's, which the walk resolves: comHeightOf).
+inline WalkingTask cellTask(const CellTask& c, double comHeight) {
+  WalkingTask task = withCoordinates(WalkingTask{}, c.stride, c.turning, c.incline);
   task.comHeight = comHeight;
   return task;
 }
@@ -124,12 +124,11 @@ CellResult runCell(const Cassie& model, const CassieFixedSpring& qpModel, const 
                    WalkResult* walk = nullptr) {
   WalkOptions w = opt.walk;
   w.settleTime = opt.viability.settleTime;
-  const double comHeight = comHeightOrReference(opt.comHeight, model);
   const WalkResult r = withSimulator(opt.simulator, w.sim, opt.nativeAccuracy,
                                      [&]<class Sim>(std::type_identity<Sim>, const typename Sim::Options& so) {
     RomPlanner<Approx> planner(ReducedOrderModel<Approx>{}, walkingPlannerOptions(w.controller));
     WalkingLoop<RomPlanner<Approx>, Springed, FixedSpring, Sim> loop(model, qpModel, planner, withSimulatorOptions(w, so));
-    return loop.run(cellPlannerTask(cell, comHeight), theta, nullptr, std::forward<Observer>(observer));
+    return loop.run(cellTask(cell, opt.comHeight), theta, nullptr, std::forward<Observer>(observer));
   });
   CellResult c = makeCellResult(cell, thetaHash(theta), r, w.duration, opt.viability, opt.simulator);
   if (walk) *walk = r;
@@ -176,7 +175,6 @@ void runCells(CellPlan& p, const Eigen::VectorXd& theta, const std::string& hash
   prog.total = p.todo.size();
   prog.skipped = skipped;
   const auto t0 = std::chrono::steady_clock::now();
-  const double comHeight = comHeightOrReference(opt.comHeight, model);
   withSimulator(opt.simulator, walk.sim, opt.nativeAccuracy,
                 [&]<class Sim>(std::type_identity<Sim>, const typename Sim::Options& so) {
     const BasicWalkOptions<typename Sim::Options> simWalk = withSimulatorOptions(walk, so);
@@ -189,7 +187,7 @@ void runCells(CellPlan& p, const Eigen::VectorXd& theta, const std::string& hash
         loops[w] = std::make_unique<Loop>(model, qpModel, *planners[w], simWalk);
       }
       const std::size_t i = p.todo[k];
-      const WalkResult r = loops[w]->run(cellPlannerTask(p.grid[i], comHeight), theta);
+      const WalkResult r = loops[w]->run(cellTask(p.grid[i], opt.comHeight), theta);
       CellResult c = makeCellResult(p.grid[i], hash, r, walk.duration, opt.viability, opt.simulator);
       const std::string row = cellsCsvRow(c);
       std::lock_guard<std::mutex> lock(mutex);

@@ -216,7 +216,7 @@ struct CellVerdict {
   bool viable() const noexcept { return outcome == Outcome::Running && gait.periodic() && taskOk(); }
 };
 
-inline CellVerdict judgeRollout(const WalkResult& r, const PlannerTask& task, const ViabilityCriteria& c = {}) {
+inline CellVerdict judgeRollout(const WalkResult& r, const WalkingTask& task, const ViabilityCriteria& c = {}) {
   CellVerdict v;
   v.outcome = r.outcome;
   v.gait = findPeriodicGait(r.steps, c.settleTime, task.turningRate, c.periodic);

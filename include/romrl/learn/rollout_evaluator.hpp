@@ -50,7 +50,7 @@ constexpr RolloutJob rolloutJob(int job, int nTasks) noexcept { return {job / nT
 constexpr int rolloutJobIndex(RolloutJob j, int nTasks) noexcept { return j.candidate * nTasks + j.task; }
 
 // RolloutResult f(int worker, const Eigen::VectorXd& theta, const Task& task), for the
-// environment's task type (a walk's is PlannerTask). worker ∈ [0, workers()) names the
+// environment's task type (a walk's is WalkingTask). worker ∈ [0, workers()) names the
 // calling thread, so f can keep one environment and one policy per worker; calls with
 // different worker ids run concurrently.
 template <class F, class Task>

@@ -12,12 +12,14 @@ namespace romrl {
 using Vector6d = Eigen::Matrix<double, 6, 1>;
 using Matrix6d = Eigen::Matrix<double, 6, 6>;
 
-// The high-level command (the task γ).
+// The high-level command as the planner is given it. A walk makes it from its
+// WalkingTask (env/walking_task.hpp: plannerTaskFor), which sets the step duration and the
+// CoM height.
 struct PlannerTask {
   double strideLength = 0.0;    // m per step, along the heading
   double turningRate = 0.0;     // rad/s, positive = turning left (counter-clockwise)
   double groundIncline = 0.0;   // rad, positive = walking downhill (the reference's sign)
-  double stepDuration = 0.30;   // s, single-support duration of one step (a walk sets it: env's walkTask)
+  double stepDuration = 0.30;   // s, single-support duration of one step (a walk: its controller's)
   double comHeight = 0.80;      // m, desired CoM height above the stance contact point
   double yawOffset = 0.0;       // rad, extra heading change at the first touchdown (0 = none)
   // rad: the pelvis turned by this much from the walking direction (the turned-pelvis task

@@ -187,11 +187,4 @@ double referenceComHeight(const CassieModel<Variant>& model, double pelvisHeight
          model.pointPosition(data, model.toeBody(Side::Left), CassieModel<Variant>::toeMid()).z();
 }
 
-// The one reading of "CoM height 0" in a task, an option or a flag: `comHeight` when it is
-// positive, else the reference's (referenceComHeight(model), NaN if its pose does not converge).
-template <class Variant>
-double comHeightOrReference(double comHeight, const CassieModel<Variant>& model) {
-  return comHeight > 0.0 ? comHeight : referenceComHeight(model);
-}
-
 }  // namespace romrl

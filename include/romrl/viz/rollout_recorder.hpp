@@ -4,7 +4,7 @@
 // with body names) and the controller (anything with hasPlan() and plan() → romrl::Plan):
 //
 //   viz::RolloutRecorder<Cassie> rec(model);          // shapes from the model's URDF
-//   rec.setTask(task);                                // the ground incline and the text
+//   rec.setTask(task, comHeightOf(task, model));      // the ground incline and the text
 //   loop.run(task, theta, nullptr, rec);              // an observer of the walk (onControlTick)
 //   viz::writeReplayHtml("walk.html", rec.recording());
 //
@@ -23,7 +23,7 @@
 #include <utility>
 #include <vector>
 
-#include "romrl/planner/types.hpp"
+#include "romrl/env/walking_task.hpp"
 #include "romrl/robot/cassie_model.hpp"  // Side (Simbody-free)
 #include "romrl/robot/robot_model.hpp"
 #include "romrl/viz/recording.hpp"
@@ -119,13 +119,14 @@ class RolloutRecorder {
     rec_.contacts.push_back({body, point.cast<float>(), std::move(name)});
   }
 
-  // The task: the ground incline and the text the page shows.
-  void setTask(const PlannerTask& task) {
+  // The task: the ground incline and the text the page shows; `comHeight` as the walk runs
+  // it (comHeightOf(task, model): the task's own, or the reference's for 0).
+  void setTask(const WalkingTask& task, double comHeight) {
     rec_.incline = task.groundIncline;
     setInfo("stride", fmt(task.strideLength) + " m");
     setInfo("turning rate", fmt(task.turningRate) + " rad/s");
     setInfo("incline", fmt(task.groundIncline) + " rad");
-    setInfo("CoM height", fmt(task.comHeight) + " m");
+    setInfo("CoM height", fmt(comHeight) + " m");
   }
   void setIncline(double incline) { rec_.incline = incline; }
   void setTitle(std::string title) { rec_.title = std::move(title); }

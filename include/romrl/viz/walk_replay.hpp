@@ -20,7 +20,7 @@
 namespace romrl::viz {
 
 template <class Approx = LipMonomial2>
-WalkResult writeWalkReplay(const std::string& path, const Eigen::VectorXd& theta, const PlannerTask& task,
+WalkResult writeWalkReplay(const std::string& path, const Eigen::VectorXd& theta, const WalkingTask& task,
                            const WalkOptions& walk, const std::string& title, const RecorderOptions& recorder = {},
                            const ReplayOptions& page = {}) {
   const Cassie model;
@@ -29,7 +29,7 @@ WalkResult writeWalkReplay(const std::string& path, const Eigen::VectorXd& theta
   WalkingLoop<RomPlanner<Approx>> loop(model, qpModel, planner, walk);
   RolloutRecorder<Cassie> rec(model, recorder);
   rec.setTitle(title);
-  rec.setTask(task);
+  rec.setTask(task, comHeightOf(task, model));
   const WalkResult r = loop.run(task, theta, nullptr, rec);
   rec.setInfo("outcome", r.walked() ? "walked " + std::to_string(r.steps.size()) + " steps" : r.message);
   writeReplayHtml(path, rec.recording(), page);

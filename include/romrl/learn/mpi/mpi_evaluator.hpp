@@ -19,7 +19,7 @@
 //   construction   all ranks: Iallgather of {workers, sizeof(RolloutResult), TaskWire<Task>::kBytes,
 //                  a double's bit pattern}; rank 0 refuses mismatched ranks (it shuts them down).
 //   Generation     0 → r, tag kTagGeneration: int32 n, λ, m; n·λ doubles θ (column-major);
-//                  m tasks, TaskWire<Task>'s bytes each (a PlannerTask: its 7 doubles in
+//                  m tasks, TaskWire<Task>'s bytes each (a WalkingTask: its 6 doubles in
 //                  declaration order). Sent to every rank
 //                  r ≥ 1 at the start of evaluate().
 //   Job            0 → r, tag kTagJob: int32 job index j (candidate j / m, task j % m). Rank 0

@@ -1,7 +1,7 @@
 #pragma once
 // How a task travels in MpiEvaluator's Generation message: TaskWire<Task>::kBytes bytes,
 // written by write(task, out) and read back by read(in). The default is the task's own
-// bytes, for a trivially copyable task (a walk's PlannerTask: its 7 doubles in declaration
+// bytes, for a trivially copyable task (a walk's WalkingTask: its 6 doubles in declaration
 // order); a task that holds pointers or containers specializes TaskWire in the user's code:
 //   template <> struct romrl::learn::TaskWire<MyTask> {
 //     static constexpr std::size_t kBytes = …;
