@@ -78,6 +78,70 @@ TEST_CASE("state map: the springed Cassie onto the fixed-spring model, knee spri
   CHECK_THROWS_AS(map.fold(s, f, "no_such_joint", "knee_left"), std::invalid_argument);
 }
 
+TEST_CASE("walking task: the planner's input is made from it in one place", "[walk]") {
+  WalkingTask t;
+  t.strideLength = 0.2;
+  t.turningRate = -0.3;
+  t.groundIncline = 0.1;
+  t.yawOffset = 0.05;
+  t.pelvisYawOffset = 0.4;
+  control::WalkingSettings ws;
+  ws.timing.singleSupport = 0.35;
+  const PlannerTask p = plannerTaskFor(t, ws, 0.77);
+  CHECK(p.strideLength == 0.2);
+  CHECK(p.turningRate == -0.3);
+  CHECK(p.groundIncline == 0.1);
+  CHECK(p.yawOffset == 0.05);
+  CHECK(p.pelvisYawOffset == 0.4);
+  CHECK(p.stepDuration == 0.35);  // the controller's, whatever the planner's default
+  CHECK(p.comHeight == 0.77);
+
+  // CoM height 0 is the reference's; a positive one is the task's own, and then the
+  // reference is not solved for.
+  CHECK(comHeightOf(t, springed()) == romrl::testing::referenceHeight());
+  int solved = 0;
+  CHECK(comHeightOf(t, [&] { return ++solved, 0.7; }) == 0.7);
+  t.comHeight = 0.82;
+  CHECK(comHeightOf(t, [&] { return ++solved, 0.7; }) == 0.82);
+  CHECK(solved == 1);
+
+  // Bad tasks, with what is wrong.
+  CHECK(validateTask(t).empty());
+  WalkingTask bad = t;
+  bad.comHeight = -0.1;
+  CHECK(validateTask(bad).find("CoM height") != std::string::npos);
+  bad = t;
+  bad.pelvisYawOffset = std::numeric_limits<double>::quiet_NaN();
+  CHECK(validateTask(bad).find("non-finite") != std::string::npos);
+  bad = t;
+  bad.groundIncline = WalkingTask::kMaxIncline + 0.01;
+  CHECK(validateTask(bad).find("incline") != std::string::npos);
+}
+
+TEST_CASE("walking environment: reset makes the planner's task, CoM height 0 at the reference's", "[walk][sim]") {
+  WalkOptions o;
+  o.duration = 0.2;
+  o.controller.timing.singleSupport = 0.32;
+  CassieWalkingEnv<> env(springed(), fixedSpring(), o);
+  WalkingTask t;
+  t.strideLength = 0.1;
+  env.reset(t);
+  REQUIRE_FALSE(env.done());
+  CHECK(env.task().comHeight == 0.0);  // the task as given
+  CHECK(env.plannerTask().comHeight == romrl::testing::referenceHeight());
+  CHECK(env.plannerTask().stepDuration == 0.32);
+  CHECK(env.plannerTask().strideLength == 0.1);
+  CHECK(env.observation().plannerTask.comHeight == env.plannerTask().comHeight);
+  CHECK(env.controller().task().comHeight == env.plannerTask().comHeight);
+  t.comHeight = 0.78;
+  env.reset(t);
+  CHECK(env.plannerTask().comHeight == 0.78);
+  t.comHeight = -1.0;
+  env.reset(t);
+  CHECK(env.done());
+  CHECK(env.message().find("invalid task") != std::string::npos);
+}
+
 TEST_CASE("walking controller: no heap allocation per control tick", "[walk]") {
   const Cassie& s = springed();
   const CassieFixedSpring& f = fixedSpring();
