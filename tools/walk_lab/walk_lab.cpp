@@ -348,13 +348,10 @@ int main(int argc, char** argv) {
   const KinematicsSource source = n.kinematics == "simbody" ? KinematicsSource::Simbody : KinematicsSource::Recursive;
   a.walk.sim.integrator = n.integrator == "rk4" ? Integrator::RungeKutta4 : Integrator::LinearlyImplicitEuler;
   if (const std::string why = a.walk.sim.validate(); !why.empty()) return usageError(app, why);  // e.g. --sim-step
-  try {
+  return guardedMain("walk_lab", [&] {  // a malformed --sim-urdf: one line, exit 2
     const Cassie model(n.simUrdf.empty() ? Cassie::defaultUrdfPath() : n.simUrdf, source);  // simulated: springed
     const CassieFixedSpring qpModel(CassieFixedSpring::defaultUrdfPath(), source);  // the QP model (springs welded)
     tracer.model_ = &model;
     return runWalk("walk_lab", a, s, model, qpModel, tracer);
-  } catch (const std::exception& e) {  // a malformed --sim-urdf
-    std::fprintf(stderr, "walk_lab: %s\n", e.what());
-    return 2;
-  }
+  });
 }
