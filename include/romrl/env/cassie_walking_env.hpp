@@ -152,21 +152,25 @@ class CassieWalkingEnv {
                    ObserverSet<Os...>& observers);
   typename SimModel::Data& simStateAt(const Eigen::VectorXd& q, const Eigen::VectorXd& v);
 
+  static StateMap makeStateMap(const SimModel& simModel, const ControlModel& controlModel, const Options& o);
+
+  // Configuration: the two models (shared, immutable), the options (fixed at construction
+  // but for the episode length: setEpisodeLength), the state map and the ROM embedding.
   const SimModel& simModel_;
   const ControlModel& controlModel_;
   Options options_;
-  StateMap map_;
+  const StateMap map_;
+  const RomEmbedding<SimModel> embedding_;
+
+  // Workspace: the models' data, the mapped state, this episode's simulator and controller
+  // (made by reset()), the reference CoM height (solved once), and the episode's state.
   typename SimModel::Data simData_;
   typename ControlModel::Data controlData_;
-  RomEmbedding<SimModel> embedding_;
   EmbeddingData embeddingData_;
   Eigen::VectorXd qc_, vc_;
   std::optional<Sim> sim_;
   std::optional<Controller> ctrl_;
-
   std::optional<double> referenceComHeight_;
-
-  // Episode state.
   Task task_{};
   PlannerTask plannerTask_{};
   Observation obs_{};

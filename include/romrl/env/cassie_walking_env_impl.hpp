@@ -9,16 +9,23 @@
 namespace romrl {
 
 template <RobotSimulator Sim, class CV>
-CassieWalkingEnv<Sim, CV>::CassieWalkingEnv(const SimModel& simModel, const ControlModel& controlModel, Options options)
-    : simModel_(simModel), controlModel_(controlModel), options_(std::move(options)), map_(simModel, controlModel),
-      simData_(simModel.makeData()), controlData_(controlModel.makeData()),
-      embedding_(simModel, options_.controller.embedding), embeddingData_(embedding_.makeData()),
-      qc_(Eigen::VectorXd::Zero(controlModel.nq())), vc_(Eigen::VectorXd::Zero(controlModel.nv())) {
+StateMap CassieWalkingEnv<Sim, CV>::makeStateMap(const SimModel& simModel, const ControlModel& controlModel,
+                                                 const Options& o) {
+  StateMap map(simModel, controlModel);
   if constexpr (!std::is_same_v<SimModel, ControlModel>) {
-    if (options_.foldKneeSprings)
+    if (o.foldKneeSprings)
       for (const char* side : {"left", "right"})
-        map_.fold(simModel, controlModel, std::string("knee_joint_") + side, std::string("knee_") + side);
+        map.fold(simModel, controlModel, std::string("knee_joint_") + side, std::string("knee_") + side);
   }
+  return map;
+}
+
+template <RobotSimulator Sim, class CV>
+CassieWalkingEnv<Sim, CV>::CassieWalkingEnv(const SimModel& simModel, const ControlModel& controlModel, Options options)
+    : simModel_(simModel), controlModel_(controlModel), options_(std::move(options)),
+      map_(makeStateMap(simModel, controlModel, options_)), embedding_(simModel, options_.controller.embedding),
+      simData_(simModel.makeData()), controlData_(controlModel.makeData()), embeddingData_(embedding_.makeData()),
+      qc_(Eigen::VectorXd::Zero(controlModel.nq())), vc_(Eigen::VectorXd::Zero(controlModel.nv())) {
   obs_.u = Eigen::VectorXd::Zero(simModel.nu());
 }
 

@@ -108,8 +108,11 @@ class RomPlanner {
     if (self->cnlp_.failed()) throw nlopt::forced_stop();
   }
 
-  Rom rom_;
-  PlannerOptions opt_;
+  // Configuration: fixed at construction (a planner with other options is another planner).
+  const Rom rom_;
+  const PlannerOptions opt_;
+  // Workspace: what plan() changes. The NLPs (configured for each plan), their SLSQP solvers
+  // (built on first use), the warm start and the plans; allocated here, reused by every plan.
   HybridRomNlp<A> nlp_;
   CondensedRomNlp<A> cnlp_;      // over nlp_'s configuration
   std::vector<Solver> solvers_, condensedSolvers_;  // indexed by the first mode's knot count

@@ -143,6 +143,13 @@ PlannerState pivotPlannerState(const RomEmbedding<M>& embedding, typename M::Dat
   return s;
 }
 
+namespace detail {
+// The joints the swing leg's tasks track, as the model numbers them ([0] left, [1] right).
+struct LegJoints {
+  int hipYawQ[2], hipYawV[2], toeQ[2], toeV[2];
+};
+}  // namespace detail
+
 template <WalkingModel Model>
 class WalkingController {
  public:
@@ -201,11 +208,18 @@ class WalkingController {
   double trackPelvis(double t, const GaitPhase& g, typename Model::Data& data) noexcept;  // the pelvis's yaw
   void trackSwing(double t, Side stance, const GaitPhase& g, double yaw, typename Model::Data& data) noexcept;
 
+  // Configuration: fixed at construction (the settings, the ground, and what they resolve
+  // to on the model: bodies, joint coordinates, the robot's weight).
   const Model& model_;
-  WalkingSettings settings_;
-  Eigen::Vector3d normal_;
-  double incline_;
-  int pelvis_, foot_[2];
+  const WalkingSettings settings_;
+  const Eigen::Vector3d normal_;
+  const double incline_;
+  const int pelvis_, foot_[2];
+  const detail::LegJoints joints_;  // q and v indices of the hip-yaw and toe joints, per side
+  const double weight_;             // m·g of the model, N
+
+  // Workspace: what reset(), setTask(), setPlan() and update() change. The OSC owns its
+  // tracking tasks; the pointers below are set once, by the constructor.
   GaitFsm fsm_;
   OperationalSpaceController<Model> osc_;
   RomTracking<Model>* rom_ = nullptr;
@@ -214,7 +228,6 @@ class WalkingController {
   OrientationTracking<Model>* heading_ = nullptr;
   JointTracking<Model>* hipYaw_ = nullptr;
   JointTracking<Model>* toe_ = nullptr;
-  int hipYawQ_[2], hipYawV_[2], toeQ_[2], toeV_[2];
   PlannerTask task_{};
   Plan plan_;
   bool planChanged_ = false;
@@ -227,7 +240,6 @@ class WalkingController {
   bool headingSet_ = false;
   WalkingTick tick_{};
   EmbeddingData ed_;
-  double weight_ = 0.0;  // m·g of the model, N
 };
 
 }  // namespace romrl::control

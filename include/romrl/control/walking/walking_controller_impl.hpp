@@ -24,6 +24,16 @@ void requireJoint(const Model& m, const std::string& name, int& qi, int& vi) {
   if (qi < 0 || vi < 0) throw std::invalid_argument("WalkingController: the model has no joint '" + name + "'");
 }
 
+template <class Model>
+LegJoints legJoints(const Model& m, const BipedDescription& legs) {
+  LegJoints j{};
+  for (int s = 0; s < 2; ++s) {
+    requireJoint(m, legs.hipYawJoint[s], j.hipYawQ[s], j.hipYawV[s]);
+    requireJoint(m, legs.toeJoint[s], j.toeQ[s], j.toeV[s]);
+  }
+  return j;
+}
+
 // Left front, left rear, right front, right rear.
 inline std::vector<ContactPoint> footContacts(const BipedDescription& legs, const int foot[2]) {
   return {{foot[0], legs.contactFront}, {foot[0], legs.contactRear}, {foot[1], legs.contactFront}, {foot[1], legs.contactRear}};
@@ -46,15 +56,13 @@ WalkingController<Model>::WalkingController(const Model& model, WalkingSettings 
       incline_(incline),
       pelvis_(detail::requireBody(model, settings_.legs.pelvis)),
       foot_{detail::requireBody(model, settings_.legs.foot[0]), detail::requireBody(model, settings_.legs.foot[1])},
+      joints_(detail::legJoints(model, settings_.legs)),
+      weight_(9.81 * model.totalMass()),
       fsm_(settings_.timing, 0.0, settings_.initialState),
       osc_(model, detail::footContacts(settings_.legs, foot_), detail::withNormal(settings_.osc, normal_)),
       swingTraj_(settings_.swing) {
   if (!PlannerTask::inclineInRange(incline))
     throw std::invalid_argument("WalkingController: incline must be finite and within ±PlannerTask::kMaxIncline");
-  for (int s = 0; s < 2; ++s) {
-    detail::requireJoint(model, settings_.legs.hipYawJoint[s], hipYawQ_[s], hipYawV_[s]);
-    detail::requireJoint(model, settings_.legs.toeJoint[s], toeQ_[s], toeV_[s]);
-  }
   const WalkingGains& g = settings_.gains;
   EmbeddingConfig romConfig = settings_.embedding;
   if (settings_.romFrozenYaw) romConfig.yawFrame = YawFrame::Frozen;
@@ -67,9 +75,8 @@ WalkingController<Model>::WalkingController(const Model& model, WalkingSettings 
                                                     settings_.swingRelativeToCom);
   balance_ = &osc_.template add<OrientationTracking<Model>>(model, "pelvis_balance", pelvis_, g.balance, TrackingFrame::PelvisYaw);
   heading_ = &osc_.template add<OrientationTracking<Model>>(model, "pelvis_heading", pelvis_, g.heading, TrackingFrame::PelvisYaw);
-  hipYaw_ = &osc_.template add<JointTracking<Model>>(model, "swing_hip_yaw", hipYawQ_[1], hipYawV_[1], g.swingHipYaw);
-  toe_ = &osc_.template add<JointTracking<Model>>(model, "swing_toe", toeQ_[1], toeV_[1], g.swingToe);
-  weight_ = 9.81 * model.totalMass();
+  hipYaw_ = &osc_.template add<JointTracking<Model>>(model, "swing_hip_yaw", joints_.hipYawQ[1], joints_.hipYawV[1], g.swingHipYaw);
+  toe_ = &osc_.template add<JointTracking<Model>>(model, "swing_toe", joints_.toeQ[1], joints_.toeV[1], g.swingToe);
   plan_.modes.reserve(8);
   reset(0.0);
 }
@@ -205,7 +212,7 @@ double WalkingController<Model>::flatToeAngle(typename Model::Data& data, int si
   const Eigen::Vector3d d = R * (settings_.legs.contactFront - settings_.legs.contactRear);
   const double e = normal_.dot(d);
   const double de = normal_.dot((R * settings_.legs.toeAxis).cross(d));
-  const double q = model_.q(data)[toeQ_[side]];
+  const double q = model_.q(data)[joints_.toeQ[side]];
   if (!(std::abs(de) > 1e-6)) return q;
   return q - std::clamp(e / de, -0.5, 0.5);
 }
@@ -306,10 +313,10 @@ void WalkingController<Model>::trackSwing(double t, Side stance, const GaitPhase
   TrackingGains sg = gains.swingFoot;
   sg.Kp.z() *= swingTraj_.zGainScale(t);
   swing_->setGains(sg);
-  hipYaw_->setJoint(hipYawQ_[side], hipYawV_[side]);
+  hipYaw_->setJoint(joints_.hipYawQ[side], joints_.hipYawV[side]);
   hipYaw_->setDesired(Eigen::Vector3d::Zero());
   hipYaw_->setRatio(phaseRamp(g.phase, gains.hipYawRampFrom, 1.0, gains.rampFraction));
-  toe_->setJoint(toeQ_[side], toeV_[side]);
+  toe_->setJoint(joints_.toeQ[side], joints_.toeV[side]);
   toe_->setDesired(Eigen::Vector3d(flatToeAngle(data, side), 0.0, 0.0));
 }
 
