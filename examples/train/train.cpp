@@ -139,40 +139,11 @@ struct Run {
   int workers = 0;
   bool quiet = false;
   bool compare = true;
-  bool warmupStudy = false;
   bool check = false;                           // --check: say whether --resume would work, change nothing
   int replayGeneration = -1;                    // ≥ 0: write that generation's replay and exit
   std::vector<double> replayTask{0.1, 0.0, 0.0};  // stride, turning rate, incline
   std::string replayFile;                       // default OUT/replay/gen_<g>.html
 };
-
-// The LIP's (or θ0's) returns on the initial tasks for warm-ups of 1, 2, 3 and 5 s: how the
-// warm-up was chosen (docs/learning.md).
-template <class Evaluator, class Workers>
-int warmupStudy(Evaluator& evaluator, Workers& workers, const learn::Curriculum& curriculum, const WalkingTask& taskTemplate,
-                const Eigen::VectorXd& theta0, const TrainConfig& cfg, double plannerPeriod) {
-  std::vector<WalkingTask> tasks;
-  for (int id : curriculum.activeWithoutTwins()) tasks.push_back(curriculum.grid().task(id, taskTemplate));
-  say("warm-up study: θ %s, %zu initial tasks, T = %d scored steps\n",
-      cfg.theta0.empty() ? "= the LIP (θ0)" : cfg.theta0.c_str(), tasks.size(), cfg.episodeSteps);
-  say("%8s %12s %s\n", "warmup", "mean return", "per task");
-  for (double w : {1.0, 2.0, 3.0, 5.0}) {
-    TrainConfig c = cfg;
-    c.warmup = w;
-    for (int k = 0; k < workers.size(); ++k) workers.environment(k).setEpisodeLength(learn::episodeDuration(c, plannerPeriod), w);
-    std::vector<learn::RolloutResult> res(tasks.size());
-    Eigen::MatrixXd th(theta0.size(), 1);
-    th.col(0) = theta0;
-    evaluator.evaluate(th, tasks, res);
-    double s = 0;
-    for (const auto& r : res) s += r.ret;
-    say("%7.1fs %12.4f", w, s / static_cast<double>(tasks.size()));
-    for (std::size_t i = 0; i < tasks.size(); ++i)
-      say("  %+.1f m: %.3f (%s)", tasks[i].strideLength, res[i].ret, toString(res[i].outcome));
-    say("\n");
-  }
-  return 0;
-}
 
 // The best θ of one generation (OUT/theta/gen_<g>.csv) walking one task for a training
 // episode, as a self-contained HTML replay (docs/replay.md).
@@ -277,14 +248,13 @@ int openRun(T& trainer, const RunSetup& s) {
   return -1;
 }
 
-// The run on rank 0 (or without MPI): the warm-up study, --check, or training to the end
-// (or a signal), then the learning curve and the comparison with θ0.
-template <class Pol, class Evaluator, class Workers>
-int runTraining(Evaluator& evaluator, Workers& workers, const RunSetup& s) {
+// The run on rank 0 (or without MPI): --check, or training to the end (or a signal), then
+// the learning curve and the comparison with θ0.
+template <class Pol, class Evaluator>
+int runTraining(Evaluator& evaluator, const RunSetup& s) {
   const TrainConfig& cfg = s.run.cfg;
   const learn::CurriculumOptions co = learn::curriculumOptions(cfg);
   learn::Curriculum curriculum(learn::TaskGrid{}, co);
-  if (s.run.warmupStudy) return warmupStudy(evaluator, workers, curriculum, s.taskTemplate, s.theta0, cfg, s.wo.plannerPeriod);
 
   learn::Trainer<optim::CmaEs<>, Env, Pol> trainer(learn::makeOptimizer(cfg, s.theta0), std::move(curriculum),
                                                    learn::trainerSettings(cfg, s.run.out, s.taskTemplate, ROMRL_BUILD_ID));
@@ -347,13 +317,13 @@ int train(const Run& run, int ranks, bool useMpi) {
       evaluator.serve();  // rollouts for rank 0 until it shuts the evaluator down
       return 0;
     }
-    return runTraining<Pol>(evaluator, workers, setup);
+    return runTraining<Pol>(evaluator, setup);
   }
 #endif
   (void)useMpi;
   learn::ThreadedEvaluator evaluator(f);  // one thread per worker
   evaluator.setStopFlag(&gStop);          // the rollouts and the trainer
-  return runTraining<Pol>(evaluator, workers, setup);
+  return runTraining<Pol>(evaluator, setup);
 }
 
 // What the command line said, before the settings are resolved.
@@ -417,7 +387,6 @@ int parseCommandLine(int argc, char** argv, int rank, Run& run, CommandLine& c) 
   app.add_flag("--check", run.check,
                "with --resume DIR: read DIR's checkpoint and logs as a resume would, say at which generation it "
                "resumes (exit 0) or what is wrong (exit 1), and change nothing");
-  app.add_flag("--warmup-study", run.warmupStudy, "print the LIP's returns on the initial tasks for warm-ups of 1, 2, 3, 5 s and exit");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -495,7 +464,7 @@ int resolveSettings(CommandLine& c, Run& run, Fail&& fail) {
     return fail("internal: no setting named " + unknown);
   if (const std::string why = learn::checkTrainConfig(cfg); !why.empty()) return fail("config: " + why);
   if (run.check && !run.resume) return fail("--check needs --resume DIR (the run to check)");
-  if (!run.resume && !run.warmupStudy && std::filesystem::exists(run.out + "/checkpoint/state.bin"))
+  if (!run.resume && std::filesystem::exists(run.out + "/checkpoint/state.bin"))
     return fail(run.out + " holds a run already: resume it with --resume " + run.out + " or choose another --out");
   if (!cfg.theta0.empty()) {
     const ThetaFile tf = readThetaCsv(cfg.theta0, {romParameterCount(cfg.rom)});
