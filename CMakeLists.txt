@@ -68,6 +68,7 @@ if(MPI_CXX_FOUND)
   add_library(romrl::mpi ALIAS romrl_mpi)
   set_target_properties(romrl_mpi PROPERTIES EXPORT_NAME mpi)
   target_link_libraries(romrl_mpi INTERFACE romrl MPI::MPI_CXX)
+  target_compile_definitions(romrl_mpi INTERFACE ROMRL_HAVE_MPI)  # learn/evaluator_factory.hpp: MPI ranks
   install(TARGETS romrl_mpi EXPORT romrlTargets)
 else()
   set(ROMRL_HAS_MPI OFF)

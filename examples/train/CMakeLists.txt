@@ -5,8 +5,7 @@ target_include_directories(train PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)  # comm
 # With MPI, `mpirun -np R build/bin/train …` spreads the rollouts over R ranks; a plain
 # run never initializes MPI.
 if(TARGET romrl_mpi)
-  target_link_libraries(train PRIVATE romrl::mpi)
-  target_compile_definitions(train PRIVATE ROMRL_WITH_MPI)
+  target_link_libraries(train PRIVATE romrl::mpi)  # ROMRL_HAVE_MPI
 endif()
 if(ROMRL_BUILD_TESTS)
   include(${PROJECT_SOURCE_DIR}/tests/train/cli_tests.cmake)

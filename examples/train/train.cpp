@@ -34,6 +34,7 @@
 #include "romrl/core/workers.hpp"
 #include "romrl_build_id.h"
 #include "romrl/env.hpp"
+#include "romrl/learn/evaluator_factory.hpp"  // threads or MPI ranks (with romrl::mpi)
 #include "romrl/learn/learning_curve.hpp"
 #include "romrl/learn/model_comparison.hpp"
 #include "romrl/learn/train_config_json.hpp"
@@ -45,9 +46,6 @@
 #include "romrl/rom.hpp"
 #include "romrl/rom/registry.hpp"
 #include "romrl/viz/walk_replay.hpp"
-#ifdef ROMRL_WITH_MPI
-#include "romrl/learn/mpi/mpi_evaluator.hpp"
-#endif
 
 using namespace romrl;
 
@@ -304,26 +302,14 @@ int train(const Run& run, int ranks, bool useMpi) {
   learn::RolloutWorkers<Env, Pol> workers(
       nWorkers, [&] { return std::make_unique<Env>(model, qpModel, wo); },
       [&] { return std::make_unique<Pol>(walkingPlannerOptions(wo.controller)); });
-  auto f = std::ref(workers);
 
   Eigen::VectorXd theta0 = Rom::lipTheta();
   if (!cfg.theta0.empty()) theta0 = readThetaCsv(cfg.theta0, {Rom::kParameters}).values;  // checked in main
   const RunSetup setup{run, taskTemplate, comHeight, wo, theta0, nWorkers, ranks};
-#ifdef ROMRL_WITH_MPI
-  if (useMpi) {
-    learn::MpiEvaluator evaluator(nWorkers, f);
-    evaluator.setStopFlag(&gStop);  // this rank's rollouts and, on rank 0, the trainer
-    if (evaluator.rank() != 0) {
-      evaluator.serve();  // rollouts for rank 0 until it shuts the evaluator down
-      return 0;
-    }
-    return runTraining<Pol>(evaluator, setup);
-  }
-#endif
-  (void)useMpi;
-  learn::ThreadedEvaluator evaluator(f);  // one thread per worker
-  evaluator.setStopFlag(&gStop);          // the rollouts and the trainer
-  return runTraining<Pol>(evaluator, setup);
+  // The ranks of an MPI launch when built with romrl::mpi; else this process's threads.
+  const auto parallelism = useMpi && learn::mpiAvailable() ? learn::Parallelism::MpiRanks : learn::Parallelism::Threads;
+  return learn::withEvaluator(parallelism, std::ref(workers), &gStop,
+                              [&](auto& evaluator) { return runTraining<Pol>(evaluator, setup); });
 }
 
 // What the command line said, before the settings are resolved.
@@ -480,7 +466,7 @@ int main(int argc, char** argv) {
   int rank = 0, ranks = 1;
   // MPI only when started by an MPI launcher (a plain run needs no MPI runtime).
   const bool useMpi = launchedByMpi();
-#ifdef ROMRL_WITH_MPI
+#ifdef ROMRL_HAVE_MPI
   std::optional<learn::MpiSession> mpi;
   if (useMpi) {
     mpi.emplace(argc, argv);

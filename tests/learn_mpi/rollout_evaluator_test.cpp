@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "learn_mpi/synthetic_rollout.hpp"
+#include "romrl/learn/evaluator_factory.hpp"
 #include "romrl/learn/rollout_evaluator.hpp"
 
 using romrl::WalkingTask;
@@ -218,4 +219,39 @@ TEST_CASE("ThreadedEvaluator: any environment's task type, taken from the rollou
   REQUIRE(out.size() == 6);
   for (int k = 0; k < 2; ++k)
     for (int i = 0; i < 3; ++i) CHECK(out[static_cast<std::size_t>(k * 3 + i)].ret == 3.0 * tasks[static_cast<std::size_t>(i)].gain);
+}
+
+TEST_CASE("withEvaluator: threads, one per worker, the stop flag wired once; MPI ranks only with romrl::mpi", "[learn_mpi]") {
+  // A rollout function with one "environment" per worker, as RolloutWorkers has.
+  struct Sized {
+    int n = 3;
+    const std::atomic<bool>* stop = nullptr;
+    int size() const { return n; }
+    void setStopFlag(const std::atomic<bool>* s) { stop = s; }
+    RolloutResult operator()(int, const Eigen::VectorXd& theta, const WalkingTask& task) const {
+      return syntheticRollout(theta, task);
+    }
+  } rollout;
+  std::atomic<bool> stop{false};
+  const Eigen::MatrixXd thetas = syntheticThetas(5, 4, 1);
+  const auto tasks = syntheticTasks(3, 1);
+  std::vector<RolloutResult> out;
+  const int rc = romrl::learn::withEvaluator(romrl::learn::Parallelism::Threads, std::ref(rollout), &stop,
+                                             [&](auto& evaluator) {
+                                               CHECK(evaluator.workers() == 3);
+                                               CHECK(evaluator.stopFlag() == &stop);
+                                               evaluator.evaluate(thetas, tasks, out);
+                                               return 7;
+                                             });
+  CHECK(rc == 7);  // the body's result
+  CHECK(rollout.stop == &stop);  // handed on to the rollout function
+  REQUIRE(out.size() == 12);
+  for (int k = 0; k < 4; ++k)
+    for (int i = 0; i < 3; ++i)
+      CHECK(out[static_cast<std::size_t>(k * 3 + i)].ret == syntheticRollout(thetas.col(k), tasks[static_cast<std::size_t>(i)]).ret);
+  // This test is built without romrl::mpi.
+  STATIC_REQUIRE_FALSE(romrl::learn::mpiAvailable());
+  CHECK_THROWS_AS(romrl::learn::withEvaluator(romrl::learn::Parallelism::MpiRanks, std::ref(rollout), &stop,
+                                              [](auto&) { return 0; }),
+                  std::invalid_argument);
 }
