@@ -40,6 +40,7 @@
 #include "romrl/learn/train_config_json.hpp"
 #include "romrl/learn/rollout_evaluator.hpp"
 #include "romrl/learn/rollout_workers.hpp"
+#include "romrl/learn/run_folder.hpp"
 #include "romrl/learn/train_setup.hpp"
 #include "romrl/learn/trainer.hpp"
 #include "romrl/optim.hpp"
@@ -148,14 +149,15 @@ struct Run {
 template <class A>
 int writeGenerationReplay(const Run& run, const WalkOptions& wo, WalkingTask task) {
   const std::string g = std::to_string(run.replayGeneration);
-  const std::string thetaPath = run.out + "/theta/gen_" + g + ".csv";
+  const learn::RunFolder folder{run.out};
+  const std::string thetaPath = folder.bestTheta(run.replayGeneration);
   const ThetaFile tf = readThetaCsv(thetaPath, {ReducedOrderModel<A>::kParameters});
   if (!tf.ok()) {
     std::fprintf(stderr, "train: --replay-generation: %s\n", tf.message.c_str());
     return 2;
   }
   task = withCoordinates(task, run.replayTask[0], run.replayTask[1], run.replayTask[2]);
-  const std::string path = run.replayFile.empty() ? run.out + "/replay/gen_" + g + ".html" : run.replayFile;
+  const std::string path = run.replayFile.empty() ? folder.replay(run.replayGeneration) : run.replayFile;
   std::error_code ec;
   if (const auto dir = std::filesystem::path(path).parent_path(); !dir.empty()) std::filesystem::create_directories(dir, ec);
   const WalkResult r = viz::writeWalkReplay<A>(path, tf.values, task, wo, "Cassie, generation " + g + "'s best θ (" + run.out + ")");
@@ -182,7 +184,7 @@ int checkRun(T& trainer, const Run& run) {
 // The console log beside the run, DIR/train.log (appended; best effort), opened with a line
 // naming the time and the build.
 void openRunLog(const std::string& dir) {
-  gLog = std::fopen((dir + "/train.log").c_str(), "a");
+  gLog = std::fopen(learn::RunFolder{dir}.log().c_str(), "a");
   if (!gLog) return;
   char b[32];
   const std::time_t t = std::time(nullptr);
@@ -200,8 +202,8 @@ void compareWithStart(Evaluator& evaluator, const T& trainer, const Eigen::Vecto
   for (int id : ids) at.push_back(initial.grid().coordinates(id));
   const learn::ModelComparison c = learn::compareOnTasks(evaluator, theta0, res.learnedTheta, trainer.tasksOf(ids), at);
   if (gStop.load()) return;
-  if (!learn::writeComparisonCsv(dir + "/comparison.csv", c))
-    std::fprintf(stderr, "train: cannot write %s/comparison.csv\n", dir.c_str());
+  if (const std::string path = learn::RunFolder{dir}.comparison(); !learn::writeComparisonCsv(path, c))
+    std::fprintf(stderr, "train: cannot write %s\n", path.c_str());
   say("learned = the CMA-ES mean after generation %ld (theta/mean.csv)\n", res.generations);
   say("%8s %8s %8s %14s %14s\n", "stride", "turning", "incline", "return θ0", "return learned");
   for (const learn::TaskComparison& t : c.tasks)
@@ -234,7 +236,7 @@ int openRun(T& trainer, const RunSetup& s) {
     return 2;
   }
   if (!trainer.resumeNote().empty()) say("train: %s\n", trainer.resumeNote().c_str());
-  files::writeDurably(s.run.out + "/config.json", learn::trainConfigJson(cfg));
+  files::writeDurably(learn::RunFolder{s.run.out}.config(), learn::trainConfigJson(cfg));
   openRunLog(s.run.out);
   say("train: %s, θ ∈ R^%d (%s), λ = %d, σ0 = %g%s, seed %llu, %d worker%s%s\n",
       resumed ? ("resuming at generation " + std::to_string(trainer.generation())).c_str() : "new run",
@@ -274,9 +276,7 @@ int runTraining(Evaluator& evaluator, const RunSetup& s) {
     compareWithStart(evaluator, trainer, s.theta0, res, learn::Curriculum(learn::TaskGrid{}, co), s.run.out);
     if (gStop.load()) return 0;
   }
-  say("files: %s/{generations.csv, rollouts.csv, validation.csv, theta/mean.csv, theta/mean_<g>.csv, "
-      "theta/gen_<g>.csv, theta/best.csv, learning_curve.png, config.json, comparison.csv}\n",
-      s.run.out.c_str());
+  say("files: %s\n", learn::RunFolder{s.run.out}.summary().c_str());
   return 0;
 }
 
@@ -417,7 +417,7 @@ int resolveSettings(CommandLine& c, Run& run, Fail&& fail) {
   if (!c.resumeDir.empty()) {
     run.out = c.resumeDir;
     run.resume = true;
-    cfgPath = c.resumeDir + "/config.json";
+    cfgPath = learn::RunFolder{c.resumeDir}.config();
     if (!std::filesystem::exists(cfgPath)) return fail("--resume " + c.resumeDir + ": no config.json there (not a train output folder)");
     if (const std::string f = learn::fixedOnResume(c.given); !f.empty())
       return fail("--resume: " + c.flagOf(f) + " cannot change in a resumed run (only --generations and --workers)");
@@ -450,7 +450,7 @@ int resolveSettings(CommandLine& c, Run& run, Fail&& fail) {
     return fail("internal: no setting named " + unknown);
   if (const std::string why = learn::checkTrainConfig(cfg); !why.empty()) return fail("config: " + why);
   if (run.check && !run.resume) return fail("--check needs --resume DIR (the run to check)");
-  if (!run.resume && std::filesystem::exists(run.out + "/checkpoint/state.bin"))
+  if (!run.resume && std::filesystem::exists(learn::RunFolder{run.out}.state()))
     return fail(run.out + " holds a run already: resume it with --resume " + run.out + " or choose another --out");
   if (!cfg.theta0.empty()) {
     const ThetaFile tf = readThetaCsv(cfg.theta0, {romParameterCount(cfg.rom)});

@@ -5,9 +5,10 @@
 #include <string>
 #include <vector>
 
+#include "romrl/env/walking_task.hpp"
+#include "romrl/learn/run_folder.hpp"
 #include "romrl/learn/train_config.hpp"
 #include "romrl/learn/train_setup.hpp"
-#include "romrl/planner/types.hpp"
 #include "romrl/rom/registry.hpp"
 
 using namespace romrl;
@@ -112,4 +113,23 @@ TEST_CASE("Curriculum: the active tasks without twins walk each straight flat ta
     CHECK(cur.grid().at(id).plane == TaskPlane::StrideTurning);
     CHECK(cur.grid().twin(id) >= 0);
   }
+}
+
+TEST_CASE("run folder: the file names a resume of an existing run depends on", "[learn]") {
+  // data/training/paper_experiment and every other run on disk use these names: a change
+  // here is a change of format (docs/learning.md, "Output folder").
+  const romrl::learn::RunFolder f{"runs/paper"};
+  CHECK(f.generations() == "runs/paper/generations.csv");
+  CHECK(f.rollouts() == "runs/paper/rollouts.csv");
+  CHECK(f.validation() == "runs/paper/validation.csv");
+  CHECK(f.config() == "runs/paper/config.json");
+  CHECK(f.bestTheta(736) == "runs/paper/theta/gen_736.csv");
+  CHECK(f.meanTheta(0) == "runs/paper/theta/mean_0.csv");
+  CHECK(f.bestThetaSoFar() == "runs/paper/theta/best.csv");
+  CHECK(f.newestMeanTheta() == "runs/paper/theta/mean.csv");
+  CHECK(f.state() == "runs/paper/checkpoint/state.bin");
+  CHECK(f.state(12) == "runs/paper/checkpoint/state_12.bin");
+  CHECK(f.optimizer(12) == "runs/paper/checkpoint/optimizer_12.bin");
+  CHECK(f.lock() == "runs/paper/.lock");
+  CHECK(f.replay(3) == "runs/paper/replay/gen_3.html");
 }

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "romrl/core/gnuplot.hpp"
+#include "romrl/learn/run_folder.hpp"
 
 namespace romrl::learn {
 
@@ -135,7 +136,8 @@ inline std::string learningCurveScript(const CurveColumns& c) {
 // why not (no generations.csv, a missing column, no rows yet, no gnuplot).
 inline PlotResult renderLearningCurve(const std::string& outDir) {
   PlotResult r;
-  const std::string csv = outDir + "/generations.csv";
+  const RunFolder folder{outDir};
+  const std::string csv = folder.generations();
   detail::CsvShape g;
   if (!detail::readCsvShape(csv, g)) {
     r.message = "cannot read " + csv;
@@ -156,7 +158,7 @@ inline PlotResult renderLearningCurve(const std::string& outDir) {
   }
   // The validation log (optional): generation and validation_return, found by name.
   detail::CsvShape v;
-  if (detail::readCsvShape(outDir + "/validation.csv", v) && v.rows > 0 && v.column("generation") &&
+  if (detail::readCsvShape(folder.validation(), v) && v.rows > 0 && v.column("generation") &&
       v.column("validation_return")) {
     c.valGen = v.column("generation");
     c.valRet = v.column("validation_return");
@@ -165,7 +167,7 @@ inline PlotResult renderLearningCurve(const std::string& outDir) {
     r.message = csv + " has no generations yet";
     return r;
   }
-  GnuplotFigure fig{outDir + "/learning_curve", detail::learningCurveScript(c)};
+  GnuplotFigure fig{folder.learningCurve(), detail::learningCurveScript(c)};
   fig.width = 1100;
   fig.height = 800;
   return renderGnuplot(fig);

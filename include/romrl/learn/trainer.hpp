@@ -22,7 +22,7 @@
 //   void onRollout(std::size_t done, std::size_t total)           (live progress within a generation)
 //   void onCheckpoint(const Trainer&, const std::string& path)
 //
-// Output folder (settings.outDir):
+// Output folder (settings.outDir; every path of it in learn/run_folder.hpp: RunFolder):
 //   generations.csv  generation,best_return,mean_return,median_return,sigma,active_tasks,
 //                    sampled_tasks,success_rate,rollouts,mean_distance,validation_return,
 //                    seconds,rss_mb,peak_rss_mb,commit
@@ -56,6 +56,7 @@
 #include "romrl/learn/curriculum.hpp"
 #include "romrl/learn/episode.hpp"
 #include "romrl/learn/rollout_evaluator.hpp"
+#include "romrl/learn/run_folder.hpp"
 #include "romrl/env/task_grid.hpp"
 #include "romrl/optim/optimizer.hpp"
 
@@ -165,7 +166,8 @@ class Trainer {
   Eigen::VectorXd learnedTheta() const;
   const Eigen::VectorXd& initialMean() const noexcept { return theta0_; }
   double lastValidationReturn() const noexcept { return lastValidation_; }  // NaN before the first
-  std::string statePath() const { return settings_.outDir + "/checkpoint/state.bin"; }
+  RunFolder folder() const { return {settings_.outDir}; }  // the run's files
+  std::string statePath() const { return folder().state(); }
   // The tasks of one generation as the environments get them.
   std::vector<Task> tasksOf(const std::vector<int>& ids) const;
 

@@ -151,8 +151,8 @@ bool Trainer<O, Env, Pol>::validating() const noexcept {
 template <optim::Optimizer O, class Env, class Pol>
 void Trainer<O, Env, Pol>::openLogs(bool fresh) {
   namespace fs = std::filesystem;
-  const std::string& d = settings_.outDir;
-  const std::string gens = d + "/generations.csv", rolls = d + "/rollouts.csv", vals = d + "/validation.csv";
+  const RunFolder f = folder();
+  const std::string gens = f.generations(), rolls = f.rollouts(), vals = f.validation();
   if (fresh) {
     for (const std::string& p : {gens, rolls, vals}) fs::remove(p);
     detail::appendFile(gens, detail::kGenerationsHeader);
@@ -166,7 +166,7 @@ void Trainer<O, Env, Pol>::openLogs(bool fresh) {
       detail::appendFile(vals, h + '\n');
       validationBytes_ = detail::fileSize(vals);
     }
-    if (theta0_.size()) files::writeDurably(d + "/theta/mean_0.csv", detail::thetaText(theta0_));
+    if (theta0_.size()) files::writeDurably(f.meanTheta(0), detail::thetaText(theta0_));
     return;
   }
   // Resuming: drop whatever was written after the checkpoint (loadCheckpoint checked the sizes).
@@ -198,15 +198,15 @@ bool Trainer<O, Env, Pol>::loadCheckpoint(const std::string& path, std::string& 
     if (h.dimension != static_cast<std::uint64_t>(opt_.dimension()))
       throw std::runtime_error("it is of a " + std::to_string(h.dimension) + "-parameter run, this one has " +
                                std::to_string(opt_.dimension()));
-    const std::string& d = settings_.outDir;
-    for (auto [name, bytes] : {std::pair{"generations.csv", generationsBytes_}, std::pair{"rollouts.csv", rolloutsBytes_},
-                               std::pair{"validation.csv", validationBytes_}}) {
-      const std::uint64_t have = detail::fileSize(d + "/" + name);
+    const RunFolder f = folder();
+    for (auto [name, bytes] : {std::pair{RunFolder::kGenerations, generationsBytes_}, std::pair{RunFolder::kRollouts, rolloutsBytes_},
+                               std::pair{RunFolder::kValidation, validationBytes_}}) {
+      const std::uint64_t have = detail::fileSize(f.file(name));
       if (have < bytes)
         throw std::runtime_error(std::string(name) + " is shorter (" + std::to_string(have) +
                                  " bytes) than the checkpoint says (" + std::to_string(bytes) + ")");
     }
-    const std::string optPath = d + "/checkpoint/optimizer_" + std::to_string(generation_) + ".bin";
+    const std::string optPath = f.optimizer(generation_);
     if (!std::filesystem::exists(optPath)) throw std::runtime_error("optimizer_" + std::to_string(generation_) + ".bin is missing");
     opt_.load(optPath);
     return true;
@@ -225,13 +225,14 @@ bool Trainer<O, Env, Pol>::check() { return loadNewest(false); }
 template <optim::Optimizer O, class Env, class Pol>
 bool Trainer<O, Env, Pol>::loadNewest(bool writable) {
   namespace fs = std::filesystem;
-  const std::string& d = settings_.outDir;
+  const RunFolder f = folder();
+  const std::string& d = f.dir;
   if (writable) {
-    fs::create_directories(d + "/theta");
-    fs::create_directories(d + "/checkpoint");
+    fs::create_directories(f.thetaDir());
+    fs::create_directories(f.checkpointDir());
   }
   if (writable && !lock_) {
-    auto lock = std::make_shared<FileLock>(d + "/.lock");
+    auto lock = std::make_shared<FileLock>(f.lock());
     if (!lock->held())
       throw RunLockedError(d + " is in use by another process (PID " + lock->holder() +
                            "): one run writes a folder at a time; stop that one first or choose another folder");
@@ -245,7 +246,7 @@ bool Trainer<O, Env, Pol>::loadNewest(bool writable) {
   };
   std::vector<Candidate> found;
   std::error_code ec;
-  for (const auto& e : fs::directory_iterator(d + "/checkpoint", ec)) {
+  for (const auto& e : fs::directory_iterator(f.checkpointDir(), ec)) {
     const std::string n = e.path().filename().string();
     if (n == "state.bin") {
       found.push_back({std::numeric_limits<long>::max(), e.path().string()});
@@ -258,9 +259,9 @@ bool Trainer<O, Env, Pol>::loadNewest(bool writable) {
   if (found.empty()) {
     // A run killed before its first checkpoint starts again; logs of more than that, without
     // any checkpoint, are a damaged copy, never overwritten.
-    const long rows = detail::dataRows(d + "/generations.csv");
+    const long rows = detail::dataRows(f.generations());
     if (rows > 1)
-      throw std::runtime_error(d + "/generations.csv holds " + std::to_string(rows) +
+      throw std::runtime_error(f.generations() + " holds " + std::to_string(rows) +
                                " generations but there is no checkpoint (checkpoint/state*.bin): restore checkpoint/ "
                                "from the copy the logs came from, or start anew in another folder");
     if (writable) openLogs(true);
@@ -280,16 +281,15 @@ bool Trainer<O, Env, Pol>::loadNewest(bool writable) {
     }
     reasons += "\n  " + name + ": " + why;
   }
-  throw std::runtime_error("no usable checkpoint in " + d + "/checkpoint:" + reasons +
+  throw std::runtime_error("no usable checkpoint in " + f.checkpointDir() + ":" + reasons +
                            "\nrestore the folder (its logs and checkpoint/ together) from one copy, e.g. git checkout -- " + d);
 }
 
 template <optim::Optimizer O, class Env, class Pol>
 void Trainer<O, Env, Pol>::saveCheckpoint() {
   namespace fs = std::filesystem;
-  const std::string dir = settings_.outDir + "/checkpoint";
-  const std::string g = std::to_string(generation_);
-  opt_.save(dir + "/optimizer_" + g + ".bin");  // atomic on its own; the state files below make it current
+  const RunFolder f = folder();
+  opt_.save(f.optimizer(generation_));  // atomic on its own; the state files below make it current
   optim::checkpoint::Writer w;
   serializeState(w, kStateVersion);
   optim::checkpoint::Header h{};
@@ -297,15 +297,15 @@ void Trainer<O, Env, Pol>::saveCheckpoint() {
   h.scalarBytes = sizeof(double);
   h.compiledDimension = -1;
   h.dimension = static_cast<std::uint64_t>(opt_.dimension());
-  optim::checkpoint::writeFile(dir + "/state_" + g + ".bin", h, w.bytes(), detail::kTrainerMagic);
+  optim::checkpoint::writeFile(f.state(generation_), h, w.bytes(), detail::kTrainerMagic);
   optim::checkpoint::writeFile(statePath(), h, w.bytes(), detail::kTrainerMagic);
-  files::syncDirectory(dir);
+  files::syncDirectory(f.checkpointDir());
   // Keep the last keepCheckpoints generations: a copy of the folder whose logs were read
   // before the newest checkpoint was written resumes from an older one.
   const long oldest = generation_ - settings_.keepCheckpoints + 1;
   std::error_code ec;
   std::vector<fs::path> stale;
-  for (const auto& e : fs::directory_iterator(dir, ec)) {
+  for (const auto& e : fs::directory_iterator(f.checkpointDir(), ec)) {
     const std::string n = e.path().filename().string();
     for (const char* prefix : {"optimizer_", "state_"}) {
       const std::size_t k = std::strlen(prefix);
@@ -352,7 +352,7 @@ void Trainer<O, Env, Pol>::writeGeneration(const GenerationRecord& rec, const Ei
                                            const std::vector<double>& J, const std::vector<RolloutResult>& results,
                                            const std::vector<int>& ids, const std::string& validationRow) {
   using detail::g17;
-  const std::string& d = settings_.outDir;
+  const RunFolder f = folder();
   std::string rows;
   // The coordinates are the grid's, exactly the values the tasks were given.
   std::vector<TaskCoordinates> at;
@@ -366,7 +366,7 @@ void Trainer<O, Env, Pol>::writeGeneration(const GenerationRecord& rec, const Ei
               ',' + g17(r.ret) + ',' + toString(r.outcome) + ',' +
               std::to_string(r.steps) + '\n';
     }
-  detail::appendFile(d + "/rollouts.csv", rows);
+  detail::appendFile(f.rollouts(), rows);
   char line[768];
   if (legacyLogs_) {
     std::snprintf(line, sizeof line, "%ld,%.17g,%.17g,%.17g,%.17g,%d,%d,%.17g,%ld,%.3f\n", rec.generation, rec.best,
@@ -379,19 +379,18 @@ void Trainer<O, Env, Pol>::writeGeneration(const GenerationRecord& rec, const Ei
                   rec.successRate, rec.rollouts, rec.meanDistance, val.c_str(), rec.seconds, rec.rssMb, rec.peakRssMb,
                   detail::csvCell(settings_.buildId).substr(0, 200).c_str());
   }
-  detail::appendFile(d + "/generations.csv", line);
-  if (!validationRow.empty()) detail::appendFile(d + "/validation.csv", validationRow);
-  const std::string g = std::to_string(rec.generation);
+  detail::appendFile(f.generations(), line);
+  if (!validationRow.empty()) detail::appendFile(f.validation(), validationRow);
   if (settings_.thetaPerGeneration) {
     const auto kBest = static_cast<Eigen::Index>(std::max_element(J.begin(), J.end()) - J.begin());
-    files::writeDurably(d + "/theta/gen_" + g + ".csv", detail::thetaText(thetas.col(kBest)));
-    files::writeDurably(d + "/theta/mean_" + g + ".csv", detail::thetaText(learnedTheta()));
+    files::writeDurably(f.bestTheta(rec.generation), detail::thetaText(thetas.col(kBest)));
+    files::writeDurably(f.meanTheta(rec.generation), detail::thetaText(learnedTheta()));
   }
-  files::writeDurably(d + "/theta/best.csv", detail::thetaText(bestTheta_));
-  files::writeDurably(d + "/theta/mean.csv", detail::thetaText(learnedTheta()));
-  generationsBytes_ = detail::fileSize(d + "/generations.csv");
-  rolloutsBytes_ = detail::fileSize(d + "/rollouts.csv");
-  validationBytes_ = detail::fileSize(d + "/validation.csv");
+  files::writeDurably(f.bestThetaSoFar(), detail::thetaText(bestTheta_));
+  files::writeDurably(f.newestMeanTheta(), detail::thetaText(learnedTheta()));
+  generationsBytes_ = detail::fileSize(f.generations());
+  rolloutsBytes_ = detail::fileSize(f.rollouts());
+  validationBytes_ = detail::fileSize(f.validation());
 }
 
 // J(θ_k) = Σ_i R_ki / N_γ over a generation's rollouts (candidate-major; a non-finite return
@@ -429,11 +428,11 @@ template <optim::Optimizer O, class Env, class Pol>
 template <class Evaluator>
 bool Trainer<O, Env, Pol>::validateStart(Evaluator& evaluator) {
   if (!(validating() && generation_ == 0 && validationBytes_ > 0 &&
-        detail::dataRows(settings_.outDir + "/validation.csv") == 0 && settings_.generations > 0))
+        detail::dataRows(folder().validation()) == 0 && settings_.generations > 0))
     return true;
   std::string row;
   if (!validate(evaluator, learnedTheta(), 0, row)) return false;
-  detail::appendFile(settings_.outDir + "/validation.csv", row);
+  detail::appendFile(folder().validation(), row);
   return true;
 }
 
