@@ -398,3 +398,18 @@ TEST_CASE("Curriculum: serialize round-trips bit for bit and continues identical
   bad[bad.size() - 1] = 7;  // a window flag that is neither 0 nor 1
   CHECK_THROWS_AS(load(e, bad), optim::CheckpointError);
 }
+
+TEST_CASE("curriculum options: validate() says what is wrong, the curriculum refuses them", "[learn]") {
+  CHECK(CurriculumOptions{}.validate().empty());
+  CurriculumOptions o;
+  o.growthPeriod = 0;
+  CHECK(o.validate().find("growthPeriod") != std::string::npos);
+  CHECK_THROWS_AS(Curriculum(TaskGrid{}, o), std::invalid_argument);
+  o = {};
+  o.samplingRatio = NAN;
+  CHECK(o.validate().find("samplingRatio") != std::string::npos);
+  o = {};
+  o.minTasks = 0;
+  CHECK(o.validate().find("minTasks") != std::string::npos);
+  CHECK_THROWS_AS(Curriculum(TaskGrid{}, o), std::invalid_argument);
+}

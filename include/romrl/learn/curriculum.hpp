@@ -46,11 +46,12 @@ struct CurriculumOptions {
   double samplingRatio = 0.1;  // ρ_γ
   int minTasks = 3;           // N_γ ≥ this (and ≤ |Γ_d|)
 
-  void validate() const {
-    if (growthPeriod < 1) throw std::invalid_argument("romrl Curriculum: growthPeriod (N_c) must be ≥ 1");
-    if (!(samplingRatio >= 0.0 && samplingRatio <= 1.0))
-      throw std::invalid_argument("romrl Curriculum: samplingRatio (rho) must be in [0, 1]");
-    if (minTasks < 1) throw std::invalid_argument("romrl Curriculum: minTasks must be ≥ 1");
+  // Why these options cannot make a curriculum, or empty (the house rule for options).
+  std::string validate() const {
+    if (growthPeriod < 1) return "growthPeriod (N_c) must be ≥ 1";
+    if (!(samplingRatio >= 0.0 && samplingRatio <= 1.0)) return "samplingRatio (rho) must be in [0, 1]";
+    if (minTasks < 1) return "minTasks must be ≥ 1";
+    return {};
   }
 };
 
@@ -58,7 +59,7 @@ class Curriculum {
  public:
   explicit Curriculum(TaskGrid grid = TaskGrid{}, CurriculumOptions options = {})
       : grid_(std::move(grid)), options_(options) {
-    options_.validate();
+    if (const std::string why = options_.validate(); !why.empty()) throw std::invalid_argument("romrl Curriculum: " + why);
     const auto n = static_cast<std::size_t>(grid_.size());
     active_.assign(n, 0);
     window_.assign(n, 0);
