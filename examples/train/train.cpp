@@ -119,10 +119,12 @@ struct Progress {
     const double per = (el - startElapsed) / static_cast<double>(std::max(1L, r.generation - startGeneration));
     char val[48] = "";
     if (std::isfinite(r.validationReturn)) std::snprintf(val, sizeof val, "  validation %8.3f", r.validationReturn);
+    char sig[32] = "";
+    if (std::isfinite(r.signal)) std::snprintf(sig, sizeof sig, "  signal %+.2f", r.signal);
     say("gen %4ld/%ld  best %8.3f  mean %8.3f  median %8.3f  sigma %.2e  |m-θ0| %.3f%s  tasks %3d (N=%d)  "
-                "success %5.1f%%  %5.1f rollouts/s  elapsed %s  ETA %s\n",
+                "success %5.1f%%%s  %5.1f rollouts/s  elapsed %s  ETA %s\n",
                 r.generation, target, r.best, r.mean, r.median, r.sigma, r.meanDistance, val, r.activeTasks,
-                r.sampledTasks, 100.0 * r.successRate,
+                r.sampledTasks, 100.0 * r.successRate, sig,
                 r.seconds > 0 ? static_cast<double>(r.rollouts) / r.seconds : 0.0, duration(el).c_str(),
                 duration(per * static_cast<double>(target - r.generation)).c_str());
   }
@@ -238,10 +240,10 @@ int openRun(T& trainer, const RunSetup& s) {
   if (!trainer.resumeNote().empty()) say("train: %s\n", trainer.resumeNote().c_str());
   files::writeDurably(learn::RunFolder{s.run.out}.config(), learn::trainConfigJson(cfg));
   openRunLog(s.run.out);
-  say("train: %s, θ ∈ R^%d (%s), λ = %d, σ0 = %g%s, seed %llu, %d worker%s%s\n",
+  say("train: %s, θ ∈ R^%d (%s), λ = %d, σ0 = %g%s, fitness %s, seed %llu, %d worker%s%s\n",
       resumed ? ("resuming at generation " + std::to_string(trainer.generation())).c_str() : "new run",
       static_cast<int>(s.theta0.size()), cfg.rom.c_str(), trainer.optimizer().populationSize(), cfg.sigma0,
-      cfg.sigmaNormalized ? " (box-normalized)" : "", static_cast<unsigned long long>(cfg.seed), s.workers,
+      cfg.sigmaNormalized ? " (box-normalized)" : "", cfg.fitness.c_str(), static_cast<unsigned long long>(cfg.seed), s.workers,
       s.workers == 1 ? "" : "s", s.ranks > 1 ? (" × " + std::to_string(s.ranks) + " MPI ranks").c_str() : "");
   say("episode: %.1f s warm-up + %d scored steps at 20 Hz; CoM height task %.4f m; output %s\n", cfg.warmup,
       cfg.episodeSteps, s.comHeight, s.run.out.c_str());
@@ -336,6 +338,9 @@ int parseCommandLine(int argc, char** argv, int rank, Run& run, CommandLine& c) 
       ->check(CLI::ExistingFile);
   app.add_flag("--paper", c.paper, "the paper's experiment: 1857 generations, every other setting the paper's default");
   auto* gen = app.add_option("--generations", c.flags.generations, "generations to run (in total)")->check(examples::integer(0, 10000000));
+  auto* mro = app.add_option("--max-rollouts", c.flags.maxRollouts,
+                             "stop after the generation that reaches this many rollouts in total (0 = no limit)")
+      ->check(examples::integer(0, 1000000000000LL));
   auto* wrk = app.add_option("--workers", run.workers, "rollout threads per process (0 = all cores)")->check(examples::integer(0, 1024));
   auto* seed = app.add_option("--seed", c.flags.seed, "seed of the optimizer and the task sampling")
       ->check(examples::nonNegative<std::uint64_t>());
@@ -355,6 +360,10 @@ int parseCommandLine(int argc, char** argv, int rank, Run& run, CommandLine& c) 
   auto* mt = app.add_option("--min-tasks", c.flags.minTasks, "at least this many tasks per generation")->check(examples::integer(1, 1000));
   auto* ge = app.add_option("--grow-every", c.flags.growEvery, "N_c: generations between curriculum growths")->check(examples::integer(1, 1000000));
   auto* th0 = app.add_option("--theta0", c.flags.theta0, "start from this θ file (default: the LIP)");
+  auto* fit = app.add_option("--fitness", c.flags.fitness,
+                             "what CMA-ES ranks: mean-return (the paper's J) or task-ranks (per-task ranks, "
+                             "all-fall tasks left out; docs/learning.md)")
+      ->check(CLI::IsMember({"mean-return", "task-ranks"}));
   auto* ve = app.add_option("--validate-every", c.flags.validateEvery,
                             "run the learned estimate (the CMA-ES mean) on the validation tasks every N generations (0 = never)")
       ->check(examples::integer(0, 1000000));
@@ -389,7 +398,7 @@ int parseCommandLine(int argc, char** argv, int rank, Run& run, CommandLine& c) 
       {gen, "generations"}, {seed, "seed"},     {rom, "rom"},          {steps, "episodeSteps"}, {warm, "warmup"},
       {sig, "sigma0"},      {sn, "sigmaNormalized"}, {pop, "population"}, {bnd, "bound"},        {com, "comHeight"},
       {den, "density"},     {mt, "minTasks"},   {ge, "growEvery"},    {th0, "theta0"},         {ve, "validateEvery"},
-      {vt, "validationTasks"}};
+      {vt, "validationTasks"}, {fit, "fitness"}, {mro, "maxRollouts"}};
   for (const auto& [o, name] : settingFlags) {
     c.flagNames.emplace_back(name, o->get_name());
     if (o->count()) c.given.push_back(name);
@@ -420,7 +429,7 @@ int resolveSettings(CommandLine& c, Run& run, Fail&& fail) {
     cfgPath = learn::RunFolder{c.resumeDir}.config();
     if (!std::filesystem::exists(cfgPath)) return fail("--resume " + c.resumeDir + ": no config.json there (not a train output folder)");
     if (const std::string f = learn::fixedOnResume(c.given); !f.empty())
-      return fail("--resume: " + c.flagOf(f) + " cannot change in a resumed run (only --generations and --workers)");
+      return fail("--resume: " + c.flagOf(f) + " cannot change in a resumed run (only --generations, --max-rollouts and --workers)");
     if (c.paper) return fail("--resume: --paper cannot change a resumed run (its settings are in " + cfgPath + ")");
     if (!c.configFile.empty()) return fail("--resume: --config cannot change a resumed run (its settings are in " + cfgPath + ")");
     if (c.outGiven) return fail("--resume DIR writes into DIR: leave out --out");

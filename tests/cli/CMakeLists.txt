@@ -18,6 +18,7 @@ function(_romrl_add_cli_checks check timeout)
   endforeach()
 endfunction()
 cmake_language(DEFER DIRECTORY ${PROJECT_SOURCE_DIR} CALL _romrl_add_cli_checks flags 120
-               train evaluate walk walk_lab stand replay turned_pelvis plan_once cmaes_example warmup_study)
+               train evaluate walk walk_lab stand replay turned_pelvis plan_once cmaes_example warmup_study
+               selection_signal)
 cmake_language(DEFER DIRECTORY ${PROJECT_SOURCE_DIR} CALL _romrl_add_cli_checks model_file 180
                train evaluate walk walk_lab stand replay turned_pelvis warmup_study)

@@ -16,16 +16,20 @@ set(CLI_BAD_VALUES nan inf -inf -1 1e308 "" abc)
 
 set(train_ARGS --out out)
 set(train_NUMERIC
-  "--generations|int" "--workers|int" "--seed|int" "--episode-steps|int" "--warmup" "--sigma0"
+  "--generations|int" "--max-rollouts|int" "--workers|int" "--seed|int" "--episode-steps|int" "--warmup" "--sigma0"
   "--population|int" "--bound" "--com-height" "--density" "--min-tasks|int" "--grow-every|int"
   "--validate-every|int" "--replay-generation|int"
   "--validation-tasks|0.1,0,nan|0.1,inf,0|1e308,0,0|0.1,0,0.9"
   "--replay-task|0.1,nan,0|-inf,0,0|0,1e308,0|0.1,0")
 set(train_OTHER --help --out --resume --config --paper --rom --sigma-normalized --theta0 --quiet --no-compare --check
-  --replay)
+  --replay --fitness)
 
 set(warmup_study_NUMERIC "--workers|int" "--warmups|1,nan|1,inf|1,700|1,,2")
 set(warmup_study_OTHER --help --config --theta0)
+
+set(selection_signal_ARGS data/training/paper_experiment)
+set(selection_signal_NUMERIC "--from|int" "--to|int")
+set(selection_signal_OTHER --help --out)
 
 set(evaluate_ARGS --theta @THETA@ --out out)
 set(evaluate_NUMERIC

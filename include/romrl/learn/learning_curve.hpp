@@ -66,6 +66,7 @@ inline bool readCsvShape(const std::string& path, CsvShape& out) {
 // The columns the figure draws (1-based; 0 = absent, for the optional ones).
 struct CurveColumns {
   int gen = 0, best = 0, mean = 0, median = 0, sigma = 0, active = 0, sampled = 0, success = 0;
+  int signal = 0;              // the selection signal (runs started before it have none)
   int valGen = 0, valRet = 0;  // of validation.csv; both 0 = no validation curve
   int rows = 0;                // generations so far
 };
@@ -116,8 +117,8 @@ inline std::string learningCurveScript(const CurveColumns& c) {
     << "unset logscale y2\n"
     << "set format y2 '%g'\n"
     << "set ylabel 'tasks'\n"
-    << "set y2label 'success rate'\n"
-    << "set y2range [0:1.05]\n"
+    << "set y2label '" << (c.signal ? "success rate, signal" : "success rate") << "'\n"
+    << "set y2range [" << (c.signal ? "-1" : "0") << ":1.05]\n"
     << "set yrange [0:*]\n"
     << "set xlabel 'generation'\n"
     << "plot 'generations.csv' using " << x << ":" << col(c.active) << " with steps lw 2 lc rgb '#ff7f0e' title 'active tasks'";
@@ -126,6 +127,12 @@ inline std::string learningCurveScript(const CurveColumns& c) {
   if (c.success)
     s << ", \\\n     '' using " << x << ":" << col(c.success) << " axes x1y2 with " << style
       << " lw 1.5 lc rgb '#17becf' title 'success rate (right)'";
+  // The split-half rank correlation (learn/selection_signal.hpp): per generation, and its trend.
+  if (c.signal)
+    s << ", \\\n     '' using " << x << ":" << col(c.signal)
+      << " axes x1y2 with points pointtype 7 pointsize 0.3 lc rgb '#bcbd22' title 'signal (right)'"
+      << ", \\\n     '' using " << x << ":" << col(c.signal)
+      << " axes x1y2 smooth bezier lw 2 lc rgb '#7f7f00' title 'signal, trend'";
   s << "\nunset multiplot\n";
   return s.str();
 }
@@ -147,6 +154,7 @@ inline PlotResult renderLearningCurve(const std::string& outDir) {
   c.gen = g.column("generation"), c.best = g.column("best_return"), c.mean = g.column("mean_return");
   c.median = g.column("median_return"), c.sigma = g.column("sigma"), c.active = g.column("active_tasks");
   c.sampled = g.column("sampled_tasks"), c.success = g.column("success_rate");
+  c.signal = g.column("signal");
   c.rows = g.rows;
   for (const auto& [name, k] : {std::pair<const char*, int>{"generation", c.gen}, {"best_return", c.best},
                                 {"mean_return", c.mean}, {"median_return", c.median}, {"sigma", c.sigma},

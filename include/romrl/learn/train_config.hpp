@@ -20,6 +20,7 @@ namespace romrl::learn {
 struct TrainConfig {
   std::string rom = "lip-monomial2";  // lip-monomial2 (θ ∈ R^90) or fixed-lip-monomial1 (R^27)
   long generations = 30;
+  long maxRollouts = 0;          // stop after the generation that reaches this many rollouts (0 = no limit)
   std::uint64_t seed = 1;
   int episodeSteps = 100;        // T: scored policy steps (20 Hz)
   double warmup = 1.0;           // s before scoring starts (docs/learning.md: chosen by measurement)
@@ -32,6 +33,9 @@ struct TrainConfig {
   int minTasks = 3;
   int growEvery = 30;            // N_c
   std::string theta0;            // θ0 file; empty = the LIP
+  // What CMA-ES ranks (learn/fitness.hpp): "mean-return" (the paper's J) or "task-ranks"
+  // (each task's returns ranked among the candidates; tasks every candidate fell on left out).
+  std::string fitness = "mean-return";
   // The learned estimate (the CMA-ES mean) on fixed tasks every validateEvery generations
   // (0 = never): stride m, turning rad/s, incline rad. The initial curriculum's strides and
   // the first tasks it grows into, so the LIP walks them all.
@@ -55,6 +59,7 @@ struct TrainConfig {
 // The ranges a setting may take (also the flags' ranges in `train`).
 struct TrainConfigLimits {
   static constexpr long kMaxGenerations = 10000000;
+  static constexpr long kMaxRollouts = 1000000000000L;
   static constexpr int kMaxEpisodeSteps = 100000;
   static constexpr double kMaxWarmup = 600.0;
   static constexpr double kMaxSigma0 = 1e6, kMaxBound = 1e6;
@@ -69,7 +74,7 @@ struct TrainConfigLimits {
 // resumed run's own) ← the flags given. overrideSettings copies the fields named in `names`
 // (config.json's names) from `flags` onto `base`; it returns "" or the first unknown name.
 // Every field is listed once here: a field added to TrainConfig stops the build below.
-static_assert(fieldCount<TrainConfig>() == 16,
+static_assert(fieldCount<TrainConfig>() == 18,
               "TrainConfig gained a field: list it in overrideSettings, train_config_json.hpp and train's flags");
 inline std::string overrideSettings(TrainConfig& base, const TrainConfig& flags, const std::vector<std::string>& names) {
   for (const std::string& name : names) {
@@ -81,6 +86,7 @@ inline std::string overrideSettings(TrainConfig& base, const TrainConfig& flags,
     };
     take("rom", &TrainConfig::rom);
     take("generations", &TrainConfig::generations);
+    take("maxRollouts", &TrainConfig::maxRollouts);
     take("seed", &TrainConfig::seed);
     take("episodeSteps", &TrainConfig::episodeSteps);
     take("warmup", &TrainConfig::warmup);
@@ -93,6 +99,7 @@ inline std::string overrideSettings(TrainConfig& base, const TrainConfig& flags,
     take("minTasks", &TrainConfig::minTasks);
     take("growEvery", &TrainConfig::growEvery);
     take("theta0", &TrainConfig::theta0);
+    take("fitness", &TrainConfig::fitness);
     take("validateEvery", &TrainConfig::validateEvery);
     take("validationTasks", &TrainConfig::validationTasks);
     if (!known) return name;
@@ -100,11 +107,11 @@ inline std::string overrideSettings(TrainConfig& base, const TrainConfig& flags,
   return {};
 }
 
-// What a resumed run may change: only how far it goes. The first of `names` that the run
-// fixes, or "".
+// What a resumed run may change: only how far it goes (generations, maxRollouts). The first
+// of `names` that the run fixes, or "".
 inline std::string fixedOnResume(const std::vector<std::string>& names) {
   for (const std::string& n : names)
-    if (n != "generations") return n;
+    if (n != "generations" && n != "maxRollouts") return n;
   return {};
 }
 
@@ -126,12 +133,15 @@ inline std::string checkTrainConfig(const TrainConfig& c) {
     return "rom '" + c.rom + "' is not lip-monomial2 or fixed-lip-monomial1";
   for (const std::string& why :
        {in("generations", static_cast<double>(c.generations), 0, static_cast<double>(L::kMaxGenerations)),
+        in("maxRollouts", static_cast<double>(c.maxRollouts), 0, static_cast<double>(L::kMaxRollouts)),
         in("episodeSteps", c.episodeSteps, 1, L::kMaxEpisodeSteps), in("warmup", c.warmup, 0, L::kMaxWarmup),
         in("sigma0", c.sigma0, 0, L::kMaxSigma0, true), in("population", c.population, 0, L::kMaxPopulation),
         in("bound", c.bound, 0, L::kMaxBound, true), in("comHeight", c.comHeight, 0, L::kMaxComHeight),
         in("density", c.density, 0, 1), in("minTasks", c.minTasks, 1, L::kMaxMinTasks),
         in("growEvery", c.growEvery, 1, L::kMaxGrowEvery), in("validateEvery", c.validateEvery, 0, L::kMaxValidateEvery)})
     if (!why.empty()) return why;
+  if (c.fitness != "mean-return" && c.fitness != "task-ranks")
+    return "fitness '" + c.fitness + "' is not mean-return or task-ranks";
   if (c.population == 1) return "population = 1 is too small for CMA-ES (0 = the default, or at least 2)";
   if (c.validateEvery > 0 && c.validationTasks.empty()) return "validateEvery > 0 needs at least one validation task";
   if (c.validationTasks.size() > L::kMaxValidationTasks)

@@ -13,7 +13,7 @@ namespace romrl::learn {
 
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(TrainConfig, rom, generations, seed, episodeSteps, warmup, sigma0,
                                                 sigmaNormalized, population, bound, comHeight, density, minTasks,
-                                                growEvery, theta0, validateEvery, validationTasks)
+                                                growEvery, theta0, validateEvery, validationTasks, fitness, maxRollouts)
 
 struct TrainConfigParse {
   TrainConfig config;
@@ -31,7 +31,7 @@ inline TrainConfigParse parseTrainConfig(const std::string& text) {
       return r;
     }
     // nlohmann converts -3 to a huge unsigned and 1.5 to 1: integers must be written as such.
-    for (const char* k : {"generations", "episodeSteps", "population", "minTasks", "growEvery", "validateEvery"})
+    for (const char* k : {"generations", "maxRollouts", "episodeSteps", "population", "minTasks", "growEvery", "validateEvery"})
       if (j.contains(k) && !j[k].is_number_integer()) {
         r.error = std::string(k) + " must be an integer, not " + j[k].dump();
         return r;

@@ -46,11 +46,13 @@ TrainerSettings<Task> trainerSettings(const TrainConfig& c, std::string outDir, 
   TrainerSettings<Task> s;
   s.outDir = std::move(outDir);
   s.generations = c.generations;
+  s.maxRollouts = c.maxRollouts;
   s.seed = c.seed;
   s.taskTemplate = std::move(taskTemplate);
   s.validationEvery = c.validateEvery;
   for (const auto& v : c.validationTasks) s.validationTasks.push_back({v[0], v[1], v[2]});
   s.buildId = std::move(buildId);
+  s.fitness = parseFitnessKind(c.fitness).value_or(FitnessKind::MeanReturn);  // checkTrainConfig refuses others
   return s;
 }
 

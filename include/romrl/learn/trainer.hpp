@@ -6,7 +6,8 @@
 //     candidates θ_1..θ_λ = optimizer.ask()
 //     tasks γ_1..γ_N      = curriculum.sample(rng)              (the same for every θ_k)
 //     R_ki                = episode return of θ_k on γ_i        (λ·N rollouts, in parallel)
-//     J(θ_k)              = Σ_i R_ki / N;  optimizer.tell(−J)    (CMA-ES minimises)
+//     J(θ_k)              = Σ_i R_ki / N;  optimizer.tell(−J)    (CMA-ES minimises; the paper's
+//                           fitness, or per-task ranks: settings.fitness, learn/fitness.hpp)
 //     curriculum.record(success of every rollout); every N_c generations it grows
 //     logs, θ files and a checkpoint (atomically) → a run killed at any moment resumes
 //     bit-identically from the last finished generation
@@ -25,7 +26,9 @@
 // Output folder (settings.outDir; every path of it in learn/run_folder.hpp: RunFolder):
 //   generations.csv  generation,best_return,mean_return,median_return,sigma,active_tasks,
 //                    sampled_tasks,success_rate,rollouts,mean_distance,validation_return,
-//                    seconds,rss_mb,peak_rss_mb,commit
+//                    signal,seconds,rss_mb,peak_rss_mb,commit (signal: the split-half rank
+//                    correlation of the fitness, learn/selection_signal.hpp; a run started
+//                    before it existed keeps its columns)
 //   rollouts.csv     generation,candidate,task,stride,turning,incline,return,outcome,steps
 //   validation.csv   generation,validation_return,success_rate,return_0,…  (the learned
 //                    estimate, the optimizer's mean, on the fixed validation tasks)
@@ -55,6 +58,7 @@
 #include "romrl/env/environment.hpp"
 #include "romrl/learn/curriculum.hpp"
 #include "romrl/learn/episode.hpp"
+#include "romrl/learn/fitness.hpp"
 #include "romrl/learn/rollout_evaluator.hpp"
 #include "romrl/learn/run_folder.hpp"
 #include "romrl/env/task_grid.hpp"
@@ -67,6 +71,7 @@ template <GridTaskType Task>
 struct TrainerSettings {
   std::string outDir;              // where logs, θ files and checkpoints go (created)
   long generations = 30;           // stop after this many (a resumed run continues to it)
+  long maxRollouts = 0;            // and after the generation that reaches this many rollouts (0 = no limit)
   std::uint64_t seed = 1;          // task sampling; the optimizer has its own seed
   Task taskTemplate{};             // every grid task is this with the grid's coordinates set
   bool thetaPerGeneration = true;  // theta/gen_<g>.csv and theta/mean_<g>.csv for every generation
@@ -78,6 +83,8 @@ struct TrainerSettings {
   std::vector<TaskCoordinates> validationTasks;
   long validationEvery = 0;
   std::string buildId;             // written per generation (the `commit` column): which build ran it
+  // What the optimizer ranks (learn/fitness.hpp): the paper's mean return, or per-task ranks.
+  FitnessKind fitness = FitnessKind::MeanReturn;
 };
 
 // One generation, as its row of generations.csv.
@@ -90,6 +97,10 @@ struct GenerationRecord {
   long rollouts = 0;               // this generation's
   double meanDistance = 0.0;       // ‖mean − θ0‖ after this generation
   double validationReturn = std::numeric_limits<double>::quiet_NaN();  // NaN: not validated this generation
+  // Split-half rank correlation of the fitness over this generation's tasks (NaN with < 2
+  // tasks that tell the candidates apart): whether the selection carries signal.
+  double signal = std::numeric_limits<double>::quiet_NaN();
+  int scoredTasks = 0;             // tasks that entered the fitness (task-ranks leaves out all-fall tasks)
   double seconds = 0.0;            // wall time of this generation (not reproducible)
   double rssMb = 0.0, peakRssMb = 0.0;  // resident memory after it, now and at most (not reproducible)
   std::vector<int> tasks;          // sampled task ids
@@ -126,7 +137,8 @@ class Trainer {
  public:
   using Task = typename Env::Task;
   using Settings = TrainerSettings<Task>;
-  static constexpr std::uint32_t kStateVersion = 2;  // reads 1 (logs keep their old columns) and 2
+  // Reads 1 and 2 (their logs keep their own columns: 1 without validation, 2 without signal).
+  static constexpr std::uint32_t kStateVersion = 3;
 
   Trainer(O optimizer, Curriculum curriculum, Settings settings);
 
@@ -144,8 +156,8 @@ class Trainer {
   // What resume() or check() did, for the program to print ("" for a new run).
   const std::string& resumeNote() const noexcept { return resumeNote_; }
 
-  // Trains until settings.generations, the optimizer's own stop, a callback's stop or
-  // the stop flag. Rollouts run through `evaluator` (a RolloutEvaluator).
+  // Trains until settings.generations (or settings.maxRollouts), the optimizer's own stop, a
+  // callback's stop or the stop flag. Rollouts run through `evaluator` (a RolloutEvaluator).
   template <class Evaluator, class... Callbacks>
   TrainResult train(Evaluator& evaluator, Callbacks&&... callbacks);
 
@@ -206,7 +218,7 @@ class Trainer {
   std::uint64_t validationBytes_ = 0;
   Eigen::VectorXd theta0_;         // the optimizer's mean before the first generation
   double lastValidation_ = std::numeric_limits<double>::quiet_NaN();
-  bool legacyLogs_ = false;        // resumed from a version-1 checkpoint: the logs keep their old columns
+  std::uint32_t logColumns_ = kStateVersion;  // the generations.csv layout the run started with (1, 2 or 3)
   std::string resumeNote_;
   std::shared_ptr<FileLock> lock_;  // shared: a Trainer stays movable
   const std::atomic<bool>* stop_ = nullptr;

@@ -56,7 +56,8 @@ inline long dataRows(const std::string& path) {
 
 inline constexpr const char* kGenerationsHeader =
     "generation,best_return,mean_return,median_return,sigma,active_tasks,sampled_tasks,success_rate,rollouts,"
-    "mean_distance,validation_return,seconds,rss_mb,peak_rss_mb,commit\n";
+    "mean_distance,validation_return,signal,seconds,rss_mb,peak_rss_mb,commit\n";
+
 
 template <class O>
 Eigen::VectorXd optimizerMean(const O& opt, const Eigen::VectorXd& fallback) {
@@ -107,7 +108,8 @@ Eigen::VectorXd Trainer<O, Env, Pol>::learnedTheta() const {
 }
 
 // Version 1 ends with the curriculum. Version 2 adds θ0, the validation log's length, the
-// last validation return and whether the logs keep version 1's columns.
+// last validation return and whether the logs keep version 1's columns; version 3 the
+// layout of generations.csv the run started with (3: with the signal column).
 template <optim::Optimizer O, class Env, class Pol>
 template <class Archive>
 void Trainer<O, Env, Pol>::serializeState(Archive& ar, std::uint32_t version) {
@@ -127,9 +129,18 @@ void Trainer<O, Env, Pol>::serializeState(Archive& ar, std::uint32_t version) {
     ar(theta0_);
     ar(validationBytes_);
     ar(lastValidation_);
-    ar(legacyLogs_);
+    bool legacy = logColumns_ == 1;
+    ar(legacy);
+    if (version >= 3) {
+      ar(logColumns_);
+      if constexpr (Archive::kLoading)
+        if (logColumns_ < 1 || logColumns_ > kStateVersion || legacy != (logColumns_ == 1))
+          ar.fail("the log layout " + std::to_string(logColumns_) + " is not one this build writes");
+    } else if constexpr (Archive::kLoading) {
+      logColumns_ = legacy ? 1 : 2;  // a version-2 run keeps its columns (no signal)
+    }
   } else if constexpr (Archive::kLoading) {
-    legacyLogs_ = true;  // a version-1 run: its generations.csv has the old columns and no validation
+    logColumns_ = 1;  // a version-1 run: its generations.csv has the old columns and no validation
     validationBytes_ = 0;
     lastValidation_ = std::numeric_limits<double>::quiet_NaN();
   }
@@ -145,7 +156,7 @@ auto Trainer<O, Env, Pol>::tasksOf(const std::vector<int>& ids) const -> std::ve
 
 template <optim::Optimizer O, class Env, class Pol>
 bool Trainer<O, Env, Pol>::validating() const noexcept {
-  return !legacyLogs_ && settings_.validationEvery > 0 && !settings_.validationTasks.empty();
+  return logColumns_ >= 2 && settings_.validationEvery > 0 && !settings_.validationTasks.empty();
 }
 
 template <optim::Optimizer O, class Env, class Pol>
@@ -155,6 +166,7 @@ void Trainer<O, Env, Pol>::openLogs(bool fresh) {
   const std::string gens = f.generations(), rolls = f.rollouts(), vals = f.validation();
   if (fresh) {
     for (const std::string& p : {gens, rolls, vals}) fs::remove(p);
+    logColumns_ = kStateVersion;
     detail::appendFile(gens, detail::kGenerationsHeader);
     detail::appendFile(rolls, "generation,candidate,task,stride,turning,incline,return,outcome,steps\n");
     generationsBytes_ = detail::fileSize(gens);
@@ -368,16 +380,18 @@ void Trainer<O, Env, Pol>::writeGeneration(const GenerationRecord& rec, const Ei
     }
   detail::appendFile(f.rollouts(), rows);
   char line[768];
-  if (legacyLogs_) {
+  if (logColumns_ == 1) {
     std::snprintf(line, sizeof line, "%ld,%.17g,%.17g,%.17g,%.17g,%d,%d,%.17g,%ld,%.3f\n", rec.generation, rec.best,
                   rec.mean, rec.median, rec.sigma, rec.activeTasks, rec.sampledTasks, rec.successRate, rec.rollouts,
                   rec.seconds);
   } else {
     const std::string val = std::isfinite(rec.validationReturn) ? g17(rec.validationReturn) : std::string();
-    std::snprintf(line, sizeof line, "%ld,%.17g,%.17g,%.17g,%.17g,%d,%d,%.17g,%ld,%.17g,%s,%.3f,%.1f,%.1f,%s\n",
+    // Version 3 adds the signal column (empty when it is NaN) after the validation return.
+    const std::string signal = logColumns_ >= 3 ? (std::isfinite(rec.signal) ? g17(rec.signal) : std::string()) + ',' : "";
+    std::snprintf(line, sizeof line, "%ld,%.17g,%.17g,%.17g,%.17g,%d,%d,%.17g,%ld,%.17g,%s,%s%.3f,%.1f,%.1f,%s\n",
                   rec.generation, rec.best, rec.mean, rec.median, rec.sigma, rec.activeTasks, rec.sampledTasks,
-                  rec.successRate, rec.rollouts, rec.meanDistance, val.c_str(), rec.seconds, rec.rssMb, rec.peakRssMb,
-                  detail::csvCell(settings_.buildId).substr(0, 200).c_str());
+                  rec.successRate, rec.rollouts, rec.meanDistance, val.c_str(), signal.c_str(), rec.seconds, rec.rssMb,
+                  rec.peakRssMb, detail::csvCell(settings_.buildId).substr(0, 200).c_str());
   }
   detail::appendFile(f.generations(), line);
   if (!validationRow.empty()) detail::appendFile(f.validation(), validationRow);
@@ -394,30 +408,33 @@ void Trainer<O, Env, Pol>::writeGeneration(const GenerationRecord& rec, const Ei
 }
 
 // J(θ_k) = Σ_i R_ki / N_γ over a generation's rollouts (candidate-major; a non-finite return
-// counts 0), and each rollout's (task id, success) for the curriculum.
+// counts 0), the fitness the optimizer ranks (learn/fitness.hpp) and its selection signal,
+// and each rollout's (task id, success) for the curriculum.
 namespace detail {
 struct GenerationScores {
   std::vector<double> J;
+  std::vector<double> fitness;  // higher is better
+  double signal = std::numeric_limits<double>::quiet_NaN();
+  int scoredTasks = 0;
   int successes = 0;
   std::vector<std::pair<int, bool>> outcomes;
 };
 inline GenerationScores scoreRollouts(const std::vector<RolloutResult>& results, const std::vector<int>& ids,
-                                      std::size_t lambda) {
+                                      std::size_t lambda, FitnessKind kind, std::uint64_t signalSeed) {
   const std::size_t nt = ids.size();
   GenerationScores s;
-  s.J.assign(lambda, 0.0);
+  GenerationFitness f = generationFitness(kind, results, lambda, nt);
+  s.J = std::move(f.J);
+  s.fitness = std::move(f.fitness);
+  s.scoredTasks = f.scoredTasks;
+  s.signal = splitHalfSignal(f.utility, signalSeed);
   s.outcomes.reserve(lambda * nt);
-  for (std::size_t k = 0; k < lambda; ++k) {
-    double sum = 0.0;
+  for (std::size_t k = 0; k < lambda; ++k)
     for (std::size_t i = 0; i < nt; ++i) {
-      const RolloutResult& r = results[k * nt + i];
-      sum += std::isfinite(r.ret) ? r.ret : 0.0;
-      const bool ok = r.outcome == EpisodeOutcome::Success;
+      const bool ok = results[k * nt + i].outcome == EpisodeOutcome::Success;
       s.successes += ok;
       s.outcomes.emplace_back(ids[i], ok);
     }
-    s.J[k] = nt ? sum / static_cast<double>(nt) : 0.0;
-  }
   return s;
 }
 }  // namespace detail
@@ -492,6 +509,8 @@ GenerationRecord Trainer<O, Env, Pol>::keepGeneration(long g, const Rng& taskRng
   const Eigen::VectorXd m = learnedTheta();
   rec.meanDistance = theta0_.size() == m.size() ? (m - theta0_).norm() : std::numeric_limits<double>::quiet_NaN();
   if (validated) rec.validationReturn = lastValidation_;
+  rec.signal = sc.signal;
+  rec.scoredTasks = sc.scoredTasks;
   curriculum_.endGeneration();  // may grow the active set (Algorithm 2)
   rec.activeTasks = static_cast<int>(curriculum_.activeCount());
   rollouts_ += rec.rollouts;
@@ -514,7 +533,8 @@ TrainResult Trainer<O, Env, Pol>::train(Evaluator& evaluator, Callbacks&&... cal
   TrainResult res;
   res.interrupted = !validateStart(evaluator);
   std::vector<RolloutResult> results;
-  while (!res.interrupted && generation_ < settings_.generations && !opt_.done()) {
+  const auto budgetLeft = [&] { return settings_.maxRollouts <= 0 || rollouts_ < settings_.maxRollouts; };
+  while (!res.interrupted && generation_ < settings_.generations && budgetLeft() && !opt_.done()) {
     if (stopped()) {
       res.interrupted = true;
       break;
@@ -537,11 +557,12 @@ TrainResult Trainer<O, Env, Pol>::train(Evaluator& evaluator, Callbacks&&... cal
       res.interrupted = true;  // the generation is incomplete (cancelled rollouts): drop it
       break;
     }
-    const detail::GenerationScores sc = detail::scoreRollouts(results, ids, lambda);
-    typename O::FitnessVector fitness(static_cast<Eigen::Index>(lambda));  // CMA-ES minimises −J
-    for (std::size_t k = 0; k < lambda; ++k)
-      fitness[static_cast<Eigen::Index>(k)] = static_cast<typename O::Scalar>(-sc.J[k]);
     const long g = generation_ + 1;
+    const detail::GenerationScores sc = detail::scoreRollouts(results, ids, lambda, settings_.fitness,
+                                                              deriveSeed(settings_.seed, static_cast<std::uint64_t>(g)));
+    typename O::FitnessVector fitness(static_cast<Eigen::Index>(lambda));  // the optimizer minimises −fitness
+    for (std::size_t k = 0; k < lambda; ++k)
+      fitness[static_cast<Eigen::Index>(k)] = static_cast<typename O::Scalar>(-sc.fitness[k]);
     const bool validateNow = validating() && g % settings_.validationEvery == 0;
     std::string validationRow;
     if (!tellAndValidate(evaluator, batch, fitness, g, validateNow, validationRow)) {

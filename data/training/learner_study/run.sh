@@ -1,0 +1,38 @@
+#!/usr/bin/env bash
+# The learner study of docs/learning.md ("romrl's learner"): candidate learners from the LIP,
+# each to the same budget of rollouts (screening: 20 000, one seed), one worker each, all at
+# the lowest priority. Every arm is the paper's setup (train --paper: curriculum, episode,
+# λ, box) with the settings named below changed. Starts the arms that do not exist and
+# resumes the others, so running it again continues the study where it stopped.
+#   bash data/training/learner_study/run.sh            # start or resume every arm, in the background
+#   bash data/training/learner_study/run.sh --wait     # … and wait for them
+#   LEARNER_STUDY_ROLLOUTS=60000 bash data/training/learner_study/run.sh   # extend the budget
+# The baseline at the same rollouts is the paper's run (data/training/paper_experiment) and,
+# for σ0 = 3e-2 with the paper's fitness, data/training/sigma0_study/sigma3e-2_seed*.
+set -euo pipefail
+cd "$(dirname "$0")/../../.."
+here=data/training/learner_study
+exe=${ROMRL_BUILD_DIR:-build}/bin/train
+rollouts=${LEARNER_STUDY_ROLLOUTS:-20000}
+# name | the flags that make it (after --paper)
+arms=(
+  "ranks_sigma3e-2_seed1|--fitness task-ranks --sigma0 3e-2 --seed 1"
+  "ranks_sigma1e-2_seed1|--fitness task-ranks --sigma0 1e-2 --seed 1"
+)
+pids=()
+for arm in "${arms[@]}"; do
+  name=${arm%%|*}
+  read -r -a flags <<< "${arm#*|}"
+  dir=$here/$name
+  if [ -f "$dir/checkpoint/state.bin" ]; then
+    args=(--resume "$dir" --max-rollouts "$rollouts")
+  else
+    mkdir -p "$dir"
+    args=(--paper "${flags[@]}" --max-rollouts "$rollouts" --out "$dir")
+  fi
+  echo "\$ train ${args[*]} --workers 1 --no-compare" >> "$dir/train.log"
+  nice -n 19 "$exe" "${args[@]}" --workers 1 --no-compare > /dev/null 2>> "$dir/train.log" &
+  pids+=($!)
+  echo "$name: PID $! -> $dir/train.log"
+done
+if [ "${1:-}" = "--wait" ]; then wait "${pids[@]}"; fi

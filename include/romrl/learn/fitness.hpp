@@ -1,0 +1,108 @@
+#pragma once
+// What the optimizer ranks: a generation's rollouts (λ candidates × N shared tasks) made into
+// one fitness per candidate.
+//
+//   mean-return  the paper's: J(θ_k) = Σ_i R_ki / N. A fall cuts a return by ≈ 10 of ≈ 70,
+//                while what θ changes on a walked task is ≈ 0.15 (docs/learning.md, "Why the
+//                paper's CMA-ES random-walks"): the ranking is decided by which candidate
+//                fell on the few marginal tasks.
+//   task-ranks   per task, the candidates' returns ranked among themselves and centred to
+//                [−½, ½]; the fitness is the mean over the tasks on which at least one
+//                candidate walked. Every task weighs the same whatever its scale, a fall is
+//                the lowest rank on its task (below every walker) and no more, and a task on
+//                which every candidate fell (≈ 18 % of the paper run's rollouts) says nothing.
+//                Invariant to any increasing transform of each task's returns.
+//
+// Both give utility(k, i), the per-task term that the fitness averages: the selection
+// signal (selection_signal.hpp) is measured on it.
+#include <Eigen/Core>
+
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "romrl/env/episode_outcome.hpp"
+#include "romrl/learn/rollout_evaluator.hpp"
+#include "romrl/learn/selection_signal.hpp"
+
+namespace romrl::learn {
+
+enum class FitnessKind { MeanReturn, TaskRanks };
+
+inline const char* toString(FitnessKind k) noexcept { return k == FitnessKind::TaskRanks ? "task-ranks" : "mean-return"; }
+inline std::optional<FitnessKind> parseFitnessKind(std::string_view s) noexcept {
+  if (s == "mean-return") return FitnessKind::MeanReturn;
+  if (s == "task-ranks") return FitnessKind::TaskRanks;
+  return std::nullopt;
+}
+
+struct GenerationFitness {
+  std::vector<double> J;         // mean return per candidate (non-finite returns count 0): the paper's J
+  Eigen::MatrixXd utility;       // λ × N: candidate k's term on task i
+  std::vector<double> fitness;   // what the optimizer ranks, higher is better (= J for mean-return)
+  int scoredTasks = 0;           // tasks that enter the fitness
+};
+
+// Below any return an episode can earn (a step earns at most a few units): a fall's rank key.
+inline constexpr double kFallOffset = -1e12;
+
+// results are candidate-major (results[k·N + i]).
+inline GenerationFitness generationFitness(FitnessKind kind, const std::vector<RolloutResult>& results,
+                                           std::size_t lambda, std::size_t nTasks) {
+  GenerationFitness g;
+  const auto L = static_cast<Eigen::Index>(lambda), N = static_cast<Eigen::Index>(nTasks);
+  Eigen::MatrixXd R(L, N);
+  for (Eigen::Index k = 0; k < L; ++k)
+    for (Eigen::Index i = 0; i < N; ++i) {
+      const double r = results[static_cast<std::size_t>(k * N + i)].ret;
+      R(k, i) = std::isfinite(r) ? r : 0.0;
+    }
+  // Summed in task order, as every run so far did (Eigen's reductions may reorder).
+  g.J.assign(lambda, 0.0);
+  for (Eigen::Index k = 0; k < L; ++k) {
+    double sum = 0.0;
+    for (Eigen::Index i = 0; i < N; ++i) sum += R(k, i);
+    g.J[static_cast<std::size_t>(k)] = N ? sum / static_cast<double>(N) : 0.0;
+  }
+  if (kind == FitnessKind::MeanReturn) {
+    g.utility = R;
+    g.fitness = g.J;
+    g.scoredTasks = static_cast<int>(N);
+    return g;
+  }
+  // task-ranks
+  g.utility = Eigen::MatrixXd::Zero(L, N);
+  g.fitness.assign(lambda, 0.0);
+  std::vector<double> col(lambda);
+  for (Eigen::Index i = 0; i < N; ++i) {
+    bool anyWalked = false;
+    for (Eigen::Index k = 0; k < L; ++k) {
+      const RolloutResult& r = results[static_cast<std::size_t>(k * N + i)];
+      anyWalked = anyWalked || r.outcome == EpisodeOutcome::Success;
+      // Walkers by return above every fall; falls by return (how long they lasted) below;
+      // a failed simulation (non-finite return) last.
+      const double fallen = r.outcome == EpisodeOutcome::Success ? 0.0 : kFallOffset;
+      col[static_cast<std::size_t>(k)] = std::isfinite(r.ret) ? r.ret + fallen : -std::numeric_limits<double>::infinity();
+    }
+    if (!anyWalked) continue;  // the column stays 0: no candidate differs there
+    const std::vector<double> rank = averageRanks(col);
+    const double scale = lambda > 1 ? 1.0 / static_cast<double>(lambda - 1) : 0.0;
+    for (Eigen::Index k = 0; k < L; ++k) g.utility(k, i) = rank[static_cast<std::size_t>(k)] * scale - 0.5;
+    ++g.scoredTasks;
+  }
+  if (g.scoredTasks == 0) {
+    g.fitness = g.J;  // every candidate fell everywhere: how long each survived is all there is
+    return g;
+  }
+  for (Eigen::Index k = 0; k < L; ++k) {
+    double sum = 0.0;
+    for (Eigen::Index i = 0; i < N; ++i) sum += g.utility(k, i);
+    g.fitness[static_cast<std::size_t>(k)] = sum / static_cast<double>(g.scoredTasks);
+  }
+  return g;
+}
+
+}  // namespace romrl::learn
