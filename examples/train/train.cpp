@@ -240,9 +240,9 @@ int openRun(T& trainer, const RunSetup& s) {
   if (!trainer.resumeNote().empty()) say("train: %s\n", trainer.resumeNote().c_str());
   files::writeDurably(learn::RunFolder{s.run.out}.config(), learn::trainConfigJson(cfg));
   openRunLog(s.run.out);
-  say("train: %s, θ ∈ R^%d (%s), λ = %d, σ0 = %g%s, fitness %s, seed %llu, %d worker%s%s\n",
+  say("train: %s, θ ∈ R^%d (%s), %s, λ = %d, σ0 = %g%s, fitness %s, seed %llu, %d worker%s%s\n",
       resumed ? ("resuming at generation " + std::to_string(trainer.generation())).c_str() : "new run",
-      static_cast<int>(s.theta0.size()), cfg.rom.c_str(), trainer.optimizer().populationSize(), cfg.sigma0,
+      static_cast<int>(s.theta0.size()), cfg.rom.c_str(), cfg.optimizer.c_str(), trainer.optimizer().populationSize(), cfg.sigma0,
       cfg.sigmaNormalized ? " (box-normalized)" : "", cfg.fitness.c_str(), static_cast<unsigned long long>(cfg.seed), s.workers,
       s.workers == 1 ? "" : "s", s.ranks > 1 ? (" × " + std::to_string(s.ranks) + " MPI ranks").c_str() : "");
   say("episode: %.1f s warm-up + %d scored steps at 20 Hz; CoM height task %.4f m; output %s\n", cfg.warmup,
@@ -364,6 +364,9 @@ int parseCommandLine(int argc, char** argv, int rank, Run& run, CommandLine& c) 
                              "what CMA-ES ranks: mean-return (the paper's J) or task-ranks (per-task ranks, "
                              "all-fall tasks left out; docs/learning.md)")
       ->check(CLI::IsMember({"mean-return", "task-ranks"}));
+  auto* opt = app.add_option("--optimizer", c.flags.optimizer,
+                             "cmaes (the paper's, full covariance) or sep-cmaes (diagonal covariance, Ros & Hansen 2008)")
+      ->check(CLI::IsMember({"cmaes", "sep-cmaes"}));
   auto* ve = app.add_option("--validate-every", c.flags.validateEvery,
                             "run the learned estimate (the CMA-ES mean) on the validation tasks every N generations (0 = never)")
       ->check(examples::integer(0, 1000000));
@@ -398,7 +401,7 @@ int parseCommandLine(int argc, char** argv, int rank, Run& run, CommandLine& c) 
       {gen, "generations"}, {seed, "seed"},     {rom, "rom"},          {steps, "episodeSteps"}, {warm, "warmup"},
       {sig, "sigma0"},      {sn, "sigmaNormalized"}, {pop, "population"}, {bnd, "bound"},        {com, "comHeight"},
       {den, "density"},     {mt, "minTasks"},   {ge, "growEvery"},    {th0, "theta0"},         {ve, "validateEvery"},
-      {vt, "validationTasks"}, {fit, "fitness"}, {mro, "maxRollouts"}};
+      {vt, "validationTasks"}, {fit, "fitness"}, {mro, "maxRollouts"}, {opt, "optimizer"}};
   for (const auto& [o, name] : settingFlags) {
     c.flagNames.emplace_back(name, o->get_name());
     if (o->count()) c.given.push_back(name);

@@ -22,7 +22,7 @@ set(train_NUMERIC
   "--validation-tasks|0.1,0,nan|0.1,inf,0|1e308,0,0|0.1,0,0.9"
   "--replay-task|0.1,nan,0|-inf,0,0|0,1e308,0|0.1,0")
 set(train_OTHER --help --out --resume --config --paper --rom --sigma-normalized --theta0 --quiet --no-compare --check
-  --replay --fitness)
+  --replay --fitness --optimizer)
 
 set(warmup_study_NUMERIC "--workers|int" "--warmups|1,nan|1,inf|1,700|1,,2")
 set(warmup_study_OTHER --help --config --theta0)

@@ -18,12 +18,18 @@ rollouts=${LEARNER_STUDY_ROLLOUTS:-20000}
 arms=(
   "ranks_sigma3e-2_seed1|--fitness task-ranks --sigma0 3e-2 --seed 1"
   "ranks_sigma1e-2_seed1|--fitness task-ranks --sigma0 1e-2 --seed 1"
+  "sep_ranks_sigma3e-2_seed1|--optimizer sep-cmaes --fitness task-ranks --sigma0 3e-2 --seed 1"
 )
 pids=()
 for arm in "${arms[@]}"; do
   name=${arm%%|*}
   read -r -a flags <<< "${arm#*|}"
   dir=$here/$name
+  # An arm still running (its folder locked by a live train) is left alone.
+  if pgrep -f "bin/train .*$dir( |\$)" > /dev/null; then
+    echo "$name: running already"
+    continue
+  fi
   if [ -f "$dir/checkpoint/state.bin" ]; then
     args=(--resume "$dir" --max-rollouts "$rollouts")
   else

@@ -36,6 +36,8 @@ struct TrainConfig {
   // What CMA-ES ranks (learn/fitness.hpp): "mean-return" (the paper's J) or "task-ranks"
   // (each task's returns ranked among the candidates; tasks every candidate fell on left out).
   std::string fitness = "mean-return";
+  // "cmaes" (the paper's: full covariance) or "sep-cmaes" (diagonal, Ros & Hansen 2008).
+  std::string optimizer = "cmaes";
   // The learned estimate (the CMA-ES mean) on fixed tasks every validateEvery generations
   // (0 = never): stride m, turning rad/s, incline rad. The initial curriculum's strides and
   // the first tasks it grows into, so the LIP walks them all.
@@ -74,7 +76,7 @@ struct TrainConfigLimits {
 // resumed run's own) ← the flags given. overrideSettings copies the fields named in `names`
 // (config.json's names) from `flags` onto `base`; it returns "" or the first unknown name.
 // Every field is listed once here: a field added to TrainConfig stops the build below.
-static_assert(fieldCount<TrainConfig>() == 18,
+static_assert(fieldCount<TrainConfig>() == 19,
               "TrainConfig gained a field: list it in overrideSettings, train_config_json.hpp and train's flags");
 inline std::string overrideSettings(TrainConfig& base, const TrainConfig& flags, const std::vector<std::string>& names) {
   for (const std::string& name : names) {
@@ -100,6 +102,7 @@ inline std::string overrideSettings(TrainConfig& base, const TrainConfig& flags,
     take("growEvery", &TrainConfig::growEvery);
     take("theta0", &TrainConfig::theta0);
     take("fitness", &TrainConfig::fitness);
+    take("optimizer", &TrainConfig::optimizer);
     take("validateEvery", &TrainConfig::validateEvery);
     take("validationTasks", &TrainConfig::validationTasks);
     if (!known) return name;
@@ -140,6 +143,8 @@ inline std::string checkTrainConfig(const TrainConfig& c) {
         in("density", c.density, 0, 1), in("minTasks", c.minTasks, 1, L::kMaxMinTasks),
         in("growEvery", c.growEvery, 1, L::kMaxGrowEvery), in("validateEvery", c.validateEvery, 0, L::kMaxValidateEvery)})
     if (!why.empty()) return why;
+  if (c.optimizer != "cmaes" && c.optimizer != "sep-cmaes")
+    return "optimizer '" + c.optimizer + "' is not cmaes or sep-cmaes";
   if (c.fitness != "mean-return" && c.fitness != "task-ranks")
     return "fitness '" + c.fitness + "' is not mean-return or task-ranks";
   if (c.population == 1) return "population = 1 is too small for CMA-ES (0 = the default, or at least 2)";

@@ -27,13 +27,14 @@ inline CurriculumOptions curriculumOptions(const TrainConfig& c) {
   return o;
 }
 
-// CMA-ES from θ0 at σ0 in the box [−bound, bound]ⁿ, with the config's λ and seed, and a
-// fixed budget (no stop of its own, as the paper's study).
+// CMA-ES (full, or separable for "sep-cmaes") from θ0 at σ0 in the box [−bound, bound]ⁿ,
+// with the config's λ and seed, and a fixed budget (no stop of its own, as the paper's study).
 inline optim::CmaEs<> makeOptimizer(const TrainConfig& c, const Eigen::VectorXd& theta0) {
   optim::CmaEsOptions eo;
   eo.populationSize = c.population;
   eo.seed = c.seed;
   eo.normalizeToBox = c.sigmaNormalized;
+  eo.separable = c.optimizer == "sep-cmaes";
   eo.termination = optim::TerminationOptions::none();
   const int n = static_cast<int>(theta0.size());
   return optim::CmaEs<>(theta0, c.sigma0, eo, optim::Box<>::uniform(n, -c.bound, c.bound));

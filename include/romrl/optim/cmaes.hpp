@@ -3,7 +3,9 @@
 // tutorial's default parameters (Table 1, eqs. 44-58): log weights with negative (active)
 // weights scaled by eq. 53, cumulative step-size adaptation, h_sigma stall, rank-one plus
 // rank-mu update with the n/||C^-1/2 y||^2 rescaling of eq. 46, and the lazy
-// eigendecomposition of App. B.2.
+// eigendecomposition of App. B.2. Optionally separable (sep-CMA-ES, Ros & Hansen 2008): a
+// diagonal covariance with learning rates (n+2)/3 times larger, which adapts the scale of
+// every coordinate in O(1/c) ≈ 35 generations at n = 90 where the full matrix needs ≈ 1000.
 //
 // Usage (ask/tell):
 //   romrl::optim::CmaEs<> es(x0, sigma0, options);
@@ -53,6 +55,10 @@ struct CmaEsOptions {
   bool normalizeToBox = false;
   // How often the driver resamples a candidate whose f is NaN before ranking it worst.
   int maxResamplesPerCandidate = 10;
+  // sep-CMA-ES (Ros & Hansen, PPSN 2008): C stays diagonal, c1 and cμ are multiplied by
+  // (n+2)/3, no eigendecomposition. Rotation-variant: for problems whose coordinates carry
+  // their own scales (θ of a ROM: LIP terms beside monomials) rather than correlations.
+  bool separable = false;
 };
 
 // The strategy parameters of the tutorial, Table 1, for dimension n and population lambda.
@@ -68,7 +74,9 @@ struct CmaEsParameters {
   Scalar eigenGap = 0;    // generations between eigendecompositions, 1/((c1+cmu) n 10)
 
   static int defaultPopulation(int n);
-  static CmaEsParameters compute(int n, int lambda = 0);
+  // separable: sep-CMA-ES's rates, c1 and cμ times (n+2)/3 (cμ capped at 1 − c1), and the
+  // negative-weight limits of eqs. 50–52 with them.
+  static CmaEsParameters compute(int n, int lambda = 0, bool separable = false);
 };
 
 template <typename Scalar_ = double, int Dim_ = Eigen::Dynamic>
@@ -85,7 +93,9 @@ class BasicCmaEs {
   using FitnessVector = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
   using BoxType = Box<Scalar, Dim>;
   using Parameters = CmaEsParameters<Scalar>;
-  static constexpr std::uint32_t kCheckpointVersion = 1;
+  // Version 2 adds the separable flag; a full CMA-ES still writes version 1 (the files of
+  // every run so far), and both are read.
+  static constexpr std::uint32_t kCheckpointVersion = 2;
 
   // One generation's candidates (columns of x, in the user's coordinates, inside the box if
   // there is one) and the id tell() checks, so a stale or foreign batch is rejected.
@@ -163,7 +173,7 @@ class BasicCmaEs {
   void load(const std::string& path) { *this = fromFile(path); }
 
   template <class Archive>
-  void serialize(Archive& ar);
+  void serialize(Archive& ar, std::uint32_t version = kCheckpointVersion);
 
  private:
   BasicCmaEs() = default;
@@ -171,6 +181,8 @@ class BasicCmaEs {
   void buildSegments();
   void validateLoaded(const std::string& path) const;
   void updateEigen();
+  void updateCovariance(bool hsig);
+  void updateDiagonal(bool hsig);
   void checkTermination(std::span<const Scalar> fitness);
   bool ranksBefore(std::span<const Scalar> f, int a, int b) const noexcept;
   void sampleColumn(int k);

@@ -17,7 +17,7 @@ int CmaEsParameters<Scalar>::defaultPopulation(int n) {
 }
 
 template <typename Scalar>
-CmaEsParameters<Scalar> CmaEsParameters<Scalar>::compute(int n, int lambda) {
+CmaEsParameters<Scalar> CmaEsParameters<Scalar>::compute(int n, int lambda, bool separable) {
   using std::log;
   using std::sqrt;
   if (n < 1) throw std::invalid_argument("romrl::optim::CmaEs: dimension must be >= 1");
@@ -40,6 +40,10 @@ CmaEsParameters<Scalar> CmaEsParameters<Scalar>::compute(int n, int lambda) {
   p.c1 = alphaCov / ((N + Scalar(1.3)) * (N + Scalar(1.3)) + p.muEff);  // eq. 57
   p.cMu = std::min(Scalar(1) - p.c1, alphaCov * (p.muEff - 2 + 1 / p.muEff) /
                                          ((N + 2) * (N + 2) + alphaCov * p.muEff / 2));  // eq. 58
+  if (separable) {  // Ros & Hansen 2008: the diagonal has n parameters, not n(n+1)/2
+    p.c1 *= (N + 2) / 3;
+    p.cMu = std::min(Scalar(1) - p.c1, p.cMu * (N + 2) / 3);
+  }
   p.alphaMuMinus = 1 + p.c1 / p.cMu;                               // eq. 50
   p.alphaMuEffMinus = 1 + 2 * p.muEffMinus / (p.muEff + 2);        // eq. 51
   p.alphaPosDefMinus = (1 - p.c1 - p.cMu) / (N * p.cMu);           // eq. 52
@@ -78,7 +82,7 @@ BasicCmaEs<S, D>::BasicCmaEs(const Vector& x0, Scalar sigma0, const CmaEsOptions
     throw std::invalid_argument("romrl::optim::CmaEs: normalizeToBox needs box bounds");
   if (box_ && (box_->lower.size() != n || box_->upper.size() != n))
     throw std::invalid_argument("romrl::optim::CmaEs: box bounds must have the dimension of x0");
-  params_ = Parameters::compute(n, options_.populationSize);
+  params_ = Parameters::compute(n, options_.populationSize, options_.separable);
   buildSegments();
 
   mean_.resize(n);
@@ -276,7 +280,22 @@ void BasicCmaEs<S, D>::tell(const Candidates& batch, std::span<const Scalar> fit
   pc_ = (1 - p.cc) * pc_;
   if (hsig) pc_ += std::sqrt(p.cc * (2 - p.cc) * p.muEff) * yw_;
 
-  // Covariance: rank-one + rank-mu with active weights rescaled by n/||C^-1/2 y||^2 = n/||z||^2 (eq. 46).
+  sigma_ *= std::exp((p.cSigma / p.dSigma) * (psNorm / p.chiN - 1));  // eq. 44
+  ++generation_;
+  if (options_.separable) {
+    updateDiagonal(hsig);
+  } else {
+    updateCovariance(hsig);
+    if (static_cast<Scalar>(generation_ - lastEigenGeneration_) > p.eigenGap) updateEigen();
+  }
+  checkTermination(fitness);
+}
+
+// Rank-one + rank-mu with active weights rescaled by n/||C^-1/2 y||^2 = n/||z||^2 (eq. 46).
+template <typename S, int D>
+void BasicCmaEs<S, D>::updateCovariance(bool hsig) {
+  const auto& p = params_;
+  const int n = p.n, lambda = p.lambda;
   for (int i = 0; i < lambda; ++i) {
     const int k = order_[static_cast<std::size_t>(i)];
     Scalar w = p.weights[i];
@@ -293,12 +312,32 @@ void BasicCmaEs<S, D>::tell(const Candidates& batch, std::span<const Scalar> fit
   tmp_ = p.c1 * pc_;
   C_.noalias() += tmp_ * pc_.transpose();
   C_.noalias() += scaledSorted_ * sorted_.transpose();
+}
 
-  sigma_ *= std::exp((p.cSigma / p.dSigma) * (psNorm / p.chiN - 1));  // eq. 44
-  ++generation_;
-
-  if (static_cast<Scalar>(generation_ - lastEigenGeneration_) > p.eigenGap) updateEigen();
-  checkTermination(fitness);
+// sep-CMA-ES: eq. 47 on the diagonal alone (C = diag(c), B = I, D = √c), with the same
+// active weights and their n/||z||² rescaling. Every generation: there is nothing to
+// decompose.
+template <typename S, int D>
+void BasicCmaEs<S, D>::updateDiagonal(bool hsig) {
+  const auto& p = params_;
+  const int n = p.n, lambda = p.lambda;
+  const Scalar deltaH = hsig ? Scalar(0) : p.cc * (2 - p.cc);
+  tmp_ = (1 + p.c1 * deltaH - p.c1 - p.cMu * p.weightSum) * C_.diagonal() + p.c1 * pc_.cwiseAbs2();
+  for (int i = 0; i < lambda; ++i) {
+    const int k = order_[static_cast<std::size_t>(i)];
+    Scalar w = p.weights[i];
+    if (w < 0) {
+      const Scalar zz = Z_.col(k).squaredNorm();
+      w = zz > 0 ? w * Scalar(n) / zz : Scalar(0);
+    }
+    tmp_ += (p.cMu * w) * Y_.col(k).cwiseAbs2();
+  }
+  if (!tmp_.allFinite() || !(tmp_.minCoeff() > 0)) {
+    stop_.set(StopReason::Numerical);
+    return;
+  }
+  C_.diagonal() = tmp_;
+  D_ = tmp_.cwiseSqrt();
 }
 
 template <typename S, int D>
@@ -421,10 +460,12 @@ void BasicCmaEs<S, D>::checkTermination(std::span<const Scalar> fitness) {
 
 template <typename S, int D>
 template <class Archive>
-void BasicCmaEs<S, D>::serialize(Archive& ar) {
+void BasicCmaEs<S, D>::serialize(Archive& ar, std::uint32_t version) {
   auto& o = options_;
   auto& t = o.termination;
   ar(o.populationSize), ar(o.seed), ar(o.normalizeToBox), ar(o.maxResamplesPerCandidate);
+  if (version >= 2) ar(o.separable);
+  else if constexpr (Archive::kLoading) o.separable = false;
   ar(t.maxFevals), ar(t.maxIter), ar(t.fTarget), ar(t.tolFun), ar(t.tolX), ar(t.tolUpSigma), ar(t.tolConditionCov);
   ar(t.noEffectAxis), ar(t.noEffectCoord), ar(t.tolStagnation);
   bool hasBox = box_.has_value();
@@ -453,10 +494,12 @@ void BasicCmaEs<S, D>::serialize(Archive& ar) {
 
 template <typename S, int D>
 void BasicCmaEs<S, D>::save(const std::string& path) const {
+  // A full CMA-ES writes version 1, byte for byte what every run so far wrote.
+  const std::uint32_t version = options_.separable ? 2 : 1;
   checkpoint::Writer w;
-  const_cast<BasicCmaEs&>(*this).serialize(w);  // serialize() only reads when writing
+  const_cast<BasicCmaEs&>(*this).serialize(w, version);  // serialize() only reads when writing
   checkpoint::Header h{};
-  h.formatVersion = kCheckpointVersion;
+  h.formatVersion = version;
   h.scalarBytes = sizeof(Scalar);
   h.compiledDimension = Dim;
   h.dimension = static_cast<std::uint64_t>(params_.n);
@@ -491,13 +534,13 @@ void BasicCmaEs<S, D>::validateLoaded(const std::string& path) const {
 template <typename S, int D>
 auto BasicCmaEs<S, D>::fromFile(const std::string& path) -> BasicCmaEs {
   std::vector<char> payload;
-  const auto h = checkpoint::readFile(path, kCheckpointVersion, sizeof(Scalar), payload);
+  const auto h = checkpoint::readFile(path, kCheckpointVersion, sizeof(Scalar), payload, checkpoint::kMagic, "CMA-ES", 1);
   if (Dim != Eigen::Dynamic && h.dimension != static_cast<std::uint64_t>(Dim))
     throw CheckpointError("romrl checkpoint '" + path + "': dimension " + std::to_string(h.dimension) +
                           " does not match this optimizer's " + std::to_string(Dim));
   BasicCmaEs es;
   checkpoint::Reader r(payload.data(), payload.size(), path);
-  es.serialize(r);
+  es.serialize(r, h.formatVersion);
   if (r.remaining() != 0) r.fail("unread bytes at the end");
   if (static_cast<std::uint64_t>(es.params_.n) != h.dimension) r.fail("header and payload disagree on the dimension");
   es.validateLoaded(path);
