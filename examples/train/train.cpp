@@ -34,6 +34,7 @@
 #include "romrl/core/workers.hpp"
 #include "romrl_build_id.h"
 #include "romrl/env.hpp"
+#include "romrl/eval/landscape.hpp"
 #include "romrl/learn/evaluator_factory.hpp"  // threads or MPI ranks (with romrl::mpi)
 #include "romrl/learn/learning_curve.hpp"
 #include "romrl/learn/model_comparison.hpp"
@@ -194,11 +195,40 @@ void openRunLog(const std::string& dir) {
   std::fprintf(gLog, "# %s: train, build %s\n", b, ROMRL_BUILD_ID);
 }
 
+// The torque cost of θ0 and of the learned θ on the same tasks, as the milestones and the
+// paper's cost study measure it: a 10 s walk, the cost over its periodic window after 5 s
+// (eval::runCell, N²m²/s); NaN where a walk is not periodic there.
+template <class A>
+std::vector<std::array<double, 2>> periodicCosts(const Eigen::VectorXd& theta0, const Eigen::VectorXd& learned,
+                                                 const std::vector<TaskCoordinates>& at, double comHeight) {
+  const Cassie model;
+  const CassieFixedSpring qpModel;
+  eval::LandscapeOptions opt;
+  opt.walk.duration = 10.0;
+  opt.viability.settleTime = 5.0;
+  opt.comHeight = comHeight;
+  std::vector<std::array<double, 2>> out;
+  for (const TaskCoordinates& t : at) {
+    const eval::CellTask cell{t.turning != 0.0 ? eval::Plane::StrideTurning : eval::Plane::StrideIncline, t.stride,
+                              t.turning, t.incline};
+    std::array<double, 2> c{};
+    for (int k = 0; k < 2; ++k) {
+      if (gStop.load()) return {};
+      c[static_cast<std::size_t>(k)] =
+          eval::runCell<A>(model, qpModel, k == 0 ? theta0 : learned, cell, opt, [](double, const auto&, const auto&) {}).cost;
+    }
+    out.push_back(c);
+  }
+  return out;
+}
+
 // The learned estimate (the CMA-ES mean, docs/learning.md) against θ0 on the initial
-// curriculum's tasks, the same episodes: printed and written to DIR/comparison.csv.
-template <class Evaluator, class T>
+// curriculum's tasks, the same episodes: printed and written to DIR/comparison.csv; then the
+// torque cost of both on 10 s walks of the same tasks (periodicCosts).
+template <class A, class Evaluator, class T>
 void compareWithStart(Evaluator& evaluator, const T& trainer, const Eigen::VectorXd& theta0,
-                      const learn::TrainResult& res, const learn::Curriculum& initial, const std::string& dir) {
+                      const learn::TrainResult& res, const learn::Curriculum& initial, const std::string& dir,
+                      double comHeight) {
   const std::vector<int> ids = initial.activeWithoutTwins();
   std::vector<TaskCoordinates> at;
   for (int id : ids) at.push_back(initial.grid().coordinates(id));
@@ -213,6 +243,21 @@ void compareWithStart(Evaluator& evaluator, const T& trainer, const Eigen::Vecto
         t.bothSucceeded() ? "" : "  (a fall cut an episode short)");
   say("mean return on the initial tasks: θ0 %.4f, learned %.4f (%+.4f, %+.3f%%)\n", c.meanA, c.meanB, c.change(),
       100.0 * c.relativeChange());
+  const std::vector<std::array<double, 2>> cost = periodicCosts<A>(theta0, res.learnedTheta, at, comHeight);
+  if (cost.size() != at.size()) return;  // stopped
+  say("torque cost, 10 s walks, periodic window after 5 s (N²m²/s; what the milestones compare):\n");
+  say("%8s %8s %8s %14s %14s %8s\n", "stride", "turning", "incline", "cost θ0", "cost learned", "ratio");
+  double sum = 0.0;
+  int both = 0;
+  for (std::size_t i = 0; i < at.size(); ++i) {
+    const double r = cost[i][1] / cost[i][0];
+    say("%+8.2f %+8.2f %+8.2f %14.1f %14.1f %8.4f%s\n", at[i].stride, at[i].turning, at[i].incline, cost[i][0],
+        cost[i][1], r, std::isfinite(r) ? "" : "  (not periodic)");
+    if (std::isfinite(r)) sum += r, ++both;
+  }
+  if (both)
+    say("mean cost ratio learned / θ0 over the %d tasks both walk periodically: %.4f (%+.2f%%)\n", both, sum / both,
+        100.0 * (sum / both - 1.0));
 }
 
 // What a training run is started with, beside its evaluator.
@@ -275,7 +320,8 @@ int runTraining(Evaluator& evaluator, const RunSetup& s) {
   say("done: %ld generations, %ld rollouts, %s of training; best J = %.4f\n", res.generations, trainer.rollouts(),
       duration(trainer.elapsedSeconds()).c_str(), res.bestReturn);
   if (s.run.compare && res.learnedTheta.size() == s.theta0.size()) {
-    compareWithStart(evaluator, trainer, s.theta0, res, learn::Curriculum(learn::TaskGrid{}, co), s.run.out);
+    compareWithStart<typename Pol::Approximator>(evaluator, trainer, s.theta0, res,
+                                                 learn::Curriculum(learn::TaskGrid{}, co), s.run.out, s.comHeight);
     if (gStop.load()) return 0;
   }
   say("files: %s\n", learn::RunFolder{s.run.out}.summary().c_str());

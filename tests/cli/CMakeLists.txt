@@ -19,6 +19,6 @@ function(_romrl_add_cli_checks check timeout)
 endfunction()
 cmake_language(DEFER DIRECTORY ${PROJECT_SOURCE_DIR} CALL _romrl_add_cli_checks flags 120
                train evaluate walk walk_lab stand replay turned_pelvis plan_once cmaes_example warmup_study
-               selection_signal)
+               selection_signal landscape_study)
 cmake_language(DEFER DIRECTORY ${PROJECT_SOURCE_DIR} CALL _romrl_add_cli_checks model_file 180
-               train evaluate walk walk_lab stand replay turned_pelvis warmup_study)
+               train evaluate walk walk_lab stand replay turned_pelvis warmup_study landscape_study)

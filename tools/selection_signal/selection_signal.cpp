@@ -82,6 +82,9 @@ struct Row {
   int lambda = 0, tasks = 0, allWalk = 0, someFall = 0, allFall = 0;
   double signalReturn = NAN, signalRanks = NAN, signalWalked = NAN;
   double spreadWalked = NAN, spreadSomeFall = NAN;  // mean over such tasks of the std across candidates
+  // Of the variance of J across candidates, the share that the tasks some candidates fell on
+  // carry: Cov(J, J_fall) / Var(J), J_fall the part of J summed over those tasks.
+  double fallShare = NAN;
 };
 
 double columnStd(const Eigen::VectorXd& x) {
@@ -125,6 +128,17 @@ bool analyse(const Generation& gen, std::uint64_t seed, Row& row) {
       ++row.someFall;
       sf += sd;
     }
+  }
+  {
+    Eigen::VectorXd J(lambda), Jf = Eigen::VectorXd::Zero(lambda);
+    for (std::size_t k = 0; k < L; ++k) J[static_cast<Eigen::Index>(k)] = mr.J[k];
+    for (std::size_t i = 0; i < nt; ++i) {
+      int ok = 0;
+      for (std::size_t k = 0; k < L; ++k) ok += res[k * nt + i].outcome == EpisodeOutcome::Success;
+      if (ok > 0 && ok < lambda) Jf += mr.utility.col(static_cast<Eigen::Index>(i)) / static_cast<double>(nt);
+    }
+    const Eigen::VectorXd dj = J.array() - J.mean(), df = Jf.array() - Jf.mean();
+    if (dj.squaredNorm() > 0) row.fallShare = dj.dot(df) / dj.squaredNorm();
   }
   if (row.allWalk) row.spreadWalked = sw / row.allWalk;
   if (row.someFall) row.spreadSomeFall = sf / row.someFall;
@@ -183,9 +197,9 @@ int main(int argc, char** argv) {
         return 1;
       }
       table << "generation,candidates,tasks,all_walk,some_fall,all_fall,signal_mean_return,signal_task_ranks,"
-               "signal_walked_only,spread_walked,spread_some_fall\n";
+               "signal_walked_only,spread_walked,spread_some_fall,fall_share_of_var_j\n";
     }
-    Mean sR, sT, sW, aw, sf, af, spW, spF;
+    Mean sR, sT, sW, aw, sf, af, spW, spF, fs;
     long used = 0, skipped = 0;
     for (const Generation& g : gens) {
       Row r;
@@ -197,10 +211,11 @@ int main(int argc, char** argv) {
       ++used;
       sR.add(r.signalReturn), sT.add(r.signalRanks), sW.add(r.signalWalked);
       aw.add(r.allWalk), sf.add(r.someFall), af.add(r.allFall), spW.add(r.spreadWalked), spF.add(r.spreadSomeFall);
+      if (r.someFall) fs.add(r.fallShare);
       if (table)
         table << r.g << ',' << r.lambda << ',' << r.tasks << ',' << r.allWalk << ',' << r.someFall << ',' << r.allFall
               << ',' << cell(r.signalReturn) << ',' << cell(r.signalRanks) << ',' << cell(r.signalWalked) << ','
-              << cell(r.spreadWalked) << ',' << cell(r.spreadSomeFall) << '\n';
+              << cell(r.spreadWalked) << ',' << cell(r.spreadSomeFall) << ',' << cell(r.fallShare) << '\n';
     }
     std::printf("%s, generations %ld-%ld (%ld analysed%s)\n", run.c_str(), gens.front().g, gens.back().g, used,
                 skipped ? (", " + std::to_string(skipped) + " incomplete left out").c_str() : "");
@@ -212,6 +227,8 @@ int main(int argc, char** argv) {
                 af.value());
     std::printf("  std of the return across candidates: on tasks all walk %.4f, on tasks some fall %.4f\n",
                 spW.value(), spF.value());
+    std::printf("  share of Var(J) across candidates from the tasks some fell on (generations with any): %.3f\n",
+                fs.value());
     if (table) std::printf("  per generation: %s\n", out.c_str());
     return 0;
   });
