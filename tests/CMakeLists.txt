@@ -40,5 +40,19 @@ if(ROMRL_BASH)
   set_tests_properties(check_instances PROPERTIES LABELS "layers" TIMEOUT 60)
 endif()
 
+# No function over 80 lines in include/, examples/ or tools/ (tools/long_functions.py,
+# docs/contributing.md), and that the check finds one (a planted 91-line function).
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME check_long_functions COMMAND ${Python3_EXECUTABLE} tools/long_functions.py 80 include examples tools
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  add_test(NAME check_long_functions_finds_one
+           COMMAND ${Python3_EXECUTABLE} tools/long_functions.py 80 tests/support/long_function_fixture
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(check_long_functions check_long_functions_finds_one PROPERTIES LABELS "layers" TIMEOUT 60)
+  set_tests_properties(check_long_functions_finds_one PROPERTIES
+                       PASS_REGULAR_EXPRESSION "91 tests/support/long_function_fixture/too_long.hpp:4 tooLong")
+endif()
+
 # One folder per component (tests/<component>/CMakeLists.txt), plus the install test.
 romrl_add_subdirectories()

@@ -54,53 +54,30 @@ double median(std::vector<double> v) {
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
-template <class A>
-int study(const Args& a) {
-  using Env = CassieWalkingEnv<>;
-  using Pol = RomPolicy<A>;
-  const learn::TrainConfig& cfg = a.cfg;
-  const Cassie model;
-  const CassieFixedSpring qpModel;
-  WalkingTask taskTemplate;
-  taskTemplate.comHeight = cfg.comHeight;
-  WalkOptions wo;
-  wo.warmup = cfg.warmup;
-  wo.duration = learn::episodeDuration(cfg, wo.plannerPeriod);
-  const int nWorkers = resolveWorkers(a.workers, "landscape_study");
-  learn::RolloutWorkers<Env, Pol> workers(
-      nWorkers, [&] { return std::make_unique<Env>(model, qpModel, wo); },
-      [&] { return std::make_unique<Pol>(walkingPlannerOptions(wo.controller)); });
-  learn::ThreadedEvaluator evaluator(std::ref(workers));
-
-  Eigen::VectorXd c = ReducedOrderModel<A>::lipTheta();
-  if (!a.theta.empty()) c = readThetaCsv(a.theta, {ReducedOrderModel<A>::kParameters}).values;  // checked
-  std::vector<WalkingTask> tasks;
-  for (const auto& v : cfg.validationTasks) tasks.push_back(withCoordinates(taskTemplate, v[0], v[1], v[2]));
-  const auto n = static_cast<Eigen::Index>(c.size());
+// Random unit directions of dimension n, and the θ walked: c, then for each direction and
+// each scale, c + s·d and c − s·d.
+Eigen::MatrixXd pointsAround(const Eigen::VectorXd& c, const Args& a) {
+  const auto n = c.size();
   const auto S = static_cast<Eigen::Index>(a.scaleValues.size());
-  // Columns: c, then for each direction, each scale: +s, −s.
   Rng rng(a.seed, /*stream=*/0x6c616e64ULL);
-  std::vector<Eigen::VectorXd> dirs;
+  Eigen::MatrixXd th(n, 1 + 2 * a.directions * S);
+  th.col(0) = c;
   for (int d = 0; d < a.directions; ++d) {
     Eigen::VectorXd u(n);
     for (Eigen::Index i = 0; i < n; ++i) u[i] = rng.normal();
-    dirs.push_back(u.normalized());
-  }
-  Eigen::MatrixXd th(n, 1 + 2 * a.directions * S);
-  th.col(0) = c;
-  for (int d = 0; d < a.directions; ++d)
+    u.normalize();
     for (Eigen::Index s = 0; s < S; ++s) {
       const Eigen::Index k = 1 + 2 * (d * S + s);
-      th.col(k) = c + a.scaleValues[static_cast<std::size_t>(s)] * dirs[static_cast<std::size_t>(d)];
-      th.col(k + 1) = c - a.scaleValues[static_cast<std::size_t>(s)] * dirs[static_cast<std::size_t>(d)];
+      th.col(k) = c + a.scaleValues[static_cast<std::size_t>(s)] * u;
+      th.col(k + 1) = c - a.scaleValues[static_cast<std::size_t>(s)] * u;
     }
-  std::printf("landscape study: θ %s, %d directions × %lld scales × ±, %zu tasks (T = %d), %lld rollouts, %d workers\n",
-              a.theta.empty() ? "= the LIP" : a.theta.c_str(), a.directions, static_cast<long long>(S), tasks.size(),
-              cfg.episodeSteps, static_cast<long long>(th.cols()) * static_cast<long long>(tasks.size()), nWorkers);
-  std::fflush(stdout);
-  std::vector<learn::RolloutResult> res(static_cast<std::size_t>(th.cols()) * tasks.size());
-  evaluator.evaluate(th, tasks, res);
-  const std::size_t nt = tasks.size();
+  }
+  return th;
+}
+
+// The summary per scale (and the per-direction table); the exit status.
+int report(const Args& a, const std::vector<learn::RolloutResult>& res, std::size_t nt) {
+  const auto S = static_cast<Eigen::Index>(a.scaleValues.size());
   auto J = [&](Eigen::Index k, int& falls) {
     double s = 0.0;
     for (std::size_t i = 0; i < nt; ++i) {
@@ -144,6 +121,38 @@ int study(const Args& a) {
   }
   if (csv) std::printf("per direction: %s\n", a.out.c_str());
   return 0;
+}
+
+template <class A>
+int study(const Args& a) {
+  using Env = CassieWalkingEnv<>;
+  using Pol = RomPolicy<A>;
+  const learn::TrainConfig& cfg = a.cfg;
+  const Cassie model;
+  const CassieFixedSpring qpModel;
+  WalkingTask taskTemplate;
+  taskTemplate.comHeight = cfg.comHeight;
+  WalkOptions wo;
+  wo.warmup = cfg.warmup;
+  wo.duration = learn::episodeDuration(cfg, wo.plannerPeriod);
+  const int nWorkers = resolveWorkers(a.workers, "landscape_study");
+  learn::RolloutWorkers<Env, Pol> workers(
+      nWorkers, [&] { return std::make_unique<Env>(model, qpModel, wo); },
+      [&] { return std::make_unique<Pol>(walkingPlannerOptions(wo.controller)); });
+  learn::ThreadedEvaluator evaluator(std::ref(workers));
+
+  Eigen::VectorXd c = ReducedOrderModel<A>::lipTheta();
+  if (!a.theta.empty()) c = readThetaCsv(a.theta, {ReducedOrderModel<A>::kParameters}).values;  // checked
+  std::vector<WalkingTask> tasks;
+  for (const auto& v : cfg.validationTasks) tasks.push_back(withCoordinates(taskTemplate, v[0], v[1], v[2]));
+  const Eigen::MatrixXd th = pointsAround(c, a);
+  std::printf("landscape study: θ %s, %d directions × %zu scales × ±, %zu tasks (T = %d), %lld rollouts, %d workers\n",
+              a.theta.empty() ? "= the LIP" : a.theta.c_str(), a.directions, a.scaleValues.size(), tasks.size(),
+              cfg.episodeSteps, static_cast<long long>(th.cols()) * static_cast<long long>(tasks.size()), nWorkers);
+  std::fflush(stdout);
+  std::vector<learn::RolloutResult> res(static_cast<std::size_t>(th.cols()) * tasks.size());
+  evaluator.evaluate(th, tasks, res);
+  return report(a, res, tasks.size());
 }
 
 int resolve(CLI::App& app, Args& a) {
