@@ -2,12 +2,15 @@
 // (overrideSettings, fixedOnResume) and the ROMs chosen by name (rom/registry.hpp).
 #include <catch2/catch.hpp>
 
+#include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "romrl/env/walking_task.hpp"
 #include "romrl/learn/run_folder.hpp"
 #include "romrl/learn/train_config.hpp"
+#include "romrl/learn/train_config_json.hpp"
 #include "romrl/learn/train_setup.hpp"
 #include "romrl/rom/registry.hpp"
 
@@ -36,7 +39,7 @@ TEST_CASE("overrideSettings: only the named settings are taken from the flags", 
   CHECK(overrideSettings(to, all,
                          {"rom", "generations", "seed", "episodeSteps", "warmup", "sigma0", "sigmaNormalized",
                           "population", "bound", "comHeight", "density", "minTasks", "growEvery", "theta0",
-                          "validateEvery", "validationTasks"})
+                          "validateEvery", "validationTasks", "fitness", "optimizer", "maxRollouts"})
             .empty());
   CHECK(to.rom == "fixed-lip-monomial1");
   CHECK(to.theta0 == "x.csv");
@@ -45,9 +48,41 @@ TEST_CASE("overrideSettings: only the named settings are taken from the flags", 
   CHECK(overrideSettings(to, all, {"seed", "sigma"}) == "sigma");  // an unknown name is named
 }
 
+TEST_CASE("the default learner is romrl's, --paper the paper's; a config without the learner's keys is the paper's",
+          "[learn][config]") {
+  const TrainConfig d;
+  CHECK(d.fitness == "task-ranks");
+  CHECK(d.sigma0 == 3e-2);
+  const TrainConfig p = TrainConfig::paper();
+  CHECK(p.fitness == "mean-return");
+  CHECK(p.optimizer == "cmaes");
+  CHECK(p.sigma0 == 4e-3);
+  // The paper's run's config.json (written before fitness and optimizer existed) resumes as
+  // what it is, not as today's default.
+  std::ifstream in(std::string(ROMRL_SOURCE_DIR) + "/data/training/paper_experiment/config.json");
+  std::stringstream text;
+  text << in.rdbuf();
+  REQUIRE(!text.str().empty());
+  const TrainConfigParse old = parseTrainConfig(text.str());
+  REQUIRE(old.ok());
+  CHECK(old.config.fitness == "mean-return");
+  CHECK(old.config.optimizer == "cmaes");
+  CHECK(old.config.sigma0 == 4e-3);
+  // A config that names them keeps them.
+  const TrainConfigParse named = parseTrainConfig(R"({"fitness": "task-ranks", "optimizer": "sep-cmaes"})");
+  REQUIRE(named.ok());
+  CHECK(named.config.fitness == "task-ranks");
+  CHECK(named.config.optimizer == "sep-cmaes");
+  CHECK_FALSE(parseTrainConfig(R"({"fitness": "ranks"})").ok());
+  CHECK_FALSE(parseTrainConfig(R"({"optimizer": "de"})").ok());
+  CHECK_FALSE(parseTrainConfig(R"({"maxRollouts": -5})").ok());
+}
+
 TEST_CASE("fixedOnResume: a resumed run may only go further", "[learn][config]") {
   CHECK(fixedOnResume({}).empty());
   CHECK(fixedOnResume({"generations"}).empty());
+  CHECK(fixedOnResume({"generations", "maxRollouts"}).empty());
+  CHECK(fixedOnResume({"fitness"}) == "fitness");
   CHECK(fixedOnResume({"generations", "seed"}) == "seed");
   CHECK(fixedOnResume({"validationTasks"}) == "validationTasks");
 }

@@ -24,7 +24,9 @@ struct TrainConfig {
   std::uint64_t seed = 1;
   int episodeSteps = 100;        // T: scored policy steps (20 Hz)
   double warmup = 1.0;           // s before scoring starts (docs/learning.md: chosen by measurement)
-  double sigma0 = 1e-3;
+  // romrl's learner by default (docs/learning.md, "romrl's learner"): σ0 = 3e-2 with the
+  // task-ranks fitness; TrainConfig::paper() is the paper's.
+  double sigma0 = 3e-2;
   bool sigmaNormalized = false;  // σ0 relative to the [−bound, bound] box (Optuna ≥ 3.2's reading)
   int population = 0;            // 0 = 4 + ⌊3 ln n⌋
   double bound = 2.0;            // box [−bound, bound] on every θ entry
@@ -35,7 +37,7 @@ struct TrainConfig {
   std::string theta0;            // θ0 file; empty = the LIP
   // What CMA-ES ranks (learn/fitness.hpp): "mean-return" (the paper's J) or "task-ranks"
   // (each task's returns ranked among the candidates; tasks every candidate fell on left out).
-  std::string fitness = "mean-return";
+  std::string fitness = "task-ranks";
   // "cmaes" (the paper's: full covariance) or "sep-cmaes" (diagonal, Ros & Hansen 2008).
   std::string optimizer = "cmaes";
   // The learned estimate (the CMA-ES mean) on fixed tasks every validateEvery generations
@@ -46,16 +48,23 @@ struct TrainConfig {
       {-0.1, 0, 0}, {0, 0, 0}, {0.1, 0, 0}, {0.2, 0, 0}, {0.3, 0, 0},
       {0.2, -0.45, 0}, {0.2, 0.45, 0}, {0.2, 0, -0.1}, {0.2, 0, 0.1}};
 
-  // The paper's experiment: 1857 generations at σ0 = 4e-3 (θ units), every other setting
-  // as above. 4e-3 is the paper's σ0 = 1e-3 read as Optuna ≥ 3.2 reads it (relative to the
-  // box's width 4), and the step size the σ0 study chose: of 4e-3, 1e-2 and 3e-2, the one
-  // whose learned model lost no viable cells (docs/learning.md, "The step size σ0").
+  // The paper's experiment: 1857 generations of full CMA-ES on the mean return at σ0 = 4e-3
+  // (θ units), every other setting as above. 4e-3 is the paper's σ0 = 1e-3 read as Optuna ≥
+  // 3.2 reads it (relative to the box's width 4), and the step size the σ0 study chose: of
+  // 4e-3, 1e-2 and 3e-2, the one whose learned model lost no viable cells (docs/learning.md,
+  // "The step size σ0").
   static TrainConfig paper() {
     TrainConfig c;
     c.generations = 1857;
     c.sigma0 = 4e-3;
+    c.fitness = "mean-return";
+    c.optimizer = "cmaes";
     return c;
   }
+  // What a config.json written before a key existed meant by leaving it out: the learner of
+  // every run before them (the paper's fitness, full CMA-ES, no budget of rollouts).
+  static constexpr const char* kFitnessBefore03 = "mean-return";
+  static constexpr const char* kOptimizerBefore03 = "cmaes";
 };
 
 // The ranges a setting may take (also the flags' ranges in `train`).

@@ -1,8 +1,11 @@
 #pragma once
 // TrainConfig as JSON (nlohmann-json): to_json/from_json, and parseTrainConfig, which reads
 // a config.json's text and checks it. Missing keys take their defaults, so a config written
-// by an older build reads; a wrong type, a null (what an older build wrote for NaN) or a
-// value out of range is refused with one line.
+// by an older build reads, except the learner's (fitness, optimizer): a config without them
+// was written before they existed, by a run of the paper's learner, and reads as that run
+// (TrainConfig::kFitnessBefore03, kOptimizerBefore03), whatever today's default. A wrong
+// type, a null (what an older build wrote for NaN) or a value out of range is refused with
+// one line.
 #include <nlohmann/json.hpp>
 
 #include <string>
@@ -46,6 +49,8 @@ inline TrainConfigParse parseTrainConfig(const std::string& text) {
         return r;
       }
     from_json(j, r.config);
+    if (!j.contains("fitness")) r.config.fitness = TrainConfig::kFitnessBefore03;
+    if (!j.contains("optimizer")) r.config.optimizer = TrainConfig::kOptimizerBefore03;
   } catch (const nlohmann::json::exception& e) {
     r.error = e.what();
     return r;
