@@ -52,6 +52,7 @@ TEST_CASE("the default learner is romrl's, --paper the paper's; a config without
           "[learn][config]") {
   const TrainConfig d;
   CHECK(d.fitness == "task-ranks");
+  CHECK(d.optimizer == "sep-cmaes");
   CHECK(d.sigma0 == 3e-2);
   const TrainConfig p = TrainConfig::paper();
   CHECK(p.fitness == "mean-return");

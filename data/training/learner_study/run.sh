@@ -19,6 +19,7 @@ arms=(
   "ranks_sigma3e-2_seed1|--fitness task-ranks --sigma0 3e-2 --seed 1"
   "ranks_sigma1e-2_seed1|--fitness task-ranks --sigma0 1e-2 --seed 1"
   "sep_ranks_sigma3e-2_seed1|--optimizer sep-cmaes --fitness task-ranks --sigma0 3e-2 --seed 1"
+  "sep_ranks_sigma1e-2_seed1|--optimizer sep-cmaes --fitness task-ranks --sigma0 1e-2 --seed 1"
 )
 pids=()
 for arm in "${arms[@]}"; do

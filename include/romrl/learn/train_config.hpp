@@ -24,8 +24,8 @@ struct TrainConfig {
   std::uint64_t seed = 1;
   int episodeSteps = 100;        // T: scored policy steps (20 Hz)
   double warmup = 1.0;           // s before scoring starts (docs/learning.md: chosen by measurement)
-  // romrl's learner by default (docs/learning.md, "romrl's learner"): σ0 = 3e-2 with the
-  // task-ranks fitness; TrainConfig::paper() is the paper's.
+  // romrl's learner by default (docs/learning.md, "romrl's learner"): sep-CMA-ES at σ0 = 3e-2
+  // with the task-ranks fitness; TrainConfig::paper() is the paper's.
   double sigma0 = 3e-2;
   bool sigmaNormalized = false;  // σ0 relative to the [−bound, bound] box (Optuna ≥ 3.2's reading)
   int population = 0;            // 0 = 4 + ⌊3 ln n⌋
@@ -39,7 +39,7 @@ struct TrainConfig {
   // (each task's returns ranked among the candidates; tasks every candidate fell on left out).
   std::string fitness = "task-ranks";
   // "cmaes" (the paper's: full covariance) or "sep-cmaes" (diagonal, Ros & Hansen 2008).
-  std::string optimizer = "cmaes";
+  std::string optimizer = "sep-cmaes";
   // The learned estimate (the CMA-ES mean) on fixed tasks every validateEvery generations
   // (0 = never): stride m, turning rad/s, incline rad. The initial curriculum's strides and
   // the first tasks it grows into, so the LIP walks them all.
