@@ -48,14 +48,14 @@ done
 range="[0:*]"
 [ "$to" = 0 ] || range="[0:$to]"
 cat > "$out.gp" <<GP
-set terminal pngcairo size 1100,800 font 'sans,11' noenhanced
+set terminal pngcairo size 1300,800 font 'sans,11' noenhanced
 set output '$out.png'
 set datafile separator ','
 set multiplot layout 2,1 title 'learners from the LIP at equal rollouts'
 set grid
-set key outside right top
+set key at screen 0.99, graph 1 right top
 set lmargin at screen 0.08
-set rmargin at screen 0.66
+set rmargin at screen 0.62
 set xrange $range
 set ylabel 'validation return (9 fixed tasks)'
 plot ${plotVal%, }
