@@ -181,6 +181,8 @@ class BasicCmaEs {
   void buildSegments();
   void validateLoaded(const std::string& path) const;
   void updateEigen();
+  Scalar rankedWeight(int i) const noexcept;
+  Scalar covarianceDecay(bool hsig) const noexcept;
   void updateCovariance(bool hsig);
   void updateDiagonal(bool hsig);
   void checkTermination(std::span<const Scalar> fitness);

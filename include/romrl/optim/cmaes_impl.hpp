@@ -291,24 +291,37 @@ void BasicCmaEs<S, D>::tell(const Candidates& batch, std::span<const Scalar> fit
   checkTermination(fitness);
 }
 
-// Rank-one + rank-mu with active weights rescaled by n/||C^-1/2 y||^2 = n/||z||^2 (eq. 46).
+// The weight of the i-th ranked candidate in the covariance update: a negative (active)
+// weight rescaled by n/||C^-1/2 y||^2 = n/||z||^2 (eq. 46).
+template <typename S, int D>
+auto BasicCmaEs<S, D>::rankedWeight(int i) const noexcept -> Scalar {
+  const Scalar w = params_.weights[i];
+  if (w >= 0) return w;
+  const Scalar zz = Z_.col(order_[static_cast<std::size_t>(i)]).squaredNorm();
+  return zz > 0 ? w * Scalar(params_.n) / zz : Scalar(0);
+}
+
+// The factor C decays by before the new information is added (eq. 47).
+template <typename S, int D>
+auto BasicCmaEs<S, D>::covarianceDecay(bool hsig) const noexcept -> Scalar {
+  const auto& p = params_;
+  const Scalar deltaH = hsig ? Scalar(0) : p.cc * (2 - p.cc);
+  return 1 + p.c1 * deltaH - p.c1 - p.cMu * p.weightSum;
+}
+
+// Rank-one + rank-mu with the active weights (rankedWeight).
 template <typename S, int D>
 void BasicCmaEs<S, D>::updateCovariance(bool hsig) {
   const auto& p = params_;
-  const int n = p.n, lambda = p.lambda;
+  const int lambda = p.lambda;
   for (int i = 0; i < lambda; ++i) {
     const int k = order_[static_cast<std::size_t>(i)];
-    Scalar w = p.weights[i];
-    if (w < 0) {
-      const Scalar zz = Z_.col(k).squaredNorm();
-      w = zz > 0 ? w * Scalar(n) / zz : Scalar(0);
-    }
+    const Scalar w = rankedWeight(i);
     weightsCirc_[i] = w;
     sorted_.col(i) = Y_.col(k);
     scaledSorted_.col(i) = (p.cMu * w) * Y_.col(k);
   }
-  const Scalar deltaH = hsig ? Scalar(0) : p.cc * (2 - p.cc);
-  C_ *= 1 + p.c1 * deltaH - p.c1 - p.cMu * p.weightSum;  // eq. 47
+  C_ *= covarianceDecay(hsig);  // eq. 47
   tmp_ = p.c1 * pc_;
   C_.noalias() += tmp_ * pc_.transpose();
   C_.noalias() += scaledSorted_ * sorted_.transpose();
@@ -320,16 +333,11 @@ void BasicCmaEs<S, D>::updateCovariance(bool hsig) {
 template <typename S, int D>
 void BasicCmaEs<S, D>::updateDiagonal(bool hsig) {
   const auto& p = params_;
-  const int n = p.n, lambda = p.lambda;
-  const Scalar deltaH = hsig ? Scalar(0) : p.cc * (2 - p.cc);
-  tmp_ = (1 + p.c1 * deltaH - p.c1 - p.cMu * p.weightSum) * C_.diagonal() + p.c1 * pc_.cwiseAbs2();
+  const int lambda = p.lambda;
+  tmp_ = covarianceDecay(hsig) * C_.diagonal() + p.c1 * pc_.cwiseAbs2();
   for (int i = 0; i < lambda; ++i) {
     const int k = order_[static_cast<std::size_t>(i)];
-    Scalar w = p.weights[i];
-    if (w < 0) {
-      const Scalar zz = Z_.col(k).squaredNorm();
-      w = zz > 0 ? w * Scalar(n) / zz : Scalar(0);
-    }
+    const Scalar w = rankedWeight(i);
     tmp_ += (p.cMu * w) * Y_.col(k).cwiseAbs2();
   }
   if (!tmp_.allFinite() || !(tmp_.minCoeff() > 0)) {
