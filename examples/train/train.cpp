@@ -347,9 +347,13 @@ int train(const Run& run, int ranks, bool useMpi) {
   wo.duration = learn::episodeDuration(cfg, wo.plannerPeriod);
   if (run.replayGeneration >= 0) return writeGenerationReplay<A>(run, wo, taskTemplate);
   const int nWorkers = resolveWorkers(run.workers, "train");
-  learn::RolloutWorkers<Env, Pol> workers(
+  // Every rollout's gait is judged as a 6 s grid cell's (windows from 1 s into the scored
+  // part): the viable-ranks fitness ranks by it, and rollouts.csv logs it for every fitness.
+  ViabilityCriteria gait;
+  gait.settleTime = wo.warmup + 1.0;
+  learn::RolloutWorkers<Env, Pol, GaitJudge> workers(
       nWorkers, [&] { return std::make_unique<Env>(model, qpModel, wo); },
-      [&] { return std::make_unique<Pol>(walkingPlannerOptions(wo.controller)); });
+      [&] { return std::make_unique<Pol>(walkingPlannerOptions(wo.controller)); }, GaitJudge(gait));
 
   Eigen::VectorXd theta0 = Rom::lipTheta();
   if (!cfg.theta0.empty()) theta0 = readThetaCsv(cfg.theta0, {Rom::kParameters}).values;  // checked in main
@@ -407,9 +411,10 @@ int parseCommandLine(int argc, char** argv, int rank, Run& run, CommandLine& c) 
   auto* ge = app.add_option("--grow-every", c.flags.growEvery, "N_c: generations between curriculum growths")->check(examples::integer(1, 1000000));
   auto* th0 = app.add_option("--theta0", c.flags.theta0, "start from this θ file (default: the LIP)");
   auto* fit = app.add_option("--fitness", c.flags.fitness,
-                             "what CMA-ES ranks: mean-return (the paper's J) or task-ranks (per-task ranks, "
-                             "all-fall tasks left out; docs/learning.md)")
-      ->check(CLI::IsMember({"mean-return", "task-ranks"}));
+                             "what CMA-ES ranks: mean-return (the paper's J), task-ranks (per-task ranks, "
+                             "all-fall tasks left out) or viable-ranks (the same, a periodic on-task gait ranked "
+                             "above a walk; docs/learning.md)")
+      ->check(CLI::IsMember({"mean-return", "task-ranks", "viable-ranks"}));
   auto* opt = app.add_option("--optimizer", c.flags.optimizer,
                              "cmaes (the paper's, full covariance) or sep-cmaes (diagonal covariance, Ros & Hansen 2008)")
       ->check(CLI::IsMember({"cmaes", "sep-cmaes"}));

@@ -129,11 +129,45 @@ TEST_CASE("generationFitness task-ranks: each task ranks its candidates; falls l
   CHECK(a.fitness == a.J);
 }
 
-TEST_CASE("parseFitnessKind names both and refuses others", "[learn][fitness]") {
+TEST_CASE("generationFitness viable-ranks: a viable gait above a walk, above a fall; unjudged walks refused",
+          "[learn][fitness]") {
+  // Task 0: candidate 1 has the highest return but no viable gait; candidate 2 fell.
+  // Task 1: nobody is viable, so it ranks as task-ranks does.
+  Eigen::MatrixXd R(3, 2);
+  R << 70.0, 61.0,  //
+      71.0, 60.0,   //
+      80.0, 62.0;
+  Eigen::MatrixXi F(3, 2);
+  F << 0, 0, 0, 0, 1, 0;
+  std::vector<RolloutResult> res = results(R, F);
+  for (RolloutResult& r : res) r.viable = 0;
+  res[0 * 2 + 0].viable = 1;  // candidate 0, task 0
+  const learn::GenerationFitness g = learn::generationFitness(learn::FitnessKind::ViableRanks, res, 3, 2);
+  CHECK(g.scoredTasks == 2);
+  CHECK(g.utility(0, 0) == 0.5);   // viable, though its return is the lowest of the walkers
+  CHECK(g.utility(1, 0) == 0.0);   // walked
+  CHECK(g.utility(2, 0) == -0.5);  // fell, though its return is the highest
+  const learn::GenerationFitness t = learn::generationFitness(learn::FitnessKind::TaskRanks, res, 3, 2);
+  CHECK(g.utility.col(1) == t.utility.col(1));
+  CHECK(t.utility(0, 0) == 0.0);  // task-ranks does not see the gait
+  CHECK(g.fitness[0] > g.fitness[1]);
+  CHECK(t.utility(1, 0) > t.utility(0, 0));
+  // A fall needs no verdict; a walk does.
+  res[2 * 2 + 0].viable = -1;
+  CHECK_NOTHROW(learn::generationFitness(learn::FitnessKind::ViableRanks, res, 3, 2));
+  res[1 * 2 + 0].viable = -1;
+  CHECK_THROWS_WITH(learn::generationFitness(learn::FitnessKind::ViableRanks, res, 3, 2),
+                    Catch::Contains("GaitJudge"));
+  CHECK_NOTHROW(learn::generationFitness(learn::FitnessKind::TaskRanks, res, 3, 2));
+}
+
+TEST_CASE("parseFitnessKind names all three and refuses others", "[learn][fitness]") {
   CHECK(learn::parseFitnessKind("mean-return") == learn::FitnessKind::MeanReturn);
   CHECK(learn::parseFitnessKind("task-ranks") == learn::FitnessKind::TaskRanks);
+  CHECK(learn::parseFitnessKind("viable-ranks") == learn::FitnessKind::ViableRanks);
   CHECK_FALSE(learn::parseFitnessKind("ranks").has_value());
-  CHECK(std::string(learn::toString(learn::FitnessKind::TaskRanks)) == "task-ranks");
+  for (auto k : {learn::FitnessKind::MeanReturn, learn::FitnessKind::TaskRanks, learn::FitnessKind::ViableRanks})
+    CHECK(learn::parseFitnessKind(learn::toString(k)) == k);
 }
 
 namespace {

@@ -19,6 +19,7 @@
 #include <thread>
 
 #include "romrl/env.hpp"
+#include "romrl/eval/periodic.hpp"
 #include "romrl/learn/rollout_evaluator.hpp"
 #include "romrl/learn/rollout_workers.hpp"
 #include "romrl/learn/trainer.hpp"
@@ -153,6 +154,43 @@ std::string resumeAndTrain(const std::string& dir, long generations) {
 }
 
 }  // namespace
+
+TEST_CASE("RolloutWorkers with a GaitJudge: each rollout carries the verdict eval gives the same walk",
+          "[train][gait]") {
+  // A training episode (1 s warm-up, 100 scored steps: 6 s) of the LIP on stride 0.2 m, flat.
+  WalkOptions o;
+  o.warmup = 1.0;
+  o.duration = 1.0 + 100 * o.plannerPeriod;
+  WalkingTask task;
+  task.strideLength = 0.2;
+  ViabilityCriteria c;
+  c.settleTime = 2.0;
+  learn::RolloutWorkers<Env, Pol, GaitJudge> judged(
+      1, [o] { return std::make_unique<Env>(springed(), fixedSpring(), o); },
+      [o] { return std::make_unique<Pol>(walkingPlannerOptions(o.controller)); }, GaitJudge(c));
+  const learn::RolloutResult r = judged(0, Rom::lipTheta(), task);
+  RomPlanner<LipMonomial2> planner(Rom{}, walkingPlannerOptions(o.controller));
+  WalkingLoop<RomPlanner<LipMonomial2>> loop(springed(), fixedSpring(), planner, o);
+  const CellVerdict v = eval::judgeRollout(loop.run(task, Rom::lipTheta()), task, c);
+  CHECK(r.outcome == EpisodeOutcome::Success);
+  CHECK(v.viable());
+  CHECK(r.viable == 1);
+  CHECK(judged.environment(0).task().strideLength == 0.2);
+  // Windows after 5.5 s leave too few steps: the same walk is not judged viable.
+  ViabilityCriteria late = c;
+  late.settleTime = 5.5;
+  learn::RolloutWorkers<Env, Pol, GaitJudge> strict(
+      1, [o] { return std::make_unique<Env>(springed(), fixedSpring(), o); },
+      [o] { return std::make_unique<Pol>(walkingPlannerOptions(o.controller)); }, GaitJudge(late));
+  const learn::RolloutResult s = strict(0, Rom::lipTheta(), task);
+  CHECK(s.ret == r.ret);  // the judge only watches
+  CHECK(s.viable == 0);
+  // Without a judge nothing is judged.
+  auto plain = makeWorkers(1, o);
+  const learn::RolloutResult p = plain(0, Rom::lipTheta(), task);
+  CHECK(p.ret == r.ret);
+  CHECK(p.viable == -1);
+}
 
 TEST_CASE("reward: the reference's form against hand-computed values", "[train]") {
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(10);

@@ -4,7 +4,8 @@
 // paper's fitness (the mean return), of the per-task ranks (learn/fitness.hpp), and of the
 // mean return over only the tasks every candidate walked; how many tasks every candidate
 // walked, some fell on, all fell on; and the spread of the returns across candidates on
-// each kind of task.
+// each kind of task. A run whose rollouts.csv has the viable column (log layout 4) also gets
+// the signal of viable-ranks and the share of its walks that were viable gaits.
 //
 //   selection_signal data/training/paper_experiment                  summary over every generation
 //   selection_signal RUN --from 300 --to 947 --out signal.csv        the per-generation table too
@@ -55,10 +56,11 @@ std::string readRollouts(const std::string& path, long from, long to, std::vecto
     ++lineNo;
     if (line.empty()) continue;
     std::stringstream ss(line);
-    std::string c[9];
+    std::string c[10];
     int n = 0;
-    while (n < 9 && std::getline(ss, c[n], ',')) ++n;
-    if (n != 9) return path + ":" + std::to_string(lineNo) + ": expected 9 columns";
+    while (n < 10 && std::getline(ss, c[n], ',')) ++n;
+    if (n == 9 && !line.empty() && line.back() == ',') c[n++].clear();  // an empty viable cell
+    if (n != 9 && n != 10) return path + ":" + std::to_string(lineNo) + ": expected 9 or 10 columns";
     try {
       const long g = std::stol(c[0]);
       if (g < from || g > to) continue;
@@ -68,6 +70,7 @@ std::string readRollouts(const std::string& path, long from, long to, std::vecto
       r.r.ret = std::stod(c[6]);
       r.r.outcome = c[7] == "success" ? EpisodeOutcome::Success : EpisodeOutcome::Fallen;
       r.r.steps = std::stoi(c[8]);
+      r.r.viable = n == 10 && !c[9].empty() ? std::stoi(c[9]) : -1;
       if (out.empty() || out.back().g != g) out.push_back({g, {}});
       out.back().rows.push_back(r);
     } catch (const std::exception&) {
@@ -81,6 +84,8 @@ struct Row {
   long g = 0;
   int lambda = 0, tasks = 0, allWalk = 0, someFall = 0, allFall = 0;
   double signalReturn = NAN, signalRanks = NAN, signalWalked = NAN;
+  double signalViable = NAN;  // of viable-ranks, when every walk was judged
+  int walks = 0, viableWalks = 0;
   double spreadWalked = NAN, spreadSomeFall = NAN;  // mean over such tasks of the std across candidates
   // Of the variance of J across candidates, the share that the tasks some candidates fell on
   // carry: Cov(J, J_fall) / Var(J), J_fall the part of J summed over those tasks.
@@ -112,6 +117,16 @@ bool analyse(const Generation& gen, std::uint64_t seed, Row& row) {
   const learn::GenerationFitness tr = learn::generationFitness(learn::FitnessKind::TaskRanks, res, L, nt);
   row.signalReturn = learn::splitHalfSignal(mr.utility, seed);
   row.signalRanks = learn::splitHalfSignal(tr.utility, seed);
+  bool judged = true;
+  for (const learn::RolloutResult& r : res)
+    if (r.outcome == EpisodeOutcome::Success) {
+      ++row.walks;
+      row.viableWalks += r.viable == 1;
+      judged = judged && r.viable >= 0;
+    }
+  if (judged)
+    row.signalViable =
+        learn::splitHalfSignal(learn::generationFitness(learn::FitnessKind::ViableRanks, res, L, nt).utility, seed);
   std::vector<Eigen::Index> walked;
   double sw = 0.0, sf = 0.0;
   for (std::size_t i = 0; i < nt; ++i) {
@@ -197,9 +212,10 @@ int main(int argc, char** argv) {
         return 1;
       }
       table << "generation,candidates,tasks,all_walk,some_fall,all_fall,signal_mean_return,signal_task_ranks,"
-               "signal_walked_only,spread_walked,spread_some_fall,fall_share_of_var_j\n";
+               "signal_walked_only,spread_walked,spread_some_fall,fall_share_of_var_j,signal_viable_ranks,"
+               "viable_share_of_walks\n";
     }
-    Mean sR, sT, sW, aw, sf, af, spW, spF, fs;
+    Mean sR, sT, sW, aw, sf, af, spW, spF, fs, sV, vs;
     long used = 0, skipped = 0;
     for (const Generation& g : gens) {
       Row r;
@@ -212,10 +228,13 @@ int main(int argc, char** argv) {
       sR.add(r.signalReturn), sT.add(r.signalRanks), sW.add(r.signalWalked);
       aw.add(r.allWalk), sf.add(r.someFall), af.add(r.allFall), spW.add(r.spreadWalked), spF.add(r.spreadSomeFall);
       if (r.someFall) fs.add(r.fallShare);
+      const double viableShare = r.walks && std::isfinite(r.signalViable) ? double(r.viableWalks) / r.walks : NAN;
+      sV.add(r.signalViable), vs.add(viableShare);
       if (table)
         table << r.g << ',' << r.lambda << ',' << r.tasks << ',' << r.allWalk << ',' << r.someFall << ',' << r.allFall
               << ',' << cell(r.signalReturn) << ',' << cell(r.signalRanks) << ',' << cell(r.signalWalked) << ','
-              << cell(r.spreadWalked) << ',' << cell(r.spreadSomeFall) << ',' << cell(r.fallShare) << '\n';
+              << cell(r.spreadWalked) << ',' << cell(r.spreadSomeFall) << ',' << cell(r.fallShare) << ','
+              << cell(r.signalViable) << ',' << cell(viableShare) << '\n';
     }
     std::printf("%s, generations %ld-%ld (%ld analysed%s)\n", run.c_str(), gens.front().g, gens.back().g, used,
                 skipped ? (", " + std::to_string(skipped) + " incomplete left out").c_str() : "");
@@ -223,12 +242,14 @@ int main(int argc, char** argv) {
     std::printf("    of the mean return (the paper's fitness)   %+.4f\n", sR.value());
     std::printf("    of the per-task ranks (task-ranks)         %+.4f\n", sT.value());
     std::printf("    of the mean return, walked tasks only      %+.4f\n", sW.value());
+    if (sV.n) std::printf("    of the gait first (viable-ranks)           %+.4f\n", sV.value());
     std::printf("  tasks per generation: all walk %.2f, some fall %.2f, all fall %.2f\n", aw.value(), sf.value(),
                 af.value());
     std::printf("  std of the return across candidates: on tasks all walk %.4f, on tasks some fall %.4f\n",
                 spW.value(), spF.value());
     std::printf("  share of Var(J) across candidates from the tasks some fell on (generations with any): %.3f\n",
                 fs.value());
+    if (vs.n) std::printf("  share of the walks that were viable gaits: %.3f\n", vs.value());
     if (table) std::printf("  per generation: %s\n", out.c_str());
     return 0;
   });

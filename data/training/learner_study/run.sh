@@ -20,6 +20,9 @@ arms=(
   "ranks_sigma1e-2_seed1|--fitness task-ranks --sigma0 1e-2 --seed 1"
   "sep_ranks_sigma3e-2_seed1|--optimizer sep-cmaes --fitness task-ranks --sigma0 3e-2 --seed 1"
   "sep_ranks_sigma1e-2_seed1|--optimizer sep-cmaes --fitness task-ranks --sigma0 1e-2 --seed 1"
+  # The gait first (viable-ranks): task-ranks lost cells that it still walks, not periodically.
+  "sep_viable_sigma3e-2_seed1|--optimizer sep-cmaes --fitness viable-ranks --sigma0 3e-2 --seed 1"
+  "viable_sigma3e-2_seed1|--fitness viable-ranks --sigma0 3e-2 --seed 1"
 )
 pids=()
 for arm in "${arms[@]}"; do

@@ -8,6 +8,9 @@
 //   WalkCounts     planner calls by status, QP failures
 //   StageTimer     wall time per stage (simulation, model + QP setup, QP solve, planner),
 //                  in the manner of MuJoCo MPC's testspeed; every QP solve time on request
+//   GaitJudge      a StepRecorder that judges the walk as it ends: periodic and on task
+//                  (env/periodic_gait.hpp), the verdict eval gives a grid cell; training
+//                  attaches it for the viable-ranks fitness (learn/fitness.hpp)
 //   SimulatorLog   the simulator's 100 Hz rows (RolloutLog), when the simulator keeps them
 //   TickCallback   a callable f(t, simData, controller) after every control tick
 //
@@ -25,6 +28,7 @@
 #include "romrl/core/timer.hpp"
 #include "romrl/env/environment.hpp"
 #include "romrl/env/episode.hpp"
+#include "romrl/env/periodic_gait.hpp"
 #include "romrl/env/walk_options.hpp"
 #include "romrl/planner/types.hpp"
 #include "romrl/sim/rollout_log.hpp"
@@ -109,6 +113,30 @@ class StepRecorder {
   double yaw0_ = 0.0, yawPrev_ = 0.0, yawUnwrapped_ = 0.0;
   bool haveYaw0_ = false;
   double stepCost_ = 0.0, pendingCost_ = 0.0, stepStart_ = 0.0, torqueCost_ = 0.0;
+};
+
+// Judges the episode's gait when it ends, with the criteria of a 6 s grid cell by default
+// (windows after 2 s: tools/milestone.sh's 6 s setting, a training episode's length).
+class GaitJudge : public StepRecorder {
+ public:
+  GaitJudge() { criteria_.settleTime = 2.0; }
+  explicit GaitJudge(const ViabilityCriteria& c) : criteria_(c) {}
+
+  template <class Env>
+  void onEnd(const Env& env, const EpisodeResult& e) {
+    const Outcome o = e.outcome == EpisodeOutcome::Success  ? Outcome::Running
+                      : e.outcome == EpisodeOutcome::Fallen ? Outcome::Fallen
+                                                            : Outcome::Diverged;
+    verdict_ = judgeGait(steps(), o, env.task(), criteria_);
+  }
+  // The last episode's verdict: viable() = walked it all, periodic, on task.
+  const CellVerdict& verdict() const noexcept { return verdict_; }
+  bool viable() const noexcept { return verdict_.viable(); }
+  const ViabilityCriteria& criteria() const noexcept { return criteria_; }
+
+ private:
+  ViabilityCriteria criteria_{};
+  CellVerdict verdict_{};
 };
 
 // Planner calls by status, QP failures.

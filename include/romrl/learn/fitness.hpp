@@ -12,6 +12,12 @@
 //                the lowest rank on its task (below every walker) and no more, and a task on
 //                which every candidate fell (≈ 18 % of the paper run's rollouts) says nothing.
 //                Invariant to any increasing transform of each task's returns.
+//   viable-ranks task-ranks with the gait first: per task, a candidate that walked a viable
+//                gait (periodic and on task: RolloutResult::viable, GaitJudge) ranks above one
+//                that only walked, which ranks above a fall; returns order each tier. The
+//                return does not see gait regularity: task-ranks learned models that walk a
+//                cell but no longer periodically (docs/learning.md, "Keeping the viable
+//                region"). Needs judged rollouts (RolloutWorkers<Env, Pol, GaitJudge>).
 //
 // Both give utility(k, i), the per-task term that the fitness averages: the selection
 // signal (selection_signal.hpp) is measured on it.
@@ -20,6 +26,7 @@
 #include <cmath>
 #include <limits>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -30,12 +37,20 @@
 
 namespace romrl::learn {
 
-enum class FitnessKind { MeanReturn, TaskRanks };
+enum class FitnessKind { MeanReturn, TaskRanks, ViableRanks };
 
-inline const char* toString(FitnessKind k) noexcept { return k == FitnessKind::TaskRanks ? "task-ranks" : "mean-return"; }
+inline const char* toString(FitnessKind k) noexcept {
+  switch (k) {
+    case FitnessKind::TaskRanks: return "task-ranks";
+    case FitnessKind::ViableRanks: return "viable-ranks";
+    case FitnessKind::MeanReturn: break;
+  }
+  return "mean-return";
+}
 inline std::optional<FitnessKind> parseFitnessKind(std::string_view s) noexcept {
   if (s == "mean-return") return FitnessKind::MeanReturn;
   if (s == "task-ranks") return FitnessKind::TaskRanks;
+  if (s == "viable-ranks") return FitnessKind::ViableRanks;
   return std::nullopt;
 }
 
@@ -48,6 +63,8 @@ struct GenerationFitness {
 
 // Below any return an episode can earn (a step earns at most a few units): a fall's rank key.
 inline constexpr double kFallOffset = -1e12;
+// Below any return, above any fall: viable-ranks' key of a walk that is not a viable gait.
+inline constexpr double kNotViableOffset = -1e6;
 
 // results are candidate-major (results[k·N + i]).
 inline GenerationFitness generationFitness(FitnessKind kind, const std::vector<RolloutResult>& results,
@@ -73,7 +90,13 @@ inline GenerationFitness generationFitness(FitnessKind kind, const std::vector<R
     g.scoredTasks = static_cast<int>(N);
     return g;
   }
-  // task-ranks
+  // task-ranks and viable-ranks
+  const bool byGait = kind == FitnessKind::ViableRanks;
+  if (byGait)
+    for (const RolloutResult& r : results)
+      if (r.outcome == EpisodeOutcome::Success && r.viable < 0)
+        throw std::invalid_argument(
+            "generationFitness: viable-ranks needs rollouts judged for their gait (RolloutWorkers<Env, Pol, GaitJudge>)");
   g.utility = Eigen::MatrixXd::Zero(L, N);
   g.fitness.assign(lambda, 0.0);
   std::vector<double> col(lambda);
@@ -84,7 +107,9 @@ inline GenerationFitness generationFitness(FitnessKind kind, const std::vector<R
       anyWalked = anyWalked || r.outcome == EpisodeOutcome::Success;
       // Walkers by return above every fall; falls by return (how long they lasted) below;
       // a failed simulation (non-finite return) last.
-      const double fallen = r.outcome == EpisodeOutcome::Success ? 0.0 : kFallOffset;
+      const double fallen = r.outcome != EpisodeOutcome::Success ? kFallOffset
+                            : byGait && r.viable == 0     ? kNotViableOffset
+                                                          : 0.0;
       col[static_cast<std::size_t>(k)] = std::isfinite(r.ret) ? r.ret + fallen : -std::numeric_limits<double>::infinity();
     }
     if (!anyWalked) continue;  // the column stays 0: no candidate differs there

@@ -43,6 +43,7 @@ struct RolloutResult {
   int steps = 0;           // scored policy steps
   double simulated = 0.0;  // s of simulated time
   double seconds = 0.0;    // wall time of the rollout, set by the evaluator (the only non-deterministic field)
+  int viable = -1;         // 1: a viable gait (periodic, on task), 0: not, −1: not judged (RolloutWorkers' Judge)
 };
 
 // Job j ↔ (candidate, task) for nTasks tasks per candidate.

@@ -3,6 +3,11 @@
 // evaluators call: f(worker, θ, task) → RolloutResult. Environments and policies are
 // built once by the user's factories (they own per-thread workspaces; the robot models
 // they point to are shared read-only).
+//
+// A Judge (optional) is an episode observer with bool viable() const, one per worker, that
+// says how the episode went beyond its return: GaitJudge (env/walk_observers.hpp) judges a
+// walk periodic and on task, which the viable-ranks fitness ranks by (learn/fitness.hpp).
+// Without one, RolloutResult::viable stays −1 (not judged).
 #include <Eigen/Core>
 
 #include <atomic>
@@ -20,19 +25,29 @@
 
 namespace romrl::learn {
 
-template <class Env, class Pol>
-  requires Environment<Env> && ParametricPolicy<Pol, Env>
+// No judge: nothing is attached to the episode but the stop flag.
+struct NoJudge {};
+
+template <class J>
+concept EpisodeJudge = std::copy_constructible<J> && requires(const J& j) {
+  { j.viable() } -> std::convertible_to<bool>;
+};
+
+template <class Env, class Pol, class Judge = NoJudge>
+  requires Environment<Env> && ParametricPolicy<Pol, Env> && (std::same_as<Judge, NoJudge> || EpisodeJudge<Judge>)
 class RolloutWorkers {
  public:
   using Task = typename Env::Task;  // what the evaluators hand each rollout
   using EnvFactory = std::function<std::unique_ptr<Env>()>;
   using PolicyFactory = std::function<std::unique_ptr<Pol>()>;
 
-  RolloutWorkers(int workers, EnvFactory makeEnv, PolicyFactory makePolicy) {
+  // judge: copied to every worker (its criteria).
+  RolloutWorkers(int workers, EnvFactory makeEnv, PolicyFactory makePolicy, const Judge& judge = Judge{}) {
     if (workers < 1) throw std::invalid_argument("RolloutWorkers: need at least one worker");
     for (int w = 0; w < workers; ++w) {
       envs_.push_back(makeEnv());
       policies_.push_back(makePolicy());
+      judges_.push_back(judge);
       if (!envs_.back() || !policies_.back()) throw std::invalid_argument("RolloutWorkers: a factory returned null");
     }
   }
@@ -51,8 +66,15 @@ class RolloutWorkers {
     Pol& pol = policy(w);
     pol.setParameters(theta);
     StopFlag stop{stop_};
-    const EpisodeResult e = runEpisode(env, pol, task, stop);
     RolloutResult r;
+    EpisodeResult e;
+    if constexpr (std::same_as<Judge, NoJudge>) {
+      e = runEpisode(env, pol, task, stop);
+    } else {
+      Judge& judge = judges_[static_cast<std::size_t>(w)];
+      e = runEpisode(env, pol, task, stop, judge);
+      r.viable = judge.viable() ? 1 : 0;
+    }
     r.ret = e.ret;
     r.outcome = e.outcome;
     r.steps = e.scoredSteps;
@@ -64,6 +86,7 @@ class RolloutWorkers {
  private:
   std::vector<std::unique_ptr<Env>> envs_;
   std::vector<std::unique_ptr<Pol>> policies_;
+  std::vector<Judge> judges_;
   const std::atomic<bool>* stop_ = nullptr;
 };
 

@@ -29,7 +29,9 @@
 //                    signal,seconds,rss_mb,peak_rss_mb,commit (signal: the split-half rank
 //                    correlation of the fitness, learn/selection_signal.hpp; a run started
 //                    before it existed keeps its columns)
-//   rollouts.csv     generation,candidate,task,stride,turning,incline,return,outcome,steps
+//   rollouts.csv     generation,candidate,task,stride,turning,incline,return,outcome,steps,
+//                    viable (1/0 with a judge of the gait, RolloutWorkers' Judge, else empty;
+//                    a run started before it existed keeps its columns)
 //   validation.csv   generation,validation_return,success_rate,return_0,…  (the learned
 //                    estimate, the optimizer's mean, on the fixed validation tasks)
 //   theta/gen_<g>.csv (the generation's best candidate), theta/mean_<g>.csv (the optimizer's
@@ -139,6 +141,9 @@ class Trainer {
   using Settings = TrainerSettings<Task>;
   // Reads 1 and 2 (their logs keep their own columns: 1 without validation, 2 without signal).
   static constexpr std::uint32_t kStateVersion = 3;
+  // The logs' layout a new run writes (the state records the one a run started with): 3
+  // added generations.csv's signal, 4 rollouts.csv's viable.
+  static constexpr std::uint32_t kLogLayout = 4;
 
   Trainer(O optimizer, Curriculum curriculum, Settings settings);
 
@@ -218,7 +223,7 @@ class Trainer {
   std::uint64_t validationBytes_ = 0;
   Eigen::VectorXd theta0_;         // the optimizer's mean before the first generation
   double lastValidation_ = std::numeric_limits<double>::quiet_NaN();
-  std::uint32_t logColumns_ = kStateVersion;  // the generations.csv layout the run started with (1, 2 or 3)
+  std::uint32_t logColumns_ = kLogLayout;  // the logs' layout the run started with (1 … kLogLayout)
   std::string resumeNote_;
   std::shared_ptr<FileLock> lock_;  // shared: a Trainer stays movable
   const std::atomic<bool>* stop_ = nullptr;

@@ -109,7 +109,8 @@ Eigen::VectorXd Trainer<O, Env, Pol>::learnedTheta() const {
 
 // Version 1 ends with the curriculum. Version 2 adds θ0, the validation log's length, the
 // last validation return and whether the logs keep version 1's columns; version 3 the
-// layout of generations.csv the run started with (3: with the signal column).
+// layout of the logs the run started with (kLogLayout: 3 with the signal column, 4 with
+// rollouts.csv's viable too).
 template <optim::Optimizer O, class Env, class Pol>
 template <class Archive>
 void Trainer<O, Env, Pol>::serializeState(Archive& ar, std::uint32_t version) {
@@ -134,7 +135,7 @@ void Trainer<O, Env, Pol>::serializeState(Archive& ar, std::uint32_t version) {
     if (version >= 3) {
       ar(logColumns_);
       if constexpr (Archive::kLoading)
-        if (logColumns_ < 1 || logColumns_ > kStateVersion || legacy != (logColumns_ == 1))
+        if (logColumns_ < 1 || logColumns_ > kLogLayout || legacy != (logColumns_ == 1))
           ar.fail("the log layout " + std::to_string(logColumns_) + " is not one this build writes");
     } else if constexpr (Archive::kLoading) {
       logColumns_ = legacy ? 1 : 2;  // a version-2 run keeps its columns (no signal)
@@ -166,9 +167,9 @@ void Trainer<O, Env, Pol>::openLogs(bool fresh) {
   const std::string gens = f.generations(), rolls = f.rollouts(), vals = f.validation();
   if (fresh) {
     for (const std::string& p : {gens, rolls, vals}) fs::remove(p);
-    logColumns_ = kStateVersion;
+    logColumns_ = kLogLayout;
     detail::appendFile(gens, detail::kGenerationsHeader);
-    detail::appendFile(rolls, "generation,candidate,task,stride,turning,incline,return,outcome,steps\n");
+    detail::appendFile(rolls, "generation,candidate,task,stride,turning,incline,return,outcome,steps,viable\n");
     generationsBytes_ = detail::fileSize(gens);
     rolloutsBytes_ = detail::fileSize(rolls);
     validationBytes_ = 0;
@@ -375,8 +376,8 @@ void Trainer<O, Env, Pol>::writeGeneration(const GenerationRecord& rec, const Ei
       const RolloutResult& r = results[k * nt + i];
       rows += std::to_string(rec.generation) + ',' + std::to_string(k) + ',' + std::to_string(rec.tasks[i]) + ',' +
               g17(at[i].stride) + ',' + g17(at[i].turning) + ',' + g17(at[i].incline) +
-              ',' + g17(r.ret) + ',' + toString(r.outcome) + ',' +
-              std::to_string(r.steps) + '\n';
+              ',' + g17(r.ret) + ',' + toString(r.outcome) + ',' + std::to_string(r.steps) +
+              (logColumns_ >= 4 ? (r.viable < 0 ? std::string(",") : ',' + std::to_string(r.viable)) : std::string()) + '\n';
     }
   detail::appendFile(f.rollouts(), rows);
   char line[768];

@@ -27,7 +27,7 @@
 //                  before rank 0's own threads start, so every rank gets work, and each result
 //                  that comes back frees a slot for the next unclaimed job: dynamic scheduling
 //                  over one shared job counter, whoever is free takes the next job.
-//   Result         r → 0, tag kTagResult: int32 job, status (0 ok, 1 f threw), outcome, steps;
+//   Result         r → 0, tag kTagResult: int32 job, status (0 ok, 1 f threw), outcome, steps, viable;
 //                  doubles ret, simulated, seconds; then, when status = 1, the exception's
 //                  what() as bytes. A throwing f costs that job only: the rank goes on serving,
 //                  and rank 0 throws after the whole generation (lowest failing job first).

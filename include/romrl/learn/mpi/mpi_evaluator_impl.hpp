@@ -259,6 +259,7 @@ int MpiEvaluator<F>::receiveResults(std::vector<RolloutResult>& out, int jobs, d
                                std::to_string(outcome));
     slot.outcome = static_cast<EpisodeOutcome>(outcome);
     slot.steps = rd.get<std::int32_t>();
+    slot.viable = rd.get<std::int32_t>();
     slot.ret = rd.get<double>();
     slot.simulated = rd.get<double>();
     slot.seconds = rd.get<double>();
@@ -390,7 +391,7 @@ void MpiEvaluator<F>::serve() {
 }
 
 namespace detail {
-// A rank's result of one job, as rank 0 reads it: job, error flag, outcome, steps, return,
+// A rank's result of one job, as rank 0 reads it: job, error flag, outcome, steps, viable, return,
 // simulated and wall seconds, and the error's what() when it failed.
 inline std::shared_ptr<const std::vector<char>> resultMessage(int job, const std::exception_ptr& error,
                                                              const RolloutResult& r) {
@@ -399,6 +400,7 @@ inline std::shared_ptr<const std::vector<char>> resultMessage(int job, const std
   w.put(static_cast<std::int32_t>(error ? 1 : 0));
   w.put(static_cast<std::int32_t>(r.outcome));
   w.put(static_cast<std::int32_t>(r.steps));
+  w.put(static_cast<std::int32_t>(r.viable));
   w.put(r.ret);
   w.put(r.simulated);
   w.put(r.seconds);
