@@ -28,7 +28,7 @@ set(warmup_study_NUMERIC "--workers|int" "--warmups|1,nan|1,inf|1,700|1,,2")
 set(warmup_study_OTHER --help --config --theta0)
 
 set(landscape_study_NUMERIC "--directions|int" "--seed|int" "--workers|int" "--scales|1e-3,nan|1e-3,inf|0|1e-3,,2|20")
-set(landscape_study_OTHER --help --config --theta --out)
+set(landscape_study_OTHER --help --config --theta --out --terms)
 
 set(selection_signal_ARGS data/training/paper_experiment)
 set(selection_signal_NUMERIC "--from|int" "--to|int")
