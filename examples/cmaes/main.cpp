@@ -137,7 +137,7 @@ int run(const Args& args) {
 
   const Eigen::VectorXd x0 = Eigen::VectorXd::Constant(args.dim, args.function == "rosen" ? 0.0 : 1.0);
   auto f = [&](const Eigen::VectorXd& x) { return evaluate(args.function, x); };
-  romrl::ThreadPool pool(args.threads);  // evaluates each generation's candidates in parallel
+  romrl::WorkerPool pool(args.threads);  // evaluates each generation's candidates in parallel
 
   if (args.ipop) {
     const auto result = ro::minimizeWithRestarts(x0, args.sigma0, options, box, ro::RestartOptions{}, f, pool,

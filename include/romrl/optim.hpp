@@ -2,7 +2,7 @@
 // romrl optimizers of a parameter vector: CMA-ES with an ask/tell interface, a parallel
 // driver with detected callbacks, box bounds, checkpoints and IPOP/BIPOP restarts.
 #include "romrl/core/rng.hpp"
-#include "romrl/core/thread_pool.hpp"
+#include "romrl/core/worker_pool.hpp"
 #include "romrl/optim/bounds.hpp"
 #include "romrl/optim/checkpoint.hpp"
 #include "romrl/optim/cmaes.hpp"

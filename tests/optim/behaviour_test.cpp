@@ -16,7 +16,7 @@
 
 using namespace romrl::optim;
 using romrl::Rng;
-using romrl::ThreadPool;
+using romrl::WorkerPool;
 using romrl::test::Fn;
 using romrl::test::TestFunction;
 using Catch::Matchers::Contains;
@@ -157,7 +157,7 @@ TEST_CASE("the driver gives bit-identical runs on 1, 2 and 3 threads", "[optim][
     return hashOf(x) % 10 == 0 ? std::numeric_limits<double>::quiet_NaN() : elli(x);
   };
   auto run = [&](std::size_t threads) {
-    ThreadPool pool(threads);
+    WorkerPool pool(threads);
     CmaEsOptions o;
     o.seed = 99;
     o.termination.maxIter = 300;
@@ -173,7 +173,7 @@ TEST_CASE("the driver gives bit-identical runs on 1, 2 and 3 threads", "[optim][
 }
 
 TEST_CASE("maximize finds the maximum and reports in the user's sense", "[optim][driver]") {
-  ThreadPool pool(2);
+  WorkerPool pool(2);
   CmaEs<> es(Eigen::VectorXd::Zero(5), 0.5);
   auto r = maximize(es, [](const Eigen::VectorXd& x, std::size_t worker) {
     REQUIRE(worker < 2);
@@ -196,7 +196,7 @@ TEST_CASE("box bounds: f is never evaluated outside, the bound optimum is found"
     worstViolation = std::max({worstViolation, (x - box.upper).maxCoeff(), (box.lower - x).maxCoeff()});
     return (x.array() - 3.0).square().sum();  // optimum outside: x = 2 on the bound
   };
-  ThreadPool pool(2);
+  WorkerPool pool(2);
   for (bool normalized : {false, true}) {
     CmaEsOptions o;
     o.normalizeToBox = normalized;
@@ -256,7 +256,7 @@ TEST_CASE("the paper's setting: n = 90, lambda = 17, sigma0 = 1e-3 of the box [-
   options.termination.maxFevals = 17 * 20;                         // 20 generations here
   const auto box = romrl::optim::Box<double, n>::uniform(n, -2.0, 2.0);
   romrl::optim::CmaEs<n> es(Eigen::Matrix<double, n, 1>::Zero(), 1e-3, options, box);  // lambda = 17 by default
-  romrl::ThreadPool pool(2);
+  romrl::WorkerPool pool(2);
   const auto result = romrl::optim::minimize(
       es, [](const Eigen::Matrix<double, n, 1>& theta) { return (theta.array() - 0.01).square().sum(); }, pool);
   // [paper-setting-end]
@@ -272,7 +272,7 @@ TEST_CASE("NaN evaluations (~10%) are resampled or ranked worst and the run stil
   auto f = [&](const Eigen::VectorXd& x) {
     return hashOf(x) % 10 == 0 ? std::numeric_limits<double>::quiet_NaN() : elli(x);
   };
-  ThreadPool pool(2);
+  WorkerPool pool(2);
   for (int maxResamples : {10, 0}) {
     CmaEsOptions o;
     o.seed = 3;
@@ -470,7 +470,7 @@ struct OnlyEnd {
 }  // namespace
 
 TEST_CASE("callbacks are detected by their members; any number of them; early stop", "[optim][callbacks]") {
-  ThreadPool pool(1);
+  WorkerPool pool(1);
   CmaEs<> es(Eigen::VectorXd::Ones(4), 1.0);
   Counting counting;
   OnlyEnd onlyEnd;
@@ -505,7 +505,7 @@ TEST_CASE("callbacks are detected by their members; any number of them; early st
 
 TEST_CASE("IPOP solves Rastrigin in 10-D", "[optim][restarts]") {
   const TestFunction rastrigin(Fn::Rastrigin, 10);
-  ThreadPool pool(2);
+  WorkerPool pool(2);
   std::vector<double> evals;
   for (std::uint64_t seed : {1, 2, 3}) {
     Rng init(seed, 77);
@@ -529,7 +529,7 @@ TEST_CASE("IPOP solves Rastrigin in 10-D", "[optim][restarts]") {
 
 TEST_CASE("BIPOP interleaves small and large populations and solves Rastrigin", "[optim][restarts]") {
   const TestFunction rastrigin(Fn::Rastrigin, 10);
-  ThreadPool pool(2);
+  WorkerPool pool(2);
   Rng init(4, 77);
   Eigen::VectorXd x0(10);
   for (int i = 0; i < 10; ++i) x0[i] = init.uniform(-4.0, 4.0);

@@ -111,7 +111,7 @@ TEST_CASE("save, load and continue is bit-identical to the uninterrupted run", "
 TEST_CASE("the driver's Checkpoint callback resumes a stopped run identically", "[optim][checkpoint]") {
   const TestFunction f(Fn::Ellipsoid, 8);
   const auto path = tempPath("driver.ckpt").string();
-  romrl::ThreadPool pool(2);
+  romrl::WorkerPool pool(2);
   CmaEsOptions o;
   o.seed = 21;
   o.termination.maxIter = 120;

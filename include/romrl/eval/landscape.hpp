@@ -31,7 +31,7 @@
 #include <utility>
 #include <vector>
 
-#include "romrl/core/thread_pool.hpp"
+#include "romrl/core/worker_pool.hpp"
 #include "romrl/env.hpp"
 #include "romrl/eval/cells_csv.hpp"
 #include "romrl/eval/periodic.hpp"
@@ -169,7 +169,7 @@ void runCells(CellPlan& p, const Eigen::VectorXd& theta, const std::string& hash
               const LandscapeOptions& opt, std::size_t skipped, std::FILE* out) {
   const Cassie model;
   const CassieFixedSpring qpModel;
-  ThreadPool pool(opt.workers);
+  WorkerPool pool(opt.workers);
   std::mutex mutex;
   LandscapeProgress prog;
   prog.total = p.todo.size();

@@ -1,6 +1,6 @@
 #pragma once
 // The driver: minimises or maximises f with an ask/tell optimizer, evaluating each
-// generation's candidates in parallel on a ThreadPool, with callbacks found by detection
+// generation's candidates in parallel on a WorkerPool, with callbacks found by detection
 // (ensmallen style). Random draws happen only in ask()/resample() on the calling thread and
 // every value lands in the slot of its candidate, so a seed gives the same run for any
 // number of threads.
@@ -22,7 +22,7 @@
 #include <utility>
 #include <vector>
 
-#include "romrl/core/thread_pool.hpp"
+#include "romrl/core/worker_pool.hpp"
 #include "romrl/optim/cmaes.hpp"
 
 namespace romrl::optim {
@@ -188,7 +188,7 @@ OptimizationResult<typename Opt::Vector, typename Opt::Scalar> optimizationResul
 }
 
 template <class Opt, class F, class... Callbacks>
-auto drive(Opt& opt, F&& f, typename Opt::Scalar sense, ThreadPool& pool, Callbacks&... callbacks) {
+auto drive(Opt& opt, F&& f, typename Opt::Scalar sense, WorkerPool& pool, Callbacks&... callbacks) {
   using Scalar = typename Opt::Scalar;
   using Vector = typename Opt::Vector;
   using Report = GenerationReport<Scalar>;
@@ -259,14 +259,14 @@ auto drive(Opt& opt, F&& f, typename Opt::Scalar sense, ThreadPool& pool, Callba
 // best candidate. opt may be fresh, resumed from a checkpoint, or in the middle of a run;
 // a pending (asked, not told) batch is an error.
 template <Optimizer Opt, class F, class... Callbacks>
-auto minimize(Opt& opt, F&& f, ThreadPool& pool, Callbacks&&... callbacks) {
+auto minimize(Opt& opt, F&& f, WorkerPool& pool, Callbacks&&... callbacks) {
   return detail::drive(opt, std::forward<F>(f), typename Opt::Scalar(1), pool, callbacks...);
 }
 
 // As minimize, for the largest f. The optimizer minimises -f internally, so its own records
 // (bestFitness(), fTarget) are in minimised units; the report and the result are not.
 template <Optimizer Opt, class F, class... Callbacks>
-auto maximize(Opt& opt, F&& f, ThreadPool& pool, Callbacks&&... callbacks) {
+auto maximize(Opt& opt, F&& f, WorkerPool& pool, Callbacks&&... callbacks) {
   return detail::drive(opt, std::forward<F>(f), typename Opt::Scalar(-1), pool, callbacks...);
 }
 

@@ -47,7 +47,7 @@ struct RestartResult : OptimizationResult<Vector, Scalar> {
 template <typename Scalar, int Dim, class F, class... Callbacks>
 auto minimizeWithRestarts(const Eigen::Matrix<Scalar, Dim, 1>& x0, std::type_identity_t<Scalar> sigma0,
                           const CmaEsOptions& options, const std::optional<Box<Scalar, Dim>>& box,
-                          const RestartOptions& restarts, F&& f, ThreadPool& pool, Callbacks&&... callbacks) {
+                          const RestartOptions& restarts, F&& f, WorkerPool& pool, Callbacks&&... callbacks) {
   using Es = BasicCmaEs<Scalar, Dim>;
   using Result = RestartResult<typename Es::Vector, Scalar>;
   const int n = static_cast<int>(x0.size());

@@ -12,7 +12,7 @@ int main() {
   options.seed = 3;
   options.termination.fTarget = 1e-10;
   romrl::optim::CmaEs<> es(Eigen::VectorXd::Constant(6, 2.0), 1.0, options);
-  romrl::ThreadPool pool(2);
+  romrl::WorkerPool pool(2);
   const auto result = romrl::optim::minimize(es, [](const Eigen::VectorXd& x) { return x.squaredNorm(); }, pool);
   std::printf("CMA-ES sphere 6-D: f = %.3e after %llu evaluations (%s)\n", result.f,
               static_cast<unsigned long long>(result.evaluations), result.stopNames().c_str());

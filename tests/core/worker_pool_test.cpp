@@ -6,13 +6,13 @@
 #include <stdexcept>
 #include <vector>
 
-#include "romrl/core/thread_pool.hpp"
+#include "romrl/core/worker_pool.hpp"
 
-using romrl::ThreadPool;
+using romrl::WorkerPool;
 
 TEST_CASE("parallelFor visits every index exactly once for any pool size", "[core][threads]") {
   for (std::size_t threads : {1u, 2u, 3u, 8u}) {
-    ThreadPool pool(threads);
+    WorkerPool pool(threads);
     REQUIRE(pool.size() == threads);
     for (std::size_t count : {0u, 1u, 2u, 7u, 1000u}) {
       std::vector<std::atomic<int>> hits(count);
@@ -31,7 +31,7 @@ TEST_CASE("parallelFor visits every index exactly once for any pool size", "[cor
 
 TEST_CASE("results written per index do not depend on the thread count", "[core][threads]") {
   auto compute = [](std::size_t threads) {
-    ThreadPool pool(threads);
+    WorkerPool pool(threads);
     std::vector<double> out(257);
     for (int rep = 0; rep < 20; ++rep)
       pool.parallelFor(out.size(), [&](std::size_t i, std::size_t) { out[i] += std::sin(static_cast<double>(i * rep)); });
@@ -43,7 +43,7 @@ TEST_CASE("results written per index do not depend on the thread count", "[core]
 }
 
 TEST_CASE("the exception of the lowest failing index is rethrown after all finish", "[core][threads]") {
-  ThreadPool pool(3);
+  WorkerPool pool(3);
   std::atomic<int> done{0};
   try {
     pool.parallelFor(100, [&](std::size_t i, std::size_t) {
@@ -62,7 +62,7 @@ TEST_CASE("the exception of the lowest failing index is rethrown after all finis
 }
 
 TEST_CASE("many short jobs in a row complete (no lost wake-ups)", "[core][threads]") {
-  ThreadPool pool(2);
+  WorkerPool pool(2);
   long total = 0;
   std::vector<long> slot(4);
   for (int rep = 0; rep < 5000; ++rep) {
@@ -73,7 +73,7 @@ TEST_CASE("many short jobs in a row complete (no lost wake-ups)", "[core][thread
 }
 
 TEST_CASE("a nested parallelFor on the same pool is refused with an error", "[core][threads]") {
-  ThreadPool pool(2);
+  WorkerPool pool(2);
   REQUIRE_THROWS_AS(pool.parallelFor(4, [&](std::size_t, std::size_t) { pool.parallelFor(2, [](std::size_t, std::size_t) {}); }),
                     std::logic_error);
   std::atomic<int> after{0};
