@@ -354,10 +354,10 @@ static int run(int argc, char** argv) {
     std::size_t n = gridCells(o.grid, o.strideTurning, o.strideIncline).size();
     return x.maxCells > 0 ? std::min(n, x.maxCells) : n;
   }();
-  std::printf("evaluate: %zu cells per model (%s grid, %s), %.1f s rollouts on the %s simulator, cost after %.1f s, %zu "
+  std::printf("evaluate: %zu cells per model (%s grid, %s), %.1f s rollouts on the %s simulator, cost after %.1f s, %d "
               "workers\n",
               cellsPerModel, x.grid.c_str(), x.plane.c_str(), x.duration, toString(o.simulator), x.settle,
-              x.workers ? x.workers : static_cast<std::size_t>(availableCores()));
+              resolveWorkers(static_cast<int>(x.workers), "evaluate"));
   std::fflush(stdout);
   if (const int rc = checkJudging(x); rc >= 0) return rc;
 

@@ -38,9 +38,10 @@ class WorkerPool {
     std::exception_ptr error;  // null when the job succeeded
   };
 
-  // workers threads (0 = availableCores()).
+  // workers threads (0 = availableCores(), resolveWorkers).
   explicit WorkerPool(std::size_t workers = 1) {
-    const int n = workers == 0 ? availableCores() : static_cast<int>(workers);
+    if (workers > static_cast<std::size_t>(INT_MAX)) throw std::invalid_argument("romrl::WorkerPool: too many workers");
+    const int n = resolveWorkers(static_cast<int>(workers), "romrl::WorkerPool");
     threads_.reserve(static_cast<std::size_t>(n));
     for (int w = 0; w < n; ++w) threads_.emplace_back([this, w] { workerLoop(w); });
   }
