@@ -348,7 +348,7 @@ int train(const Run& run, int ranks, bool useMpi) {
   if (run.replayGeneration >= 0) return writeGenerationReplay<A>(run, wo, taskTemplate);
   const int nWorkers = resolveWorkers(run.workers, "train");
   // Every rollout's gait is judged as a 6 s grid cell's (windows from 1 s into the scored
-  // part): the viable-ranks fitness ranks by it, and rollouts.csv logs it for every fitness.
+  // part): viable-ranks and viable-cost rank by it, and rollouts.csv logs it for every fitness.
   ViabilityCriteria gait;
   gait.settleTime = wo.warmup + 1.0;
   learn::RolloutWorkers<Env, Pol, GaitJudge> workers(
@@ -412,9 +412,10 @@ int parseCommandLine(int argc, char** argv, int rank, Run& run, CommandLine& c) 
   auto* th0 = app.add_option("--theta0", c.flags.theta0, "start from this θ file (default: the LIP)");
   auto* fit = app.add_option("--fitness", c.flags.fitness,
                              "what CMA-ES ranks: mean-return (the paper's J), task-ranks (per-task ranks, "
-                             "all-fall tasks left out) or viable-ranks (the same, a periodic on-task gait ranked "
-                             "above a walk; docs/learning.md)")
-      ->check(CLI::IsMember({"mean-return", "task-ranks", "viable-ranks"}));
+                             "all-fall tasks left out), viable-ranks (the same, a periodic on-task gait ranked "
+                             "above a walk) or viable-cost (viable gaits ranked by return and torque cost; "
+                             "docs/learning.md)")
+      ->check(CLI::IsMember({"mean-return", "task-ranks", "viable-ranks", "viable-cost"}));
   auto* opt = app.add_option("--optimizer", c.flags.optimizer,
                              "cmaes (the paper's, full covariance) or sep-cmaes (diagonal covariance, Ros & Hansen 2008)")
       ->check(CLI::IsMember({"cmaes", "sep-cmaes"}));

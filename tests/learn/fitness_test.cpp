@@ -161,12 +161,40 @@ TEST_CASE("generationFitness viable-ranks: a viable gait above a walk, above a f
   CHECK_NOTHROW(learn::generationFitness(learn::FitnessKind::TaskRanks, res, 3, 2));
 }
 
-TEST_CASE("parseFitnessKind names all three and refuses others", "[learn][fitness]") {
+TEST_CASE("generationFitness viable-cost: viable gaits by return and cost together, below them as viable-ranks",
+          "[learn][fitness]") {
+  // One task, four candidates: three viable (returns 70, 71, 72; costs 100, 90, 120), one walked.
+  Eigen::MatrixXd R(4, 1);
+  R << 70.0, 71.0, 72.0, 90.0;
+  Eigen::MatrixXi F = Eigen::MatrixXi::Zero(4, 1);
+  std::vector<RolloutResult> res = results(R, F);
+  const double cost[4] = {100.0, 90.0, 120.0, 50.0};
+  for (int k = 0; k < 4; ++k) {
+    res[static_cast<std::size_t>(k)].viable = k < 3 ? 1 : 0;
+    res[static_cast<std::size_t>(k)].cost = k < 3 ? cost[k] : NAN;
+  }
+  const learn::GenerationFitness g = learn::generationFitness(learn::FitnessKind::ViableCost, res, 4, 1);
+  // Keys: return ranks 0, 1, 2 + cost ranks (cheaper higher) 1, 2, 0 = 1, 3, 2; the walker below all.
+  CHECK(g.utility(1, 0) == 0.5);
+  CHECK(g.utility(2, 0) == Approx(1.0 / 6));
+  CHECK(g.utility(0, 0) == Approx(-1.0 / 6));
+  CHECK(g.utility(3, 0) == -0.5);
+  // viable-ranks orders the viable ones by return alone.
+  const learn::GenerationFitness v = learn::generationFitness(learn::FitnessKind::ViableRanks, res, 4, 1);
+  CHECK(v.utility(2, 0) == 0.5);
+  // A viable gait without its cost is refused.
+  res[1].cost = NAN;
+  CHECK_THROWS_WITH(learn::generationFitness(learn::FitnessKind::ViableCost, res, 4, 1), Catch::Contains("cost"));
+  CHECK_NOTHROW(learn::generationFitness(learn::FitnessKind::ViableRanks, res, 4, 1));
+}
+
+TEST_CASE("parseFitnessKind names all four and refuses others", "[learn][fitness]") {
   CHECK(learn::parseFitnessKind("mean-return") == learn::FitnessKind::MeanReturn);
   CHECK(learn::parseFitnessKind("task-ranks") == learn::FitnessKind::TaskRanks);
   CHECK(learn::parseFitnessKind("viable-ranks") == learn::FitnessKind::ViableRanks);
   CHECK_FALSE(learn::parseFitnessKind("ranks").has_value());
-  for (auto k : {learn::FitnessKind::MeanReturn, learn::FitnessKind::TaskRanks, learn::FitnessKind::ViableRanks})
+  for (auto k : {learn::FitnessKind::MeanReturn, learn::FitnessKind::TaskRanks, learn::FitnessKind::ViableRanks,
+                 learn::FitnessKind::ViableCost})
     CHECK(learn::parseFitnessKind(learn::toString(k)) == k);
 }
 

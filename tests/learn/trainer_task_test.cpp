@@ -134,14 +134,14 @@ TEST_CASE("Trainer: a task type of the user's own trains, logs its coordinates a
   std::ifstream in(whole + "/rollouts.csv");
   std::string line;
   std::getline(in, line);
-  CHECK(line == "generation,candidate,task,stride,turning,incline,return,outcome,steps,viable");
+  CHECK(line == "generation,candidate,task,stride,turning,incline,return,outcome,steps,viable,cost");
   int rows = 0;
   while (std::getline(in, line)) {
     std::stringstream ss(line);
     std::string c[9];
     for (auto& x : c) std::getline(ss, x, ',');
     const GridTask& g = grid.at(std::stoi(c[2]));
-    CHECK(line.back() == ',');  // no judge of the gait: viable is empty
+    CHECK(line.substr(line.size() - 2) == ",,");  // no judge of the gait: viable and cost are empty
     CHECK(std::stod(c[3]) == g.stride);
     CHECK(std::stod(c[4]) == g.turning);
     CHECK(std::stod(c[5]) == g.incline);

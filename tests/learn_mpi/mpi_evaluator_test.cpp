@@ -182,9 +182,9 @@ int main(int argc, char** argv) {
       double scale;
     };
     auto g = [](int, const Eigen::VectorXd& theta, const CountTask& t) {
-      // viable travels too: −1 (not judged), 0 and 1 by task.
+      // viable and cost travel too: −1 (not judged), 0 and 1 by task; a cost of its own.
       return RolloutResult{t.scale * t.repeat * theta.sum(), romrl::EpisodeOutcome::Success, t.repeat, 0.0, 0.0,
-                           t.repeat % 3 - 1};
+                           t.repeat % 3 - 1, 1000.0 + t.repeat};
     };
     MpiEvaluator other(1, g);
     static_assert(std::is_same_v<decltype(other)::Task, CountTask>);
@@ -203,7 +203,8 @@ int main(int argc, char** argv) {
       for (int k = 0; k < 4; ++k)
         for (int i = 0; i < 6; ++i) {
           const std::size_t j = static_cast<std::size_t>(k * 6 + i);
-          wrong += out[j].ret != expected[j].ret || out[j].steps != i + 1 || out[j].viable != (i + 1) % 3 - 1;
+          wrong += out[j].ret != expected[j].ret || out[j].steps != i + 1 || out[j].viable != (i + 1) % 3 - 1 ||
+                   out[j].cost != 1001.0 + i;
         }
       check(out.size() == 24 && wrong == 0, "a non-walking task type: every rollout got its task");
       check(other.jobsPerRank().size() >= 2 && other.jobsPerRank()[1] > 0, "a non-walking task type: rank 1 ran rollouts");

@@ -175,6 +175,8 @@ TEST_CASE("RolloutWorkers with a GaitJudge: each rollout carries the verdict eva
   CHECK(r.outcome == EpisodeOutcome::Success);
   CHECK(v.viable());
   CHECK(r.viable == 1);
+  CHECK(r.cost == v.gait.cost);  // the periodic stretch's H, as eval measures it
+  CHECK(r.cost > 0.0);
   CHECK(judged.environment(0).task().strideLength == 0.2);
   // Windows after 5.5 s leave too few steps: the same walk is not judged viable.
   ViabilityCriteria late = c;
@@ -185,11 +187,13 @@ TEST_CASE("RolloutWorkers with a GaitJudge: each rollout carries the verdict eva
   const learn::RolloutResult s = strict(0, Rom::lipTheta(), task);
   CHECK(s.ret == r.ret);  // the judge only watches
   CHECK(s.viable == 0);
+  CHECK(std::isnan(s.cost));
   // Without a judge nothing is judged.
   auto plain = makeWorkers(1, o);
   const learn::RolloutResult p = plain(0, Rom::lipTheta(), task);
   CHECK(p.ret == r.ret);
   CHECK(p.viable == -1);
+  CHECK(std::isnan(p.cost));
 }
 
 TEST_CASE("reward: the reference's form against hand-computed values", "[train]") {

@@ -5,7 +5,8 @@
 // mean return over only the tasks every candidate walked; how many tasks every candidate
 // walked, some fell on, all fell on; and the spread of the returns across candidates on
 // each kind of task. A run whose rollouts.csv has the viable column (log layout 4) also gets
-// the signal of viable-ranks and the share of its walks that were viable gaits.
+// the signal of viable-ranks and the share of its walks that were viable gaits; with the cost
+// column (layout 5) the signal of viable-cost too.
 //
 //   selection_signal data/training/paper_experiment                  summary over every generation
 //   selection_signal RUN --from 300 --to 947 --out signal.csv        the per-generation table too
@@ -55,12 +56,17 @@ std::string readRollouts(const std::string& path, long from, long to, std::vecto
   while (std::getline(in, line)) {
     ++lineNo;
     if (line.empty()) continue;
-    std::stringstream ss(line);
-    std::string c[10];
+    // Split on every comma, empty cells kept (an unjudged rollout's viable and cost).
+    std::string c[11];
     int n = 0;
-    while (n < 10 && std::getline(ss, c[n], ',')) ++n;
-    if (n == 9 && !line.empty() && line.back() == ',') c[n++].clear();  // an empty viable cell
-    if (n != 9 && n != 10) return path + ":" + std::to_string(lineNo) + ": expected 9 or 10 columns";
+    for (std::size_t at = 0; n < 11;) {
+      const std::size_t comma = line.find(',', at);
+      c[n++] = line.substr(at, comma == std::string::npos ? std::string::npos : comma - at);
+      if (comma == std::string::npos) break;
+      at = comma + 1;
+    }
+    if (n < 9 || n > 11)
+      return path + ":" + std::to_string(lineNo) + ": expected 9 to 11 columns";
     try {
       const long g = std::stol(c[0]);
       if (g < from || g > to) continue;
@@ -70,7 +76,8 @@ std::string readRollouts(const std::string& path, long from, long to, std::vecto
       r.r.ret = std::stod(c[6]);
       r.r.outcome = c[7] == "success" ? EpisodeOutcome::Success : EpisodeOutcome::Fallen;
       r.r.steps = std::stoi(c[8]);
-      r.r.viable = n == 10 && !c[9].empty() ? std::stoi(c[9]) : -1;
+      r.r.viable = n >= 10 && !c[9].empty() ? std::stoi(c[9]) : -1;
+      r.r.cost = n >= 11 && !c[10].empty() ? std::stod(c[10]) : NAN;
       if (out.empty() || out.back().g != g) out.push_back({g, {}});
       out.back().rows.push_back(r);
     } catch (const std::exception&) {
@@ -85,6 +92,7 @@ struct Row {
   int lambda = 0, tasks = 0, allWalk = 0, someFall = 0, allFall = 0;
   double signalReturn = NAN, signalRanks = NAN, signalWalked = NAN;
   double signalViable = NAN;  // of viable-ranks, when every walk was judged
+  double signalViableCost = NAN;  // of viable-cost, when every viable walk has its cost
   int walks = 0, viableWalks = 0;
   double spreadWalked = NAN, spreadSomeFall = NAN;  // mean over such tasks of the std across candidates
   // Of the variance of J across candidates, the share that the tasks some candidates fell on
@@ -124,9 +132,15 @@ bool analyse(const Generation& gen, std::uint64_t seed, Row& row) {
       row.viableWalks += r.viable == 1;
       judged = judged && r.viable >= 0;
     }
-  if (judged)
+  if (judged) {
     row.signalViable =
         learn::splitHalfSignal(learn::generationFitness(learn::FitnessKind::ViableRanks, res, L, nt).utility, seed);
+    bool costed = true;
+    for (const learn::RolloutResult& r : res) costed = costed && (r.viable != 1 || std::isfinite(r.cost));
+    if (costed)
+      row.signalViableCost =
+          learn::splitHalfSignal(learn::generationFitness(learn::FitnessKind::ViableCost, res, L, nt).utility, seed);
+  }
   std::vector<Eigen::Index> walked;
   double sw = 0.0, sf = 0.0;
   for (std::size_t i = 0; i < nt; ++i) {
@@ -213,9 +227,9 @@ int main(int argc, char** argv) {
       }
       table << "generation,candidates,tasks,all_walk,some_fall,all_fall,signal_mean_return,signal_task_ranks,"
                "signal_walked_only,spread_walked,spread_some_fall,fall_share_of_var_j,signal_viable_ranks,"
-               "viable_share_of_walks\n";
+               "viable_share_of_walks,signal_viable_cost\n";
     }
-    Mean sR, sT, sW, aw, sf, af, spW, spF, fs, sV, vs;
+    Mean sR, sT, sW, aw, sf, af, spW, spF, fs, sV, vs, sC;
     long used = 0, skipped = 0;
     for (const Generation& g : gens) {
       Row r;
@@ -229,12 +243,12 @@ int main(int argc, char** argv) {
       aw.add(r.allWalk), sf.add(r.someFall), af.add(r.allFall), spW.add(r.spreadWalked), spF.add(r.spreadSomeFall);
       if (r.someFall) fs.add(r.fallShare);
       const double viableShare = r.walks && std::isfinite(r.signalViable) ? double(r.viableWalks) / r.walks : NAN;
-      sV.add(r.signalViable), vs.add(viableShare);
+      sV.add(r.signalViable), vs.add(viableShare), sC.add(r.signalViableCost);
       if (table)
         table << r.g << ',' << r.lambda << ',' << r.tasks << ',' << r.allWalk << ',' << r.someFall << ',' << r.allFall
               << ',' << cell(r.signalReturn) << ',' << cell(r.signalRanks) << ',' << cell(r.signalWalked) << ','
               << cell(r.spreadWalked) << ',' << cell(r.spreadSomeFall) << ',' << cell(r.fallShare) << ','
-              << cell(r.signalViable) << ',' << cell(viableShare) << '\n';
+              << cell(r.signalViable) << ',' << cell(viableShare) << ',' << cell(r.signalViableCost) << '\n';
     }
     std::printf("%s, generations %ld-%ld (%ld analysed%s)\n", run.c_str(), gens.front().g, gens.back().g, used,
                 skipped ? (", " + std::to_string(skipped) + " incomplete left out").c_str() : "");
@@ -243,6 +257,7 @@ int main(int argc, char** argv) {
     std::printf("    of the per-task ranks (task-ranks)         %+.4f\n", sT.value());
     std::printf("    of the mean return, walked tasks only      %+.4f\n", sW.value());
     if (sV.n) std::printf("    of the gait first (viable-ranks)           %+.4f\n", sV.value());
+    if (sC.n) std::printf("    of the gait, return and cost (viable-cost) %+.4f\n", sC.value());
     std::printf("  tasks per generation: all walk %.2f, some fall %.2f, all fall %.2f\n", aw.value(), sf.value(),
                 af.value());
     std::printf("  std of the return across candidates: on tasks all walk %.4f, on tasks some fall %.4f\n",

@@ -6,6 +6,7 @@
 # resumes the others, so running it again continues the study where it stopped.
 #   bash data/training/learner_study/run.sh            # start or resume every arm, in the background
 #   bash data/training/learner_study/run.sh --wait     # … and wait for them
+#   bash data/training/learner_study/run.sh ARM…       # only the arms named (folder names)
 #   LEARNER_STUDY_ROLLOUTS=60000 bash data/training/learner_study/run.sh   # extend the budget
 # The baseline at the same rollouts is the paper's run (data/training/paper_experiment) and,
 # for σ0 = 3e-2 with the paper's fitness, data/training/sigma0_study/sigma3e-2_seed*.
@@ -23,10 +24,19 @@ arms=(
   # The gait first (viable-ranks): task-ranks lost cells that it still walks, not periodically.
   "sep_viable_sigma3e-2_seed1|--optimizer sep-cmaes --fitness viable-ranks --sigma0 3e-2 --seed 1"
   "viable_sigma3e-2_seed1|--fitness viable-ranks --sigma0 3e-2 --seed 1"
+  # The cost beside the return among viable gaits (viable-cost): near the paper run's mean the
+  # return's spread is its tracking terms, and a higher return means a costlier gait.
+  "sep_viablecost_sigma3e-2_seed1|--optimizer sep-cmaes --fitness viable-cost --sigma0 3e-2 --seed 1"
 )
+wait_for=0
+only=()
+for a in "$@"; do
+  if [ "$a" = "--wait" ]; then wait_for=1; else only+=("$a"); fi
+done
 pids=()
 for arm in "${arms[@]}"; do
   name=${arm%%|*}
+  if [ ${#only[@]} -gt 0 ] && [[ ! " ${only[*]} " =~ " $name " ]]; then continue; fi
   read -r -a flags <<< "${arm#*|}"
   dir=$here/$name
   # An arm still running (its folder locked by a live train) is left alone.
@@ -45,4 +55,4 @@ for arm in "${arms[@]}"; do
   pids+=($!)
   echo "$name: PID $! -> $dir/train.log"
 done
-if [ "${1:-}" = "--wait" ]; then wait "${pids[@]}"; fi
+if [ "$wait_for" = 1 ] && [ ${#pids[@]} -gt 0 ]; then wait "${pids[@]}"; fi

@@ -20,6 +20,7 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <limits>
 #include <numbers>
 #include <vector>
 
@@ -132,6 +133,8 @@ class GaitJudge : public StepRecorder {
   // The last episode's verdict: viable() = walked it all, periodic, on task.
   const CellVerdict& verdict() const noexcept { return verdict_; }
   bool viable() const noexcept { return verdict_.viable(); }
+  // The periodic stretch's torque cost H (N²m²/s) of a viable gait, NaN otherwise.
+  double cost() const noexcept { return verdict_.viable() ? verdict_.gait.cost : std::numeric_limits<double>::quiet_NaN(); }
   const ViabilityCriteria& criteria() const noexcept { return criteria_; }
 
  private:

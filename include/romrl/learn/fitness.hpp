@@ -18,6 +18,13 @@
 //                return does not see gait regularity: task-ranks learned models that walk a
 //                cell but no longer periodically (docs/learning.md, "Keeping the viable
 //                region"). Needs judged rollouts (RolloutWorkers<Env, Pol, GaitJudge>).
+//   viable-cost  viable-ranks with the cost beside the return among the viable gaits: each
+//                viable candidate's key is its rank by return plus its rank by the periodic
+//                stretch's torque cost H (RolloutResult::cost, lower is better) among the
+//                task's viable candidates. Near the paper run's mean 97 % of the return's
+//                spread across candidates is its tracking terms and a higher return means a
+//                costlier gait (docs/learning.md, "Reward against cost"); H is what the
+//                cost study measures. The return keeps the task's tracking in the ranking.
 //
 // Both give utility(k, i), the per-task term that the fitness averages: the selection
 // signal (selection_signal.hpp) is measured on it.
@@ -37,12 +44,13 @@
 
 namespace romrl::learn {
 
-enum class FitnessKind { MeanReturn, TaskRanks, ViableRanks };
+enum class FitnessKind { MeanReturn, TaskRanks, ViableRanks, ViableCost };
 
 inline const char* toString(FitnessKind k) noexcept {
   switch (k) {
     case FitnessKind::TaskRanks: return "task-ranks";
     case FitnessKind::ViableRanks: return "viable-ranks";
+    case FitnessKind::ViableCost: return "viable-cost";
     case FitnessKind::MeanReturn: break;
   }
   return "mean-return";
@@ -51,6 +59,7 @@ inline std::optional<FitnessKind> parseFitnessKind(std::string_view s) noexcept 
   if (s == "mean-return") return FitnessKind::MeanReturn;
   if (s == "task-ranks") return FitnessKind::TaskRanks;
   if (s == "viable-ranks") return FitnessKind::ViableRanks;
+  if (s == "viable-cost") return FitnessKind::ViableCost;
   return std::nullopt;
 }
 
@@ -90,16 +99,22 @@ inline GenerationFitness generationFitness(FitnessKind kind, const std::vector<R
     g.scoredTasks = static_cast<int>(N);
     return g;
   }
-  // task-ranks and viable-ranks
-  const bool byGait = kind == FitnessKind::ViableRanks;
+  // task-ranks, viable-ranks and viable-cost
+  const bool byGait = kind == FitnessKind::ViableRanks || kind == FitnessKind::ViableCost;
+  const bool byCost = kind == FitnessKind::ViableCost;
   if (byGait)
-    for (const RolloutResult& r : results)
+    for (const RolloutResult& r : results) {
       if (r.outcome == EpisodeOutcome::Success && r.viable < 0)
+        throw std::invalid_argument(std::string("generationFitness: ") + toString(kind) +
+                                    " needs rollouts judged for their gait (RolloutWorkers<Env, Pol, GaitJudge>)");
+      if (byCost && r.outcome == EpisodeOutcome::Success && r.viable == 1 && !std::isfinite(r.cost))
         throw std::invalid_argument(
-            "generationFitness: viable-ranks needs rollouts judged for their gait (RolloutWorkers<Env, Pol, GaitJudge>)");
+            "generationFitness: viable-cost needs the torque cost of every viable gait (a Judge with cost(): GaitJudge)");
+    }
   g.utility = Eigen::MatrixXd::Zero(L, N);
   g.fitness.assign(lambda, 0.0);
-  std::vector<double> col(lambda);
+  std::vector<double> col(lambda), viableRet, viableCost;
+  std::vector<Eigen::Index> viable;
   for (Eigen::Index i = 0; i < N; ++i) {
     bool anyWalked = false;
     for (Eigen::Index k = 0; k < L; ++k) {
@@ -113,6 +128,17 @@ inline GenerationFitness generationFitness(FitnessKind kind, const std::vector<R
       col[static_cast<std::size_t>(k)] = std::isfinite(r.ret) ? r.ret + fallen : -std::numeric_limits<double>::infinity();
     }
     if (!anyWalked) continue;  // the column stays 0: no candidate differs there
+    if (byCost) {
+      // The viable candidates' keys: rank by return + rank by −H among them (≥ 0, above any walk).
+      viable.clear(), viableRet.clear(), viableCost.clear();
+      for (Eigen::Index k = 0; k < L; ++k) {
+        const RolloutResult& r = results[static_cast<std::size_t>(k * N + i)];
+        if (r.outcome != EpisodeOutcome::Success || r.viable != 1) continue;
+        viable.push_back(k), viableRet.push_back(R(k, i)), viableCost.push_back(-r.cost);
+      }
+      const std::vector<double> byRet = averageRanks(viableRet), byH = averageRanks(viableCost);
+      for (std::size_t v = 0; v < viable.size(); ++v) col[static_cast<std::size_t>(viable[v])] = byRet[v] + byH[v];
+    }
     const std::vector<double> rank = averageRanks(col);
     const double scale = lambda > 1 ? 1.0 / static_cast<double>(lambda - 1) : 0.0;
     for (Eigen::Index k = 0; k < L; ++k) g.utility(k, i) = rank[static_cast<std::size_t>(k)] * scale - 0.5;

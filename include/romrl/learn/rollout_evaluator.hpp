@@ -16,6 +16,7 @@
 #include <cstddef>
 #include <deque>
 #include <functional>
+#include <limits>
 #include <exception>
 #include <mutex>
 #include <stdexcept>
@@ -44,6 +45,9 @@ struct RolloutResult {
   double simulated = 0.0;  // s of simulated time
   double seconds = 0.0;    // wall time of the rollout, set by the evaluator (the only non-deterministic field)
   int viable = -1;         // 1: a viable gait (periodic, on task), 0: not, −1: not judged (RolloutWorkers' Judge)
+  // The torque cost H of a viable gait's periodic stretch, N²m² per second (Σ uᵀu dt / duration,
+  // the cost study's measure), from a Judge with cost(); NaN otherwise.
+  double cost = std::numeric_limits<double>::quiet_NaN();
 };
 
 // Job j ↔ (candidate, task) for nTasks tasks per candidate.

@@ -7,7 +7,9 @@
 // A Judge (optional) is an episode observer with bool viable() const, one per worker, that
 // says how the episode went beyond its return: GaitJudge (env/walk_observers.hpp) judges a
 // walk periodic and on task, which the viable-ranks fitness ranks by (learn/fitness.hpp).
-// Without one, RolloutResult::viable stays −1 (not judged).
+// A judge with double cost() const also gives RolloutResult::cost (GaitJudge: the periodic
+// stretch's torque cost, which viable-cost ranks by). Without one, RolloutResult::viable
+// stays −1 (not judged) and cost NaN.
 #include <Eigen/Core>
 
 #include <atomic>
@@ -74,6 +76,7 @@ class RolloutWorkers {
       Judge& judge = judges_[static_cast<std::size_t>(w)];
       e = runEpisode(env, pol, task, stop, judge);
       r.viable = judge.viable() ? 1 : 0;
+      if constexpr (requires { { judge.cost() } -> std::convertible_to<double>; }) r.cost = judge.cost();
     }
     r.ret = e.ret;
     r.outcome = e.outcome;

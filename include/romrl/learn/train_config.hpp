@@ -37,7 +37,8 @@ struct TrainConfig {
   std::string theta0;            // θ0 file; empty = the LIP
   // What CMA-ES ranks (learn/fitness.hpp): "mean-return" (the paper's J) or "task-ranks"
   // (each task's returns ranked among the candidates; tasks every candidate fell on left out)
-  // or "viable-ranks" (the same with a viable gait ranked above a walk, above a fall).
+  // or "viable-ranks" (the same with a viable gait ranked above a walk, above a fall) or
+  // "viable-cost" (viable-ranks with the viable gaits ranked by return and torque cost).
   std::string fitness = "task-ranks";
   // "cmaes" (the paper's: full covariance) or "sep-cmaes" (diagonal, Ros & Hansen 2008).
   std::string optimizer = "sep-cmaes";
@@ -155,8 +156,9 @@ inline std::string checkTrainConfig(const TrainConfig& c) {
     if (!why.empty()) return why;
   if (c.optimizer != "cmaes" && c.optimizer != "sep-cmaes")
     return "optimizer '" + c.optimizer + "' is not cmaes or sep-cmaes";
-  if (c.fitness != "mean-return" && c.fitness != "task-ranks" && c.fitness != "viable-ranks")
-    return "fitness '" + c.fitness + "' is not mean-return, task-ranks or viable-ranks";
+  if (c.fitness != "mean-return" && c.fitness != "task-ranks" && c.fitness != "viable-ranks" &&
+      c.fitness != "viable-cost")
+    return "fitness '" + c.fitness + "' is not mean-return, task-ranks, viable-ranks or viable-cost";
   if (c.population == 1) return "population = 1 is too small for CMA-ES (0 = the default, or at least 2)";
   if (c.validateEvery > 0 && c.validationTasks.empty()) return "validateEvery > 0 needs at least one validation task";
   if (c.validationTasks.size() > L::kMaxValidationTasks)

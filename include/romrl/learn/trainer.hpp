@@ -30,8 +30,9 @@
 //                    correlation of the fitness, learn/selection_signal.hpp; a run started
 //                    before it existed keeps its columns)
 //   rollouts.csv     generation,candidate,task,stride,turning,incline,return,outcome,steps,
-//                    viable (1/0 with a judge of the gait, RolloutWorkers' Judge, else empty;
-//                    a run started before it existed keeps its columns)
+//                    viable,cost (1/0 and the viable gait's torque cost H with a judge of the
+//                    gait, RolloutWorkers' Judge, else empty; a run started before they
+//                    existed keeps its columns: layout 4 has viable only)
 //   validation.csv   generation,validation_return,success_rate,return_0,…  (the learned
 //                    estimate, the optimizer's mean, on the fixed validation tasks)
 //   theta/gen_<g>.csv (the generation's best candidate), theta/mean_<g>.csv (the optimizer's
@@ -142,8 +143,8 @@ class Trainer {
   // Reads 1 and 2 (their logs keep their own columns: 1 without validation, 2 without signal).
   static constexpr std::uint32_t kStateVersion = 3;
   // The logs' layout a new run writes (the state records the one a run started with): 3
-  // added generations.csv's signal, 4 rollouts.csv's viable.
-  static constexpr std::uint32_t kLogLayout = 4;
+  // added generations.csv's signal, 4 rollouts.csv's viable, 5 its cost.
+  static constexpr std::uint32_t kLogLayout = 5;
 
   Trainer(O optimizer, Curriculum curriculum, Settings settings);
 

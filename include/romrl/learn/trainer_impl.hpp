@@ -110,7 +110,7 @@ Eigen::VectorXd Trainer<O, Env, Pol>::learnedTheta() const {
 // Version 1 ends with the curriculum. Version 2 adds θ0, the validation log's length, the
 // last validation return and whether the logs keep version 1's columns; version 3 the
 // layout of the logs the run started with (kLogLayout: 3 with the signal column, 4 with
-// rollouts.csv's viable too).
+// rollouts.csv's viable too, 5 and its cost).
 template <optim::Optimizer O, class Env, class Pol>
 template <class Archive>
 void Trainer<O, Env, Pol>::serializeState(Archive& ar, std::uint32_t version) {
@@ -169,7 +169,7 @@ void Trainer<O, Env, Pol>::openLogs(bool fresh) {
     for (const std::string& p : {gens, rolls, vals}) fs::remove(p);
     logColumns_ = kLogLayout;
     detail::appendFile(gens, detail::kGenerationsHeader);
-    detail::appendFile(rolls, "generation,candidate,task,stride,turning,incline,return,outcome,steps,viable\n");
+    detail::appendFile(rolls, "generation,candidate,task,stride,turning,incline,return,outcome,steps,viable,cost\n");
     generationsBytes_ = detail::fileSize(gens);
     rolloutsBytes_ = detail::fileSize(rolls);
     validationBytes_ = 0;
@@ -377,7 +377,8 @@ void Trainer<O, Env, Pol>::writeGeneration(const GenerationRecord& rec, const Ei
       rows += std::to_string(rec.generation) + ',' + std::to_string(k) + ',' + std::to_string(rec.tasks[i]) + ',' +
               g17(at[i].stride) + ',' + g17(at[i].turning) + ',' + g17(at[i].incline) +
               ',' + g17(r.ret) + ',' + toString(r.outcome) + ',' + std::to_string(r.steps) +
-              (logColumns_ >= 4 ? (r.viable < 0 ? std::string(",") : ',' + std::to_string(r.viable)) : std::string()) + '\n';
+              (logColumns_ >= 4 ? (r.viable < 0 ? std::string(",") : ',' + std::to_string(r.viable)) : std::string()) +
+              (logColumns_ >= 5 ? ',' + (std::isfinite(r.cost) ? g17(r.cost) : std::string()) : std::string()) + '\n';
     }
   detail::appendFile(f.rollouts(), rows);
   char line[768];

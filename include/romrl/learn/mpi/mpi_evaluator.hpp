@@ -28,7 +28,7 @@
 //                  that comes back frees a slot for the next unclaimed job: dynamic scheduling
 //                  over one shared job counter, whoever is free takes the next job.
 //   Result         r → 0, tag kTagResult: int32 job, status (0 ok, 1 f threw), outcome, steps, viable;
-//                  doubles ret, simulated, seconds; then, when status = 1, the exception's
+//                  doubles ret, simulated, cost, seconds; then, when status = 1, the exception's
 //                  what() as bytes. A throwing f costs that job only: the rank goes on serving,
 //                  and rank 0 throws after the whole generation (lowest failing job first).
 //   End            0 → r, tag kTagEnd, empty: the generation is over (all results are in).

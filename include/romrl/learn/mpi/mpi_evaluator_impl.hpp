@@ -262,6 +262,7 @@ int MpiEvaluator<F>::receiveResults(std::vector<RolloutResult>& out, int jobs, d
     slot.viable = rd.get<std::int32_t>();
     slot.ret = rd.get<double>();
     slot.simulated = rd.get<double>();
+    slot.cost = rd.get<double>();
     slot.seconds = rd.get<double>();
     if (failed && job < remoteError.job) remoteError = {job, src, rd.rest()};
     --inFlight_[static_cast<std::size_t>(src)];
@@ -392,7 +393,7 @@ void MpiEvaluator<F>::serve() {
 
 namespace detail {
 // A rank's result of one job, as rank 0 reads it: job, error flag, outcome, steps, viable, return,
-// simulated and wall seconds, and the error's what() when it failed.
+// simulated, cost and wall seconds, and the error's what() when it failed.
 inline std::shared_ptr<const std::vector<char>> resultMessage(int job, const std::exception_ptr& error,
                                                              const RolloutResult& r) {
   ByteWriter w;
@@ -403,6 +404,7 @@ inline std::shared_ptr<const std::vector<char>> resultMessage(int job, const std
   w.put(static_cast<std::int32_t>(r.viable));
   w.put(r.ret);
   w.put(r.simulated);
+  w.put(r.cost);
   w.put(r.seconds);
   if (error) {
     std::string what = "unknown exception";
