@@ -6,7 +6,6 @@
 #include "romrl/sim/rollout_log.hpp"
 #include "romrl/sim/simulator.hpp"
 #include "romrl/sim/simulator_concept.hpp"
-#include "romrl/sim/stand_controller.hpp"
 #include "romrl/sim/standing_pose.hpp"
 #include "romrl/control.hpp"  // the OSC runs on the Cassie model
 #include "romrl/control/cassie_controllers.hpp"
