@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "romrl/core/timer.hpp"
+#include "romrl/control.hpp"
 #include "romrl/sim.hpp"
 #include "support/cassie_models.hpp"
 #include "support/statistics.hpp"

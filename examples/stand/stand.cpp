@@ -10,6 +10,7 @@
 #include "common/cli.hpp"
 
 #include "romrl/core/timer.hpp"
+#include "romrl/control.hpp"  // StandController
 #include "romrl/sim.hpp"
 
 namespace {

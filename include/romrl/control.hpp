@@ -1,8 +1,10 @@
 #pragma once
 // romrl control: the dense QP solver, the operational space controller with its tracking
 // objectives, the walking state machine, the swing-foot spline and the walking
-// trajectory generators, and the standing controller of the Cassie models. Simbody-free:
+// trajectory generators, the standing controller of the Cassie models, and the controllers
+// over the Cassie models that are compiled once (their `extern template` lines). Simbody-free:
 // the OSC is templated on romrl::DynamicModel.
+#include "romrl/control/cassie_controllers.hpp"
 #include "romrl/control/fsm.hpp"
 #include "romrl/control/osc/osc.hpp"
 #include "romrl/control/osc/tracking.hpp"

@@ -5,6 +5,7 @@
 // (target romrl::sim).
 #include "romrl/sim.hpp"
 #include "romrl/planner.hpp"
+#include "romrl/control.hpp"
 #include "romrl/env/environment.hpp"
 #include "romrl/env/episode.hpp"
 #include "romrl/env/reward.hpp"

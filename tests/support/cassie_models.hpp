@@ -4,6 +4,7 @@
 // every worker thread of the program uses the same two models.
 #include <vector>
 
+#include "romrl/control.hpp"  // StandController, control::ContactPoint
 #include "romrl/sim.hpp"
 
 namespace romrl::testing {

@@ -12,6 +12,7 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/QR>
 
+#include "romrl/control.hpp"
 #include "romrl/sim.hpp"
 #include "support/cassie_models.hpp"
 #include "support/alloc_counter.hpp"

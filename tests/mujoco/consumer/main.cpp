@@ -1,5 +1,6 @@
 // Builds against the installed romrl::mujoco: the Cassie in MuJoCo, generated from the
 // package's URDF, stands 0.5 s under the stand controller.
+#include <romrl/control.hpp>  // StandController
 #include <romrl/sim.hpp>
 #include <romrl/sim/mujoco.hpp>
 #include <romrl/sim/simulator_kind.hpp>
