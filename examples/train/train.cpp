@@ -122,10 +122,13 @@ struct Progress {
     if (std::isfinite(r.validationReturn)) std::snprintf(val, sizeof val, "  validation %8.3f", r.validationReturn);
     char sig[32] = "";
     if (std::isfinite(r.signal)) std::snprintf(sig, sizeof sig, "  signal %+.2f", r.signal);
+    char guard[40] = "";
+    if (r.rolledBack) std::snprintf(guard, sizeof guard, "  guard: %d lost, rolled back", r.guardLost);
+    else if (r.guardLost >= 0) std::snprintf(guard, sizeof guard, "  guard: kept");
     say("gen %4ld/%ld  best %8.3f  mean %8.3f  median %8.3f  sigma %.2e  |m-θ0| %.3f%s  tasks %3d (N=%d)  "
-                "success %5.1f%%%s  %5.1f rollouts/s  elapsed %s  ETA %s\n",
+                "success %5.1f%%%s%s  %5.1f rollouts/s  elapsed %s  ETA %s\n",
                 r.generation, target, r.best, r.mean, r.median, r.sigma, r.meanDistance, val, r.activeTasks,
-                r.sampledTasks, 100.0 * r.successRate, sig,
+                r.sampledTasks, 100.0 * r.successRate, sig, guard,
                 r.seconds > 0 ? static_cast<double>(r.rollouts) / r.seconds : 0.0, duration(el).c_str(),
                 duration(per * static_cast<double>(target - r.generation)).c_str());
   }
@@ -391,6 +394,10 @@ int parseCommandLine(int argc, char** argv, int rank, Run& run, CommandLine& c) 
   auto* mro = app.add_option("--max-rollouts", c.flags.maxRollouts,
                              "stop after the generation that reaches this many rollouts in total (0 = no limit)")
       ->check(examples::integer(0, 1000000000000LL));
+  auto* grd = app.add_option("--guard-every", c.flags.guardEvery,
+                             "the region guard: every this many generations the mean walks the grid tasks θ0 walks "
+                             "viably, and a loss rolls the optimizer back with σ halved (0 = off; docs/learning.md)")
+      ->check(examples::integer(0, 1000000));
   auto* wrk = app.add_option("--workers", run.workers, "rollout threads per process (0 = all cores)")->check(examples::integer(0, 1024));
   auto* seed = app.add_option("--seed", c.flags.seed, "seed of the optimizer and the task sampling")
       ->check(examples::nonNegative<std::uint64_t>());
@@ -453,7 +460,8 @@ int parseCommandLine(int argc, char** argv, int rank, Run& run, CommandLine& c) 
       {gen, "generations"}, {seed, "seed"},     {rom, "rom"},          {steps, "episodeSteps"}, {warm, "warmup"},
       {sig, "sigma0"},      {sn, "sigmaNormalized"}, {pop, "population"}, {bnd, "bound"},        {com, "comHeight"},
       {den, "density"},     {mt, "minTasks"},   {ge, "growEvery"},    {th0, "theta0"},         {ve, "validateEvery"},
-      {vt, "validationTasks"}, {fit, "fitness"}, {mro, "maxRollouts"}, {opt, "optimizer"}};
+      {vt, "validationTasks"}, {fit, "fitness"}, {mro, "maxRollouts"}, {opt, "optimizer"},
+      {grd, "guardEvery"}};
   for (const auto& [o, name] : settingFlags) {
     c.flagNames.emplace_back(name, o->get_name());
     if (o->count()) c.given.push_back(name);

@@ -4,6 +4,7 @@
 find_package(nlohmann_json 3.11 CONFIG REQUIRED)
 romrl_add_test(test_curriculum
   SOURCES curriculum_test.cpp learning_curve_test.cpp trainer_task_test.cpp train_setup_test.cpp fitness_test.cpp
+          region_guard_test.cpp
   LIBS nlohmann_json::nlohmann_json
   LABELS learn
   TIMEOUT 60)

@@ -19,11 +19,13 @@ struct RunFolder {
   static constexpr std::string_view kGenerations = "generations.csv";
   static constexpr std::string_view kRollouts = "rollouts.csv";
   static constexpr std::string_view kValidation = "validation.csv";
+  static constexpr std::string_view kGuard = "guard.csv";
 
   std::string file(std::string_view name) const { return dir + "/" + std::string(name); }
   std::string generations() const { return file(kGenerations); }
   std::string rollouts() const { return file(kRollouts); }
   std::string validation() const { return file(kValidation); }
+  std::string guard() const { return file(kGuard); }  // the region guard's checks (Trainer)
   std::string config() const { return file("config.json"); }
   std::string log() const { return file("train.log"); }
   std::string comparison() const { return file("comparison.csv"); }
@@ -41,6 +43,10 @@ struct RunFolder {
   std::string state(long generation) const { return checkpointDir() + "/state_" + std::to_string(generation) + ".bin"; }
   std::string optimizer(long generation) const {
     return checkpointDir() + "/optimizer_" + std::to_string(generation) + ".bin";
+  }
+  // The region guard's last accepted optimizer state, as of the checkpoint of `generation`.
+  std::string guardOptimizer(long generation) const {
+    return checkpointDir() + "/guard_" + std::to_string(generation) + ".bin";
   }
 
   std::string replay(long generation) const { return file("replay") + "/gen_" + std::to_string(generation) + ".html"; }

@@ -45,6 +45,10 @@ struct TrainConfig {
   // The learned estimate (the CMA-ES mean) on fixed tasks every validateEvery generations
   // (0 = never): stride m, turning rad/s, incline rad. The initial curriculum's strides and
   // the first tasks it grows into, so the LIP walks them all.
+  // The region guard (TrainerSettings::guardEvery): every guardEvery generations the learned
+  // estimate walks the grid tasks θ0 walks viably, and a loss rolls the optimizer back with σ
+  // halved (0 = off; a config.json without the key reads 0).
+  long guardEvery = 0;
   int validateEvery = 10;
   std::vector<std::array<double, 3>> validationTasks = {
       {-0.1, 0, 0}, {0, 0, 0}, {0.1, 0, 0}, {0.2, 0, 0}, {0.3, 0, 0},
@@ -87,7 +91,7 @@ struct TrainConfigLimits {
 // resumed run's own) ← the flags given. overrideSettings copies the fields named in `names`
 // (config.json's names) from `flags` onto `base`; it returns "" or the first unknown name.
 // Every field is listed once here: a field added to TrainConfig stops the build below.
-static_assert(fieldCount<TrainConfig>() == 19,
+static_assert(fieldCount<TrainConfig>() == 20,
               "TrainConfig gained a field: list it in overrideSettings, train_config_json.hpp and train's flags");
 inline std::string overrideSettings(TrainConfig& base, const TrainConfig& flags, const std::vector<std::string>& names) {
   for (const std::string& name : names) {
@@ -114,6 +118,7 @@ inline std::string overrideSettings(TrainConfig& base, const TrainConfig& flags,
     take("theta0", &TrainConfig::theta0);
     take("fitness", &TrainConfig::fitness);
     take("optimizer", &TrainConfig::optimizer);
+    take("guardEvery", &TrainConfig::guardEvery);
     take("validateEvery", &TrainConfig::validateEvery);
     take("validationTasks", &TrainConfig::validationTasks);
     if (!known) return name;
@@ -152,7 +157,8 @@ inline std::string checkTrainConfig(const TrainConfig& c) {
         in("sigma0", c.sigma0, 0, L::kMaxSigma0, true), in("population", c.population, 0, L::kMaxPopulation),
         in("bound", c.bound, 0, L::kMaxBound, true), in("comHeight", c.comHeight, 0, L::kMaxComHeight),
         in("density", c.density, 0, 1), in("minTasks", c.minTasks, 1, L::kMaxMinTasks),
-        in("growEvery", c.growEvery, 1, L::kMaxGrowEvery), in("validateEvery", c.validateEvery, 0, L::kMaxValidateEvery)})
+        in("growEvery", c.growEvery, 1, L::kMaxGrowEvery), in("validateEvery", c.validateEvery, 0, L::kMaxValidateEvery),
+        in("guardEvery", static_cast<double>(c.guardEvery), 0, L::kMaxValidateEvery)})
     if (!why.empty()) return why;
   if (c.optimizer != "cmaes" && c.optimizer != "sep-cmaes")
     return "optimizer '" + c.optimizer + "' is not cmaes or sep-cmaes";

@@ -16,7 +16,8 @@ namespace romrl::learn {
 
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(TrainConfig, rom, generations, seed, episodeSteps, warmup, sigma0,
                                                 sigmaNormalized, population, bound, comHeight, density, minTasks,
-                                                growEvery, theta0, validateEvery, validationTasks, fitness, maxRollouts, optimizer)
+                                                growEvery, theta0, validateEvery, validationTasks, fitness, maxRollouts, optimizer,
+                                                guardEvery)
 
 struct TrainConfigParse {
   TrainConfig config;
@@ -34,7 +35,8 @@ inline TrainConfigParse parseTrainConfig(const std::string& text) {
       return r;
     }
     // nlohmann converts -3 to a huge unsigned and 1.5 to 1: integers must be written as such.
-    for (const char* k : {"generations", "maxRollouts", "episodeSteps", "population", "minTasks", "growEvery", "validateEvery"})
+    for (const char* k : {"generations", "maxRollouts", "episodeSteps", "population", "minTasks", "growEvery", "validateEvery",
+                          "guardEvery"})
       if (j.contains(k) && !j[k].is_number_integer()) {
         r.error = std::string(k) + " must be an integer, not " + j[k].dump();
         return r;

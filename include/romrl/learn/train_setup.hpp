@@ -54,6 +54,7 @@ TrainerSettings<Task> trainerSettings(const TrainConfig& c, std::string outDir, 
   for (const auto& v : c.validationTasks) s.validationTasks.push_back({v[0], v[1], v[2]});
   s.buildId = std::move(buildId);
   s.fitness = parseFitnessKind(c.fitness).value_or(FitnessKind::MeanReturn);  // checkTrainConfig refuses others
+  s.guardEvery = c.guardEvery;
   return s;
 }
 

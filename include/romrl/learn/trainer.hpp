@@ -35,6 +35,8 @@
 //                    existed keeps its columns: layout 4 has viable only)
 //   validation.csv   generation,validation_return,success_rate,return_0,…  (the learned
 //                    estimate, the optimizer's mean, on the fixed validation tasks)
+//   guard.csv        generation,checked,lost,action,sigma,lost_tasks (with settings.guardEvery:
+//                    the region guard's checks; generation 0 is θ0's, which sets the region)
 //   theta/gen_<g>.csv (the generation's best candidate), theta/mean_<g>.csv (the optimizer's
 //   mean after it: the learned estimate), theta/best.csv (the best J so far), theta/mean.csv
 //   checkpoint/state.bin, state_<g>.bin, optimizer_<g>.bin (the last few generations)
@@ -88,6 +90,15 @@ struct TrainerSettings {
   std::string buildId;             // written per generation (the `commit` column): which build ran it
   // What the optimizer ranks (learn/fitness.hpp): the paper's mean return, or per-task ranks.
   FitnessKind fitness = FitnessKind::MeanReturn;
+  // The region guard (0 = off): every guardEvery generations the learned estimate walks
+  // every grid task on which θ0 walks a viable gait (judged rollouts: RolloutResult::viable);
+  // if it loses one, the optimizer goes back to its state at the last check it passed, with
+  // σ times guardShrink, and the run goes on from there (guard.csv logs every check). The
+  // training reward does not see a gait's regularity, so a learner may trade viable cells for
+  // return; the guard keeps the region that θ0 has. Needs an optimizer that can be copied
+  // (and, for the shrink, scaleSigma).
+  long guardEvery = 0;
+  double guardShrink = 0.5;
 };
 
 // One generation, as its row of generations.csv.
@@ -104,6 +115,8 @@ struct GenerationRecord {
   // tasks that tell the candidates apart): whether the selection carries signal.
   double signal = std::numeric_limits<double>::quiet_NaN();
   int scoredTasks = 0;             // tasks that entered the fitness (task-ranks leaves out all-fall tasks)
+  int guardLost = -1;              // the region guard's check after it: cells lost (−1: not checked)
+  bool rolledBack = false;         // … and the optimizer went back to the last state that passed
   double seconds = 0.0;            // wall time of this generation (not reproducible)
   double rssMb = 0.0, peakRssMb = 0.0;  // resident memory after it, now and at most (not reproducible)
   std::vector<int> tasks;          // sampled task ids
@@ -140,8 +153,9 @@ class Trainer {
  public:
   using Task = typename Env::Task;
   using Settings = TrainerSettings<Task>;
-  // Reads 1 and 2 (their logs keep their own columns: 1 without validation, 2 without signal).
-  static constexpr std::uint32_t kStateVersion = 3;
+  // Reads 1 … 3 (their logs keep their own columns: 1 without validation, 2 without signal);
+  // 4 adds the region guard's state.
+  static constexpr std::uint32_t kStateVersion = 4;
   // The logs' layout a new run writes (the state records the one a run started with): 3
   // added generations.csv's signal, 4 rollouts.csv's viable, 5 its cost.
   static constexpr std::uint32_t kLogLayout = 5;
@@ -200,9 +214,16 @@ class Trainer {
   bool validate(Evaluator& evaluator, const Eigen::VectorXd& theta, long generation, std::string& row);
   template <class Evaluator>
   bool validateStart(Evaluator& evaluator);
+  template <class Evaluator>
+  bool guardStart(Evaluator& evaluator);
+  template <class Evaluator>
+  bool guardCheck(Evaluator& evaluator, long g, int& lost, bool& rolledBack);
+  template <class Evaluator>
+  bool viableOn(Evaluator& evaluator, const Eigen::VectorXd& theta, const std::vector<int>& ids,
+                std::vector<int>& notViable);
   template <class Evaluator, class Batch>
   bool tellAndValidate(Evaluator& evaluator, const Batch& batch, const typename O::FitnessVector& fitness, long g,
-                       bool validateNow, std::string& validationRow);
+                       bool validateNow, std::string& validationRow, int& guardLost, bool& rolledBack);
   GenerationRecord keepGeneration(long g, const Rng& taskRng, const Eigen::MatrixXd& thetas,
                                   const detail::GenerationScores& scores, const std::vector<int>& ids, bool validated,
                                   const Stopwatch& sw);
@@ -224,6 +245,15 @@ class Trainer {
   std::uint64_t validationBytes_ = 0;
   Eigen::VectorXd theta0_;         // the optimizer's mean before the first generation
   double lastValidation_ = std::numeric_limits<double>::quiet_NaN();
+  // The region guard: θ0's viable grid tasks, the optimizer's state at the last check passed
+  // (and at which generation), the rollbacks so far, guard.csv's size at the last checkpoint.
+  bool guardReady_ = false;
+  std::vector<int> guardRegion_;
+  std::optional<O> guardSnapshot_;
+  long guardPassed_ = 0, guardRollbacks_ = 0;
+  std::uint64_t guardBytes_ = 0;
+  std::string guardRow_;  // this generation's guard.csv line, written with the generation
+  bool guardSnapshotLoad_ = false;  // while loading: the state names a guard_<g>.bin
   std::uint32_t logColumns_ = kLogLayout;  // the logs' layout the run started with (1 … kLogLayout)
   std::string resumeNote_;
   std::shared_ptr<FileLock> lock_;  // shared: a Trainer stays movable

@@ -1,6 +1,7 @@
 #pragma once
 // Definitions of Trainer (included by trainer.hpp).
 #include <algorithm>
+#include <iterator>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -99,6 +100,12 @@ Trainer<O, Env, Pol>::Trainer(O optimizer, Curriculum curriculum, Settings setti
   if (settings_.generations < 0) throw std::invalid_argument("Trainer: settings.generations must be ≥ 0");
   if (settings_.keepCheckpoints < 1) throw std::invalid_argument("Trainer: settings.keepCheckpoints must be ≥ 1");
   if (settings_.validationEvery < 0) throw std::invalid_argument("Trainer: settings.validationEvery must be ≥ 0");
+  if (settings_.guardEvery < 0) throw std::invalid_argument("Trainer: settings.guardEvery must be ≥ 0");
+  if (!(settings_.guardShrink > 0.0 && settings_.guardShrink <= 1.0))
+    throw std::invalid_argument("Trainer: settings.guardShrink must be in (0, 1]");
+  if constexpr (!(std::is_copy_constructible_v<O> && std::is_copy_assignable_v<O>))
+    if (settings_.guardEvery > 0)
+      throw std::invalid_argument("Trainer: the region guard (settings.guardEvery) needs an optimizer that can be copied");
   theta0_ = detail::optimizerMean(opt_, Eigen::VectorXd());
 }
 
@@ -140,6 +147,25 @@ void Trainer<O, Env, Pol>::serializeState(Archive& ar, std::uint32_t version) {
     } else if constexpr (Archive::kLoading) {
       logColumns_ = legacy ? 1 : 2;  // a version-2 run keeps its columns (no signal)
     }
+    if (version >= 4) {
+      ar(guardReady_);
+      ar(guardRegion_);
+      ar(guardPassed_);
+      ar(guardRollbacks_);
+      ar(guardBytes_);
+      bool snapshot = guardSnapshot_.has_value();
+      ar(snapshot);
+      if constexpr (Archive::kLoading) {
+        for (int id : guardRegion_)
+          if (id < 0 || id >= curriculum_.grid().size()) ar.fail("a guard task id out of the grid");
+        if (guardPassed_ < 0 || guardPassed_ > generation_ || guardRollbacks_ < 0 || guardBytes_ > (1ULL << 50))
+          ar.fail("a guard count out of range");
+        guardSnapshotLoad_ = snapshot;  // the state file itself is read by loadCheckpoint
+      }
+    } else if constexpr (Archive::kLoading) {
+      guardReady_ = false, guardRegion_.clear(), guardPassed_ = 0, guardRollbacks_ = 0, guardBytes_ = 0;
+      guardSnapshotLoad_ = false;
+    }
   } else if constexpr (Archive::kLoading) {
     logColumns_ = 1;  // a version-1 run: its generations.csv has the old columns and no validation
     validationBytes_ = 0;
@@ -166,7 +192,12 @@ void Trainer<O, Env, Pol>::openLogs(bool fresh) {
   const RunFolder f = folder();
   const std::string gens = f.generations(), rolls = f.rollouts(), vals = f.validation();
   if (fresh) {
-    for (const std::string& p : {gens, rolls, vals}) fs::remove(p);
+    for (const std::string& p : {gens, rolls, vals, f.guard()}) fs::remove(p);
+    guardBytes_ = 0;
+    if (settings_.guardEvery > 0) {
+      detail::appendFile(f.guard(), "generation,checked,lost,action,sigma,lost_tasks\n");
+      guardBytes_ = detail::fileSize(f.guard());
+    }
     logColumns_ = kLogLayout;
     detail::appendFile(gens, detail::kGenerationsHeader);
     detail::appendFile(rolls, "generation,candidate,task,stride,turning,incline,return,outcome,steps,viable,cost\n");
@@ -184,7 +215,7 @@ void Trainer<O, Env, Pol>::openLogs(bool fresh) {
   }
   // Resuming: drop whatever was written after the checkpoint (loadCheckpoint checked the sizes).
   for (auto [path, bytes] : {std::pair{gens, generationsBytes_}, std::pair{rolls, rolloutsBytes_},
-                             std::pair{vals, validationBytes_}}) {
+                             std::pair{vals, validationBytes_}, std::pair{f.guard(), guardBytes_}}) {
     if (bytes == 0 && !fs::exists(path)) continue;
     if (detail::fileSize(path) > bytes) fs::resize_file(path, bytes);
   }
@@ -222,6 +253,18 @@ bool Trainer<O, Env, Pol>::loadCheckpoint(const std::string& path, std::string& 
     const std::string optPath = f.optimizer(generation_);
     if (!std::filesystem::exists(optPath)) throw std::runtime_error("optimizer_" + std::to_string(generation_) + ".bin is missing");
     opt_.load(optPath);
+    guardSnapshot_.reset();
+    if constexpr (std::is_copy_constructible_v<O> && std::is_copy_assignable_v<O>) {
+      if (guardSnapshotLoad_) {
+        const std::string guardPath = f.guardOptimizer(generation_);
+        if (!std::filesystem::exists(guardPath))
+          throw std::runtime_error("guard_" + std::to_string(generation_) + ".bin is missing");
+        guardSnapshot_.emplace(opt_);
+        guardSnapshot_->load(guardPath);
+      }
+    }
+    if (guardBytes_ > 0 && detail::fileSize(f.guard()) < guardBytes_)
+      throw std::runtime_error("guard.csv is shorter than the checkpoint says (" + std::to_string(guardBytes_) + " bytes)");
     return true;
   } catch (const std::exception& e) {
     why = e.what();
@@ -303,6 +346,7 @@ void Trainer<O, Env, Pol>::saveCheckpoint() {
   namespace fs = std::filesystem;
   const RunFolder f = folder();
   opt_.save(f.optimizer(generation_));  // atomic on its own; the state files below make it current
+  if (guardSnapshot_) guardSnapshot_->save(f.guardOptimizer(generation_));
   optim::checkpoint::Writer w;
   serializeState(w, kStateVersion);
   optim::checkpoint::Header h{};
@@ -320,7 +364,7 @@ void Trainer<O, Env, Pol>::saveCheckpoint() {
   std::vector<fs::path> stale;
   for (const auto& e : fs::directory_iterator(f.checkpointDir(), ec)) {
     const std::string n = e.path().filename().string();
-    for (const char* prefix : {"optimizer_", "state_"}) {
+    for (const char* prefix : {"optimizer_", "state_", "guard_"}) {
       const std::size_t k = std::strlen(prefix);
       if (n.size() > k + 4 && n.rfind(prefix, 0) == 0 && n.substr(n.size() - 4) == ".bin") {
         const std::string num = n.substr(k, n.size() - k - 4);
@@ -397,6 +441,7 @@ void Trainer<O, Env, Pol>::writeGeneration(const GenerationRecord& rec, const Ei
   }
   detail::appendFile(f.generations(), line);
   if (!validationRow.empty()) detail::appendFile(f.validation(), validationRow);
+  if (!guardRow_.empty()) detail::appendFile(f.guard(), guardRow_);
   if (settings_.thetaPerGeneration) {
     const auto kBest = static_cast<Eigen::Index>(std::max_element(J.begin(), J.end()) - J.begin());
     files::writeDurably(f.bestTheta(rec.generation), detail::thetaText(thetas.col(kBest)));
@@ -407,6 +452,7 @@ void Trainer<O, Env, Pol>::writeGeneration(const GenerationRecord& rec, const Ei
   generationsBytes_ = detail::fileSize(f.generations());
   rolloutsBytes_ = detail::fileSize(f.rollouts());
   validationBytes_ = detail::fileSize(f.validation());
+  if (settings_.guardEvery > 0) guardBytes_ = detail::fileSize(f.guard());
 }
 
 // J(θ_k) = Σ_i R_ki / N_γ over a generation's rollouts (candidate-major; a non-finite return
@@ -455,6 +501,92 @@ bool Trainer<O, Env, Pol>::validateStart(Evaluator& evaluator) {
   return true;
 }
 
+// Whether θ walks a viable gait on each of the grid tasks `ids`: the ids it does not, in
+// notViable; false if it was stopped.
+template <optim::Optimizer O, class Env, class Pol>
+template <class Evaluator>
+bool Trainer<O, Env, Pol>::viableOn(Evaluator& evaluator, const Eigen::VectorXd& theta, const std::vector<int>& ids,
+                                    std::vector<int>& notViable) {
+  notViable.clear();
+  if (ids.empty()) return true;
+  const std::vector<Task> tasks = tasksOf(ids);
+  Eigen::MatrixXd th(theta.size(), 1);
+  th.col(0) = theta;
+  std::vector<RolloutResult> res(tasks.size());
+  evaluator.evaluate(th, tasks, res);
+  if (stop_ && stop_->load()) return false;
+  for (std::size_t i = 0; i < ids.size(); ++i) {
+    if (res[i].outcome == EpisodeOutcome::Success && res[i].viable < 0)
+      throw std::invalid_argument(
+          "Trainer: the region guard needs rollouts judged for their gait (RolloutWorkers<Env, Pol, GaitJudge>)");
+    if (res[i].viable != 1) notViable.push_back(ids[i]);
+  }
+  return true;
+}
+
+// The region guard's start, once, before the first generation: the grid tasks on which θ0
+// walks a viable gait are the region it keeps; false if it was stopped.
+template <optim::Optimizer O, class Env, class Pol>
+template <class Evaluator>
+bool Trainer<O, Env, Pol>::guardStart(Evaluator& evaluator) {
+  if constexpr (std::is_copy_constructible_v<O> && std::is_copy_assignable_v<O>) {
+    if (settings_.guardEvery <= 0 || guardReady_) return true;
+    std::vector<int> all(static_cast<std::size_t>(curriculum_.grid().size())), notViable;
+    for (std::size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
+    // θ0's region, also when a run that had no guard turns it on later.
+    if (!viableOn(evaluator, theta0_.size() ? theta0_ : learnedTheta(), all, notViable)) return false;
+    guardRegion_.clear();
+    std::set_difference(all.begin(), all.end(), notViable.begin(), notViable.end(), std::back_inserter(guardRegion_));
+    guardSnapshot_.emplace(opt_);
+    guardPassed_ = generation_;
+    guardReady_ = true;
+    char sigma[32] = "";
+    if constexpr (requires { opt_.sigma(); }) std::snprintf(sigma, sizeof sigma, "%.17g", static_cast<double>(opt_.sigma()));
+    // Written now: the region is a function of θ0 and the seed, and the next checkpoint keeps it.
+    if (!std::filesystem::exists(folder().guard()))
+      detail::appendFile(folder().guard(), "generation,checked,lost,action,sigma,lost_tasks\n");
+    detail::appendFile(folder().guard(), std::to_string(generation_) + ',' + std::to_string(all.size()) + ",0,region " +
+                                             std::to_string(guardRegion_.size()) + " viable," + sigma + ",\n");
+  }
+  return true;
+}
+
+// The region guard's check after generation g: the learned estimate on the region; if it
+// loses a cell, the optimizer goes back to the last state that passed, σ shrunk. Fills
+// guardRow_; false if it was stopped (the caller drops the generation).
+template <optim::Optimizer O, class Env, class Pol>
+template <class Evaluator>
+bool Trainer<O, Env, Pol>::guardCheck(Evaluator& evaluator, long g, int& lost, bool& rolledBack) {
+  lost = -1;
+  rolledBack = false;
+  if constexpr (std::is_copy_constructible_v<O> && std::is_copy_assignable_v<O>) {
+    if (settings_.guardEvery <= 0 || !guardReady_ || g % settings_.guardEvery != 0) return true;
+    std::vector<int> notViable;
+    if (!viableOn(evaluator, learnedTheta(), guardRegion_, notViable)) return false;
+    lost = static_cast<int>(notViable.size());
+    std::string action;
+    if (lost == 0) {
+      guardSnapshot_.emplace(opt_);
+      guardPassed_ = g;
+      action = "kept";
+    } else {
+      opt_ = *guardSnapshot_;
+      if constexpr (requires { opt_.scaleSigma(1.0); }) opt_.scaleSigma(static_cast<typename O::Scalar>(settings_.guardShrink));
+      guardSnapshot_.emplace(opt_);  // a second loss from here shrinks further: no cycle
+      ++guardRollbacks_;
+      rolledBack = true;
+      action = "rolled back to " + std::to_string(guardPassed_);
+    }
+    std::string ids;
+    for (int id : notViable) ids += (ids.empty() ? "" : " ") + std::to_string(id);
+    char sigma[32] = "";
+    if constexpr (requires { opt_.sigma(); }) std::snprintf(sigma, sizeof sigma, "%.17g", static_cast<double>(opt_.sigma()));
+    guardRow_ = std::to_string(g) + ',' + std::to_string(guardRegion_.size()) + ',' + std::to_string(lost) + ',' + action +
+                ',' + sigma + ',' + ids + '\n';
+  }
+  return true;
+}
+
 // tell(), then the validation of generation g when it is due. The validation runs the mean
 // after tell(); if it is stopped (false), the generation is dropped as a whole, so the
 // optimizer goes back to its state before tell().
@@ -462,15 +594,28 @@ template <optim::Optimizer O, class Env, class Pol>
 template <class Evaluator, class Batch>
 bool Trainer<O, Env, Pol>::tellAndValidate(Evaluator& evaluator, const Batch& batch,
                                            const typename O::FitnessVector& fitness, long g, bool validateNow,
-                                           std::string& validationRow) {
-  std::optional<O> before;
-  if constexpr (std::is_copy_constructible_v<O> && std::is_copy_assignable_v<O>)
-    if (validateNow) before.emplace(opt_);
+                                           std::string& validationRow, int& guardLost, bool& rolledBack) {
+  const bool guardNow = settings_.guardEvery > 0 && guardReady_ && g % settings_.guardEvery == 0;
+  std::optional<O> before, snapshotBefore;
+  if constexpr (std::is_copy_constructible_v<O> && std::is_copy_assignable_v<O>) {
+    if (validateNow || guardNow) before.emplace(opt_);
+    if (guardNow) snapshotBefore = guardSnapshot_;
+  }
+  const long passedBefore = guardPassed_, rollbacksBefore = guardRollbacks_;
+  guardRow_.clear();
   opt_.tell(batch, fitness);
   const double validationBefore = lastValidation_;
-  if (validateNow && !validate(evaluator, learnedTheta(), g, validationRow)) {
-    if constexpr (std::is_copy_constructible_v<O> && std::is_copy_assignable_v<O>) opt_ = std::move(*before);
+  // The guard runs after the validation: validation.csv shows the mean that was told, the
+  // guard may then take it back.
+  if ((validateNow && !validate(evaluator, learnedTheta(), g, validationRow)) ||
+      !guardCheck(evaluator, g, guardLost, rolledBack)) {
+    if constexpr (std::is_copy_constructible_v<O> && std::is_copy_assignable_v<O>) {
+      opt_ = std::move(*before);
+      if (guardNow) guardSnapshot_ = std::move(snapshotBefore);
+    }
     lastValidation_ = validationBefore;
+    guardPassed_ = passedBefore, guardRollbacks_ = rollbacksBefore;
+    guardRow_.clear();
     return false;
   }
   return true;
@@ -533,7 +678,7 @@ TrainResult Trainer<O, Env, Pol>::train(Evaluator& evaluator, Callbacks&&... cal
     if (!stop_) stop_ = evaluator.stopFlag();
   auto stopped = [&] { return stop_ && stop_->load(); };
   TrainResult res;
-  res.interrupted = !validateStart(evaluator);
+  res.interrupted = !validateStart(evaluator) || !guardStart(evaluator);
   std::vector<RolloutResult> results;
   const auto budgetLeft = [&] { return settings_.maxRollouts <= 0 || rollouts_ < settings_.maxRollouts; };
   while (!res.interrupted && generation_ < settings_.generations && budgetLeft() && !opt_.done()) {
@@ -567,12 +712,16 @@ TrainResult Trainer<O, Env, Pol>::train(Evaluator& evaluator, Callbacks&&... cal
       fitness[static_cast<Eigen::Index>(k)] = static_cast<typename O::Scalar>(-sc.fitness[k]);
     const bool validateNow = validating() && g % settings_.validationEvery == 0;
     std::string validationRow;
-    if (!tellAndValidate(evaluator, batch, fitness, g, validateNow, validationRow)) {
+    int guardLost = -1;
+    bool rolledBack = false;
+    if (!tellAndValidate(evaluator, batch, fitness, g, validateNow, validationRow, guardLost, rolledBack)) {
       res.interrupted = true;
       break;
     }
     // From here on the generation is kept.
-    const GenerationRecord rec = keepGeneration(g, rng, thetas, sc, ids, validateNow, sw);
+    GenerationRecord rec = keepGeneration(g, rng, thetas, sc, ids, validateNow, sw);
+    rec.guardLost = guardLost;
+    rec.rolledBack = rolledBack;
     writeGeneration(rec, thetas, sc.J, results, ids, validationRow);
     if (settings_.checkpoints) {
       saveCheckpoint();

@@ -22,6 +22,7 @@
 #include <cstdint>
 #include <optional>
 #include <span>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -144,6 +145,13 @@ class BasicCmaEs {
   Vector mean() const;                                            // mapped into the box
   const Vector& internalMean() const noexcept { return mean_; }   // search coordinates
   Scalar sigma() const noexcept { return sigma_; }
+  // σ ← factor·σ (factor > 0 and finite, else std::invalid_argument): a caller that rolls the
+  // search back to an earlier state takes smaller steps from there (learn::Trainer's guard).
+  void scaleSigma(Scalar factor) {
+    if (!(factor > 0) || !std::isfinite(factor))
+      throw std::invalid_argument("romrl::optim::CmaEs::scaleSigma: the factor must be > 0 and finite");
+    sigma_ *= factor;
+  }
   Scalar sigma0() const noexcept { return sigma0_; }
   const Matrix& covariance() const noexcept { return C_; }
   const Vector& eigenvalueRoots() const noexcept { return D_; }   // D: sqrt of eigenvalues of C
