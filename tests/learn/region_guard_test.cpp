@@ -1,5 +1,6 @@
 // The trainer's region guard (TrainerSettings::guardEvery): the learned estimate checked on
-// θ0's viable grid tasks at intervals and rolled back, σ shrunk, when it loses one. Over a
+// the grid at intervals and rolled back, σ shrunk, when a plane has fewer viable cells than
+// θ0 has there. Over a
 // task type of its own (no Simbody); < 2 s.
 #include <catch2/catch.hpp>
 
@@ -7,6 +8,7 @@
 
 #include <unistd.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -31,7 +33,16 @@ inline Point withCoordinates(Point, double s, double t, double i) noexcept { ret
 // θ₀ < 0.1 + 0.5·(stride + 0.1), so the return's optimum loses the short strides.
 bool viableAt(const Eigen::VectorXd& theta, const Point& t) { return theta[0] < 0.1 + 0.5 * (t.x + 0.1); }
 
+// Marginal cells: on the flat turning-free plane a cell's verdict flips with θ₀ in steps of
+// 0.05, alternating along the stride axis, so every step loses some cells and gains as many.
+bool flipping(const Eigen::VectorXd& theta, const Point& t) {
+  if (t.z != 0.0) return true;  // the stride × incline plane (but its flat row) always walks
+  const long s = std::lround(t.x * 10.0 + 10.0), k = static_cast<long>(std::floor(theta[0] / 0.05));
+  return (s + k) % 2 == 0;
+}
+
 struct RegionEvaluator {
+  bool (*viable)(const Eigen::VectorXd&, const Point&) = viableAt;
   bool judged = true;
   long rollouts = 0;
   int workers() const { return 1; }
@@ -47,7 +58,7 @@ struct RegionEvaluator {
         r.ret = 70.0 - (th - Eigen::Vector3d(0.3, -0.2, 0.1)).squaredNorm();
         r.outcome = EpisodeOutcome::Success;
         r.steps = 1;
-        if (judged) r.viable = viableAt(th, t) ? 1 : 0;
+        if (judged) r.viable = viable(th, t) ? 1 : 0;
         ++rollouts;
         progress(j, out.size());
       }
@@ -114,9 +125,9 @@ TEST_CASE("region guard: the learned estimate keeps θ0's viable cells; without 
   std::ifstream in((root / "whole" / "guard.csv").string());
   std::string line;
   std::getline(in, line);
-  CHECK(line == "generation,checked,lost,action,sigma,lost_tasks");
+  CHECK(line == "generation,viable_stride_turning,viable_stride_incline,lost,gained,action,sigma,lost_tasks");
   std::getline(in, line);
-  CHECK(line.rfind("0,176,0,region ", 0) == 0);
+  CHECK(line.rfind("0,72,104,0,0,region,", 0) == 0);  // θ0 walks every cell of both planes
   int checks = 0, rollbacks = 0;
   while (std::getline(in, line)) {
     ++checks;
@@ -146,6 +157,39 @@ TEST_CASE("region guard: the learned estimate keeps θ0's viable cells; without 
   PointTrainer c = guarded((root / "blind").string(), 5, 5);
   REQUIRE_FALSE(c.resume());
   CHECK_THROWS_WITH(c.train(blind), Catch::Contains("GaitJudge"));
+  fs::remove_all(root);
+}
+
+TEST_CASE("region guard: cells that flip both ways do not roll back, the count per plane is kept",
+          "[learn][trainer][guard]") {
+  namespace fs = std::filesystem;
+  const fs::path root = fs::temp_directory_path() / ("romrl_guard_flip_" + std::to_string(::getpid()));
+  fs::remove_all(root);
+  RegionEvaluator ev;
+  ev.viable = flipping;
+  PointTrainer t = guarded(root.string(), 30, 5);
+  REQUIRE_FALSE(t.resume());
+  t.train(ev);
+  std::ifstream in((root / "guard.csv").string());
+  std::string line, region;
+  std::getline(in, line);
+  std::getline(in, region);
+  int checks = 0, rollbacks = 0, flipped = 0;
+  while (std::getline(in, line)) {
+    ++checks;
+    rollbacks += line.find("rolled back") != std::string::npos;
+    std::stringstream ss(line);
+    std::string c[5];
+    for (auto& x : c) std::getline(ss, x, ',');
+    if (std::stoi(c[3]) > 0) {
+      ++flipped;
+      CHECK(c[3] == c[4]);  // lost as many as gained
+      CHECK(c[1] + ',' + c[2] == region.substr(2, c[1].size() + 1 + c[2].size()));
+    }
+  }
+  CHECK(checks == 6);
+  CHECK(flipped > 0);     // the mean crossed flips
+  CHECK(rollbacks == 0);  // and kept every plane's count
   fs::remove_all(root);
 }
 

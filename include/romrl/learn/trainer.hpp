@@ -35,8 +35,9 @@
 //                    existed keeps its columns: layout 4 has viable only)
 //   validation.csv   generation,validation_return,success_rate,return_0,…  (the learned
 //                    estimate, the optimizer's mean, on the fixed validation tasks)
-//   guard.csv        generation,checked,lost,action,sigma,lost_tasks (with settings.guardEvery:
-//                    the region guard's checks; generation 0 is θ0's, which sets the region)
+//   guard.csv        generation,viable_stride_turning,viable_stride_incline,lost,gained,action,
+//                    sigma,lost_tasks (with settings.guardEvery: the region guard's checks;
+//                    generation 0 is θ0's, which sets the region)
 //   theta/gen_<g>.csv (the generation's best candidate), theta/mean_<g>.csv (the optimizer's
 //   mean after it: the learned estimate), theta/best.csv (the best J so far), theta/mean.csv
 //   checkpoint/state.bin, state_<g>.bin, optimizer_<g>.bin (the last few generations)
@@ -91,9 +92,10 @@ struct TrainerSettings {
   // What the optimizer ranks (learn/fitness.hpp): the paper's mean return, or per-task ranks.
   FitnessKind fitness = FitnessKind::MeanReturn;
   // The region guard (0 = off): every guardEvery generations the learned estimate walks
-  // every grid task on which θ0 walks a viable gait (judged rollouts: RolloutResult::viable);
-  // if it loses one, the optimizer goes back to its state at the last check it passed, with
-  // σ times guardShrink, and the run goes on from there (guard.csv logs every check). The
+  // every grid task (judged rollouts: RolloutResult::viable); if a plane of the grid has
+  // fewer viable cells than θ0 has there, the optimizer goes back to its state at the last
+  // check it passed, with σ times guardShrink, and the run goes on from there (guard.csv logs
+  // every check). The
   // training reward does not see a gait's regularity, so a learner may trade viable cells for
   // return; the guard keeps the region that θ0 has. Needs an optimizer that can be copied
   // (and, for the shrink, scaleSigma).

@@ -2,6 +2,7 @@
 // Definitions of Trainer (included by trainer.hpp).
 #include <algorithm>
 #include <iterator>
+#include <string_view>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -21,6 +22,10 @@ namespace romrl::learn {
 
 namespace detail {
 inline constexpr char kTrainerMagic[8] = {'R', 'O', 'M', 'R', 'L', 'T', 'R', 'N'};
+// guard.csv: the viable cells of the learned estimate per plane (generation 0: θ0's, the
+// region), the region's cells it lost and the cells it gained, and what the guard did.
+inline constexpr std::string_view kGuardHeader =
+    "generation,viable_stride_turning,viable_stride_incline,lost,gained,action,sigma,lost_tasks\n";
 
 inline std::string g17(double x) {
   char b[40];
@@ -195,7 +200,7 @@ void Trainer<O, Env, Pol>::openLogs(bool fresh) {
     for (const std::string& p : {gens, rolls, vals, f.guard()}) fs::remove(p);
     guardBytes_ = 0;
     if (settings_.guardEvery > 0) {
-      detail::appendFile(f.guard(), "generation,checked,lost,action,sigma,lost_tasks\n");
+      detail::appendFile(f.guard(), std::string(detail::kGuardHeader));
       guardBytes_ = detail::fileSize(f.guard());
     }
     logColumns_ = kLogLayout;
@@ -544,16 +549,21 @@ bool Trainer<O, Env, Pol>::guardStart(Evaluator& evaluator) {
     if constexpr (requires { opt_.sigma(); }) std::snprintf(sigma, sizeof sigma, "%.17g", static_cast<double>(opt_.sigma()));
     // Written now: the region is a function of θ0 and the seed, and the next checkpoint keeps it.
     if (!std::filesystem::exists(folder().guard()))
-      detail::appendFile(folder().guard(), "generation,checked,lost,action,sigma,lost_tasks\n");
-    detail::appendFile(folder().guard(), std::to_string(generation_) + ',' + std::to_string(all.size()) + ",0,region " +
-                                             std::to_string(guardRegion_.size()) + " viable," + sigma + ",\n");
+      detail::appendFile(folder().guard(), std::string(detail::kGuardHeader));
+    int have[2] = {0, 0};
+    for (int id : guardRegion_) ++have[curriculum_.grid().at(id).plane == TaskPlane::StrideTurning ? 0 : 1];
+    detail::appendFile(folder().guard(), std::to_string(generation_) + ',' + std::to_string(have[0]) + ',' +
+                                             std::to_string(have[1]) + ",0,0,region," + sigma + ",\n");
   }
   return true;
 }
 
-// The region guard's check after generation g: the learned estimate on the region; if it
-// loses a cell, the optimizer goes back to the last state that passed, σ shrunk. Fills
-// guardRow_; false if it was stopped (the caller drops the generation).
+// The region guard's check after generation g: the learned estimate on every grid task; if a
+// plane has fewer viable cells than θ0's region there, the optimizer goes back to the last
+// state that passed, σ shrunk. Counted per plane, not cell by cell: near the LIP small steps
+// flip marginal cells both ways (a mean 0.09 from the LIP lost 10 of its 59 cells and gained
+// others), so a rule that no single cell may flip halves σ to nothing. Fills guardRow_;
+// false if it was stopped (the caller drops the generation).
 template <optim::Optimizer O, class Env, class Pol>
 template <class Evaluator>
 bool Trainer<O, Env, Pol>::guardCheck(Evaluator& evaluator, long g, int& lost, bool& rolledBack) {
@@ -561,11 +571,22 @@ bool Trainer<O, Env, Pol>::guardCheck(Evaluator& evaluator, long g, int& lost, b
   rolledBack = false;
   if constexpr (std::is_copy_constructible_v<O> && std::is_copy_assignable_v<O>) {
     if (settings_.guardEvery <= 0 || !guardReady_ || g % settings_.guardEvery != 0) return true;
-    std::vector<int> notViable;
-    if (!viableOn(evaluator, learnedTheta(), guardRegion_, notViable)) return false;
-    lost = static_cast<int>(notViable.size());
+    const TaskGrid& grid = curriculum_.grid();
+    std::vector<int> all(static_cast<std::size_t>(grid.size())), notViable, lostIds;
+    for (std::size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
+    if (!viableOn(evaluator, learnedTheta(), all, notViable)) return false;
+    // Per plane: θ0's viable cells, the mean's, and the region's cells the mean lost.
+    int have[2] = {0, 0}, now[2] = {0, 0};
+    for (int id : guardRegion_) ++have[grid.at(id).plane == TaskPlane::StrideTurning ? 0 : 1];
+    for (int id : all)
+      if (!std::binary_search(notViable.begin(), notViable.end(), id))
+        ++now[grid.at(id).plane == TaskPlane::StrideTurning ? 0 : 1];
+    std::set_intersection(guardRegion_.begin(), guardRegion_.end(), notViable.begin(), notViable.end(),
+                          std::back_inserter(lostIds));
+    lost = static_cast<int>(lostIds.size());
+    const int gained = now[0] + now[1] - (have[0] + have[1]) + lost;
     std::string action;
-    if (lost == 0) {
+    if (now[0] >= have[0] && now[1] >= have[1]) {
       guardSnapshot_.emplace(opt_);
       guardPassed_ = g;
       action = "kept";
@@ -578,11 +599,11 @@ bool Trainer<O, Env, Pol>::guardCheck(Evaluator& evaluator, long g, int& lost, b
       action = "rolled back to " + std::to_string(guardPassed_);
     }
     std::string ids;
-    for (int id : notViable) ids += (ids.empty() ? "" : " ") + std::to_string(id);
+    for (int id : lostIds) ids += (ids.empty() ? "" : " ") + std::to_string(id);
     char sigma[32] = "";
     if constexpr (requires { opt_.sigma(); }) std::snprintf(sigma, sizeof sigma, "%.17g", static_cast<double>(opt_.sigma()));
-    guardRow_ = std::to_string(g) + ',' + std::to_string(guardRegion_.size()) + ',' + std::to_string(lost) + ',' + action +
-                ',' + sigma + ',' + ids + '\n';
+    guardRow_ = std::to_string(g) + ',' + std::to_string(now[0]) + ',' + std::to_string(now[1]) + ',' +
+                std::to_string(lost) + ',' + std::to_string(gained) + ',' + action + ',' + sigma + ',' + ids + '\n';
   }
   return true;
 }
