@@ -13,7 +13,7 @@
 #include <string>
 #include <type_traits>
 
-#include "romrl/planner/types.hpp"
+#include "romrl/core/ground.hpp"
 
 namespace romrl {
 
@@ -29,7 +29,7 @@ struct WalkingTask {
   // see PlannerTask::pelvisYawOffset.
   double pelvisYawOffset = 0.0;
 
-  static constexpr double kMaxIncline = PlannerTask::kMaxIncline;  // the steepest ground walked
+  static constexpr double kMaxIncline = kMaxGroundIncline;  // the steepest ground walked (core/ground.hpp)
 };
 
 // The one reading of "CoM height 0": the task's own height when it is positive, else
@@ -45,7 +45,7 @@ inline std::string validateTask(const WalkingTask& t) {
   if (!std::isfinite(t.strideLength) || !std::isfinite(t.turningRate) || !std::isfinite(t.groundIncline) ||
       !std::isfinite(t.comHeight) || !std::isfinite(t.yawOffset) || !std::isfinite(t.pelvisYawOffset))
     return "task has a non-finite entry";
-  if (!PlannerTask::inclineInRange(t.groundIncline))
+  if (!groundInclineInRange(t.groundIncline))
     return "ground incline must be within ±" + std::to_string(WalkingTask::kMaxIncline) + " rad";
   if (t.comHeight < 0.0) return "CoM height must be positive (or 0 for the reference's)";
   return {};

@@ -5,6 +5,7 @@
 #include <concepts>
 #include <vector>
 
+#include "romrl/core/ground.hpp"
 #include "romrl/rom/embedding.hpp"
 
 namespace romrl {
@@ -27,14 +28,11 @@ struct PlannerTask {
   // the footsteps and the stride follow the walking direction (WalkingController).
   double pelvisYawOffset = 0.0;
 
-  // The steepest ground the walking stack accepts (the paper's evaluation grid reaches
-  // ±0.7 rad; its training grid ±0.6). The one test of it is inclineInRange(), used by
-  // validateTask() in env/ and by the walking controller; the programs' range checks
-  // read the constant.
-  static constexpr double kMaxIncline = 0.7;
-  static bool inclineInRange(double incline) noexcept {
-    return std::isfinite(incline) && std::abs(incline) <= kMaxIncline;
-  }
+  // The steepest ground the walking stack accepts: core/ground.hpp's kMaxGroundIncline,
+  // whose one test (groundInclineInRange) validateTask() in env/ and the walking controller
+  // use; the programs' range checks read the constant.
+  static constexpr double kMaxIncline = kMaxGroundIncline;
+  static bool inclineInRange(double incline) noexcept { return groundInclineInRange(incline); }
 };
 
 // What the planner is given each time it runs.
