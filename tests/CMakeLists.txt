@@ -25,16 +25,26 @@ function(romrl_asan_subset)
   add_dependencies(asan_tests ${A_TARGETS})
 endfunction()
 
-# docs/architecture.md's layering rule over include/romrl/ (tools/check_layers.sh), and
-# that the check finds a break (a fixture tree whose core/ includes env/).
+# docs/architecture.md's layering rules over include/ (tools/check_layers.sh), and that the
+# check finds a planted break, exiting 1 (tests/support/expect_exit.cmake): a fixture tree
+# whose core/ includes env/, one whose sim/ includes control/'s umbrella and core/ romrl.hpp,
+# and one that breaks each "never" rule.
 find_program(ROMRL_BASH bash)
 if(ROMRL_BASH)
   add_test(NAME check_layers COMMAND ${ROMRL_BASH} ${PROJECT_SOURCE_DIR}/tools/check_layers.sh ${PROJECT_SOURCE_DIR})
-  add_test(NAME check_layers_finds_a_break
-           COMMAND ${ROMRL_BASH} ${PROJECT_SOURCE_DIR}/tools/check_layers.sh ${CMAKE_CURRENT_SOURCE_DIR}/support/layers_fixture)
-  set_tests_properties(check_layers check_layers_finds_a_break PROPERTIES LABELS "layers" TIMEOUT 60)
-  set_tests_properties(check_layers_finds_a_break PROPERTIES
-                       PASS_REGULAR_EXPRESSION "core/breaks_the_rule.hpp includes romrl/env/")
+  function(_romrl_check_layers_finds name fixture pattern)
+    add_test(NAME ${name}
+             COMMAND ${CMAKE_COMMAND} -DEXE=${ROMRL_BASH}
+                     "-DARGS=${PROJECT_SOURCE_DIR}/tools/check_layers.sh|${CMAKE_CURRENT_SOURCE_DIR}/support/${fixture}"
+                     -DEXPECT_RC=1 "-DEXPECT_OUT=${pattern}" -P ${CMAKE_CURRENT_SOURCE_DIR}/support/expect_exit.cmake)
+    set_tests_properties(${name} PROPERTIES LABELS "layers" TIMEOUT 60)
+  endfunction()
+  _romrl_check_layers_finds(check_layers_finds_a_break layers_fixture "core/breaks_the_rule.hpp includes romrl/env/")
+  _romrl_check_layers_finds(check_layers_finds_an_umbrella layers_umbrella_fixture
+    "core/includes_everything.hpp includes romrl.hpp .*sim/breaks_the_rule.hpp includes romrl/control.hpp .the umbrella of control/")
+  _romrl_check_layers_finds(check_layers_finds_never_rules layers_never_fixture
+    "rom/includes_simbody.hpp includes Simbody's headers.*include/romrl.hpp reaches romrl/rom/reaches_simbody.hpp -> romrl/robot/detail/simbody.hpp.*include/romrl/sim.hpp reaches romrl/sim/simulator_kind.hpp -> romrl/sim/mujoco.hpp.*learn/reaches_sim.hpp reaches romrl/env/walks.hpp -> romrl/sim/simulator.hpp")
+  set_tests_properties(check_layers PROPERTIES LABELS "layers" TIMEOUT 60)
   # The explicit-instantiation list: each group declared once and defined once.
   add_test(NAME check_instances COMMAND ${ROMRL_BASH} ${PROJECT_SOURCE_DIR}/tools/check_instances.sh ${PROJECT_SOURCE_DIR})
   set_tests_properties(check_instances PROPERTIES LABELS "layers" TIMEOUT 60)
