@@ -29,7 +29,7 @@
 // w_accel = 1e-2 is 1e-3 of the stand's CoM weight; with 1e-4 an OSC stand of the
 // springed model shows a slowly growing front/rear foot-rocking oscillation (the feet
 // lift at ≈ 2 s), with 1e-2 it holds 6 s with < 2 mm CoM error (measured with the
-// [.trace] test of tests/walk).
+// [.trace] test of tests/control/osc_test.cpp).
 //
 // All memory is sized in the constructor and add(); solve() does not allocate (given
 // objectives that do not) and never throws. When the QP fails, u() keeps the last good
