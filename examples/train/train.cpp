@@ -381,6 +381,33 @@ struct CommandLine {
   }
 };
 
+// Each flag of a setting, by its config.json name (learn::overrideSettings).
+using SettingFlags = std::vector<std::pair<CLI::Option*, std::string>>;
+
+// The learner's flags: the optimizer, its step size and box, what it ranks, the guard.
+void addLearnerFlags(CLI::App& app, TrainConfig& f, SettingFlags& settingFlags) {
+  auto* sig = app.add_option("--sigma0", f.sigma0, "initial CMA-ES step size, in θ units")->check(examples::above(0.0, 1e6));
+  auto* sn = app.add_flag("--sigma-normalized", f.sigmaNormalized, "σ0 relative to the box (Optuna >= 3.2's reading)");
+  auto* pop = app.add_option("--population", f.population, "λ (0 = 4 + floor(3 ln n))")->check(examples::integer(0, 100000));
+  auto* bnd = app.add_option("--bound", f.bound, "box [-bound, bound] on every θ entry")->check(examples::above(0.0, 1e6));
+  auto* fit = app.add_option("--fitness", f.fitness,
+                             "what CMA-ES ranks: mean-return (the paper's J), task-ranks (per-task ranks, "
+                             "all-fall tasks left out), viable-ranks (the same, a periodic on-task gait ranked "
+                             "above a walk) or viable-cost (viable gaits ranked by return and torque cost; "
+                             "docs/learning.md)")
+      ->check(CLI::IsMember({"mean-return", "task-ranks", "viable-ranks", "viable-cost"}));
+  auto* opt = app.add_option("--optimizer", f.optimizer,
+                             "cmaes (the paper's, full covariance) or sep-cmaes (diagonal covariance, Ros & Hansen 2008)")
+      ->check(CLI::IsMember({"cmaes", "sep-cmaes"}));
+  auto* grd = app.add_option("--guard-every", f.guardEvery,
+                             "the region guard: every this many generations the mean walks the whole grid, and a plane "
+                             "with fewer viable cells than θ0's rolls the optimizer back with σ halved (0 = off; "
+                             "docs/learning.md)")
+      ->check(examples::integer(0, 1000000));
+  settingFlags.insert(settingFlags.end(), {{sig, "sigma0"}, {sn, "sigmaNormalized"}, {pop, "population"}, {bnd, "bound"},
+                                           {fit, "fitness"}, {opt, "optimizer"}, {grd, "guardEvery"}});
+}
+
 // Parses the flags into `run` and `c`; ≥ 0: exit with that status (help, or a bad flag).
 int parseCommandLine(int argc, char** argv, int rank, Run& run, CommandLine& c) {
   CLI::App app{"train: learn a reduced-order model's θ by CMA-ES over closed-loop Cassie walking (Algorithms 1-2)", "train"};
@@ -394,10 +421,6 @@ int parseCommandLine(int argc, char** argv, int rank, Run& run, CommandLine& c) 
   auto* mro = app.add_option("--max-rollouts", c.flags.maxRollouts,
                              "stop after the generation that reaches this many rollouts in total (0 = no limit)")
       ->check(examples::integer(0, 1000000000000LL));
-  auto* grd = app.add_option("--guard-every", c.flags.guardEvery,
-                             "the region guard: every this many generations the mean walks the grid tasks θ0 walks "
-                             "viably, and a loss rolls the optimizer back with σ halved (0 = off; docs/learning.md)")
-      ->check(examples::integer(0, 1000000));
   auto* wrk = app.add_option("--workers", run.workers, "rollout threads per process (0 = all cores)")->check(examples::integer(0, 1024));
   auto* seed = app.add_option("--seed", c.flags.seed, "seed of the optimizer and the task sampling")
       ->check(examples::nonNegative<std::uint64_t>());
@@ -406,10 +429,6 @@ int parseCommandLine(int argc, char** argv, int rank, Run& run, CommandLine& c) 
   auto* steps = app.add_option("--episode-steps", c.flags.episodeSteps, "T: scored policy steps per episode (20 Hz)")
       ->check(examples::integer(1, 100000));
   auto* warm = app.add_option("--warmup", c.flags.warmup, "s of walking before the reward counts")->check(examples::range(0.0, 600.0));
-  auto* sig = app.add_option("--sigma0", c.flags.sigma0, "initial CMA-ES step size, in θ units")->check(examples::above(0.0, 1e6));
-  auto* sn = app.add_flag("--sigma-normalized", c.flags.sigmaNormalized, "σ0 relative to the box (Optuna >= 3.2's reading)");
-  auto* pop = app.add_option("--population", c.flags.population, "λ (0 = 4 + floor(3 ln n))")->check(examples::integer(0, 100000));
-  auto* bnd = app.add_option("--bound", c.flags.bound, "box [-bound, bound] on every θ entry")->check(examples::above(0.0, 1e6));
   auto* com = app.add_option("--com-height", c.flags.comHeight, "m, the CoM-height task (0 = the reference's standing pose at 0.85 m)")
       ->check(examples::range(0.0, 1.2));
   auto* den = app.add_option("--density", c.flags.density, "ρ: tasks per generation = max(min-tasks, floor(ρ |active|))")
@@ -417,15 +436,8 @@ int parseCommandLine(int argc, char** argv, int rank, Run& run, CommandLine& c) 
   auto* mt = app.add_option("--min-tasks", c.flags.minTasks, "at least this many tasks per generation")->check(examples::integer(1, 1000));
   auto* ge = app.add_option("--grow-every", c.flags.growEvery, "N_c: generations between curriculum growths")->check(examples::integer(1, 1000000));
   auto* th0 = app.add_option("--theta0", c.flags.theta0, "start from this θ file (default: the LIP)");
-  auto* fit = app.add_option("--fitness", c.flags.fitness,
-                             "what CMA-ES ranks: mean-return (the paper's J), task-ranks (per-task ranks, "
-                             "all-fall tasks left out), viable-ranks (the same, a periodic on-task gait ranked "
-                             "above a walk) or viable-cost (viable gaits ranked by return and torque cost; "
-                             "docs/learning.md)")
-      ->check(CLI::IsMember({"mean-return", "task-ranks", "viable-ranks", "viable-cost"}));
-  auto* opt = app.add_option("--optimizer", c.flags.optimizer,
-                             "cmaes (the paper's, full covariance) or sep-cmaes (diagonal covariance, Ros & Hansen 2008)")
-      ->check(CLI::IsMember({"cmaes", "sep-cmaes"}));
+  SettingFlags settingFlags;
+  addLearnerFlags(app, c.flags, settingFlags);
   auto* ve = app.add_option("--validate-every", c.flags.validateEvery,
                             "run the learned estimate (the CMA-ES mean) on the validation tasks every N generations (0 = never)")
       ->check(examples::integer(0, 1000000));
@@ -455,13 +467,10 @@ int parseCommandLine(int argc, char** argv, int rank, Run& run, CommandLine& c) 
   run.compare = !c.noCompare;
   c.outGiven = app.get_option("--out")->count() > 0;
   c.replayGenerationGiven = rg->count() > 0;
-  // Each flag of a setting, by its config.json name (learn::overrideSettings).
-  const std::vector<std::pair<CLI::Option*, std::string>> settingFlags = {
-      {gen, "generations"}, {seed, "seed"},     {rom, "rom"},          {steps, "episodeSteps"}, {warm, "warmup"},
-      {sig, "sigma0"},      {sn, "sigmaNormalized"}, {pop, "population"}, {bnd, "bound"},        {com, "comHeight"},
-      {den, "density"},     {mt, "minTasks"},   {ge, "growEvery"},    {th0, "theta0"},         {ve, "validateEvery"},
-      {vt, "validationTasks"}, {fit, "fitness"}, {mro, "maxRollouts"}, {opt, "optimizer"},
-      {grd, "guardEvery"}};
+  settingFlags.insert(settingFlags.end(),
+                      {{gen, "generations"}, {seed, "seed"}, {rom, "rom"}, {steps, "episodeSteps"}, {warm, "warmup"},
+                       {com, "comHeight"}, {den, "density"}, {mt, "minTasks"}, {ge, "growEvery"}, {th0, "theta0"},
+                       {ve, "validateEvery"}, {vt, "validationTasks"}, {mro, "maxRollouts"}});
   for (const auto& [o, name] : settingFlags) {
     c.flagNames.emplace_back(name, o->get_name());
     if (o->count()) c.given.push_back(name);

@@ -171,10 +171,10 @@ double shareOf(const std::vector<double>& a, const std::vector<double>& b) {
   return v > 0 ? c / v : NAN;
 }
 
-// --terms: per θ and task, the episode's parts and the 10 s walk (see the header).
+// --terms: per θ (column of th) and task, the episode's parts and the 10 s walk, θ-major.
 template <class A>
-int termsStudy(const Args& a, const Eigen::MatrixXd& th, const std::vector<WalkingTask>& tasks, const WalkOptions& wo,
-               const Cassie& model, const CassieFixedSpring& qpModel, int nWorkers) {
+std::vector<TermRow> termRows(const Eigen::MatrixXd& th, const std::vector<WalkingTask>& tasks, const WalkOptions& wo,
+                              const Cassie& model, const CassieFixedSpring& qpModel, int nWorkers) {
   using Env = CassieWalkingEnv<>;
   using Pol = RomPolicy<A>;
   WalkOptions longWalk = wo;
@@ -209,6 +209,15 @@ int termsStudy(const Args& a, const Eigen::MatrixXd& th, const std::vector<Walki
     r.periodic = judge.viable();
     r.cost = judge.verdict().gait.cost;
   });
+  return rows;
+}
+
+// --terms: the parts of J and J against the cost, per scale (see the header).
+template <class A>
+int termsStudy(const Args& a, const Eigen::MatrixXd& th, const std::vector<WalkingTask>& tasks, const WalkOptions& wo,
+               const Cassie& model, const CassieFixedSpring& qpModel, int nWorkers) {
+  const std::vector<TermRow> rows = termRows<A>(th, tasks, wo, model, qpModel, nWorkers);
+  const std::size_t nt = tasks.size(), points = static_cast<std::size_t>(th.cols());
   std::ofstream csv;
   if (!a.out.empty()) {
     csv.open(a.out);
