@@ -1,6 +1,6 @@
 cmake_minimum_required(VERSION 3.25)
 project(romrl_consumer_mpi LANGUAGES CXX)
-find_package(romrl 0.3 CONFIG REQUIRED COMPONENTS mpi)
+find_package(romrl 0.4 CONFIG REQUIRED COMPONENTS mpi)
 if(NOT TARGET romrl::mpi)
   message(FATAL_ERROR "find_package(romrl COMPONENTS mpi) succeeded without a romrl::mpi target")
 endif()

@@ -1,6 +1,6 @@
 cmake_minimum_required(VERSION 3.25)
 project(romrl_consumer_mujoco LANGUAGES CXX)
-find_package(romrl 0.3 CONFIG REQUIRED COMPONENTS mujoco)
+find_package(romrl 0.4 CONFIG REQUIRED COMPONENTS mujoco)
 if(NOT TARGET romrl::mujoco)
   message(FATAL_ERROR "find_package(romrl COMPONENTS mujoco) succeeded without a romrl::mujoco target")
 endif()
