@@ -27,6 +27,9 @@ arms=(
   # The cost beside the return among viable gaits (viable-cost): near the paper run's mean the
   # return's spread is its tracking terms, and a higher return means a costlier gait.
   "sep_viablecost_sigma3e-2_seed1|--optimizer sep-cmaes --fitness viable-cost --sigma0 3e-2 --seed 1"
+  # … and the region guard: the mean on θ0's viable grid tasks every 10 generations, rolled
+  # back with σ halved when it loses one.
+  "sep_viablecost_guard10_sigma3e-2_seed1|--optimizer sep-cmaes --fitness viable-cost --sigma0 3e-2 --guard-every 10 --seed 1"
 )
 wait_for=0
 only=()
