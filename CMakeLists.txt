@@ -7,6 +7,8 @@ foreach(_line IN LISTS _romrl_ver)
   string(REGEX MATCH "ROMRL_VERSION_(MAJOR|MINOR|PATCH) ([0-9]+)" _m "${_line}")
   set(_romrl_${CMAKE_MATCH_1} "${CMAKE_MATCH_2}")
 endforeach()
+# A new version in the header reconfigures the build (the package's version file follows).
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/include/romrl/core/version.hpp")
 
 project(romrl
   VERSION ${_romrl_MAJOR}.${_romrl_MINOR}.${_romrl_PATCH}
