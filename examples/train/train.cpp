@@ -404,8 +404,11 @@ void addLearnerFlags(CLI::App& app, TrainConfig& f, SettingFlags& settingFlags) 
                              "with fewer viable cells than θ0's rolls the optimizer back with σ halved (0 = off; "
                              "docs/learning.md)")
       ->check(examples::integer(0, 1000000));
+  auto* shr = app.add_option("--guard-shrink", f.guardShrink, "σ's factor at each rollback of the guard")
+      ->check(examples::above(0.0, 1.0));
   settingFlags.insert(settingFlags.end(), {{sig, "sigma0"}, {sn, "sigmaNormalized"}, {pop, "population"}, {bnd, "bound"},
-                                           {fit, "fitness"}, {opt, "optimizer"}, {grd, "guardEvery"}});
+                                           {fit, "fitness"}, {opt, "optimizer"}, {grd, "guardEvery"},
+                                           {shr, "guardShrink"}});
 }
 
 // Parses the flags into `run` and `c`; ≥ 0: exit with that status (help, or a bad flag).

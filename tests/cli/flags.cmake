@@ -16,7 +16,7 @@ set(CLI_BAD_VALUES nan inf -inf -1 1e308 "" abc)
 
 set(train_ARGS --out out)
 set(train_NUMERIC
-  "--generations|int" "--max-rollouts|int" "--guard-every|int" "--workers|int" "--seed|int" "--episode-steps|int" "--warmup" "--sigma0"
+  "--generations|int" "--max-rollouts|int" "--guard-every|int" "--guard-shrink" "--workers|int" "--seed|int" "--episode-steps|int" "--warmup" "--sigma0"
   "--population|int" "--bound" "--com-height" "--density" "--min-tasks|int" "--grow-every|int"
   "--validate-every|int" "--replay-generation|int"
   "--validation-tasks|0.1,0,nan|0.1,inf,0|1e308,0,0|0.1,0,0.9"

@@ -49,6 +49,7 @@ struct TrainConfig {
   // estimate walks the grid tasks θ0 walks viably, and a loss rolls the optimizer back with σ
   // halved (0 = off; a config.json without the key reads 0).
   long guardEvery = 0;
+  double guardShrink = 0.5;      // σ's factor at each rollback of the guard, in (0, 1]
   int validateEvery = 10;
   std::vector<std::array<double, 3>> validationTasks = {
       {-0.1, 0, 0}, {0, 0, 0}, {0.1, 0, 0}, {0.2, 0, 0}, {0.3, 0, 0},
@@ -91,7 +92,7 @@ struct TrainConfigLimits {
 // resumed run's own) ← the flags given. overrideSettings copies the fields named in `names`
 // (config.json's names) from `flags` onto `base`; it returns "" or the first unknown name.
 // Every field is listed once here: a field added to TrainConfig stops the build below.
-static_assert(fieldCount<TrainConfig>() == 20,
+static_assert(fieldCount<TrainConfig>() == 21,
               "TrainConfig gained a field: list it in overrideSettings, train_config_json.hpp and train's flags");
 inline std::string overrideSettings(TrainConfig& base, const TrainConfig& flags, const std::vector<std::string>& names) {
   for (const std::string& name : names) {
@@ -119,6 +120,7 @@ inline std::string overrideSettings(TrainConfig& base, const TrainConfig& flags,
     take("fitness", &TrainConfig::fitness);
     take("optimizer", &TrainConfig::optimizer);
     take("guardEvery", &TrainConfig::guardEvery);
+    take("guardShrink", &TrainConfig::guardShrink);
     take("validateEvery", &TrainConfig::validateEvery);
     take("validationTasks", &TrainConfig::validationTasks);
     if (!known) return name;
@@ -158,7 +160,8 @@ inline std::string checkTrainConfig(const TrainConfig& c) {
         in("bound", c.bound, 0, L::kMaxBound, true), in("comHeight", c.comHeight, 0, L::kMaxComHeight),
         in("density", c.density, 0, 1), in("minTasks", c.minTasks, 1, L::kMaxMinTasks),
         in("growEvery", c.growEvery, 1, L::kMaxGrowEvery), in("validateEvery", c.validateEvery, 0, L::kMaxValidateEvery),
-        in("guardEvery", static_cast<double>(c.guardEvery), 0, L::kMaxValidateEvery)})
+        in("guardEvery", static_cast<double>(c.guardEvery), 0, L::kMaxValidateEvery),
+        in("guardShrink", c.guardShrink, 0, 1, true)})
     if (!why.empty()) return why;
   if (c.optimizer != "cmaes" && c.optimizer != "sep-cmaes")
     return "optimizer '" + c.optimizer + "' is not cmaes or sep-cmaes";

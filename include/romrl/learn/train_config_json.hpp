@@ -17,7 +17,7 @@ namespace romrl::learn {
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(TrainConfig, rom, generations, seed, episodeSteps, warmup, sigma0,
                                                 sigmaNormalized, population, bound, comHeight, density, minTasks,
                                                 growEvery, theta0, validateEvery, validationTasks, fitness, maxRollouts, optimizer,
-                                                guardEvery)
+                                                guardEvery, guardShrink)
 
 struct TrainConfigParse {
   TrainConfig config;

@@ -55,6 +55,7 @@ TrainerSettings<Task> trainerSettings(const TrainConfig& c, std::string outDir, 
   s.buildId = std::move(buildId);
   s.fitness = parseFitnessKind(c.fitness).value_or(FitnessKind::MeanReturn);  // checkTrainConfig refuses others
   s.guardEvery = c.guardEvery;
+  s.guardShrink = c.guardShrink;
   return s;
 }
 
