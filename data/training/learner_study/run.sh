@@ -30,6 +30,8 @@ arms=(
   # … and the region guard: the mean on θ0's viable grid tasks every 10 generations, rolled
   # back with σ halved when it loses one.
   "sep_viablecost_guard10_sigma3e-2_seed1|--optimizer sep-cmaes --fitness viable-cost --sigma0 3e-2 --guard-every 10 --seed 1"
+  # … with σ × 0.8 (not ½) at each rollback: halving took the steps to the paper's scale.
+  "sep_viablecost_guard10_shrink0.8_sigma3e-2_seed1|--optimizer sep-cmaes --fitness viable-cost --sigma0 3e-2 --guard-every 10 --guard-shrink 0.8 --seed 1"
 )
 wait_for=0
 only=()

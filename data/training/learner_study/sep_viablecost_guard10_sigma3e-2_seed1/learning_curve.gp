@@ -21,10 +21,10 @@ set format y2 '%.0e'
 set ytics nomirror
 set y2tics
 set xlabel ''
-plot 'generations.csv' using 1:2 with linespoints pointsize 0.6 lw 2 lc rgb '#1f77b4' title 'best', \
-     '' using 1:3 with linespoints pointsize 0.6 lw 1.5 lc rgb '#2ca02c' title 'mean', \
-     '' using 1:4 with linespoints pointsize 0.6 lw 1.5 dt 2 lc rgb '#9467bd' title 'median', \
-     '' using 1:5 axes x1y2 with linespoints pointsize 0.6 lw 1.5 lc rgb '#d62728' title 'sigma (right)', \
+plot 'generations.csv' using 1:2 with lines lw 2 lc rgb '#1f77b4' title 'best', \
+     '' using 1:3 with lines lw 1.5 lc rgb '#2ca02c' title 'mean', \
+     '' using 1:4 with lines lw 1.5 dt 2 lc rgb '#9467bd' title 'median', \
+     '' using 1:5 axes x1y2 with lines lw 1.5 lc rgb '#d62728' title 'sigma (right)', \
      'validation.csv' using 1:2 with linespoints pointtype 7 pointsize 0.8 lw 2.5 lc rgb '#000000' title 'validation (mean θ)'
 # bottom: the curriculum (tasks) and the success rate
 set tmargin at screen 0.47
@@ -39,7 +39,7 @@ set yrange [0:*]
 set xlabel 'generation'
 plot 'generations.csv' using 1:6 with steps lw 2 lc rgb '#ff7f0e' title 'active tasks', \
      '' using 1:7 with steps lw 1.5 lc rgb '#8c564b' title 'sampled tasks', \
-     '' using 1:8 axes x1y2 with linespoints pointsize 0.6 lw 1.5 lc rgb '#17becf' title 'success rate (right)', \
+     '' using 1:8 axes x1y2 with lines lw 1.5 lc rgb '#17becf' title 'success rate (right)', \
      '' using 1:12 axes x1y2 with points pointtype 7 pointsize 0.3 lc rgb '#bcbd22' title 'signal (right)', \
      '' using 1:12 axes x1y2 smooth bezier lw 2 lc rgb '#7f7f00' title 'signal, trend'
 unset multiplot
