@@ -1,6 +1,7 @@
 #pragma once
 // Definitions of Trainer (included by trainer.hpp).
 #include <algorithm>
+#include <array>
 #include <iterator>
 #include <string_view>
 #include <cmath>
@@ -24,6 +25,18 @@ namespace detail {
 inline constexpr char kTrainerMagic[8] = {'R', 'O', 'M', 'R', 'L', 'T', 'R', 'N'};
 // guard.csv: the viable cells of the learned estimate per plane (generation 0: θ0's, the
 // region), the region's cells it lost and the cells it gained, and what the guard did.
+// Every id of the grid, in order; and how many of `ids` lie on each plane (0: stride ×
+// turning, 1: stride × incline).
+inline std::vector<int> allTaskIds(const TaskGrid& grid) {
+  std::vector<int> all(static_cast<std::size_t>(grid.size()));
+  for (std::size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
+  return all;
+}
+inline std::array<int, 2> planeCounts(const TaskGrid& grid, const std::vector<int>& ids) {
+  std::array<int, 2> n{0, 0};
+  for (int id : ids) ++n[grid.at(id).plane == TaskPlane::StrideTurning ? 0 : 1];
+  return n;
+}
 inline constexpr std::string_view kGuardHeader =
     "generation,viable_stride_turning,viable_stride_incline,lost,gained,action,sigma,lost_tasks\n";
 
@@ -536,8 +549,8 @@ template <class Evaluator>
 bool Trainer<O, Env, Pol>::guardStart(Evaluator& evaluator) {
   if constexpr (std::is_copy_constructible_v<O> && std::is_copy_assignable_v<O>) {
     if (settings_.guardEvery <= 0 || guardReady_) return true;
-    std::vector<int> all(static_cast<std::size_t>(curriculum_.grid().size())), notViable;
-    for (std::size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
+    const std::vector<int> all = detail::allTaskIds(curriculum_.grid());
+    std::vector<int> notViable;
     // θ0's region, also when a run that had no guard turns it on later.
     if (!viableOn(evaluator, theta0_.size() ? theta0_ : learnedTheta(), all, notViable)) return false;
     guardRegion_.clear();
@@ -550,8 +563,7 @@ bool Trainer<O, Env, Pol>::guardStart(Evaluator& evaluator) {
     // Written now: the region is a function of θ0 and the seed, and the next checkpoint keeps it.
     if (!std::filesystem::exists(folder().guard()))
       detail::appendFile(folder().guard(), std::string(detail::kGuardHeader));
-    int have[2] = {0, 0};
-    for (int id : guardRegion_) ++have[curriculum_.grid().at(id).plane == TaskPlane::StrideTurning ? 0 : 1];
+    const std::array<int, 2> have = detail::planeCounts(curriculum_.grid(), guardRegion_);
     detail::appendFile(folder().guard(), std::to_string(generation_) + ',' + std::to_string(have[0]) + ',' +
                                              std::to_string(have[1]) + ",0,0,region," + sigma + ",\n");
   }
@@ -572,15 +584,12 @@ bool Trainer<O, Env, Pol>::guardCheck(Evaluator& evaluator, long g, int& lost, b
   if constexpr (std::is_copy_constructible_v<O> && std::is_copy_assignable_v<O>) {
     if (settings_.guardEvery <= 0 || !guardReady_ || g % settings_.guardEvery != 0) return true;
     const TaskGrid& grid = curriculum_.grid();
-    std::vector<int> all(static_cast<std::size_t>(grid.size())), notViable, lostIds;
-    for (std::size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
+    const std::vector<int> all = detail::allTaskIds(grid);
+    std::vector<int> notViable, viable, lostIds;
     if (!viableOn(evaluator, learnedTheta(), all, notViable)) return false;
     // Per plane: θ0's viable cells, the mean's, and the region's cells the mean lost.
-    int have[2] = {0, 0}, now[2] = {0, 0};
-    for (int id : guardRegion_) ++have[grid.at(id).plane == TaskPlane::StrideTurning ? 0 : 1];
-    for (int id : all)
-      if (!std::binary_search(notViable.begin(), notViable.end(), id))
-        ++now[grid.at(id).plane == TaskPlane::StrideTurning ? 0 : 1];
+    std::set_difference(all.begin(), all.end(), notViable.begin(), notViable.end(), std::back_inserter(viable));
+    const std::array<int, 2> have = detail::planeCounts(grid, guardRegion_), now = detail::planeCounts(grid, viable);
     std::set_intersection(guardRegion_.begin(), guardRegion_.end(), notViable.begin(), notViable.end(),
                           std::back_inserter(lostIds));
     lost = static_cast<int>(lostIds.size());
