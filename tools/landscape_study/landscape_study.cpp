@@ -92,6 +92,19 @@ double median(std::vector<double> v) {
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
+// --out's table with its header (nothing without --out); false, said on stderr, if it cannot be written.
+bool openTable(const std::string& path, const char* header, std::ofstream& csv) {
+  if (path.empty()) return true;
+  csv.open(path);
+  if (!csv) {
+    std::fprintf(stderr, "landscape_study: cannot write %s\n", path.c_str());
+    return false;
+  }
+  csv << header << '\n';
+  csv.precision(10);
+  return true;
+}
+
 // Random unit directions of dimension n, and the θ walked: c, then for each direction and
 // each scale, c + s·d and c − s·d.
 Eigen::MatrixXd pointsAround(const Eigen::VectorXd& c, const Args& a) {
@@ -128,15 +141,7 @@ int report(const Args& a, const std::vector<learn::RolloutResult>& res, std::siz
   int f0 = 0;
   const double j0 = J(0, f0);
   std::ofstream csv;
-  if (!a.out.empty()) {
-    csv.open(a.out);
-    if (!csv) {
-      std::fprintf(stderr, "landscape_study: cannot write %s\n", a.out.c_str());
-      return 1;
-    }
-    csv << "direction,scale,J_plus,J_minus,J_center,trend,curvature,falls_plus,falls_minus\n";
-    csv.precision(10);
-  }
+  if (!openTable(a.out, "direction,scale,J_plus,J_minus,J_center,trend,curvature,falls_plus,falls_minus", csv)) return 1;
   std::printf("J(θ) = %.4f (%d of %zu tasks fell)\n", j0, f0, nt);
   std::printf("%10s %14s %14s %16s %12s\n", "scale", "median trend", "median curv.", "trend/curvature", "falls ±");
   for (Eigen::Index s = 0; s < S; ++s) {
@@ -219,15 +224,7 @@ int termsStudy(const Args& a, const Eigen::MatrixXd& th, const std::vector<Walki
   const std::vector<TermRow> rows = termRows<A>(th, tasks, wo, model, qpModel, nWorkers);
   const std::size_t nt = tasks.size(), points = static_cast<std::size_t>(th.cols());
   std::ofstream csv;
-  if (!a.out.empty()) {
-    csv.open(a.out);
-    if (!csv) {
-      std::fprintf(stderr, "landscape_study: cannot write %s\n", a.out.c_str());
-      return 1;
-    }
-    csv << "point,direction,scale,sign,task,return,torque_term,tracking_term,fell,periodic_10s,cost_10s\n";
-    csv.precision(10);
-  }
+  if (!openTable(a.out, "point,direction,scale,sign,task,return,torque_term,tracking_term,fell,periodic_10s,cost_10s", csv)) return 1;
   const auto S = static_cast<Eigen::Index>(a.scaleValues.size());
   for (std::size_t k = 0; k < points; ++k)
     for (std::size_t i = 0; i < nt; ++i) {
